@@ -1,0 +1,1 @@
+# (filled as the folder's sources land)

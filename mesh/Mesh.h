@@ -1,0 +1,127 @@
+#pragma once
+/// \file Mesh.h
+/// The topology-based mesh database (thesis 3.2.2): vertices, edges, faces and regions with
+/// ordered one-level downward adjacency, upward adjacency, classification on exactly one
+/// model entity (Def. 3.6), and parametric coordinates for vertices on model edges and
+/// faces. Handles are small values with 0-based indices; deleted slots are reused in a
+/// deterministic (LIFO) order. The local modifications of Appendix A live in Modify.h.
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "common/EntityId.h"
+#include "common/Vec.h"
+#include "mesh/Topology.h"
+
+namespace galm::mesh {
+
+/// A mesh entity handle: its topology and its 0-based index among entities of that topology.
+struct Entity {
+  Topo topo = Topo::Vertex;  ///< shape
+  int32_t index = -1;        ///< 0-based index within the topology; -1 for "none"
+
+  /// True for a real handle (not the default "none").
+  bool valid() const { return index >= 0; }
+  /// Dimension of the entity.
+  int dim() const { return dimOf(topo); }
+  auto operator<=>(const Entity&) const = default;
+};
+
+/// A short fixed-capacity list of handles (no allocation): vertices or down entities.
+struct EntityList {
+  std::array<Entity, 9> items{};  ///< the handles; only the first `count` are meaningful
+  int count = 0;                  ///< number of handles
+  /// Appends a handle.
+  void push(Entity e) { items[count++] = e; }
+  /// The i-th handle.
+  Entity operator[](int i) const { return items[i]; }
+  const Entity* begin() const { return items.data(); }
+  const Entity* end() const { return items.data() + count; }
+  /// Number of handles.
+  int size() const { return count; }
+};
+
+/// The mesh database.
+class Mesh {
+ public:
+  Mesh();
+
+  // ---- creation and deletion (creation requires classification) --------------------
+  /// Creates a vertex at x classified on `on`, with parametric coordinates `param` on it
+  /// (u on a model edge, (u, v) on a model face, ignored on vertices and regions).
+  Entity createVertex(const Vec3& x, EntityId on, const Vec2& param = Vec2::Zero());
+  /// Creates an entity of topology t (dim >= 1) from its one-level-down entities, given in
+  /// the canonical local order of Topology.h, consistently oriented. Its vertex order is
+  /// derived from `down`. Throws an internal Error if `down` does not fit together.
+  Entity createEntity(Topo t, EntityId on, std::span<const Entity> down);
+  /// Creates an entity of topology t (dim >= 1) from its vertices in canonical order,
+  /// finding its sub-entities or creating the missing ones classified on `on`.
+  Entity buildEntity(Topo t, EntityId on, std::span<const Entity> vertices);
+  /// Deletes an entity; it must have no upward adjacency (delete elements before faces).
+  void destroy(Entity e);
+
+  // ---- stored data ------------------------------------------------------------------
+  /// True if e refers to a live entity.
+  bool alive(Entity e) const;
+  /// Number of live entities of topology t.
+  int count(Topo t) const;
+  /// Number of live entities of dimension dim.
+  int countDim(int dim) const;
+  /// One past the largest index ever used for topology t (for index loops; check alive()).
+  int capacity(Topo t) const;
+  /// Live entities of dimension dim, by topology then index (deterministic order).
+  std::vector<Entity> entities(int dim) const;
+  /// The i-th one-level-down entity (edge -> vertex, face -> edge, region -> face).
+  Entity down(Entity e, int i) const;
+  /// All one-level-down entities, in canonical order.
+  EntityList downs(Entity e) const;
+  /// The vertices in canonical order (for a vertex: itself).
+  EntityList vertices(Entity e) const;
+  /// One-level-up entities (vertex -> edges, edge -> faces, face -> regions), unordered.
+  std::span<const Entity> up(Entity e) const;
+  /// The model entity e is classified on.
+  EntityId classification(Entity e) const;
+  /// Coordinates of a vertex.
+  const Vec3& point(Entity vertex) const;
+  /// Parametric coordinates of a vertex on its model entity.
+  const Vec2& param(Entity vertex) const;
+
+  // ---- low-level changes (no validity checks: see Modify.h) ------------------------
+  /// Moves a vertex (and sets its parameters).
+  void setPoint(Entity vertex, const Vec3& x, const Vec2& param);
+  /// Changes the classification of an entity.
+  void reclassify(Entity e, EntityId on);
+
+  // ---- derived queries (computed, may allocate) ------------------------------------
+  /// The entity of topology t with exactly these vertices (any order), or an invalid handle.
+  Entity findEntity(Topo t, std::span<const Entity> vertices) const;
+  /// The edge between two vertices, or an invalid handle.
+  Entity findEdge(Entity a, Entity b) const;
+  /// All entities of dimension dim adjacent to e (up or down, any number of levels), sorted.
+  std::vector<Entity> computeAdjacent(Entity e, int dim) const;
+  /// Bounding box diagonal of the vertices (0 for an empty mesh).
+  double computeDiagonal() const;
+
+ private:
+  struct Store {
+    std::vector<int32_t> down;            // downCountOf(t) per entity (vertex: none)
+    std::vector<int32_t> verts;           // vertexCountOf(t) per entity (vertex: none)
+    std::vector<EntityId> on;             // classification
+    std::vector<std::vector<Entity>> up;  // upward adjacency
+    std::vector<uint8_t> alive;
+    std::vector<int32_t> freeList;        // reused LIFO
+    int live = 0;
+  };
+  int32_t allocate(Topo t);
+  void linkUp(Entity e);
+  Store& store(Topo t) { return stores_[int(t)]; }
+  const Store& store(Topo t) const { return stores_[int(t)]; }
+
+  std::array<Store, kTopoCount> stores_;
+  std::vector<Vec3> points_;
+  std::vector<Vec2> params_;
+};
+
+}  // namespace galm::mesh

@@ -1,0 +1,23 @@
+#pragma once
+/// \file Quality.h
+/// Element measures shared by the modifications, verify() and the quality report.
+
+#include "common/Vec.h"
+
+namespace galm::mesh {
+
+/// Mean-ratio quality of a tet in [0, 1] (1: regular; <= 0: inverted or flat).
+double tetQuality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
+
+/// The six dihedral angles of tet (a, b, c, d) in degrees, in the tet's edge order.
+void tetDihedralAngles(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d,
+                       double anglesDeg[6]);
+
+/// Aspect ratio of a tet: longest edge over the smallest altitude, scaled so that a
+/// regular tet has 1 (infinite for a flat tet).
+double tetAspectRatio(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
+
+/// Unit normal of triangle (a, b, c) by the right-hand rule (zero for a degenerate one).
+Vec3 triangleNormal(const Vec3& a, const Vec3& b, const Vec3& c);
+
+}  // namespace galm::mesh

@@ -1,0 +1,61 @@
+#pragma once
+/// \file Topology.h
+/// Mesh entity topologies and their canonical local numbering, drawn once here. Tets come
+/// first; quads, prisms and pyramids have their tables from the start so that hybrid
+/// boundary layers are an addition, not a rewrite.
+///
+/// Orientation convention: an element has positive volume when, for a tet (0,1,2,3),
+/// det[x1-x0, x2-x0, x3-x0] > 0; faces listed below are numbered so that their
+/// right-hand normals point out of the element.
+///
+/// ```
+///  Triangle          Quad                Tet                      Prism             Pyramid
+///    2               3-----2               3                     3-------5            4
+///    |\              |     |              /|\                    |\     /|          / |\ \
+///  e2| \e1           |     |           e3/ | \e5               e6| \   / |        /  /| \  \
+///    |  \            |     |            /  |e4\                  |  4    |       3--/-|--2  |
+///    0---1           0-----1           0---|---2                 0--|----2       |  / |  / /
+///      e0          edges (i, i+1)       \  |  /                   \ |   /        | /  | /  /
+///                                     e0 \ | / e1                  \|  /         0----1--
+///                                         \|/                       1
+///                                          1
+///  edges: tri  (0,1)(1,2)(2,0)            tet (0,1)(1,2)(2,0)(0,3)(1,3)(2,3)
+///         prism (0,1)(1,2)(2,0)(0,3)(1,4)(2,5)(3,4)(4,5)(5,3)
+///         pyramid (0,1)(1,2)(2,3)(3,0)(0,4)(1,4)(2,4)(3,4)
+///  faces: tet  (0,2,1)(0,1,3)(1,2,3)(2,0,3)
+///         prism (0,2,1)(0,1,4,3)(1,2,5,4)(2,0,3,5)(3,4,5)
+///         pyramid (0,3,2,1)(0,1,4)(1,2,4)(2,3,4)(3,0,4)
+/// ```
+
+#include <cstdint>
+#include <span>
+
+namespace galm::mesh {
+
+/// The shape of a mesh entity.
+enum class Topo : uint8_t { Vertex, Edge, Triangle, Quad, Tet, Prism, Pyramid };
+
+/// Number of topologies.
+inline constexpr int kTopoCount = 7;
+
+/// Dimension of a topology (0..3).
+int dimOf(Topo t);
+/// Number of vertices of a topology.
+int vertexCountOf(Topo t);
+/// Number of one-level-down entities (edge: 2 vertices, tri: 3 edges, tet: 4 tris, ...).
+int downCountOf(Topo t);
+/// Name ("vertex", "edge", "triangle", ...).
+const char* nameOf(Topo t);
+
+/// Topology of the i-th one-level-down entity of t (e.g. prism face 1 is a Quad).
+Topo downTopoOf(Topo t, int i);
+/// Local vertices of the i-th one-level-down entity of t, in the order given above
+/// (for an edge of a face, for a face of an element; for an edge: its vertex i).
+std::span<const int8_t> downVerticesOf(Topo t, int i);
+
+/// Number of edges of a topology (its one-level-down count for faces, more for elements).
+int edgeCountOf(Topo t);
+/// Local vertices (a, b) of the i-th edge of t.
+std::span<const int8_t> edgeVerticesOf(Topo t, int i);
+
+}  // namespace galm::mesh

@@ -1,0 +1,31 @@
+#pragma once
+/// \file Construct.h
+/// Small models built in code (OCCT primitives), for tests, samples and examples.
+
+#include <string>
+
+#include "model/Model.h"
+
+namespace galm::model {
+
+/// An axis-aligned box [lo, hi]: 1 region, 6 faces, 12 edges, 8 vertices.
+Model makeBox(const Vec3& lo, const Vec3& hi);
+
+/// Two unit boxes [0,1]^3 and [1,2]x[0,1]^2 made conformal: 2 regions and 11 faces, one of
+/// them (the face x = 1) an interface whose two uses bound different regions.
+Model makeTwoBoxes();
+
+/// The box [0,1]^3 with the square {x = 0.5, 0.25 <= y, z <= 0.75} embedded in it: both
+/// uses of the square bound the box's region and its four edges are free edges.
+Model makeBoxWithEmbeddedFace();
+
+/// A cylinder of radius r and height h along +z from the origin (a periodic face).
+Model makeCylinder(double r, double h);
+
+/// Writes the model's shape as an OCCT BREP file (samples are made this way).
+void writeBrep(const Model& model, const std::string& path);
+
+/// Writes the model's shape as a STEP file (AP214), with names where the model has them.
+void writeStep(const Model& model, const std::string& path);
+
+}  // namespace galm::model

@@ -1,0 +1,31 @@
+#include "common/Log.h"
+
+#include <cstdio>
+#include <ostream>
+
+namespace galm {
+
+void Logger::info(const std::string& line) const {
+  if (out_) *out_ << line << std::endl;
+}
+
+void Logger::warn(const std::string& line) const {
+  if (out_) *out_ << "warning: " << line << std::endl;
+}
+
+StageTimer::StageTimer(const Logger& log, std::string name)
+    : log_(log), name_(std::move(name)), start_(std::chrono::steady_clock::now()) {}
+
+double StageTimer::seconds() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+}
+
+double StageTimer::done(const std::string& summary) {
+  double s = seconds();
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2f s", s);
+  log_.info(name_ + ": " + summary + " (" + buf + ")");
+  return s;
+}
+
+}  // namespace galm

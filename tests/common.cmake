@@ -1,0 +1,1 @@
+galm_test(common_tests CommonTest.cpp LIBS common)
