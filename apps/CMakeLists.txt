@@ -1,1 +1,4 @@
-# (filled as the folder's sources land)
+# The command line: the only place that catches all errors.
+add_executable(galm main.cpp MeshCommand.cpp CheckCommand.cpp)
+galm_executable(galm)
+target_link_libraries(galm PRIVATE driver io surface CLI11::CLI11)

@@ -103,6 +103,9 @@ class Model {
   const std::string& name(EntityId e) const;
   /// The shape as an opaque `const TopoDS_Shape*`, for Gmsh's importShapesNativePointer.
   const void* nativeShape() const;
+  /// Sets the name of entity e (for models built in code; writeStep writes region and face
+  /// names). Not to be called while other threads query the model.
+  void setName(EntityId e, const std::string& name);
 
   // ---- topology -------------------------------------------------------------------
   /// One-level downward adjacency: region -> faces, face -> edges, edge -> vertices

@@ -24,7 +24,8 @@ function(galm_test name)
   target_compile_definitions(${name} PRIVATE
     GALM_SAMPLES_DIR="${PROJECT_SOURCE_DIR}/samples"
     GALM_EXTERNAL_DIR="${GALM_EXTERNAL_CASES}"
-    GALM_BINARY_DIR="${PROJECT_BINARY_DIR}")
+    GALM_BINARY_DIR="${PROJECT_BINARY_DIR}"
+    GALM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 600)
   endif()

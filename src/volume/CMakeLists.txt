@@ -1,1 +1,3 @@
-# (filled as the folder's sources land)
+# The volume fill (TetGen's header is included in this folder only).
+galm_library(volume)
+target_link_libraries(volume PUBLIC mesh common PRIVATE galm_tetgen)

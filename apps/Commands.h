@@ -1,0 +1,21 @@
+#pragma once
+/// \file Commands.h
+/// The subcommands of the `galm` command line. Each registers its options on a CLI11 app and
+/// returns the code to run once the line is parsed.
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+
+namespace galm::apps {
+
+/// A parsed subcommand, ready to run; returns the process exit code.
+using Command = std::function<int()>;
+
+/// `galm mesh INPUT -o OUT [--size H] [--format msh|vtu] ...`.
+Command addMeshCommand(CLI::App& app);
+
+/// `galm check MESH [--json]`.
+Command addCheckCommand(CLI::App& app);
+
+}  // namespace galm::apps

@@ -1,0 +1,116 @@
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "apps/Commands.h"
+#include "common/AtomicFile.h"
+#include "common/Error.h"
+#include "common/Log.h"
+#include "driver/Pipeline.h"
+#include "io/QualityReport.h"
+#include "io/VtuWriter.h"
+#include "surface/MshFile.h"
+
+namespace galm::apps {
+
+namespace {
+
+struct MeshArgs {
+  std::string input;
+  std::string output;
+  std::string format;
+  std::string report;
+  double size = 0.0;
+  int elementsPerCircle = 24;
+  double quality = 1.5;
+  bool quiet = false;
+};
+
+std::string formatOf(const MeshArgs& a) {
+  std::string ext = std::filesystem::path(a.output).extension().string();
+  for (auto& c : ext) c = char(std::tolower(c));
+  std::string fromExt = ext == ".msh" ? "msh" : ext == ".vtu" ? "vtu" : "";
+  if (!a.format.empty()) {
+    if (!fromExt.empty() && fromExt != a.format)
+      throw Error(ErrorKind::Usage, "--format " + a.format + " contradicts the output name '" +
+                                        a.output + "'");
+    return a.format;
+  }
+  if (fromExt.empty())
+    throw Error(ErrorKind::Usage, "cannot tell the format of '" + a.output +
+                                      "': name it .msh or .vtu, or give --format");
+  return fromExt;
+}
+
+void writeText(const std::string& path, const std::string& text) {
+  AtomicFile file(path);
+  {
+    std::ofstream out(file.tempPath());
+    out << text;
+    if (!out) throwInput(path + ": cannot write");
+  }
+  file.commit();
+}
+
+int runMesh(const MeshArgs& a) {
+  const std::string format = formatOf(a);
+  std::error_code ec;
+  if (std::filesystem::path(a.output).has_parent_path() &&
+      !std::filesystem::is_directory(std::filesystem::path(a.output).parent_path(), ec))
+    throwInput(a.output + ": output folder does not exist");
+
+  Logger log(a.quiet ? nullptr : &std::cerr);
+  StageTimer total(log, "total");
+  StageTimer modelTimer(log, "model");
+  model::Model model = model::Model::load(a.input);
+  modelTimer.done(std::to_string(model.count(3)) + " regions, " + std::to_string(model.count(2)) +
+                  " faces, " + std::to_string(model.count(1)) + " edges, " +
+                  std::to_string(model.count(0)) + " vertices");
+
+  driver::PipelineOptions options;
+  options.surface.size = a.size;
+  options.surface.elementsPerCircle = a.elementsPerCircle;
+  options.volume.maxRadiusEdgeRatio = a.quality;
+  driver::PipelineResult result = driver::runPipeline(model, options, log);
+
+  StageTimer writeTimer(log, "write");
+  if (format == "msh") {
+    surface::PhysicalNames names;
+    for (int f = 0; f < model.count(2); ++f) names.faces.push_back(model.name(EntityId{2, f}));
+    for (int r = 0; r < model.count(3); ++r) names.regions.push_back(model.name(EntityId{3, r}));
+    surface::writeMsh(result.mesh, names, a.output);
+  } else {
+    io::writeVtu(result.mesh, a.output);
+  }
+  if (!a.report.empty()) writeText(a.report, io::toJson(io::computeQualityReport(result.mesh)) + "\n");
+  writeTimer.done(a.output + (a.report.empty() ? "" : ", " + a.report));
+  total.done(std::to_string(result.mesh.count(mesh::Topo::Tet)) + " tets");
+  return 0;
+}
+
+}  // namespace
+
+Command addMeshCommand(CLI::App& app) {
+  auto args = std::make_shared<MeshArgs>();
+  CLI::App* sub = app.add_subcommand("mesh", "Mesh a STEP, IGES or BREP model into tetrahedra");
+  sub->add_option("input", args->input, "Model file (.step/.stp, .iges/.igs, .brep)")->required();
+  sub->add_option("-o,--output", args->output, "Output mesh (.msh: Gmsh MSH 4.1, .vtu: VTK)")
+      ->required();
+  sub->add_option("--size", args->size, "Target edge length (default: bounding-box diagonal / 40)")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--format", args->format, "Output format (default: from the output name)")
+      ->check(CLI::IsMember({"msh", "vtu"}));
+  sub->add_option("--report", args->report, "Also write the quality report (JSON) here");
+  sub->add_option("--elements-per-circle", args->elementsPerCircle,
+                  "Curvature sizing: edges per full turn of a curved face (0: off)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  sub->add_option("--quality", args->quality,
+                  "TetGen radius-edge bound for interior tets (0: no quality refinement)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  sub->add_flag("-q,--quiet", args->quiet, "No progress lines");
+  return [args] { return runMesh(*args); };
+}
+
+}  // namespace galm::apps

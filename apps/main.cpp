@@ -1,0 +1,39 @@
+// galm: the command line. This is the only place that catches every error: each is
+// printed as one line "galm: <cause>" and mapped to the exit code of its kind
+// (0 success, 2 usage, 3 bad input, 4 meshing failure, 5 internal error).
+#include <iostream>
+
+#include "apps/Commands.h"
+#include "common/Error.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"galm: CAD-integrated anisotropic tetrahedral mesher"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "galm 0.1.0");
+  galm::apps::Command mesh = galm::apps::addMeshCommand(app);
+  galm::apps::Command check = galm::apps::addCheckCommand(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "galm: " << e.what() << " (see galm --help)" << std::endl;
+    return galm::exitCodeOf(galm::ErrorKind::Usage);
+  }
+  try {
+    for (CLI::App* sub : app.get_subcommands()) {
+      if (sub->get_name() == "mesh") return mesh();
+      if (sub->get_name() == "check") return check();
+    }
+    return galm::exitCodeOf(galm::ErrorKind::Usage);
+  } catch (const galm::Error& e) {
+    std::cerr << "galm: " << (e.kind() == galm::ErrorKind::Usage ? "" : "error: ") << e.what()
+              << std::endl;
+    return galm::exitCodeOf(e.kind());
+  } catch (const std::exception& e) {
+    std::cerr << "galm: internal error: " << e.what() << std::endl;
+    return galm::exitCodeOf(galm::ErrorKind::Internal);
+  }
+}

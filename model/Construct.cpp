@@ -1,0 +1,167 @@
+// Small models built in code, and writers of the model's shape (BREP, STEP with names).
+// Writers write to a temporary file beside the target and rename it, so that a failed run
+// leaves no partial output.
+
+#include <cstdio>
+#include <filesystem>
+
+#include <BRepAlgoAPI_BuilderAlgo.hxx>
+#include <BRepBuilderAPI_MakeFace.hxx>
+#include <BRepBuilderAPI_MakePolygon.hxx>
+#include <BRepPrimAPI_MakeBox.hxx>
+#include <BRepPrimAPI_MakeCylinder.hxx>
+#include <BRepTools.hxx>
+#include <BRep_Builder.hxx>
+#include <IFSelect_ReturnStatus.hxx>
+#include <Interface_Static.hxx>
+#include <STEPCAFControl_Writer.hxx>
+#include <STEPControl_StepModelType.hxx>
+#include <TDF_Label.hxx>
+#include <TDF_LabelSequence.hxx>
+#include <TDataStd_Name.hxx>
+#include <TDocStd_Document.hxx>
+#include <TopExp_Explorer.hxx>
+#include <TopoDS.hxx>
+#include <TopoDS_Compound.hxx>
+#include <XCAFApp_Application.hxx>
+#include <XCAFDoc_DocumentTool.hxx>
+#include <XCAFDoc_ShapeTool.hxx>
+
+#include "model/Construct.h"
+#include "model/ModelImpl.h"
+#include "model/OccConvert.h"
+
+namespace galm::model {
+
+namespace {
+
+Model wrapShape(const TopoDS_Shape& shape, const std::string& name) {
+  LoadOptions options;
+  options.heal = false;  // primitives are valid; healing would only cost time
+  return Model::fromNativeShape(&shape, options, name);
+}
+
+// Writes via `write(tmp)` then renames tmp to path.
+template <class Write>
+void writeAtomically(const std::string& path, const char* what, Write write) {
+  const std::string tmp = path + ".tmp";
+  bool ok = false;
+  try {
+    ok = write(tmp);
+  } catch (const Standard_Failure& failure) {
+    std::remove(tmp.c_str());
+    rethrowOcc(failure, path, std::string("writing ") + what + " failed");
+  }
+  std::error_code ec;
+  if (ok) std::filesystem::rename(tmp, path, ec);
+  if (!ok || ec) {
+    std::remove(tmp.c_str());
+    throwInput(path + ": cannot write " + what + " file");
+  }
+}
+
+}  // namespace
+
+Model makeBox(const Vec3& lo, const Vec3& hi) {
+  try {
+    return wrapShape(BRepPrimAPI_MakeBox(occ::toPnt(lo), occ::toPnt(hi)).Shape(), "box");
+  } catch (const Standard_Failure& failure) {
+    rethrowOcc(failure, "box", "making the box failed");
+  }
+}
+
+Model makeTwoBoxes() {
+  TopoDS_Compound compound;
+  try {
+    BRep_Builder builder;
+    builder.MakeCompound(compound);
+    builder.Add(compound, BRepPrimAPI_MakeBox(gp_Pnt(0, 0, 0), gp_Pnt(1, 1, 1)).Shape());
+    builder.Add(compound, BRepPrimAPI_MakeBox(gp_Pnt(1, 0, 0), gp_Pnt(2, 1, 1)).Shape());
+  } catch (const Standard_Failure& failure) {
+    rethrowOcc(failure, "two boxes", "making the boxes failed");
+  }
+  // Model construction runs the general fuse, which merges the two faces at x = 1.
+  return wrapShape(compound, "two boxes");
+}
+
+Model makeBoxWithEmbeddedFace() {
+  TopoDS_Compound compound;
+  try {
+    BRep_Builder builder;
+    builder.MakeCompound(compound);
+    builder.Add(compound, BRepPrimAPI_MakeBox(gp_Pnt(0, 0, 0), gp_Pnt(1, 1, 1)).Shape());
+    BRepBuilderAPI_MakePolygon square(gp_Pnt(0.5, 0.25, 0.25), gp_Pnt(0.5, 0.75, 0.25),
+                                      gp_Pnt(0.5, 0.75, 0.75), gp_Pnt(0.5, 0.25, 0.75), true);
+    builder.Add(compound, BRepBuilderAPI_MakeFace(square.Wire(), true).Face());
+  } catch (const Standard_Failure& failure) {
+    rethrowOcc(failure, "box with embedded face", "making the shapes failed");
+  }
+  // Model construction fuses the square into the box, where it becomes an INTERNAL face.
+  return wrapShape(compound, "box with embedded face");
+}
+
+Model makeCylinder(double r, double h) {
+  if (!(r > 0) || !(h > 0)) throwInput("cylinder: radius and height must be positive");
+  try {
+    return wrapShape(BRepPrimAPI_MakeCylinder(r, h).Shape(), "cylinder");
+  } catch (const Standard_Failure& failure) {
+    rethrowOcc(failure, "cylinder", "making the cylinder failed");
+  }
+}
+
+void writeBrep(const Model& model, const std::string& path) {
+  const TopoDS_Shape& shape = ModelImpl::of(model).shape;
+  writeAtomically(path, "BREP", [&](const std::string& tmp) {
+    return bool(BRepTools::Write(shape, tmp.c_str()));
+  });
+}
+
+void writeStep(const Model& model, const std::string& path) {
+  const ModelImpl& m = ModelImpl::of(model);
+  writeAtomically(path, "STEP", [&](const std::string& tmp) {
+    XCAFDoc_ShapeTool::SetAutoNaming(false);
+    Handle(XCAFApp_Application) app = XCAFApp_Application::GetApplication();
+    Handle(TDocStd_Document) doc;
+    app->NewDocument("MDTV-XCAF", doc);
+    Handle(XCAFDoc_ShapeTool) shapeTool = XCAFDoc_DocumentTool::ShapeTool(doc->Main());
+    // An assembly with one part per top-level shape: each solid's name becomes its product
+    // name, and named faces become named sub-shapes of their part.
+    const TDF_Label root = shapeTool->AddShape(m.shape, true);
+    TDF_LabelSequence parts;
+    if (XCAFDoc_ShapeTool::IsAssembly(root))
+      XCAFDoc_ShapeTool::GetComponents(root, parts);
+    else
+      parts.Append(root);
+    for (int i = 1; i <= parts.Length(); ++i) {
+      TDF_Label part = parts.Value(i);
+      TopLoc_Location loc;
+      if (XCAFDoc_ShapeTool::IsReference(part)) {
+        loc = XCAFDoc_ShapeTool::GetLocation(part);
+        XCAFDoc_ShapeTool::GetReferredShape(parts.Value(i), part);
+      }
+      const TopoDS_Shape partShape = XCAFDoc_ShapeTool::GetShape(part);
+      const TopoDS_Shape placed = partShape.Moved(loc);
+      if (placed.ShapeType() == TopAbs_SOLID) {
+        const int r = m.tagOf(3, placed);
+        if (r >= 0 && !m.names[3][r].empty())
+          TDataStd_Name::Set(part, TCollection_ExtendedString(m.names[3][r].c_str(), true));
+      }
+      for (TopExp_Explorer ex(partShape, TopAbs_FACE); ex.More(); ex.Next()) {
+        const int f = m.tagOf(2, ex.Current().Moved(loc));
+        if (f < 0 || m.names[2][f].empty()) continue;
+        const TDF_Label sub = shapeTool->AddSubShape(part, ex.Current());
+        if (!sub.IsNull())
+          TDataStd_Name::Set(sub, TCollection_ExtendedString(m.names[2][f].c_str(), true));
+      }
+    }
+    Interface_Static::SetIVal("write.stepcaf.subshapes.name", 1);
+    STEPCAFControl_Writer writer;
+    writer.SetNameMode(true);
+    bool ok = writer.Transfer(doc, STEPControl_AsIs) &&
+              writer.Write(tmp.c_str()) == IFSelect_RetDone;
+    app->Close(doc);
+    return ok;
+  });
+}
+
+}  // namespace galm::model

@@ -1,0 +1,43 @@
+#include "common/AtomicFile.h"
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <system_error>
+
+#include "common/Error.h"
+
+namespace galm {
+
+namespace fs = std::filesystem;
+
+AtomicFile::AtomicFile(std::string target) : target_(std::move(target)) {
+  fs::path dir = fs::path(target_).parent_path();
+  if (dir.empty()) dir = ".";
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec))
+    throwInput(target_ + ": output folder '" + dir.string() + "' does not exist");
+  if (::access(dir.c_str(), W_OK) != 0)
+    throwInput(target_ + ": output folder '" + dir.string() + "' is not writable");
+  // Keep the extension last: some writers (Gmsh) choose the format by extension.
+  fs::path t(target_);
+  temp_ = (dir / ("." + t.stem().string() + ".tmp-" + std::to_string(::getpid()) +
+                  t.extension().string()))
+              .string();
+}
+
+AtomicFile::~AtomicFile() {
+  if (!committed_) {
+    std::error_code ec;
+    fs::remove(temp_, ec);
+  }
+}
+
+void AtomicFile::commit() {
+  std::error_code ec;
+  fs::rename(temp_, target_, ec);
+  if (ec) throwInput(target_ + ": cannot rename the finished file into place: " + ec.message());
+  committed_ = true;
+}
+
+}  // namespace galm

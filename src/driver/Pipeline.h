@@ -1,0 +1,52 @@
+#pragma once
+/// \file Pipeline.h
+/// The `galm mesh` pipeline as a library call (ARCHITECTURE.md, data flow): model ->
+/// surface mesh (Gmsh) -> volume fill (TetGen) -> checks against the model. Every stage
+/// reads the previous stage's mesh and the model; none reaches back.
+
+#include <string>
+#include <vector>
+
+#include "common/Log.h"
+#include "mesh/Mesh.h"
+#include "model/Model.h"
+#include "surface/SurfaceMesher.h"
+#include "volume/VolumeMesher.h"
+
+namespace galm::driver {
+
+/// Options of the whole pipeline.
+struct PipelineOptions {
+  surface::SurfaceOptions surface;  ///< surface mesh sizes
+  volume::VolumeOptions volume;     ///< TetGen quality and size
+  bool fillVolume = true;           ///< false: stop after the surface mesh
+};
+
+/// Per-stage wall times in seconds (for progress lines and benchmarks).
+struct StageTimes {
+  double surface = 0;  ///< Gmsh surface mesh
+  double volume = 0;   ///< TetGen fill
+  double check = 0;    ///< verify() and the model checks
+};
+
+/// The mesh and what was measured making it.
+struct PipelineResult {
+  mesh::Mesh mesh;   ///< the classified mesh
+  StageTimes times;  ///< seconds per stage
+};
+
+/// The region bounded by each use of each model face, in the volume fill's format.
+volume::FaceRegions faceRegionsOf(const model::Model& model);
+
+/// Checks a volume mesh against its model: verify() passes; every model face has
+/// triangles; each boundary triangle has as many tets as the face has region uses (1 for a
+/// boundary face, 2 for an interface or embedded face) and they lie in those regions; every
+/// region has tets. Returns one line per problem (empty: valid).
+std::vector<std::string> checkAgainstModel(const mesh::Mesh& mesh, const model::Model& model);
+
+/// Runs the pipeline. Throws Error(Meshing) naming the stage if a stage fails or if the
+/// result does not pass checkAgainstModel (an invalid mesh is never returned).
+PipelineResult runPipeline(const model::Model& model, const PipelineOptions& options,
+                           const Logger& log = Logger());
+
+}  // namespace galm::driver

@@ -1,0 +1,199 @@
+#include "surface/MshFile.h"
+
+#include <gmsh.h>
+
+#include <filesystem>
+#include <map>
+#include <set>
+
+#include "common/AtomicFile.h"
+#include "common/Error.h"
+#include "surface/GmshSession.h"
+
+namespace galm::surface {
+
+namespace {
+
+// Gmsh element type numbers (MSH format): line 1, triangle 2, tet 4, prism 6, pyramid 7, point 15.
+int gmshType(mesh::Topo t) {
+  switch (t) {
+    case mesh::Topo::Vertex: return 15;
+    case mesh::Topo::Edge: return 1;
+    case mesh::Topo::Triangle: return 2;
+    case mesh::Topo::Quad: return 3;
+    case mesh::Topo::Tet: return 4;
+    case mesh::Topo::Prism: return 6;
+    case mesh::Topo::Pyramid: return 7;
+  }
+  return 0;
+}
+
+std::string nameOr(const std::vector<std::string>& names, int tag, const char* prefix) {
+  if (tag < int(names.size()) && !names[tag].empty()) return names[tag];
+  return std::string(prefix) + std::to_string(tag);
+}
+
+}  // namespace
+
+void writeMsh(const mesh::Mesh& m, const PhysicalNames& names, const std::string& path) {
+  using mesh::Entity;
+  AtomicFile file(path);
+  GmshSession session;
+  gmsh::model::add("galm");
+
+  // Discrete entities for every model entity that something is classified on.
+  std::set<EntityId> used;
+  for (int d = 0; d <= 3; ++d)
+    for (Entity e : m.entities(d)) used.insert(m.classification(e));
+  for (const EntityId& id : used) gmsh::model::addDiscreteEntity(id.dim, id.tag + 1);
+
+  // Nodes grouped by their model entity, numbered compactly in index order.
+  std::vector<size_t> nodeOfVertex(m.capacity(mesh::Topo::Vertex), 0);
+  std::map<EntityId, std::vector<Entity>> verticesOn;
+  for (Entity v : m.entities(0)) verticesOn[m.classification(v)].push_back(v);
+  size_t next = 1;
+  for (Entity v : m.entities(0)) nodeOfVertex[v.index] = next++;
+  for (auto& [id, vs] : verticesOn) {
+    std::vector<size_t> tags;
+    std::vector<double> xyz, par;
+    for (Entity v : vs) {
+      tags.push_back(nodeOfVertex[v.index]);
+      for (int k = 0; k < 3; ++k) xyz.push_back(m.point(v)[k]);
+      if (id.dim == 1) par.push_back(m.param(v)[0]);
+      if (id.dim == 2) par.insert(par.end(), {m.param(v)[0], m.param(v)[1]});
+    }
+    gmsh::model::mesh::addNodes(id.dim, id.tag + 1, tags, xyz, par);
+  }
+
+  // Elements: triangles on model faces, edges on model edges, points on model vertices and
+  // every volume element, each block on its model entity.
+  size_t nextElement = 1;
+  std::map<std::pair<EntityId, int>, std::vector<size_t>> blocks;  // (entity, type) -> nodes
+  auto addElement = [&](Entity e) {
+    EntityId on = m.classification(e);
+    auto& nodes = blocks[{on, gmshType(e.topo)}];
+    for (Entity v : m.vertices(e)) nodes.push_back(nodeOfVertex[v.index]);
+  };
+  for (Entity v : m.entities(0))
+    if (m.classification(v).dim == 0) addElement(v);
+  for (Entity e : m.entities(1))
+    if (m.classification(e).dim == 1) addElement(e);
+  for (Entity f : m.entities(2))
+    if (m.classification(f).dim == 2) addElement(f);
+  for (Entity r : m.entities(3)) addElement(r);
+  for (auto& [key, nodes] : blocks) {
+    int type = key.second;
+    size_t perElement = type == 15 ? 1 : type == 1 ? 2 : type == 2 ? 3 : type == 3 ? 4
+                      : type == 4 ? 4 : type == 6 ? 6 : 5;
+    std::vector<size_t> tags(nodes.size() / perElement);
+    for (auto& t : tags) t = nextElement++;
+    gmsh::model::mesh::addElementsByType(key.first.tag + 1, type, tags, nodes);
+  }
+
+  for (const EntityId& id : used) {
+    if (id.dim == 2) {
+      gmsh::model::addPhysicalGroup(2, {id.tag + 1}, id.tag + 1);
+      gmsh::model::setPhysicalName(2, id.tag + 1, nameOr(names.faces, id.tag, "face_"));
+    } else if (id.dim == 3) {
+      gmsh::model::addPhysicalGroup(3, {id.tag + 1}, id.tag + 1);
+      gmsh::model::setPhysicalName(3, id.tag + 1, nameOr(names.regions, id.tag, "region_"));
+    }
+  }
+  gmsh::option::setNumber("Mesh.MshFileVersion", 4.1);
+  gmsh::option::setNumber("Mesh.Binary", 0);
+  // Save the edges on model edges and the points on model vertices too (they carry no
+  // physical group): the file then keeps galm's full classification and reads back exactly.
+  gmsh::option::setNumber("Mesh.SaveAll", 1);
+  gmsh::write(file.tempPath());
+  session.throwIfGmshFailed(path + ": writing MSH");
+  if (!std::filesystem::exists(file.tempPath()))
+    throwInput(path + ": Gmsh did not write the file");
+  file.commit();
+}
+
+MshContents readMsh(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throwInput(path + ": no such file");
+  if (std::filesystem::file_size(path, ec) == 0) throwInput(path + ": the file is empty");
+  GmshSession session;
+  try {
+    gmsh::open(path);
+    session.throwIfGmshFailed(path);
+  } catch (const Error& e) {
+    throwInput(std::string(e.what()));
+  } catch (const std::exception& e) {
+    throwInput(path + ": cannot read mesh: " + e.what());
+  }
+
+  MshContents out;
+  mesh::Mesh& m = out.mesh;
+  std::vector<mesh::Entity> vertexOfNode;
+  for (int dim = 0; dim <= 3; ++dim) {
+    gmsh::vectorpair ents;
+    gmsh::model::getEntities(ents, dim);
+    for (auto& [d, tag] : ents) {
+      std::vector<size_t> nodes;
+      std::vector<double> xyz, par;
+      gmsh::model::mesh::getNodes(nodes, xyz, par, d, tag, false, true);
+      for (size_t i = 0; i < nodes.size(); ++i) {
+        Vec2 uv = Vec2::Zero();
+        if (d == 1 && par.size() == nodes.size()) uv = Vec2(par[i], 0);
+        if (d == 2 && par.size() == 2 * nodes.size()) uv = Vec2(par[2 * i], par[2 * i + 1]);
+        if (nodes[i] >= vertexOfNode.size()) vertexOfNode.resize(nodes[i] + 1);
+        vertexOfNode[nodes[i]] = m.createVertex(Vec3(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]),
+                                                EntityId{d, tag - 1}, uv);
+      }
+    }
+  }
+  for (int dim = 1; dim <= 3; ++dim) {
+    gmsh::vectorpair ents;
+    gmsh::model::getEntities(ents, dim);
+    for (auto& [d, tag] : ents) {
+      std::vector<int> types;
+      std::vector<std::vector<size_t>> elems, nodes;
+      gmsh::model::mesh::getElements(types, elems, nodes, d, tag);
+      for (size_t k = 0; k < types.size(); ++k) {
+        mesh::Topo topo;
+        int n;
+        switch (types[k]) {
+          case 1: topo = mesh::Topo::Edge, n = 2; break;
+          case 15: continue;  // points on model vertices: the nodes already say it
+          case 2: topo = mesh::Topo::Triangle, n = 3; break;
+          case 4: topo = mesh::Topo::Tet, n = 4; break;
+          case 6: topo = mesh::Topo::Prism, n = 6; break;
+          case 7: topo = mesh::Topo::Pyramid, n = 5; break;
+          default:
+            throwInput(path + ": element type " + std::to_string(types[k]) +
+                       " is not supported (linear triangles, tets, prisms, pyramids only)");
+        }
+        for (size_t i = 0; i + n <= nodes[k].size(); i += n) {
+          mesh::Entity vs[6];
+          for (int j = 0; j < n; ++j) {
+            size_t node = nodes[k][i + j];
+            if (node >= vertexOfNode.size() || !vertexOfNode[node].valid())
+              throwInput(path + ": element refers to missing node " + std::to_string(node));
+            vs[j] = vertexOfNode[node];
+          }
+          m.buildEntity(topo, EntityId{d, tag - 1}, std::span<const mesh::Entity>(vs, n));
+        }
+      }
+    }
+  }
+  gmsh::vectorpair groups;
+  gmsh::model::getPhysicalGroups(groups);
+  for (auto& [d, ptag] : groups) {
+    std::string name;
+    gmsh::model::getPhysicalName(d, ptag, name);
+    std::vector<int> ents;
+    gmsh::model::getEntitiesForPhysicalGroup(d, ptag, ents);
+    auto& list = d == 2 ? out.names.faces : out.names.regions;
+    if (d != 2 && d != 3) continue;
+    for (int e : ents) {
+      if (e - 1 >= int(list.size())) list.resize(e);
+      list[e - 1] = name;
+    }
+  }
+  return out;
+}
+
+}  // namespace galm::surface

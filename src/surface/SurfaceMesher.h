@@ -1,0 +1,43 @@
+#pragma once
+/// \file SurfaceMesher.h
+/// The surface mesh: Gmsh meshes the *same* OCCT shape the model layer built (imported by
+/// pointer), so that every Gmsh entity is one model entity. The result is a mesh::Mesh of
+/// vertices, edges and triangles classified on model vertices, edges and faces, with
+/// parametric coordinates, and every triangle oriented along its model face's +1 normal.
+
+#include <map>
+#include <vector>
+
+#include "common/Log.h"
+#include "mesh/Mesh.h"
+#include "model/Model.h"
+
+namespace galm::surface {
+
+/// Options of the surface mesher. Sizes are in model units.
+struct SurfaceOptions {
+  double size = 0.0;             ///< global target edge length; 0: bounding-box diagonal / 40
+  double minSize = 0.0;          ///< smallest edge length Gmsh may use; 0: size / 1000
+  int elementsPerCircle = 24;    ///< curvature sizing: edges per 2*pi of curvature; 0: off
+  std::map<int, double> faceSizes;  ///< per model face tag: target edge length there
+  int algorithm = 6;             ///< Gmsh 2D algorithm (6: Frontal-Delaunay, 5: Delaunay, 1: MeshAdapt)
+};
+
+/// Gmsh entity tag <-> model tag, per dimension (Gmsh tags are 1-based and need not follow
+/// the model's numbering; the map is established by geometry and checked to be one-to-one).
+struct TagMap {
+  std::array<std::vector<int>, 4> modelOfGmsh;  ///< [dim][gmshTag] -> model tag (-1: none)
+  std::array<std::vector<int>, 4> gmshOfModel;  ///< [dim][modelTag] -> Gmsh tag
+};
+
+/// Imports the model's shape into the current Gmsh session and maps Gmsh tags to model
+/// tags. Requires a live GmshSession. Throws Error(Meshing) if the entities do not map one
+/// to one.
+TagMap importModel(const model::Model& model);
+
+/// Meshes the surfaces of `model` with Gmsh and returns the classified surface mesh.
+/// Throws Error(Meshing) naming the model face if a face gets no triangles.
+mesh::Mesh meshSurface(const model::Model& model, const SurfaceOptions& options,
+                       const Logger& log = Logger());
+
+}  // namespace galm::surface

@@ -1,0 +1,214 @@
+#include "volume/VolumeMesher.h"
+
+#include <tetgen.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <deque>
+#include <string>
+#include <unordered_map>
+
+#include "common/Check.h"
+#include "common/Error.h"
+#include "common/Predicates.h"
+
+namespace galm::volume {
+
+namespace {
+
+// TetGen reports failure by throwing an int (tetgen.cxx, terminatetetgen()).
+std::string tetgenMessage(int code) {
+  switch (code) {
+    case 1: return "out of memory";
+    case 2: return "internal error in TetGen";
+    case 3: return "the surface mesh intersects itself";
+    case 4: return "a feature is smaller than TetGen's tolerance (very short edge or thin gap)";
+    case 5: return "two boundary faces are too close to each other (nearly self-intersecting)";
+    case 10: return "TetGen rejected the input surface mesh";
+    default: return "TetGen failed with code " + std::to_string(code);
+  }
+}
+
+struct TriKey {
+  std::array<int, 3> v;
+  bool operator==(const TriKey&) const = default;
+};
+struct TriKeyHash {
+  size_t operator()(const TriKey& k) const noexcept {
+    uint64_t h = uint64_t(k.v[0]) * 0x9E3779B97F4A7C15ull;
+    h ^= uint64_t(k.v[1]) + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
+    h ^= uint64_t(k.v[2]) + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
+    return size_t(h);
+  }
+};
+TriKey sortedKey(int a, int b, int c) {
+  std::array<int, 3> v{a, b, c};
+  std::sort(v.begin(), v.end());
+  return TriKey{v};
+}
+
+// A boundary triangle as TetGen's point indices, in the mesh's orientation (+1 normal).
+struct BoundaryTri {
+  std::array<int, 3> v;
+  int face;
+};
+
+}  // namespace
+
+void fillVolume(mesh::Mesh& m, const FaceRegions& faceRegions, const VolumeOptions& opt,
+                const Logger& log) {
+  using mesh::Entity;
+  using mesh::Topo;
+
+  // Compact numbering of the live vertices for TetGen.
+  std::vector<Entity> vertexOfPoint;
+  std::vector<int> pointOfVertex(m.capacity(Topo::Vertex), -1);
+  for (Entity v : m.entities(0)) {
+    pointOfVertex[v.index] = int(vertexOfPoint.size());
+    vertexOfPoint.push_back(v);
+  }
+  std::vector<BoundaryTri> tris;
+  for (Entity t : m.entities(2)) {
+    EntityId on = m.classification(t);
+    if (on.dim != 2) continue;
+    GALM_CHECK(t.topo == Topo::Triangle, "the volume fill takes triangles only");
+    GALM_CHECK(on.tag < int(faceRegions.size()), "face without a region entry");
+    auto vs = m.vertices(t);
+    tris.push_back({{pointOfVertex[vs[0].index], pointOfVertex[vs[1].index],
+                     pointOfVertex[vs[2].index]}, on.tag});
+  }
+  if (tris.empty()) throwMeshing("volume: the surface mesh has no boundary triangles");
+
+  tetgenio in, out;
+  in.firstnumber = 0;
+  in.numberofpoints = int(vertexOfPoint.size());
+  in.pointlist = new REAL[3 * in.numberofpoints];
+  for (int i = 0; i < in.numberofpoints; ++i)
+    for (int k = 0; k < 3; ++k) in.pointlist[3 * i + k] = m.point(vertexOfPoint[i])[k];
+  in.numberoffacets = int(tris.size());
+  in.facetlist = new tetgenio::facet[in.numberoffacets];
+  in.facetmarkerlist = new int[in.numberoffacets];
+  for (int i = 0; i < in.numberoffacets; ++i) {
+    tetgenio::facet& f = in.facetlist[i];
+    tetgenio::init(&f);
+    f.numberofpolygons = 1;
+    f.polygonlist = new tetgenio::polygon[1];
+    tetgenio::init(&f.polygonlist[0]);
+    f.polygonlist[0].numberofvertices = 3;
+    f.polygonlist[0].vertexlist = new int[3]{tris[i].v[0], tris[i].v[1], tris[i].v[2]};
+    in.facetmarkerlist[i] = tris[i].face + 1;
+  }
+
+  std::string sw = "pYnz";
+  if (opt.maxRadiusEdgeRatio > 0) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "q%g/%g", opt.maxRadiusEdgeRatio, opt.minDihedralDeg);
+    sw += buf;
+  }
+  if (opt.maxVolume > 0) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "a%.17g", opt.maxVolume);
+    sw += buf;
+  }
+  if (opt.maxSteinerPoints >= 0) sw += "S" + std::to_string(opt.maxSteinerPoints);
+  sw += opt.verbose ? "V" : "Q";
+  try {
+    tetrahedralize(sw.data(), &in, &out);
+  } catch (int code) {
+    throwMeshing("volume: TetGen (" + sw + "): " + tetgenMessage(code));
+  }
+  if (out.numberoftetrahedra == 0) throwMeshing("volume: TetGen made no tetrahedra");
+  GALM_CHECK(out.numberofpoints >= in.numberofpoints, "TetGen lost input points");
+  for (int i = 0; i < in.numberofpoints; ++i)
+    for (int k = 0; k < 3; ++k)
+      GALM_CHECK(out.pointlist[3 * i + k] == in.pointlist[3 * i + k],
+                 "TetGen renumbered or moved input points (switch Y)");
+
+  // Region of each tet: seeded where a tet touches a boundary triangle (the side of the
+  // triangle it lies on selects the face use, the use gives the region), then flooded
+  // across faces that are not boundary triangles.
+  std::unordered_map<TriKey, int, TriKeyHash> triOfKey;
+  triOfKey.reserve(tris.size() * 2);
+  for (int i = 0; i < int(tris.size()); ++i)
+    triOfKey.emplace(sortedKey(tris[i].v[0], tris[i].v[1], tris[i].v[2]), i);
+
+  const int nt = out.numberoftetrahedra;
+  const int* tv = out.tetrahedronlist;
+  auto pointAt = [&](int p) { return Vec3(out.pointlist[3 * p], out.pointlist[3 * p + 1], out.pointlist[3 * p + 2]); };
+  constexpr int kUnset = -2, kOutside = -1;
+  std::vector<int> region(nt, kUnset);
+  std::deque<int> queue;
+  for (int t = 0; t < nt; ++t) {
+    for (int j = 0; j < 4; ++j) {
+      int a = tv[4 * t + (j + 1) % 4], b = tv[4 * t + (j + 2) % 4], c = tv[4 * t + (j + 3) % 4];
+      auto it = triOfKey.find(sortedKey(a, b, c));
+      if (it == triOfKey.end()) continue;
+      const BoundaryTri& bt = tris[it->second];
+      double side = orient3d(pointAt(bt.v[0]), pointAt(bt.v[1]), pointAt(bt.v[2]), pointAt(tv[4 * t + j]));
+      GALM_CHECK(side != 0.0, "flat tet on a boundary triangle");
+      int r = faceRegions[bt.face][side > 0 ? 1 : 0];
+      if (r < 0) r = kOutside;
+      if (region[t] == kUnset) {
+        region[t] = r;
+        queue.push_back(t);
+      } else if (region[t] != r) {
+        throwMeshing("volume: a tet touches model face " + std::to_string(bt.face) +
+                     " from a side whose region disagrees with its other faces; the surface "
+                     "mesh does not separate the regions (is the model closed?)");
+      }
+    }
+  }
+  while (!queue.empty()) {
+    int t = queue.front();
+    queue.pop_front();
+    for (int j = 0; j < 4; ++j) {
+      int n = out.neighborlist[4 * t + j];
+      if (n < 0) continue;
+      int a = tv[4 * t + (j + 1) % 4], b = tv[4 * t + (j + 2) % 4], c = tv[4 * t + (j + 3) % 4];
+      {
+        // TetGen's neighbour j is the tet across the face opposite corner j; check it.
+        const int* nv = tv + 4 * n;
+        int shared = 0;
+        for (int k = 0; k < 4; ++k) shared += (nv[k] == a) + (nv[k] == b) + (nv[k] == c);
+        GALM_CHECK(shared == 3, "unexpected TetGen neighbour convention");
+      }
+      if (triOfKey.count(sortedKey(a, b, c))) continue;  // do not cross model faces
+      if (region[n] == kUnset) {
+        region[n] = region[t];
+        queue.push_back(n);
+      } else if (region[n] != region[t]) {
+        throwMeshing("volume: regions " + std::to_string(region[t]) + " and " +
+                     std::to_string(region[n]) +
+                     " meet across a face that is not on the model boundary: the surface "
+                     "mesh leaks");
+      }
+    }
+  }
+
+  // Add the vertices TetGen inserted and the tets, classified on their region.
+  std::vector<Entity> vertexOf(out.numberofpoints);
+  for (int i = 0; i < in.numberofpoints; ++i) vertexOf[i] = vertexOfPoint[i];
+  std::vector<int> regionOfPoint(out.numberofpoints, kUnset);
+  for (int t = 0; t < nt; ++t)
+    if (region[t] >= 0)
+      for (int j = 0; j < 4; ++j) regionOfPoint[tv[4 * t + j]] = region[t];
+  for (int p = in.numberofpoints; p < out.numberofpoints; ++p)
+    if (regionOfPoint[p] >= 0)
+      vertexOf[p] = m.createVertex(pointAt(p), EntityId{3, regionOfPoint[p]});
+  size_t kept = 0;
+  for (int t = 0; t < nt; ++t) {
+    if (region[t] < 0) continue;
+    Entity vs[4] = {vertexOf[tv[4 * t]], vertexOf[tv[4 * t + 1]], vertexOf[tv[4 * t + 2]],
+                    vertexOf[tv[4 * t + 3]]};
+    if (orient3d(m.point(vs[0]), m.point(vs[1]), m.point(vs[2]), m.point(vs[3])) < 0)
+      std::swap(vs[1], vs[2]);
+    m.buildEntity(Topo::Tet, EntityId{3, region[t]}, vs);
+    ++kept;
+  }
+  if (kept == 0) throwMeshing("volume: no tetrahedron lies inside a model region");
+  if (opt.verbose)
+    log.info("volume: TetGen -" + sw + ": " + std::to_string(kept) + " tets, " +
+             std::to_string(out.numberofpoints - in.numberofpoints) + " interior points");
+}
+
+}  // namespace galm::volume

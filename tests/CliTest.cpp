@@ -1,0 +1,114 @@
+// The command line on bad input: one clear line naming the file and the cause, the exit
+// code of the error's kind, and no output file left behind.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sys/wait.h>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Run {
+  int code = -1;
+  std::string output;
+};
+
+Run run(const std::string& args) {
+  Run r;
+  std::string cmd = std::string(GALM_EXECUTABLE) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf;
+  size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
+  int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string tmp(const std::string& name) { return std::string(GALM_BINARY_DIR) + "/cli_" + name; }
+
+void write(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
+std::string sample() { return std::string(GALM_SAMPLES_DIR) + "/bracket.step"; }
+
+// Runs `galm mesh input -o out` and checks: exit 3, the message names the input, nothing
+// written at out.
+void expectInputError(const std::string& input, const std::string& cause) {
+  std::string out = tmp("out.msh");
+  fs::remove(out);
+  Run r = run("mesh '" + input + "' -o '" + out + "' -q");
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_NE(r.output.find(input), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(cause), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+  for (auto& e : fs::directory_iterator(GALM_BINARY_DIR))
+    EXPECT_EQ(e.path().filename().string().find(".cli_out.tmp"), std::string::npos) << e.path();
+}
+
+}  // namespace
+
+TEST(Cli, MissingFile) { expectInputError(tmp("does_not_exist.step"), "no such file"); }
+
+TEST(Cli, EmptyFile) {
+  write(tmp("empty.step"), "");
+  expectInputError(tmp("empty.step"), "empty");
+}
+
+TEST(Cli, CorruptStep) {
+  write(tmp("corrupt.step"), "this is not a STEP file\n\x01\x02\x03 garbage garbage\n");
+  expectInputError(tmp("corrupt.step"), "STEP");
+}
+
+TEST(Cli, TruncatedStep) {
+  std::ifstream in(sample(), std::ios::binary);
+  std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_GT(all.size(), 1000u);
+  write(tmp("truncated.step"), all.substr(0, all.size() / 2));
+  expectInputError(tmp("truncated.step"), "STEP");
+}
+
+TEST(Cli, UnknownExtension) {
+  write(tmp("model.xyz"), "solid\n");
+  expectInputError(tmp("model.xyz"), "extension");
+}
+
+TEST(Cli, NoClosedVolume) {
+  expectInputError(std::string(GALM_SOURCE_DIR) + "/tests/data/open_face.step", "closed volume");
+}
+
+TEST(Cli, UsageErrorsExitWith2) {
+  EXPECT_EQ(run("").code, 2);
+  EXPECT_EQ(run("mesh").code, 2);
+  EXPECT_EQ(run("mesh " + sample() + " -o " + tmp("x.abc")).code, 2);
+  EXPECT_EQ(run("mesh " + sample() + " -o " + tmp("x.msh") + " --size -1").code, 2);
+  EXPECT_EQ(run("frobnicate").code, 2);
+}
+
+TEST(Cli, MeshThenCheckTheSample) {
+  std::string out = tmp("bracket.msh"), report = tmp("bracket.json");
+  fs::remove(out);
+  Run r = run("mesh " + sample() + " -o " + out + " --report " + report);
+  ASSERT_EQ(r.code, 0) << r.output;
+  // One progress line per stage, each with its time.
+  for (const char* stage : {"model:", "surface:", "volume:", "check:", "write:"})
+    EXPECT_NE(r.output.find(stage), std::string::npos) << stage << "\n" << r.output;
+  EXPECT_TRUE(fs::exists(out));
+  EXPECT_TRUE(fs::exists(report));
+  Run c = run("check " + out + " --json");
+  EXPECT_EQ(c.code, 0) << c.output;
+  EXPECT_TRUE(std::regex_search(c.output, std::regex("\"inverted\":\\s*0[,\\s}]"))) << c.output;
+  Run t = run("check " + out);
+  EXPECT_EQ(t.code, 0) << t.output;
+  EXPECT_NE(t.output.find("verify: valid"), std::string::npos) << t.output;
+}
+
+TEST(Cli, CheckOnAMissingMeshIsAnInputError) {
+  Run r = run("check " + tmp("nothing.msh"));
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_NE(r.output.find("nothing.msh"), std::string::npos) << r.output;
+}

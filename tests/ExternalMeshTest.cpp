@@ -1,0 +1,71 @@
+// galm mesh on every STEP/IGES/BREP file of ../shared/cases/external (ctest label
+// "external"): a valid conforming mesh (checked by runPipeline against the model: verify(),
+// every boundary triangle classified and bounded by the tets of its face uses), no inverted
+// tets, one mesh region per solid, and the tet volume of each region within 1% of the CAD
+// volume.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "driver/Pipeline.h"
+#include "io/QualityReport.h"
+#include "model/Model.h"
+
+using namespace galm;
+
+namespace {
+
+struct Case {
+  const char* file;
+  int regions;             // solids expected
+  double sizeOverDiagonal;  // --size as a fraction of the bounding-box diagonal (0: default)
+};
+
+// The sizes here are the ones the README names for these files.
+const Case kCases[] = {
+    {"onera_m6_wing.stp", 1, 0},
+    {"onera_m6_halfsphere_domain.igs", 1, 0},
+    {"wing_fuselage.step", 2, 0},
+    {"dlr_f6_box_domain.brep", 1, 0},
+    {"u_bend_pipe.step", 1, 0},
+    {"exhaust_manifold.brep", 3, 0},
+    {"cylinder_head.stp", 1, 0},
+    {"engine_block.stp", 1, 0},
+    {"simple_plane_multiblock.brep", 27, 0},
+    {"nested_cylinders.stp", 6, 0},
+    {"as1_assembly.stp", 18, 0},
+    {"thin_shell_sector.stp", 1, 0},
+    {"thin_plate_part.step", 1, 0},
+};
+
+class ExternalMesh : public ::testing::TestWithParam<Case> {};
+
+}  // namespace
+
+TEST_P(ExternalMesh, ValidConformingMeshWithTheCadVolume) {
+  const Case& c = GetParam();
+  std::string path = std::string(GALM_EXTERNAL_DIR) + "/" + c.file;
+  model::Model model = model::Model::load(path);
+  ASSERT_EQ(model.count(3), c.regions);
+  driver::PipelineOptions opt;
+  if (c.sizeOverDiagonal > 0) opt.surface.size = c.sizeOverDiagonal * model.boundingBox().diagonal();
+  driver::PipelineResult r = driver::runPipeline(model, opt);  // throws if invalid
+  io::QualityReport q = io::computeQualityReport(r.mesh);
+  EXPECT_EQ(q.inverted, 0);
+  EXPECT_EQ(q.unclassifiedBoundaryTriangles, 0);
+  for (int reg = 0; reg < model.count(3); ++reg) {
+    double cad = model.measure(EntityId{3, reg});
+    ASSERT_TRUE(q.regionVolume.count(reg)) << "region " << reg << " has no tets";
+    EXPECT_NEAR(q.regionVolume.at(reg), cad, 0.01 * cad) << c.file << " region " << reg;
+  }
+  std::printf("%s: %d tets, surface %.2f s, volume %.2f s\n", c.file,
+              r.mesh.count(mesh::Topo::Tet), r.times.surface, r.times.volume);
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, ExternalMesh, ::testing::ValuesIn(kCases),
+                         [](const ::testing::TestParamInfo<Case>& info) {
+                           std::string n = info.param.file;
+                           for (auto& ch : n)
+                             if (!isalnum(static_cast<unsigned char>(ch))) ch = '_';
+                           return n;
+                         });

@@ -1,0 +1,320 @@
+// Exact tests of the mesh database: creation from vertices and from down entities, adjacency
+// in both directions, findEntity, classification of created sub-entities, deletion with LIFO
+// slot reuse, all topologies, and the element measures.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "common/Error.h"
+#include "common/Predicates.h"
+#include "mesh/Mesh.h"
+#include "mesh/Quality.h"
+#include "mesh/Verify.h"
+#include "MeshTestUtil.h"
+
+using namespace galm;
+using namespace galm::mesh;
+using namespace galm::mesh::test;
+
+namespace {
+
+std::vector<int32_t> indices(const EntityList& list) {
+  std::vector<int32_t> out;
+  for (Entity e : list) out.push_back(e.index);
+  return out;
+}
+
+const std::vector<Vec3> kTetPoints = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+
+}  // namespace
+
+TEST(Topology, TablesAreConsistent) {
+  EXPECT_EQ(dimOf(Topo::Prism), 3);
+  EXPECT_EQ(vertexCountOf(Topo::Pyramid), 5);
+  EXPECT_EQ(downCountOf(Topo::Prism), 5);
+  EXPECT_EQ(downTopoOf(Topo::Prism, 1), Topo::Quad);
+  EXPECT_EQ(downTopoOf(Topo::Pyramid, 0), Topo::Quad);
+  EXPECT_EQ(edgeCountOf(Topo::Tet), 6);
+  EXPECT_EQ(edgeCountOf(Topo::Prism), 9);
+  EXPECT_EQ(edgeCountOf(Topo::Pyramid), 8);
+  EXPECT_STREQ(nameOf(Topo::Quad), "quad");
+  auto f = downVerticesOf(Topo::Tet, 3);
+  EXPECT_EQ(std::vector<int>(f.begin(), f.end()), (std::vector<int>{2, 0, 3}));
+  auto e = edgeVerticesOf(Topo::Prism, 8);
+  EXPECT_EQ(std::vector<int>(e.begin(), e.end()), (std::vector<int>{5, 3}));
+  // Every edge of every element is an edge of exactly two of its faces.
+  for (Topo t : {Topo::Tet, Topo::Prism, Topo::Pyramid}) {
+    for (int i = 0; i < edgeCountOf(t); ++i) {
+      auto ev = edgeVerticesOf(t, i);
+      int uses = 0;
+      for (int j = 0; j < downCountOf(t); ++j) {
+        auto fv = downVerticesOf(t, j);
+        const int m = int(fv.size());
+        for (int k = 0; k < m; ++k) {
+          int a = fv[k], b = fv[(k + 1) % m];
+          if ((a == ev[0] && b == ev[1]) || (a == ev[1] && b == ev[0])) ++uses;
+        }
+      }
+      EXPECT_EQ(uses, 2) << nameOf(t) << " edge " << i;
+    }
+  }
+}
+
+TEST(Mesh, SingleTetFromVertices) {
+  Mesh mesh;
+  auto v = makeVertices(mesh, kTetPoints, kR0);
+  Entity tet = mesh.buildEntity(Topo::Tet, kR0, v);
+  EXPECT_EQ(tet, (Entity{Topo::Tet, 0}));
+  EXPECT_EQ(mesh.count(Topo::Vertex), 4);
+  EXPECT_EQ(mesh.count(Topo::Edge), 6);
+  EXPECT_EQ(mesh.count(Topo::Triangle), 4);
+  EXPECT_EQ(mesh.count(Topo::Tet), 1);
+  EXPECT_EQ(mesh.countDim(2), 4);
+  EXPECT_EQ(indices(mesh.vertices(tet)), (std::vector<int32_t>{0, 1, 2, 3}));
+  // Faces in canonical order with the local vertices of Topology.h (outward normals).
+  for (int i = 0; i < 4; ++i) {
+    Entity f = mesh.down(tet, i);
+    EXPECT_EQ(f.topo, Topo::Triangle);
+    auto local = downVerticesOf(Topo::Tet, i);
+    EXPECT_EQ(indices(mesh.vertices(f)),
+              (std::vector<int32_t>{local[0], local[1], local[2]}));
+    ASSERT_EQ(mesh.up(f).size(), 1u);
+    EXPECT_EQ(mesh.up(f)[0], tet);
+    EXPECT_EQ(mesh.classification(f), kR0);
+    EXPECT_LT(triangleNormal(mesh.point(mesh.vertices(f)[0]), mesh.point(mesh.vertices(f)[1]),
+                             mesh.point(mesh.vertices(f)[2]))
+                  .dot(mesh.point(v[int(6 - local[0] - local[1] - local[2])]) -
+                       mesh.point(mesh.vertices(f)[0])),
+              0.0);
+  }
+  // Each vertex has 3 edges, each edge 2 faces.
+  for (Entity x : v) EXPECT_EQ(mesh.up(x).size(), 3u);
+  for (Entity e : mesh.entities(1)) {
+    EXPECT_EQ(mesh.up(e).size(), 2u);
+    EXPECT_EQ(mesh.classification(e), kR0);
+  }
+  // findEntity in any order, findEdge both ways.
+  Entity perm[4] = {v[3], v[1], v[0], v[2]};
+  EXPECT_EQ(mesh.findEntity(Topo::Tet, perm), tet);
+  Entity tri[3] = {v[3], v[2], v[1]};
+  EXPECT_EQ(mesh.findEntity(Topo::Triangle, tri), mesh.down(tet, 2));
+  EXPECT_EQ(mesh.findEdge(v[3], v[2]), mesh.findEdge(v[2], v[3]));
+  EXPECT_TRUE(mesh.findEdge(v[3], v[2]).valid());
+  Entity wrong[3] = {v[3], v[2], v[2]};
+  EXPECT_FALSE(mesh.findEntity(Topo::Triangle, wrong).valid());
+  EXPECT_EQ(mesh.computeAdjacent(v[0], 3), (std::vector<Entity>{tet}));
+  EXPECT_EQ(mesh.computeAdjacent(v[0], 2).size(), 3u);
+  EXPECT_EQ(mesh.computeAdjacent(tet, 1).size(), 6u);
+  EXPECT_EQ(mesh.computeAdjacent(tet, 0), v);
+  EXPECT_NEAR(mesh.computeDiagonal(), std::sqrt(3.0), 1e-15);
+  // A lone tet whose faces are inside the region is not a valid mesh; on a model face it is.
+  EXPECT_FALSE(verify(mesh).ok());
+  for (Entity f : mesh.entities(2)) mesh.reclassify(f, kF0);
+  for (Entity e : mesh.entities(1)) mesh.reclassify(e, kF0);
+  for (Entity x : v) mesh.reclassify(x, kF0);
+  EXPECT_TRUE(verify(mesh).ok()) << verify(mesh).summary();
+}
+
+TEST(Mesh, TwoTetsShareTheirFace) {
+  Mesh mesh;
+  auto v = makeVertices(mesh, {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0, 0, -1}}, kF0);
+  auto tets = buildClosedTets(mesh, v, {{0, 1, 2, 3}, {0, 2, 1, 4}});
+  EXPECT_EQ(mesh.count(Topo::Vertex), 5);
+  EXPECT_EQ(mesh.count(Topo::Edge), 9);
+  EXPECT_EQ(mesh.count(Topo::Triangle), 7);
+  EXPECT_EQ(mesh.count(Topo::Tet), 2);
+  Entity shared = mesh.down(tets[0], 0);
+  EXPECT_EQ(mesh.down(tets[1], 0), shared);
+  ASSERT_EQ(mesh.up(shared).size(), 2u);
+  EXPECT_EQ(mesh.classification(shared), kR0);
+  EXPECT_EQ(mesh.classification(mesh.down(tets[1], 1)), kF0);
+  // The shared face keeps the orientation of the tet that made it.
+  EXPECT_EQ(indices(mesh.vertices(shared)), (std::vector<int32_t>{0, 2, 1}));
+  EXPECT_EQ(mesh.up(v[0]).size(), 4u);
+  EXPECT_EQ(mesh.computeAdjacent(v[0], 3).size(), 2u);
+  EXPECT_EQ(mesh.computeAdjacent(v[3], 3), (std::vector<Entity>{tets[0]}));
+  EXPECT_EQ(mesh.entities(3), tets);
+  EXPECT_TRUE(verify(mesh).ok()) << verify(mesh).summary();
+}
+
+TEST(Mesh, CreateFromDownEntities) {
+  Mesh mesh;
+  auto v = makeVertices(mesh, kTetPoints, kF0);
+  Entity e01 = mesh.createEntity(Topo::Edge, kF0, std::array{v[0], v[1]});
+  Entity e12 = mesh.createEntity(Topo::Edge, kF0, std::array{v[2], v[1]});  // reversed
+  Entity e20 = mesh.createEntity(Topo::Edge, kF0, std::array{v[2], v[0]});
+  EXPECT_EQ(indices(mesh.vertices(e12)), (std::vector<int32_t>{2, 1}));
+  // The first edge's direction gives the orientation; the others chain in either direction.
+  Entity t = mesh.createEntity(Topo::Triangle, kF0, std::array{e01, e12, e20});
+  EXPECT_EQ(indices(mesh.vertices(t)), (std::vector<int32_t>{0, 1, 2}));
+  EXPECT_EQ(mesh.up(e12).size(), 1u);
+  // Edges that do not chain are refused, and nothing is created.
+  Entity e03 = mesh.buildEntity(Topo::Edge, kF0, std::array{v[0], v[3]});
+  EXPECT_THROW(mesh.createEntity(Topo::Triangle, kF0, std::array{e01, e03, e20}), Error);
+  EXPECT_EQ(mesh.count(Topo::Triangle), 1);
+  // Faces of the tet (0,1,2,3), in the local order of Topology.h with mixed orientations.
+  Entity f1 = mesh.buildEntity(Topo::Triangle, kF0, std::array{v[0], v[1], v[3]});
+  Entity f2 = mesh.buildEntity(Topo::Triangle, kF0, std::array{v[3], v[2], v[1]});
+  Entity f3 = mesh.buildEntity(Topo::Triangle, kF0, std::array{v[2], v[0], v[3]});
+  // Face 0 of a tet is (0,2,1): the stored triangle (0,1,2) read that way gives the tet
+  // (0,2,1,3), whose faces 1..3 are {0,2,3}, {2,1,3}, {1,0,3}.
+  Entity tet = mesh.createEntity(Topo::Tet, kR0, std::array{t, f3, f2, f1});
+  EXPECT_EQ(indices(mesh.vertices(tet)), (std::vector<int32_t>{0, 2, 1, 3}));
+  EXPECT_EQ(mesh.count(Topo::Edge), 6);
+  // Faces in the wrong slots are refused, and so is a duplicate.
+  EXPECT_THROW(mesh.createEntity(Topo::Tet, kR0, std::array{t, f1, f2, f3}), Error);
+  EXPECT_THROW(mesh.createEntity(Topo::Tet, kR0, std::array{t, f3, f2, f1}), Error);
+  EXPECT_EQ(mesh.count(Topo::Tet), 1);
+  // Orientation follows the first face, so this tet is inverted geometrically.
+  VerifyReport report = verify(mesh);
+  ASSERT_EQ(report.problems.size(), 1u) << report.summary();
+  EXPECT_NE(report.summary().find("non-positive"), std::string::npos);
+  mesh.destroy(tet);
+  EXPECT_THROW(mesh.buildEntity(Topo::Triangle, kF0, std::array{v[1], v[0], v[2]}), Error)
+      << "the same vertex set in another order is a duplicate";
+  mesh.destroy(t);
+  Entity t2 = mesh.buildEntity(Topo::Triangle, kF0, std::array{v[0], v[2], v[1]});
+  EXPECT_EQ(t2.index, 0) << "the freed slot is reused";
+  tet = mesh.createEntity(Topo::Tet, kR0, std::array{t2, f1, f2, f3});
+  EXPECT_EQ(indices(mesh.vertices(tet)), (std::vector<int32_t>{0, 1, 2, 3}));
+  EXPECT_EQ(tet.index, 0);
+  EXPECT_TRUE(verify(mesh).ok()) << verify(mesh).summary();
+}
+
+TEST(Mesh, DestroyAndLifoReuse) {
+  Mesh mesh;
+  auto v = makeVertices(mesh, {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0, 0, -1}}, kF0);
+  auto tets = buildClosedTets(mesh, v, {{0, 1, 2, 3}, {0, 2, 1, 4}});
+  Entity shared = mesh.down(tets[0], 0);
+  EXPECT_THROW(mesh.destroy(shared), Error) << "a face with regions cannot be deleted";
+  EXPECT_THROW(mesh.destroy(v[0]), Error);
+  mesh.destroy(tets[0]);
+  mesh.destroy(tets[1]);
+  EXPECT_FALSE(mesh.alive(tets[0]));
+  EXPECT_EQ(mesh.count(Topo::Tet), 0);
+  EXPECT_EQ(mesh.capacity(Topo::Tet), 2);
+  EXPECT_TRUE(mesh.up(shared).empty());
+  EXPECT_THROW(mesh.destroy(tets[0]), Error);
+  // LIFO: the last freed slot comes back first.
+  Entity a = mesh.buildEntity(Topo::Tet, kR0, std::array{v[0], v[1], v[2], v[3]});
+  Entity b = mesh.buildEntity(Topo::Tet, kR0, std::array{v[0], v[2], v[1], v[4]});
+  EXPECT_EQ(a.index, 1);
+  EXPECT_EQ(b.index, 0);
+  EXPECT_EQ(mesh.count(Topo::Triangle), 7) << "faces were found, not recreated";
+  EXPECT_EQ(mesh.capacity(Topo::Tet), 2);
+  EXPECT_EQ(mesh.entities(3), (std::vector<Entity>{b, a}));
+  // Deleting a whole tet's closure top-down empties the store.
+  mesh.destroy(a);
+  mesh.destroy(b);
+  for (Entity f : mesh.entities(2)) mesh.destroy(f);
+  for (Entity e : mesh.entities(1)) mesh.destroy(e);
+  for (Entity x : mesh.entities(0)) mesh.destroy(x);
+  EXPECT_EQ(mesh.countDim(0) + mesh.countDim(1) + mesh.countDim(2) + mesh.countDim(3), 0);
+  EXPECT_EQ(mesh.computeDiagonal(), 0.0);
+  Entity again = mesh.createVertex(Vec3(1, 2, 3), kR0);
+  EXPECT_EQ(again.index, 0) << "vertex 0 was freed last";
+  EXPECT_EQ(mesh.point(again), Vec3(1, 2, 3));
+  EXPECT_TRUE(verify(mesh).ok()) << verify(mesh).summary();
+}
+
+TEST(Mesh, QuadPrismPyramid) {
+  Mesh mesh;
+  // A prism (0,1,2 | 3,4,5) with a pyramid on its quad face (1,2,5,4), apex 6.
+  auto v = makeVertices(mesh,
+                        {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {0, 1, 1},
+                         {1, 1, 0.5}},
+                        kF0);
+  Entity prism = mesh.buildEntity(Topo::Prism, kR0, std::array{v[0], v[1], v[2], v[3], v[4], v[5]});
+  EXPECT_EQ(mesh.count(Topo::Edge), 9);
+  EXPECT_EQ(mesh.count(Topo::Triangle), 2);
+  EXPECT_EQ(mesh.count(Topo::Quad), 3);
+  EXPECT_EQ(mesh.down(prism, 0).topo, Topo::Triangle);
+  EXPECT_EQ(mesh.down(prism, 2).topo, Topo::Quad);
+  Entity quad = mesh.down(prism, 2);
+  EXPECT_EQ(indices(mesh.vertices(quad)), (std::vector<int32_t>{1, 2, 5, 4}));
+  EXPECT_EQ(mesh.downs(quad).size(), 4);
+  // Pyramid base (0,1,2,3) = prism vertices (1,4,5,2): its face 0 (0,3,2,1) is the quad
+  // (1,2,5,4) seen from the other side.
+  Entity pyr = mesh.buildEntity(Topo::Pyramid, kR0, std::array{v[4], v[1], v[2], v[5], v[6]});
+  EXPECT_EQ(mesh.down(pyr, 0), quad);
+  EXPECT_EQ(mesh.up(quad).size(), 2u);
+  EXPECT_EQ(mesh.count(Topo::Quad), 3);
+  EXPECT_EQ(mesh.count(Topo::Triangle), 6);
+  EXPECT_EQ(mesh.count(Topo::Edge), 13);
+  Entity any[5] = {v[6], v[5], v[4], v[2], v[1]};
+  EXPECT_EQ(mesh.findEntity(Topo::Pyramid, any), pyr);
+  Entity six[6] = {v[5], v[4], v[3], v[2], v[1], v[0]};
+  EXPECT_EQ(mesh.findEntity(Topo::Prism, six), prism);
+  Entity q4[4] = {v[4], v[2], v[1], v[5]};
+  EXPECT_EQ(mesh.findEntity(Topo::Quad, q4), quad);
+  EXPECT_EQ(mesh.computeAdjacent(v[1], 3), (std::vector<Entity>{prism, pyr}));
+  for (Entity f : mesh.entities(2)) {
+    if (mesh.up(f).size() != 1) continue;
+    mesh.reclassify(f, kF0);
+    for (Entity e : mesh.downs(f)) mesh.reclassify(e, kF0);
+  }
+  EXPECT_TRUE(verify(mesh).ok()) << verify(mesh).summary();
+  // Recreating both from their faces: face 0 is read in its stored order as the local
+  // cycle of Topology.h, so the prism comes back as it was and the pyramid, whose base quad
+  // was stored by the prism, comes back mirrored (inverted).
+  EntityList pf = mesh.downs(prism), yf = mesh.downs(pyr);
+  mesh.destroy(prism);
+  mesh.destroy(pyr);
+  Entity prism2 = mesh.createEntity(Topo::Prism, kR0, std::span(pf.begin(), pf.end()));
+  Entity pyr2 = mesh.createEntity(Topo::Pyramid, kR0, std::span(yf.begin(), yf.end()));
+  EXPECT_EQ(indices(mesh.vertices(prism2)), (std::vector<int32_t>{0, 1, 2, 3, 4, 5}));
+  EXPECT_EQ(indices(mesh.vertices(pyr2)), (std::vector<int32_t>{1, 4, 5, 2, 6}));
+  VerifyReport report = verify(mesh);
+  ASSERT_EQ(report.problems.size(), 1u) << report.summary();
+  EXPECT_NE(report.problems[0].find("pyramid"), std::string::npos) << report.summary();
+  mesh.destroy(pyr2);
+  mesh.buildEntity(Topo::Pyramid, kR0, std::array{v[4], v[1], v[2], v[5], v[6]});
+  EXPECT_EQ(mesh.count(Topo::Pyramid), 1);
+  EXPECT_EQ(mesh.count(Topo::Quad), 3);
+  EXPECT_TRUE(verify(mesh).ok()) << verify(mesh).summary();
+}
+
+TEST(Mesh, ParametersAndMoves) {
+  Mesh mesh;
+  Entity a = mesh.createVertex(Vec3(1, 0, 0), kE0, Vec2(0.25, 0));
+  EXPECT_EQ(mesh.param(a), Vec2(0.25, 0));
+  EXPECT_EQ(mesh.classification(a), kE0);
+  mesh.setPoint(a, Vec3(2, 0, 0), Vec2(0.5, 0));
+  EXPECT_EQ(mesh.point(a), Vec3(2, 0, 0));
+  EXPECT_EQ(mesh.param(a), Vec2(0.5, 0));
+  EXPECT_THROW(mesh.createVertex(Vec3::Zero(), EntityId{}), Error);
+  Entity b = mesh.createVertex(Vec3(0, 0, 0), kE0);
+  EXPECT_THROW(mesh.buildEntity(Topo::Edge, EntityId{0, 0}, std::array{a, b}), Error)
+      << "an edge cannot be classified on a model vertex";
+  EXPECT_THROW(mesh.buildEntity(Topo::Edge, kE0, std::array{a, a}), Error);
+  EXPECT_EQ(mesh.count(Topo::Edge), 0);
+}
+
+TEST(Quality, RegularAndDegenerateTets) {
+  const Vec3 a(1, 1, 1), b(1, -1, -1), c(-1, 1, -1), d(-1, -1, 1);
+  ASSERT_GT(orient3d(a, b, c, d), 0.0);
+  EXPECT_NEAR(tetQuality(a, b, c, d), 1.0, 1e-12);
+  EXPECT_NEAR(tetAspectRatio(a, b, c, d), 1.0, 1e-12);
+  double angles[6];
+  tetDihedralAngles(a, b, c, d, angles);
+  for (double x : angles) EXPECT_NEAR(x, std::acos(1.0 / 3.0) * 180 / M_PI, 1e-9);
+  EXPECT_NEAR(tetQuality(a, c, b, d), -1.0, 1e-12);
+  EXPECT_LE(tetQuality(Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(1, 1, 0)), 0.0);
+  EXPECT_TRUE(std::isinf(tetAspectRatio(Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(1, 1, 0))));
+  // The corner tet: right angles at the three edges through the origin.
+  tetDihedralAngles(Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1), angles);
+  EXPECT_NEAR(angles[0], 90.0, 1e-9);   // edge (0,1)
+  EXPECT_NEAR(angles[2], 90.0, 1e-9);   // edge (2,0)
+  EXPECT_NEAR(angles[3], 90.0, 1e-9);   // edge (0,3)
+  EXPECT_NEAR(angles[1], 60.0, 1e-9);   // edge (1,2): faces z=0 and x+y+z=1
+  const double q = tetQuality(Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1));
+  EXPECT_GT(q, 0.5);
+  EXPECT_LT(q, 1.0);
+  EXPECT_GT(tetAspectRatio(Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)), 1.0);
+  // A sliver: four nearly coplanar points have a small quality and a huge aspect ratio.
+  const double sliver = tetQuality(Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(1, 1, 0.01));
+  EXPECT_GT(sliver, 0.0);
+  EXPECT_LT(sliver, 0.1);
+  EXPECT_EQ(triangleNormal(Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)), Vec3(0, 0, 1));
+  EXPECT_EQ(triangleNormal(Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(2, 0, 0)), Vec3::Zero());
+}

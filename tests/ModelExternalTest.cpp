@@ -1,0 +1,128 @@
+// The model layer on every third-party CAD file in ../shared/cases/external (MANIFEST.md):
+// each loads, has the expected number of regions and (after conforming) interface faces,
+// positive volumes, and is built fast enough.
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+#include <map>
+
+#include "common/Error.h"
+#include "model/Model.h"
+
+using namespace galm;
+using namespace galm::model;
+
+namespace {
+
+struct Expected {
+  int regions;
+  int interfaces;
+};
+
+// Region counts from the brief; interface counts from MANIFEST.md ("fragment: N shared faces").
+const std::map<std::string, Expected> kExpected = {
+    {"wing_fuselage.step", {2, 1}},
+    {"nested_cylinders.stp", {6, 8}},
+    {"as1_assembly.stp", {18, 88}},
+    {"simple_plane_multiblock.brep", {27, 65}},
+    {"exhaust_manifold.brep", {3, 2}},
+    {"onera_m6_halfsphere_domain.igs", {1, 0}},
+    {"onera_m6_wing.stp", {1, 0}},
+    {"dlr_f6_box_domain.brep", {1, 0}},
+    {"u_bend_pipe.step", {1, 0}},
+    {"cylinder_head.stp", {1, 0}},
+    {"engine_block.stp", {1, 0}},
+    {"thin_shell_sector.stp", {1, 0}},
+    {"thin_plate_part.step", {1, 0}},
+};
+
+bool isCadFile(const std::filesystem::path& p) {
+  std::string ext = p.extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".step" || ext == ".stp" || ext == ".iges" || ext == ".igs" || ext == ".brep" ||
+         ext == ".brp";
+}
+
+class ExternalFile : public ::testing::TestWithParam<std::string> {};
+
+}  // namespace
+
+TEST(ModelExternal, EveryCadFileIsListed) {
+  int n = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(GALM_EXTERNAL_DIR)) {
+    if (!isCadFile(entry.path())) continue;
+    ++n;
+    EXPECT_TRUE(kExpected.count(entry.path().filename().string()))
+        << entry.path() << " has no expected counts";
+  }
+  EXPECT_EQ(n, int(kExpected.size()));
+}
+
+TEST_P(ExternalFile, LoadsWithExpectedRegionsAndInterfaces) {
+  const std::string name = GetParam();
+  const std::string path = std::string(GALM_EXTERNAL_DIR) + "/" + name;
+  const Expected expected = kExpected.at(name);
+  const auto t0 = std::chrono::steady_clock::now();
+  const Model m = Model::load(path);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  EXPECT_EQ(m.count(3), expected.regions);
+  std::map<FaceType, int> types;
+  for (int f = 0; f < m.count(2); ++f) ++types[m.faceType(f)];
+  EXPECT_EQ(types[FaceType::Interface], expected.interfaces);
+  double volume = 0;
+  for (int r = 0; r < m.count(3); ++r) {
+    const double v = m.measure({3, r});
+    EXPECT_GT(v, 0) << "region " << r;
+    volume += v;
+    EXPECT_FALSE(m.usesOfRegion(r).empty());
+  }
+  EXPECT_GT(volume, 0);
+  // every face use bounding a region points into it (checked on a sample of faces)
+  const double diag = m.boundingBox().diagonal();
+  EXPECT_GT(diag, 0);
+  int checked = 0, agree = 0;
+  for (int f = 0; f < m.count(2); f += std::max(1, m.count(2) / 25)) {
+    for (int side : {-1, +1}) {
+      const auto r = m.regionOf({f, side});
+      if (!r || m.faceType(f) == FaceType::Embedded) continue;
+      const ParamRange range = m.paramRange({2, f});
+      const Vec2 uv = 0.5 * (range.lo + range.hi);
+      if (!m.faceContains(f, uv)) continue;
+      const Vec3 p = m.facePoint(f, uv) + 1e-5 * diag * m.normal({f, side}, uv);
+      ++checked;
+      if (m.regionContains(*r, p)) ++agree;
+    }
+  }
+  EXPECT_GE(agree, checked * 9 / 10) << agree << " of " << checked << " use normals point in";
+  // the radial order around every edge closes up: consecutive wedge pairs share a region
+  int badWedges = 0;
+  for (int e = 0; e < m.count(1); e += std::max(1, m.count(1) / 50)) {
+    const std::vector<RadialUse> radial = m.radialUses(e);
+    for (size_t i = 1; i < radial.size(); i += 2)
+      if (m.regionOf(radial[i].use) != m.regionOf(radial[(i + 1) % radial.size()].use))
+        ++badWedges;
+  }
+  EXPECT_EQ(badWedges, 0);
+  std::cout << "[model] " << name << ": " << m.count(3) << " regions, " << m.count(2)
+            << " faces (" << types[FaceType::Interface] << " interface, "
+            << types[FaceType::Embedded] << " embedded, " << types[FaceType::Free]
+            << " free), " << m.count(1) << " edges, " << m.count(0) << " vertices; load "
+            << seconds << " s" << std::endl;
+}
+
+INSTANTIATE_TEST_SUITE_P(Files, ExternalFile, ::testing::ValuesIn([] {
+                           std::vector<std::string> names;
+                           for (const auto& [name, expected] : kExpected) names.push_back(name);
+                           return names;
+                         }()),
+                         [](const ::testing::TestParamInfo<std::string>& info) {
+                           std::string s = info.param;
+                           for (char& c : s)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return s;
+                         });

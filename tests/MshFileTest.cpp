@@ -1,0 +1,65 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "common/Error.h"
+#include "driver/Pipeline.h"
+#include "io/QualityReport.h"
+#include "mesh/Verify.h"
+#include "model/Construct.h"
+#include "surface/MshFile.h"
+
+using namespace galm;
+
+TEST(MshFile, RoundTripKeepsCountsClassificationAndNames) {
+  model::Model two = model::makeTwoBoxes();
+  driver::PipelineOptions opt;
+  opt.surface.size = 0.3;
+  auto r = driver::runPipeline(two, opt);
+  std::string path = std::string(GALM_BINARY_DIR) + "/roundtrip.msh";
+  std::filesystem::remove(path);
+  surface::PhysicalNames names;
+  names.regions = {"left", ""};
+  surface::writeMsh(r.mesh, names, path);
+  ASSERT_TRUE(std::filesystem::exists(path));
+  surface::MshContents back = surface::readMsh(path);
+  EXPECT_EQ(back.mesh.count(mesh::Topo::Tet), r.mesh.count(mesh::Topo::Tet));
+  EXPECT_EQ(back.mesh.count(mesh::Topo::Vertex), r.mesh.count(mesh::Topo::Vertex));
+  int boundary = 0, back2 = 0;
+  for (auto t : r.mesh.entities(2)) boundary += r.mesh.classification(t).dim == 2;
+  for (auto t : back.mesh.entities(2)) back2 += back.mesh.classification(t).dim == 2;
+  EXPECT_EQ(back2, boundary);
+  EXPECT_TRUE(mesh::verify(back.mesh).ok()) << mesh::verify(back.mesh).summary();
+  ASSERT_EQ(back.names.regions.size(), 2u);
+  EXPECT_EQ(back.names.regions[0], "left");
+  EXPECT_EQ(back.names.regions[1], "region_1");
+  ASSERT_EQ(int(back.names.faces.size()), two.count(2));
+  EXPECT_EQ(back.names.faces[3], "face_3");
+  auto q0 = io::computeQualityReport(r.mesh), q1 = io::computeQualityReport(back.mesh);
+  for (auto& [reg, vol] : q0.regionVolume) EXPECT_NEAR(q1.regionVolume[reg], vol, 1e-9 * vol);
+}
+
+TEST(MshFile, MissingAndBadFilesAreInputErrors) {
+  try {
+    surface::readMsh("/nonexistent/x.msh");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Input);
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/x.msh"), std::string::npos);
+  }
+  std::string bad = std::string(GALM_BINARY_DIR) + "/garbage.msh";
+  {
+    std::ofstream(bad) << "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n1 2 garbage";
+  }
+  EXPECT_THROW(surface::readMsh(bad), Error);
+}
+
+TEST(MshFile, WritingIntoAMissingFolderLeavesNothing) {
+  model::Model box = model::makeBox(Vec3(0, 0, 0), Vec3(1, 1, 1));
+  driver::PipelineOptions opt;
+  opt.surface.size = 0.5;
+  auto r = driver::runPipeline(box, opt);
+  EXPECT_THROW(surface::writeMsh(r.mesh, {}, "/nonexistent-dir/out.msh"), Error);
+  EXPECT_FALSE(std::filesystem::exists("/nonexistent-dir/out.msh"));
+}
