@@ -89,18 +89,19 @@ bool faceVerticesFromEdges(const Mesh& mesh, std::span<const Entity> edges, Enti
   return true;
 }
 
-// Vertex order of a region from its faces: face 0 fixes the local numbering (its stored
-// order read as the local cycle of Topology.h); every other face is then aligned on a pair
-// of already-known consecutive vertices, in either direction since a shared face is stored
-// with the orientation of whichever element made it.
-bool regionVerticesFromFaces(const Mesh& mesh, Topo t, std::span<const Entity> faces,
-                             Entity* out) {
+// One attempt at the vertex order of a region from its faces: face 0's stored cycle, read
+// from position `rot` in direction `dir`, is taken as the local cycle of Topology.h; every
+// other face is then aligned on a pair of already-known consecutive vertices, in either
+// direction since a shared face is stored with the orientation of whichever element made it.
+bool alignRegionVertices(const Mesh& mesh, Topo t, std::span<const Entity> faces, int rot,
+                         int dir, Entity* out) {
   const int nv = vertexCountOf(t), nf = downCountOf(t);
   for (int i = 0; i < nv; ++i) out[i] = Entity{};
   {
     auto local = downVerticesOf(t, 0);
+    const int m = int(local.size());
     EntityList fv = mesh.vertices(faces[0]);
-    for (size_t j = 0; j < local.size(); ++j) out[local[j]] = fv[int(j)];
+    for (int j = 0; j < m; ++j) out[local[j]] = fv[((rot + dir * j) % m + m) % m];
   }
   std::array<bool, 8> done{};
   done[0] = true;
@@ -120,15 +121,15 @@ bool regionVerticesFromFaces(const Mesh& mesh, Topo t, std::span<const Entity> f
       for (int k = 0; k < m; ++k)
         if (fv[k] == a) q = k;
       if (q < 0) return false;
-      int dir;
+      int fdir;
       if (fv[(q + 1) % m] == b)
-        dir = 1;
+        fdir = 1;
       else if (fv[(q + m - 1) % m] == b)
-        dir = -1;
+        fdir = -1;
       else
         return false;
       for (int k = 0; k < m; ++k) {
-        Entity v = fv[((q + dir * k) % m + m) % m];
+        Entity v = fv[((q + fdir * k) % m + m) % m];
         Entity& slot = out[local[(j + k) % m]];
         if (!slot.valid())
           slot = v;
@@ -145,6 +146,17 @@ bool regionVerticesFromFaces(const Mesh& mesh, Topo t, std::span<const Entity> f
   for (int i = 0; i < nv; ++i)
     if (!out[i].valid()) return false;
   return true;
+}
+
+// The faces' slots fix the vertex order (each local vertex is where its faces meet), so the
+// readings of face 0 are tried, its stored one first, until one fits every face.
+bool regionVerticesFromFaces(const Mesh& mesh, Topo t, std::span<const Entity> faces,
+                             Entity* out) {
+  const int m = int(downVerticesOf(t, 0).size());
+  for (int dir : {1, -1})
+    for (int rot = 0; rot < m; ++rot)
+      if (alignRegionVertices(mesh, t, faces, rot, dir, out)) return true;
+  return false;
 }
 
 }  // namespace

@@ -54,7 +54,9 @@ class Mesh {
   Entity createVertex(const Vec3& x, EntityId on, const Vec2& param = Vec2::Zero());
   /// Creates an entity of topology t (dim >= 1) from its one-level-down entities, given in
   /// the canonical local order of Topology.h, consistently oriented. Its vertex order is
-  /// derived from `down`. Throws an internal Error if `down` does not fit together.
+  /// derived from `down` (faces: the first edge's direction; regions: the order that puts
+  /// every face in its slot, which the slots fix). Throws an internal Error if `down` does
+  /// not fit together.
   Entity createEntity(Topo t, EntityId on, std::span<const Entity> down);
   /// Creates an entity of topology t (dim >= 1) from its vertices in canonical order,
   /// finding its sub-entities or creating the missing ones classified on `on`.

@@ -64,6 +64,12 @@ double tetAspectRatio(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d
   return longest * maxArea / (3.0 * volume) * std::sqrt(2.0 / 3.0);
 }
 
+double triangleQuality(const Vec3& a, const Vec3& b, const Vec3& c) {
+  const double sumSq = (b - a).squaredNorm() + (c - b).squaredNorm() + (a - c).squaredNorm();
+  if (sumSq <= 0.0) return 0.0;
+  return 2.0 * std::sqrt(3.0) * (b - a).cross(c - a).norm() / sumSq;
+}
+
 Vec3 triangleNormal(const Vec3& a, const Vec3& b, const Vec3& c) {
   Vec3 n = (b - a).cross(c - a);
   const double len = n.norm();

@@ -17,6 +17,10 @@ void tetDihedralAngles(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& 
 /// regular tet has 1 (infinite for a flat tet).
 double tetAspectRatio(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
 
+/// Shape quality of a triangle in [0, 1]: 4 sqrt(3) area / sum of squared edges (1:
+/// equilateral, 0: degenerate). Triangles have no sign in 3D, so this is never negative.
+double triangleQuality(const Vec3& a, const Vec3& b, const Vec3& c);
+
 /// Unit normal of triangle (a, b, c) by the right-hand rule (zero for a degenerate one).
 Vec3 triangleNormal(const Vec3& a, const Vec3& b, const Vec3& c);
 

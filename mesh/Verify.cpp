@@ -102,7 +102,9 @@ void checkDuplicates(const Mesh& mesh, Collector& out) {
       k.fill(-1);
       EntityList vs = mesh.vertices(e);
       for (int j = 0; j < nv; ++j) k[j] = vs[j].index;
-      std::sort(k.begin(), k.begin() + nv);
+      // Insertion sort: at most 6 keys, and GCC's bounds analysis misreads std::sort here.
+      for (int a = 1; a < nv; ++a)
+        for (int b = a; b > 0 && k[b - 1] > k[b]; --b) std::swap(k[b - 1], k[b]);
       keys.emplace_back(k, i);
     }
     std::sort(keys.begin(), keys.end());

@@ -126,7 +126,8 @@ void writeStep(const Model& model, const std::string& path) {
     Handle(XCAFDoc_ShapeTool) shapeTool = XCAFDoc_DocumentTool::ShapeTool(doc->Main());
     // An assembly with one part per top-level shape: each solid's name becomes its product
     // name, and named faces become named sub-shapes of their part.
-    const TDF_Label root = shapeTool->AddShape(m.shape, true);
+    // makePrepare = false: preparing would copy the solids, and the copies have no names.
+    const TDF_Label root = shapeTool->AddShape(m.shape, true, false);
     TDF_LabelSequence parts;
     if (XCAFDoc_ShapeTool::IsAssembly(root))
       XCAFDoc_ShapeTool::GetComponents(root, parts);
@@ -154,8 +155,9 @@ void writeStep(const Model& model, const std::string& path) {
           TDataStd_Name::Set(sub, TCollection_ExtendedString(m.names[2][f].c_str(), true));
       }
     }
-    Interface_Static::SetIVal("write.stepcaf.subshapes.name", 1);
     STEPCAFControl_Writer writer;
+    // The parameter exists once the writer's constructor has initialised the controller.
+    Interface_Static::SetIVal("write.stepcaf.subshapes.name", 1);
     writer.SetNameMode(true);
     bool ok = writer.Transfer(doc, STEPControl_AsIs) &&
               writer.Write(tmp.c_str()) == IFSelect_RetDone;

@@ -123,6 +123,9 @@ class Model {
   /// The face uses around `edge` in radial (right-handed about the edge tangent) order: two
   /// entries per face, the -1 and +1 uses, ordered so that consecutive uses (ending with
   /// the wrap-around pair) bound the same wedge of space; the angle of the first face is 0.
+  /// Precisely: entries 2i and 2i+1 are the two uses of one half-plane, entries 2i+1 and
+  /// 2i+2 (and the last and the first) bound one wedge. A seam gives its face twice; a
+  /// degenerated edge (a pole) gives an empty list.
   std::vector<RadialUse> radialUses(int edge) const;
   /// Face uses bounding region r.
   std::vector<FaceUse> usesOfRegion(int region) const;
@@ -156,6 +159,8 @@ class Model {
   Box boundingBox(EntityId e = {}) const;
   /// Length of an edge, area of a face, volume of a region (exact CAD measures).
   double measure(EntityId e) const;
+  /// Centre of mass of an edge, face or region (uniform density); a vertex's point.
+  Vec3 centroid(EntityId e) const;
   /// True if p lies strictly inside region r.
   bool regionContains(int region, const Vec3& p) const;
 

@@ -168,9 +168,11 @@ const char* statusText(IFSelect_ReturnStatus status) {
 
 ReadResult readStep(const std::string& path) {
   ReadResult out;
-  Interface_Static::SetIVal("read.stepcaf.subshapes.name", 1);
   {
     STEPCAFControl_Reader reader;
+    // Named faces come as sub-shape labels; the parameter exists once the reader's
+    // constructor has initialised the controller.
+    Interface_Static::SetIVal("read.stepcaf.subshapes.name", 1);
     reader.SetNameMode(true);
     reader.SetColorMode(false);
     reader.SetLayerMode(false);

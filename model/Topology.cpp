@@ -277,6 +277,8 @@ std::vector<RadialUse> Model::radialUses(int edge) const {
   m.check({1, edge}, 1);
   const EdgeGeom& eg = m.edges[edge];
   const TopoDS_Edge& E = TopoDS::Edge(m.maps[1].FindKey(edge + 1));
+  // A degenerated edge (a pole) has no tangent and no half-planes around it.
+  if (eg.degenerated) return {};
   const double t = 0.5 * (eg.first + eg.last);
   Vec3 tangent = Vec3::UnitX();
   if (!eg.curve.IsNull()) {

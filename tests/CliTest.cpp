@@ -52,7 +52,7 @@ void expectInputError(const std::string& input, const std::string& cause) {
 
 }  // namespace
 
-TEST(Cli, MissingFile) { expectInputError(tmp("does_not_exist.step"), "no such file"); }
+TEST(Cli, MissingFile) { expectInputError(tmp("does_not_exist.step"), "file not found"); }
 
 TEST(Cli, EmptyFile) {
   write(tmp("empty.step"), "");
@@ -69,7 +69,7 @@ TEST(Cli, TruncatedStep) {
   std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   ASSERT_GT(all.size(), 1000u);
   write(tmp("truncated.step"), all.substr(0, all.size() / 2));
-  expectInputError(tmp("truncated.step"), "STEP");
+  expectInputError(tmp("truncated.step"), "truncated");
 }
 
 TEST(Cli, UnknownExtension) {

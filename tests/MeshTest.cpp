@@ -156,14 +156,14 @@ TEST(Mesh, CreateFromDownEntities) {
   Entity f1 = mesh.buildEntity(Topo::Triangle, kF0, std::array{v[0], v[1], v[3]});
   Entity f2 = mesh.buildEntity(Topo::Triangle, kF0, std::array{v[3], v[2], v[1]});
   Entity f3 = mesh.buildEntity(Topo::Triangle, kF0, std::array{v[2], v[0], v[3]});
-  // Face 0 of a tet is (0,2,1): the stored triangle (0,1,2) read that way gives the tet
-  // (0,2,1,3), whose faces 1..3 are {0,2,3}, {2,1,3}, {1,0,3}.
+  // The slots fix the order: with faces 1..3 = {0,2,3}, {2,1,3}, {1,0,3} the tet is
+  // (0,2,1,3), whatever the stored orientation of face 0.
   Entity tet = mesh.createEntity(Topo::Tet, kR0, std::array{t, f3, f2, f1});
   EXPECT_EQ(indices(mesh.vertices(tet)), (std::vector<int32_t>{0, 2, 1, 3}));
   EXPECT_EQ(mesh.count(Topo::Edge), 6);
-  // Faces in the wrong slots are refused, and so is a duplicate.
+  // Faces that do not close a tet are refused, and so is a duplicate in any slot order.
+  EXPECT_THROW(mesh.createEntity(Topo::Tet, kR0, std::array{t, f1, f1, f3}), Error);
   EXPECT_THROW(mesh.createEntity(Topo::Tet, kR0, std::array{t, f1, f2, f3}), Error);
-  EXPECT_THROW(mesh.createEntity(Topo::Tet, kR0, std::array{t, f3, f2, f1}), Error);
   EXPECT_EQ(mesh.count(Topo::Tet), 1);
   // Orientation follows the first face, so this tet is inverted geometrically.
   VerifyReport report = verify(mesh);
@@ -212,7 +212,7 @@ TEST(Mesh, DestroyAndLifoReuse) {
   EXPECT_EQ(mesh.countDim(0) + mesh.countDim(1) + mesh.countDim(2) + mesh.countDim(3), 0);
   EXPECT_EQ(mesh.computeDiagonal(), 0.0);
   Entity again = mesh.createVertex(Vec3(1, 2, 3), kR0);
-  EXPECT_EQ(again.index, 0) << "vertex 0 was freed last";
+  EXPECT_EQ(again.index, 4) << "vertex 4 was freed last";
   EXPECT_EQ(mesh.point(again), Vec3(1, 2, 3));
   EXPECT_TRUE(verify(mesh).ok()) << verify(mesh).summary();
 }
@@ -254,21 +254,21 @@ TEST(Mesh, QuadPrismPyramid) {
     for (Entity e : mesh.downs(f)) mesh.reclassify(e, kF0);
   }
   EXPECT_TRUE(verify(mesh).ok()) << verify(mesh).summary();
-  // Recreating both from their faces: face 0 is read in its stored order as the local
-  // cycle of Topology.h, so the prism comes back as it was and the pyramid, whose base quad
-  // was stored by the prism, comes back mirrored (inverted).
+  // Recreating both from their faces gives them back as they were, even the pyramid whose
+  // base quad was stored by the prism in the other orientation.
   EntityList pf = mesh.downs(prism), yf = mesh.downs(pyr);
   mesh.destroy(prism);
   mesh.destroy(pyr);
   Entity prism2 = mesh.createEntity(Topo::Prism, kR0, std::span(pf.begin(), pf.end()));
   Entity pyr2 = mesh.createEntity(Topo::Pyramid, kR0, std::span(yf.begin(), yf.end()));
   EXPECT_EQ(indices(mesh.vertices(prism2)), (std::vector<int32_t>{0, 1, 2, 3, 4, 5}));
-  EXPECT_EQ(indices(mesh.vertices(pyr2)), (std::vector<int32_t>{1, 4, 5, 2, 6}));
+  EXPECT_EQ(indices(mesh.vertices(pyr2)), (std::vector<int32_t>{4, 1, 2, 5, 6}));
+  // A pyramid whose apex is below its base is inverted.
+  mesh.setPoint(v[6], Vec3(0.4, 0.4, 0.5), Vec2::Zero());
   VerifyReport report = verify(mesh);
   ASSERT_EQ(report.problems.size(), 1u) << report.summary();
   EXPECT_NE(report.problems[0].find("pyramid"), std::string::npos) << report.summary();
-  mesh.destroy(pyr2);
-  mesh.buildEntity(Topo::Pyramid, kR0, std::array{v[4], v[1], v[2], v[5], v[6]});
+  mesh.setPoint(v[6], Vec3(1, 1, 0.5), Vec2::Zero());
   EXPECT_EQ(mesh.count(Topo::Pyramid), 1);
   EXPECT_EQ(mesh.count(Topo::Quad), 3);
   EXPECT_TRUE(verify(mesh).ok()) << verify(mesh).summary();
@@ -291,7 +291,7 @@ TEST(Mesh, ParametersAndMoves) {
 }
 
 TEST(Quality, RegularAndDegenerateTets) {
-  const Vec3 a(1, 1, 1), b(1, -1, -1), c(-1, 1, -1), d(-1, -1, 1);
+  const Vec3 a(1, 1, 1), b(1, -1, -1), c(-1, -1, 1), d(-1, 1, -1);
   ASSERT_GT(orient3d(a, b, c, d), 0.0);
   EXPECT_NEAR(tetQuality(a, b, c, d), 1.0, 1e-12);
   EXPECT_NEAR(tetAspectRatio(a, b, c, d), 1.0, 1e-12);
@@ -306,7 +306,7 @@ TEST(Quality, RegularAndDegenerateTets) {
   EXPECT_NEAR(angles[0], 90.0, 1e-9);   // edge (0,1)
   EXPECT_NEAR(angles[2], 90.0, 1e-9);   // edge (2,0)
   EXPECT_NEAR(angles[3], 90.0, 1e-9);   // edge (0,3)
-  EXPECT_NEAR(angles[1], 60.0, 1e-9);   // edge (1,2): faces z=0 and x+y+z=1
+  EXPECT_NEAR(angles[1], std::acos(1 / std::sqrt(3.0)) * 180 / M_PI, 1e-9);  // z=0, x+y+z=1
   const double q = tetQuality(Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1));
   EXPECT_GT(q, 0.5);
   EXPECT_LT(q, 1.0);

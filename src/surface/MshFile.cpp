@@ -113,8 +113,8 @@ void writeMsh(const mesh::Mesh& m, const PhysicalNames& names, const std::string
 
 MshContents readMsh(const std::string& path) {
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throwInput(path + ": no such file");
-  if (std::filesystem::file_size(path, ec) == 0) throwInput(path + ": the file is empty");
+  if (!std::filesystem::is_regular_file(path, ec)) throwInput(path + ": file not found");
+  if (std::filesystem::file_size(path, ec) == 0) throwInput(path + ": empty file");
   GmshSession session;
   try {
     gmsh::open(path);

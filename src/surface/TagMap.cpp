@@ -1,8 +1,9 @@
 // Mapping Gmsh's entity tags to the model's tags. Gmsh binds the imported TopoDS_Shape with
 // its own traversal; on a simple solid that equals TopExp::MapShapes order, but nothing
 // promises it for compounds of solids, so the map is made from geometry (each entity's
-// exact CAD measure and bounding-box centre, computed by OCCT on the same shape on both
-// sides) and checked to be a bijection.
+// exact CAD measure and centre of mass, computed by OCCT's BRepGProp on the same shape on
+// both sides; bounding boxes are not used: their enlargement differs between callers) and
+// checked to be a bijection.
 #include <gmsh.h>
 
 #include <cmath>
@@ -28,9 +29,9 @@ Signature gmshSignature(int dim, int tag) {
     s.centre = Vec3(xyz[0], xyz[1], xyz[2]);
     return s;
   }
-  double x0, y0, z0, x1, y1, z1;
-  gmsh::model::occ::getBoundingBox(dim, tag, x0, y0, z0, x1, y1, z1);
-  s.centre = 0.5 * Vec3(x0 + x1, y0 + y1, z0 + z1);
+  double x, y, z;
+  gmsh::model::occ::getCenterOfMass(dim, tag, x, y, z);
+  s.centre = Vec3(x, y, z);
   gmsh::model::occ::getMass(dim, tag, s.measure);
   return s;
 }
@@ -41,8 +42,7 @@ Signature modelSignature(const model::Model& model, int dim, int tag) {
     s.centre = model.vertexPoint(tag);
     return s;
   }
-  model::Box b = model.boundingBox(EntityId{dim, tag});
-  s.centre = 0.5 * (b.lo + b.hi);
+  s.centre = model.centroid(EntityId{dim, tag});
   s.measure = model.measure(EntityId{dim, tag});
   return s;
 }

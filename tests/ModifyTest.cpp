@@ -1,0 +1,2 @@
+// Local modifications of Appendix A (filled in below).
+#include <gtest/gtest.h>
