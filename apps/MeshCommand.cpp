@@ -21,7 +21,8 @@ struct MeshArgs {
   std::string format;
   std::string report;
   double size = 0.0;
-  int elementsPerCircle = 24;
+  int elementsPerCircle = 32;
+  double minSize = 0.0;
   double quality = 1.5;
   bool quiet = false;
 };
@@ -70,6 +71,7 @@ int runMesh(const MeshArgs& a) {
   driver::PipelineOptions options;
   options.surface.size = a.size;
   options.surface.elementsPerCircle = a.elementsPerCircle;
+  options.surface.minSize = a.minSize;
   options.volume.maxRadiusEdgeRatio = a.quality;
   driver::PipelineResult result = driver::runPipeline(model, options, log);
 
@@ -82,7 +84,11 @@ int runMesh(const MeshArgs& a) {
   } else {
     io::writeVtu(result.mesh, a.output);
   }
-  if (!a.report.empty()) writeText(a.report, io::toJson(io::computeQualityReport(result.mesh)) + "\n");
+  if (!a.report.empty()) {
+    io::QualityReport report = io::computeQualityReport(result.mesh);
+    for (int r = 0; r < model.count(3); ++r) report.regionCadVolume[r] = model.measure(EntityId{3, r});
+    writeText(a.report, io::toJson(report));
+  }
   writeTimer.done(a.output + (a.report.empty() ? "" : ", " + a.report));
   total.done(std::to_string(result.mesh.count(mesh::Topo::Tet)) + " tets");
   return 0;
@@ -101,6 +107,9 @@ Command addMeshCommand(CLI::App& app) {
   sub->add_option("--format", args->format, "Output format (default: from the output name)")
       ->check(CLI::IsMember({"msh", "vtu"}));
   sub->add_option("--report", args->report, "Also write the quality report (JSON) here");
+  sub->add_option("--min-size", args->minSize,
+                  "Smallest edge length curvature sizing may ask for (default: size / 20)")
+      ->check(CLI::PositiveNumber);
   sub->add_option("--elements-per-circle", args->elementsPerCircle,
                   "Curvature sizing: edges per full turn of a curved face (0: off)")
       ->check(CLI::NonNegativeNumber)

@@ -56,11 +56,17 @@ std::optional<Entity> splitRegion(Mesh& mesh, Entity region, const Vec3& x,
 /// by the best valid retriangulation of the ring polygon (2(n-2) tets inside a region; with
 /// the boundary edge re-made between the two ring vertices on the model face for an edge
 /// on a 2-manifold or non-manifold model face). Refused for edges on model edges or
-/// vertices, when no configuration is valid, and (if requested) when none is better.
+/// vertices, when no configuration is valid, and (if requested) when none is better. Also
+/// refused: rings with non-tet regions, a side of a model face with a single tet, and new
+/// edges or faces that already exist elsewhere in the mesh.
 bool swapEdge(Mesh& mesh, Entity edge, const ModifyOptions& options = {});
 
 /// Edge collapse (A.5): removes vertex `remove` (one end of `edge`), merging it into the
 /// other end. Refused unless rules 1-4 of A.5 hold and every changed element stays valid.
+/// Rule 2a reads "removed on higher or equal order"; rule 3's face may be on the edge's
+/// model entity or a higher-dimensional one; an entity merged into an existing one leaves
+/// the survivor on the lower-order classification of the two (refused if equal orders
+/// differ), so that a model edge or face stays discretised.
 bool collapseEdge(Mesh& mesh, Entity edge, Entity remove, const ModifyOptions& options = {});
 
 /// Vertex repositioning (A.6): moves `vertex` to `target` (with `targetParam` on its model

@@ -7,7 +7,6 @@
 #include "common/Check.h"
 #include "mesh/Modify.h"
 #include "mesh/ModifyDetail.h"
-#include "mesh/Quality.h"
 
 namespace galm::mesh {
 

@@ -116,17 +116,35 @@ struct Parts {
 };
 
 Parts partsOf(const TopoDS_Shape& shape) {
+  // Files may list the same sub-shape several times (Gmsh's BREP export puts every solid's
+  // shells and faces at the top level too): a shell or face already in a solid, or a face
+  // already in a shell, is not loose.
   Parts parts;
-  for (TopExp_Explorer ex(shape, TopAbs_SOLID); ex.More(); ex.Next())
-    parts.solids.push_back(ex.Current());
-  for (TopExp_Explorer ex(shape, TopAbs_SHELL, TopAbs_SOLID); ex.More(); ex.Next()) {
-    if (BRep_Tool::IsClosed(ex.Current()))
-      parts.closedShells.push_back(ex.Current());
-    else
-      parts.openShells.push_back(ex.Current());
+  TopTools_IndexedMapOfShape solids, inSolids, shells, inShells;
+  for (TopExp_Explorer ex(shape, TopAbs_SOLID); ex.More(); ex.Next()) {
+    if (solids.Add(ex.Current()) > int(parts.solids.size())) {
+      parts.solids.push_back(ex.Current());
+      TopExp::MapShapes(ex.Current(), TopAbs_SHELL, inSolids);
+      TopExp::MapShapes(ex.Current(), TopAbs_FACE, inSolids);
+    }
   }
-  for (TopExp_Explorer ex(shape, TopAbs_FACE, TopAbs_SHELL); ex.More(); ex.Next())
-    parts.faces.push_back(ex.Current());
+  for (TopExp_Explorer ex(shape, TopAbs_SHELL, TopAbs_SOLID); ex.More(); ex.Next()) {
+    const TopoDS_Shape& shell = ex.Current();
+    if (inSolids.Contains(shell) || shells.Contains(shell)) continue;
+    shells.Add(shell);
+    TopExp::MapShapes(shell, TopAbs_FACE, inShells);
+    if (BRep_Tool::IsClosed(shell))
+      parts.closedShells.push_back(shell);
+    else
+      parts.openShells.push_back(shell);
+  }
+  TopTools_IndexedMapOfShape faces;
+  for (TopExp_Explorer ex(shape, TopAbs_FACE, TopAbs_SHELL); ex.More(); ex.Next()) {
+    const TopoDS_Shape& face = ex.Current();
+    if (inSolids.Contains(face) || inShells.Contains(face) || faces.Contains(face)) continue;
+    faces.Add(face);
+    parts.faces.push_back(face);
+  }
   return parts;
 }
 
@@ -255,6 +273,18 @@ TopoDS_Shape embedLooseFaces(const TopoDS_Shape& shape, NameList& names) {
   return compound;
 }
 
+bool solidsShareFaces(const std::vector<TopoDS_Shape>& solids) {
+  TopTools_IndexedMapOfShape seen;
+  for (const TopoDS_Shape& solid : solids) {
+    TopTools_IndexedMapOfShape own;
+    TopExp::MapShapes(solid, TopAbs_FACE, own);
+    for (int i = 1; i <= own.Extent(); ++i)
+      if (seen.Contains(own(i))) return true;
+    for (int i = 1; i <= own.Extent(); ++i) seen.Add(own(i));
+  }
+  return false;
+}
+
 TopoDS_Shape compoundOf(const std::vector<const std::vector<TopoDS_Shape>*>& lists) {
   BRep_Builder builder;
   TopoDS_Compound compound;
@@ -308,12 +338,15 @@ ConformResult conformShape(const TopoDS_Shape& input, NameList names, const Load
       for (const TopoDS_Shape& s : loose)
         for (TopExp_Explorer ex(s, TopAbs_FACE); ex.More(); ex.Next()) ++nFaces;
       throwInput(source + ": no closed volume (" + std::to_string(nFaces) +
-                 " faces, none of them closes a shell)");
+                 " loose face(s) that close no shell, even after sewing)");
     }
     shape = compoundOf({&solids, &loose});
 
     stage = "general fuse";
-    if (options.makeConformal && (solids.size() > 1 || !loose.empty())) {
+    // Solids that already share faces come from a tool that made them conformal (a
+    // multiblock BREP): fusing them again costs seconds and changes nothing.
+    if (options.makeConformal && (solids.size() > 1 || !loose.empty()) &&
+        (!loose.empty() || !solidsShareFaces(solids))) {
       BRepAlgoAPI_BuilderAlgo fuse;
       TopTools_ListOfShape arguments;
       for (const TopoDS_Shape& s : solids) arguments.Append(s);
@@ -334,7 +367,7 @@ ConformResult conformShape(const TopoDS_Shape& input, NameList names, const Load
   } catch (const Standard_Failure& failure) {
     rethrowOcc(failure, source, stage + " failed");
   }
-  return ConformResult{shape, std::move(names), {}};
+  return ConformResult{shape, std::move(names)};
 }
 
 }  // namespace galm::model

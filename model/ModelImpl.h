@@ -39,12 +39,11 @@ struct ReadResult {
 /// Reads a STEP, IGES or BREP file by extension; throws Error(Input) "<path>: <cause>".
 ReadResult readShapeFile(const std::string& path);
 
-/// The shape after heal, sew, make solids and general fuse, and the faces found inside a
-/// solid without being part of it (to be treated as embedded in that solid).
+/// The shape after heal, sew, make solids, general fuse and embedding of loose faces that
+/// lie inside a solid (added to it as INTERNAL faces), with its names.
 struct ConformResult {
-  TopoDS_Shape shape;                                        ///< final shape
-  NameList names;                                            ///< names on the final shape
-  std::vector<std::pair<TopoDS_Shape, TopoDS_Shape>> embedded;  ///< (face, solid) pairs
+  TopoDS_Shape shape;  ///< final shape
+  NameList names;      ///< names on the final shape
 };
 
 /// Heals, sews, builds solids and makes the solids conformal (Conform.cpp).
@@ -110,7 +109,7 @@ class ModelImpl {
  private:
   void number();
   void buildAdjacency();
-  void buildUses(const ConformResult& conformed);
+  void buildUses();
   void buildGeometry();
   void assignNames(const NameList& list);
 };

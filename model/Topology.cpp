@@ -44,7 +44,7 @@ Model ModelImpl::build(ConformResult conformed, const std::string& source) {
   try {
     impl->number();
     impl->buildAdjacency();
-    impl->buildUses(conformed);
+    impl->buildUses();
     impl->buildGeometry();
     impl->assignNames(conformed.names);
   } catch (const Standard_Failure& failure) {
@@ -107,7 +107,7 @@ void ModelImpl::buildAdjacency() {
 // Face uses (see Model.h): a face appearing in a solid with the orientation stored in the
 // face map has its normal pointing out of the solid, so the solid lies on its -1 side; the
 // opposite orientation puts the solid on the +1 side; INTERNAL faces have it on both sides.
-void ModelImpl::buildUses(const ConformResult& conformed) {
+void ModelImpl::buildUses() {
   faceRegion.assign(maps[2].Extent(), {-1, -1});
   regionInverted.clear();
   for (int r = 0; r < maps[3].Extent(); ++r) {
@@ -139,12 +139,6 @@ void ModelImpl::buildUses(const ConformResult& conformed) {
         bind(side);
       }
     }
-  }
-  for (const auto& [faceShape, solidShape] : conformed.embedded) {
-    const int f = tagOf(2, faceShape), r = tagOf(3, solidShape);
-    if (f < 0 || r < 0) continue;
-    for (int side : {-1, +1})
-      if (faceRegion[f][sideIndex(side)] < 0) faceRegion[f][sideIndex(side)] = r;
   }
 }
 
@@ -197,6 +191,9 @@ void ModelImpl::assignNames(const NameList& list) {
   }
   for (const NamedShape& n : list) {
     if (n.shape.IsNull() || dimOf(n.shape.ShapeType()) >= 0) continue;
+    // A shell's name ("Closed Shell" in CATIA files) says nothing about its faces; a
+    // compound's (a part or a group of surfaces) names what it holds.
+    if (n.shape.ShapeType() == TopAbs_SHELL) continue;
     const bool hasSolids = TopExp_Explorer(n.shape, TopAbs_SOLID).More();
     const int d = hasSolids ? 3 : 2;
     for (TopExp_Explorer ex(n.shape, kTypeOfDim[d]); ex.More(); ex.Next()) {

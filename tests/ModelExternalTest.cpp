@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <set>
+#include <thread>
 
 #include "common/Error.h"
 #include "model/Model.h"
@@ -20,13 +22,14 @@ namespace {
 struct Expected {
   int regions;
   int interfaces;
+  std::vector<std::string> someRegionNames = {};  // names some region must carry
 };
 
 // Region counts from the brief; interface counts from MANIFEST.md ("fragment: N shared faces").
 const std::map<std::string, Expected> kExpected = {
-    {"wing_fuselage.step", {2, 1}},
+    {"wing_fuselage.step", {2, 1, {"Part 1", "Part 2"}}},
     {"nested_cylinders.stp", {6, 8}},
-    {"as1_assembly.stp", {18, 88}},
+    {"as1_assembly.stp", {18, 88, {"plate", "l-bracket", "bolt", "nut", "rod"}}},
     {"simple_plane_multiblock.brep", {27, 65}},
     {"exhaust_manifold.brep", {3, 2}},
     {"onera_m6_halfsphere_domain.igs", {1, 0}},
@@ -34,7 +37,7 @@ const std::map<std::string, Expected> kExpected = {
     {"dlr_f6_box_domain.brep", {1, 0}},
     {"u_bend_pipe.step", {1, 0}},
     {"cylinder_head.stp", {1, 0}},
-    {"engine_block.stp", {1, 0}},
+    {"engine_block.stp", {1, 0, {"Block"}}},
     {"thin_shell_sector.stp", {1, 0}},
     {"thin_plate_part.step", {1, 0}},
 };
@@ -108,6 +111,15 @@ TEST_P(ExternalFile, LoadsWithExpectedRegionsAndInterfaces) {
         ++badWedges;
   }
   EXPECT_EQ(badWedges, 0);
+  std::set<std::string> regionNames;
+  for (int r = 0; r < m.count(3); ++r) regionNames.insert(m.name({3, r}));
+  for (const std::string& n : expected.someRegionNames)
+    EXPECT_TRUE(regionNames.count(n)) << "no region named " << n;
+  // a shell's name ("Closed Shell") is not passed on to its faces
+  for (int f = 0; f < m.count(2); ++f) EXPECT_NE(m.name({2, f}), "Closed Shell");
+  // building the model is linear in its size: even the fuse of as1 (18 solids) stays far
+  // below this on the 2-core machine
+  EXPECT_LT(seconds, 30.0);
   std::cout << "[model] " << name << ": " << m.count(3) << " regions, " << m.count(2)
             << " faces (" << types[FaceType::Interface] << " interface, "
             << types[FaceType::Embedded] << " embedded, " << types[FaceType::Free]
@@ -126,3 +138,33 @@ INSTANTIATE_TEST_SUITE_P(Files, ExternalFile, ::testing::ValuesIn([] {
                              if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
                            return s;
                          });
+
+// Const geometry queries may run concurrently (the meshing stages use threads): on curved
+// BSpline faces, results from two threads equal the serial ones.
+TEST(ModelExternal, ConcurrentQueriesMatchSerial) {
+  const Model m = Model::load(std::string(GALM_EXTERNAL_DIR) + "/thin_plate_part.step");
+  const double diag = m.boundingBox().diagonal();
+  auto run = [&](int begin, int step, std::vector<Vec3>& out) {
+    for (int f = begin; f < m.count(2); f += step) {
+      const ParamRange r = m.paramRange({2, f});
+      for (int k = 0; k < 20; ++k) {
+        const Vec2 uv = r.lo + (r.hi - r.lo).cwiseProduct(Vec2((k % 5 + 0.5) / 5, (k / 5 + 0.5) / 4));
+        const Vec3 p = m.facePoint(f, uv) + 0.01 * diag * m.normal({f, +1}, uv);
+        out.push_back(m.closestPointOnFace(f, p).point);
+        out.push_back(m.normal({f, -1}, uv));
+        out.push_back(Vec3(m.faceContains(f, uv), m.curvature(f, uv).kmax, 0));
+      }
+    }
+  };
+  std::vector<Vec3> serial0, serial1, parallel0, parallel1;
+  run(0, 2, serial0);
+  run(1, 2, serial1);
+  std::thread a([&] { run(0, 2, parallel0); });
+  std::thread b([&] { run(1, 2, parallel1); });
+  a.join();
+  b.join();
+  ASSERT_EQ(serial0.size(), parallel0.size());
+  ASSERT_EQ(serial1.size(), parallel1.size());
+  for (size_t i = 0; i < serial0.size(); ++i) EXPECT_EQ(serial0[i], parallel0[i]) << i;
+  for (size_t i = 0; i < serial1.size(); ++i) EXPECT_EQ(serial1[i], parallel1[i]) << i;
+}

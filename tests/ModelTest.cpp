@@ -13,6 +13,7 @@
 #include "common/Error.h"
 #include "model/Construct.h"
 #include "model/Model.h"
+#include "ModelTestShapes.h"
 
 using namespace galm;
 using namespace galm::model;
@@ -56,92 +57,6 @@ void expectInputError(const std::string& path) {
   }
 }
 
-// A single square face (an open shell) written by OCCT's BRepTools::Write.
-const char* kSquareFaceBrep = R"(DBRep_DrawableShape
-
-CASCADE Topology V3, (c) Open Cascade
-Locations 0
-Curve2ds 0
-Curves 4
-1 0 0 0 1 0 0 
-1 1 0 0 0 1 0 
-1 1 1 0 -1 0 0 
-1 0 1 0 0 -1 0 
-Polygon3D 0
-PolygonOnTriangulations 0
-Surfaces 1
-1 0.5 0.5 0 0 0 1 1 0 -0 -0 1 0 
-Triangulations 0
-
-TShapes 10
-Ve
-1e-07
-0 0 0
-0 0
-
-0101101
-*
-Ve
-1e-07
-1 0 0
-0 0
-
-0101101
-*
-Ed
- 1e-07 1 1 0
-1  1 0 0 1
-0
-
-0101000
-+10 0 -9 0 *
-Ve
-1e-07
-1 1 0
-0 0
-
-0101101
-*
-Ed
- 1e-07 1 1 0
-1  2 0 0 1
-0
-
-0101000
-+9 0 -7 0 *
-Ve
-1e-07
-0 1 0
-0 0
-
-0101101
-*
-Ed
- 1e-07 1 1 0
-1  3 0 0 1
-0
-
-0101000
-+7 0 -5 0 *
-Ed
- 1e-07 1 1 0
-1  4 0 0 1
-0
-
-0101000
-+5 0 -10 0 *
-Wi
-
-0101100
-+8 0 +6 0 +4 0 +3 0 *
-Fa
-0  1e-07 1 0
-
-1101000
-+2 0 *
-
-+1 0 
-)";
 
 }  // namespace
 
@@ -344,6 +259,28 @@ TEST(ModelEmbedded, FaceInsideBox) {
   EXPECT_EQ(m.regionOf(radial[1].use), std::optional<int>(0));
 }
 
+// A loose face inside a solid becomes an embedded face of it, through the general fuse (the
+// default) or, without it, through the classification of the face's point in the solid.
+TEST(ModelEmbedded, LooseFaceInsideSolidFromFile) {
+  const std::string path = tempPath("box_and_loose_square.brep");
+  writeFile(path, kBoxAndLooseSquareBrep);
+  for (bool conformal : {true, false}) {
+    LoadOptions options;
+    options.makeConformal = conformal;
+    const Model m = Model::load(path, options);
+    ASSERT_EQ(m.count(3), 1) << "conformal " << conformal;
+    ASSERT_EQ(m.count(2), 7);
+    int embedded = -1;
+    for (int f = 0; f < 7; ++f)
+      if (m.faceType(f) == FaceType::Embedded) embedded = f;
+    ASSERT_GE(embedded, 0) << "conformal " << conformal;
+    EXPECT_EQ(m.freeEdges(embedded).size(), 4u);
+    EXPECT_EQ(m.upward({2, embedded}), std::vector<int>{0});
+    EXPECT_EQ(m.usesOfRegion(0).size(), 8u);
+    EXPECT_NEAR(m.measure({3, 0}), 1, 1e-9);
+  }
+}
+
 // ---- cylinder -----------------------------------------------------------------------------
 
 TEST(ModelCylinder, PeriodicCurvatureClosestPoint) {
@@ -427,6 +364,25 @@ TEST(ModelFiles, NamesRoundTripThroughStep) {
   const Model fromBrep = Model::load(brep);
   EXPECT_EQ(fromBrep.count(2), 11);
   EXPECT_EQ(fromBrep.count(3), 2);
+}
+
+TEST(ModelFiles, SampleBracketAndCentroids) {
+  const Model m = Model::load(std::string(GALM_SAMPLES_DIR) + "/bracket.step");
+  ASSERT_GE(m.count(3), 1);
+  for (int r = 0; r < m.count(3); ++r) {
+    EXPECT_GT(m.measure({3, r}), 0);
+    const Box b = m.boundingBox({3, r});
+    const Vec3 c = m.centroid({3, r});
+    EXPECT_TRUE((c.array() >= b.lo.array() - 1e-9).all() && (c.array() <= b.hi.array() + 1e-9).all());
+  }
+  for (int f = 0; f < m.count(2); ++f) {
+    EXPECT_NE(m.faceType(f), FaceType::Free);
+    EXPECT_GT(m.measure({2, f}), 0);
+  }
+  const Model box = makeBox({0, 0, 0}, {2, 2, 2});
+  EXPECT_NEAR((box.centroid({3, 0}) - Vec3(1, 1, 1)).norm(), 0, 1e-9);
+  for (int f = 0; f < 6; ++f)
+    EXPECT_NEAR((box.centroid({2, f}) - faceCentre(box, f)).norm(), 0, 1e-9);
 }
 
 TEST(ModelFiles, NumberingIsStable) {

@@ -173,9 +173,13 @@ std::string toJson(const QualityReport& r) {
   nlohmann::ordered_json regions = nlohmann::ordered_json::array();
   for (const auto& [tag, tets] : r.regionTets) {
     const auto vol = r.regionVolume.find(tag);
-    regions.push_back({{"region", tag},
-                       {"tets", tets},
-                       {"volume", number(vol == r.regionVolume.end() ? 0.0 : vol->second)}});
+    const double v = vol == r.regionVolume.end() ? 0.0 : vol->second;
+    nlohmann::ordered_json entry = {{"region", tag}, {"tets", tets}, {"volume", number(v)}};
+    if (auto cad = r.regionCadVolume.find(tag); cad != r.regionCadVolume.end()) {
+      entry["cad_volume"] = number(cad->second);
+      entry["volume_deviation"] = number(cad->second != 0 ? (v - cad->second) / cad->second : 0.0);
+    }
+    regions.push_back(entry);
   }
   j["regions"] = regions;
   nlohmann::ordered_json faces = nlohmann::ordered_json::array();
@@ -209,8 +213,12 @@ std::string toText(const QualityReport& r) {
   out << "regions\n";
   for (const auto& [tag, tets] : r.regionTets) {
     const auto vol = r.regionVolume.find(tag);
-    std::snprintf(line, sizeof line, "  R%-31d %d tets, volume %s\n", tag, tets,
-                  fmt(vol == r.regionVolume.end() ? 0.0 : vol->second).c_str());
+    const double v = vol == r.regionVolume.end() ? 0.0 : vol->second;
+    std::string cadText;
+    if (auto cad = r.regionCadVolume.find(tag); cad != r.regionCadVolume.end() && cad->second != 0)
+      cadText = " (CAD " + fmt(cad->second) + ", " + fmt(100.0 * (v - cad->second) / cad->second) + "%)";
+    std::snprintf(line, sizeof line, "  R%-31d %d tets, volume %s%s\n", tag, tets,
+                  fmt(v).c_str(), cadText.c_str());
     out << line;
   }
   out << "faces\n";

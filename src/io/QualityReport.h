@@ -32,6 +32,9 @@ struct QualityReport {
   double minQuality = 0;              ///< smallest mean-ratio quality
   std::map<int, double> regionVolume;  ///< summed tet volume per model region tag
   std::map<int, int> regionTets;       ///< tets per model region tag
+  /// CAD volume per model region tag, where the caller knows the model (galm mesh fills
+  /// it); reported beside the mesh volume with the relative deviation.
+  std::map<int, double> regionCadVolume;
   std::map<int, int> faceTriangles;    ///< boundary triangles per model face tag
   int unclassifiedBoundaryTriangles = 0;  ///< triangles with < 2 tets not on a model face
 };

@@ -88,7 +88,7 @@ mesh::Mesh meshSurface(const model::Model& model, const SurfaceOptions& opt, con
   if (!(global > 0)) throwInput(model.sourceName() + ": the model is empty");
   double hmax = global;
   for (auto& [f, h] : opt.faceSizes) hmax = std::max(hmax, h);
-  double hmin = opt.minSize > 0 ? opt.minSize : global / 1000.0;
+  double hmin = opt.minSize > 0 ? opt.minSize : global / 20.0;
   for (auto& [f, h] : opt.faceSizes) hmin = std::min(hmin, h / 10.0);
 
   gmsh::option::setNumber("Mesh.MeshSizeMax", hmax);

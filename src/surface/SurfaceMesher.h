@@ -17,8 +17,10 @@ namespace galm::surface {
 /// Options of the surface mesher. Sizes are in model units.
 struct SurfaceOptions {
   double size = 0.0;             ///< global target edge length; 0: bounding-box diagonal / 40
-  double minSize = 0.0;          ///< smallest edge length Gmsh may use; 0: size / 1000
-  int elementsPerCircle = 24;    ///< curvature sizing: edges per 2*pi of curvature; 0: off
+  double minSize = 0.0;          ///< smallest edge length curvature sizing may ask for; 0: size / 20
+  /// Curvature sizing: edges per 2*pi of curvature (0: off). 32 keeps the volume lost by
+  /// chords on a circular section under 0.7% (1 - sin(t)/t with t = 2*pi/32).
+  int elementsPerCircle = 32;
   std::map<int, double> faceSizes;  ///< per model face tag: target edge length there
   int algorithm = 6;             ///< Gmsh 2D algorithm (6: Frontal-Delaunay, 5: Delaunay, 1: MeshAdapt)
 };
