@@ -13,13 +13,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Run {
+struct CliRun {
   int code = -1;
   std::string output;
 };
 
-Run run(const std::string& args) {
-  Run r;
+CliRun run(const std::string& args) {
+  CliRun r;
   std::string cmd = std::string(GALM_EXECUTABLE) + " " + args + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   std::array<char, 4096> buf;
@@ -41,7 +41,7 @@ std::string sample() { return std::string(GALM_SAMPLES_DIR) + "/bracket.step"; }
 void expectInputError(const std::string& input, const std::string& cause) {
   std::string out = tmp("out.msh");
   fs::remove(out);
-  Run r = run("mesh '" + input + "' -o '" + out + "' -q");
+  CliRun r = run("mesh '" + input + "' -o '" + out + "' -q");
   EXPECT_EQ(r.code, 3) << r.output;
   EXPECT_NE(r.output.find(input), std::string::npos) << r.output;
   EXPECT_NE(r.output.find(cause), std::string::npos) << r.output;
@@ -92,23 +92,23 @@ TEST(Cli, UsageErrorsExitWith2) {
 TEST(Cli, MeshThenCheckTheSample) {
   std::string out = tmp("bracket.msh"), report = tmp("bracket.json");
   fs::remove(out);
-  Run r = run("mesh " + sample() + " -o " + out + " --report " + report);
+  CliRun r = run("mesh " + sample() + " -o " + out + " --report " + report);
   ASSERT_EQ(r.code, 0) << r.output;
   // One progress line per stage, each with its time.
   for (const char* stage : {"model:", "surface:", "volume:", "check:", "write:"})
     EXPECT_NE(r.output.find(stage), std::string::npos) << stage << "\n" << r.output;
   EXPECT_TRUE(fs::exists(out));
   EXPECT_TRUE(fs::exists(report));
-  Run c = run("check " + out + " --json");
+  CliRun c = run("check " + out + " --json");
   EXPECT_EQ(c.code, 0) << c.output;
   EXPECT_TRUE(std::regex_search(c.output, std::regex("\"inverted\":\\s*0[,\\s}]"))) << c.output;
-  Run t = run("check " + out);
+  CliRun t = run("check " + out);
   EXPECT_EQ(t.code, 0) << t.output;
   EXPECT_NE(t.output.find("verify: valid"), std::string::npos) << t.output;
 }
 
 TEST(Cli, CheckOnAMissingMeshIsAnInputError) {
-  Run r = run("check " + tmp("nothing.msh"));
+  CliRun r = run("check " + tmp("nothing.msh"));
   EXPECT_EQ(r.code, 3) << r.output;
   EXPECT_NE(r.output.find("nothing.msh"), std::string::npos) << r.output;
 }

@@ -248,8 +248,11 @@ TEST(ModelEmbedded, FaceInsideBox) {
   const std::vector<int> free = m.freeEdges(embedded);
   EXPECT_EQ(free.size(), 4u);
   EXPECT_EQ(free, m.boundary({2, embedded}));
-  for (int f = 0; f < m.count(2); ++f)
-    if (f != embedded) EXPECT_TRUE(m.freeEdges(f).empty());
+  for (int f = 0; f < m.count(2); ++f) {
+    if (f != embedded) {
+      EXPECT_TRUE(m.freeEdges(f).empty());
+    }
+  }
   EXPECT_NEAR(m.measure({3, 0}), 1, 1e-9);
   EXPECT_EQ(m.usesOfRegion(0).size(), 8u);
   // around a free edge: one face, its two uses, one wedge (all around) bounded by both

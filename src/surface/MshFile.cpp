@@ -123,6 +123,12 @@ MshContents readMsh(const std::string& path) {
     throwInput(std::string(e.what()));
   } catch (const std::exception& e) {
     throwInput(path + ": cannot read mesh: " + e.what());
+  } catch (...) {
+    // Gmsh's MSH parser throws non-standard objects on some corrupt files.
+    std::string last;
+    gmsh::logger::getLastError(last);
+    throwInput(path + ": cannot read mesh (corrupt or not an MSH file)" +
+               (last.empty() ? std::string() : ": " + last));
   }
 
   MshContents out;

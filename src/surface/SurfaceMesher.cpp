@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "common/Error.h"
+#include "surface/CurvatureSizing.h"
 #include "surface/GmshSession.h"
 
 namespace galm::surface {
@@ -22,22 +23,23 @@ std::string fmt(double v) {
 // Per-Gmsh-entity target sizes (dims 0..2) for the size callback: a face's size, and on its
 // edges and vertices the smallest size of the faces around them.
 std::array<std::vector<double>, 3> sizesByGmshTag(const model::Model& model, const TagMap& map,
-                                                  const SurfaceOptions& opt, double global) {
+                                                  const SurfaceOptions& opt, double global,
+                                                  double minSize) {
   std::array<std::vector<double>, 3> sizes;
-  std::vector<double> faceSize(model.count(2), global);
+  CurvatureSizes curved = computeCurvatureSizes(model, opt.elementsPerCircle, minSize, global);
+  std::vector<double> faceSize = curved.faces;
   for (auto& [face, h] : opt.faceSizes) {
     if (face < 0 || face >= model.count(2))
       throwInput(model.sourceName() + ": size given for face " + std::to_string(face) +
                  ", but the model has faces 0.." + std::to_string(model.count(2) - 1));
     if (!(h > 0)) throwInput(model.sourceName() + ": size for face " + std::to_string(face) +
                              " must be positive, got " + fmt(h));
-    faceSize[face] = h;
+    // The user's size, but never coarser than the curvature asks for.
+    faceSize[face] = curved.faces[face] < global ? std::min(h, curved.faces[face]) : h;
   }
-  std::vector<double> edgeSize(model.count(1), std::numeric_limits<double>::max());
-  for (int e = 0; e < model.count(1); ++e) {
+  std::vector<double> edgeSize = curved.edges;
+  for (int e = 0; e < model.count(1); ++e)
     for (int f : model.upward(EntityId{1, e})) edgeSize[e] = std::min(edgeSize[e], faceSize[f]);
-    if (edgeSize[e] == std::numeric_limits<double>::max()) edgeSize[e] = global;
-  }
   std::vector<double> vertexSize(model.count(0), std::numeric_limits<double>::max());
   for (int v = 0; v < model.count(0); ++v) {
     for (int e : model.upward(EntityId{0, v})) vertexSize[v] = std::min(vertexSize[v], edgeSize[e]);
@@ -93,14 +95,17 @@ mesh::Mesh meshSurface(const model::Model& model, const SurfaceOptions& opt, con
 
   gmsh::option::setNumber("Mesh.MeshSizeMax", hmax);
   gmsh::option::setNumber("Mesh.MeshSizeMin", hmin);
-  gmsh::option::setNumber("Mesh.MeshSizeFromCurvature", opt.elementsPerCircle);
-  gmsh::option::setNumber("Mesh.MeshSizeExtendFromBoundary", 1);
+  // Curvature sizing is galm's own (CurvatureSizing.h), passed through the size callback.
+  gmsh::option::setNumber("Mesh.MeshSizeFromCurvature", 0);
+  // Interior sizes come from the callback alone: extending boundary sizes inwards would
+  // spread the small size of one tightly curved edge over the whole of a large face.
+  gmsh::option::setNumber("Mesh.MeshSizeExtendFromBoundary", 0);
   gmsh::option::setNumber("Mesh.MeshSizeFromPoints", 0);
   gmsh::option::setNumber("Mesh.Algorithm", opt.algorithm);
   gmsh::option::setNumber("Mesh.ElementOrder", 1);
   gmsh::option::setNumber("Mesh.RecombineAll", 0);
 
-  auto sizes = sizesByGmshTag(model, map, opt, global);
+  auto sizes = sizesByGmshTag(model, map, opt, global, hmin);
   gmsh::model::mesh::setSizeCallback([&sizes](int dim, int tag, double, double, double) {
     if (dim >= 0 && dim < 3 && tag >= 0 && size_t(tag) < sizes[dim].size()) return sizes[dim][tag];
     return sizes[2].empty() ? 1e22 : sizes[2][0];
@@ -110,6 +115,9 @@ mesh::Mesh meshSurface(const model::Model& model, const SurfaceOptions& opt, con
     gmsh::model::mesh::generate(2);
   } catch (const std::exception& e) {
     throwMeshing(model.sourceName() + ": Gmsh surface meshing failed: " + e.what());
+  } catch (...) {
+    session.throwIfGmshFailed(model.sourceName() + ": surface meshing");
+    throwMeshing(model.sourceName() + ": Gmsh surface meshing failed");
   }
   gmsh::model::mesh::setSizeCallback(nullptr);
   // Gmsh logs the faces it could not mesh as errors but carries on; treat any as failure.

@@ -56,6 +56,8 @@ TagMap importModel(const model::Model& model) {
     gmsh::model::occ::synchronize();
   } catch (const std::exception& e) {
     throwMeshing(model.sourceName() + ": Gmsh could not import the model: " + e.what());
+  } catch (...) {
+    throwMeshing(model.sourceName() + ": Gmsh could not import the model");
   }
   const double diag = std::max(model.boundingBox().diagonal(), 1e-300);
   TagMap map;
