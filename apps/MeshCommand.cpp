@@ -24,6 +24,8 @@ struct MeshArgs {
   int elementsPerCircle = 32;
   double minSize = 0.0;
   double quality = 1.5;
+  double minDihedral = 10.0;
+  double maxVolume = 0.0;
   bool quiet = false;
 };
 
@@ -73,6 +75,8 @@ int runMesh(const MeshArgs& a) {
   options.surface.elementsPerCircle = a.elementsPerCircle;
   options.surface.minSize = a.minSize;
   options.volume.maxRadiusEdgeRatio = a.quality;
+  options.volume.minDihedralDeg = a.minDihedral;
+  options.volume.maxVolume = a.maxVolume;
   driver::PipelineResult result = driver::runPipeline(model, options, log);
 
   StageTimer writeTimer(log, "write");
@@ -118,6 +122,12 @@ Command addMeshCommand(CLI::App& app) {
                   "TetGen radius-edge bound for interior tets (0: no quality refinement)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  sub->add_option("--min-dihedral", args->minDihedral,
+                  "TetGen dihedral-angle bound (degrees) for interior tets, with --quality")
+      ->check(CLI::Range(0.0, 30.0))
+      ->capture_default_str();
+  sub->add_option("--max-volume", args->maxVolume, "Largest interior tet volume (default: none)")
+      ->check(CLI::PositiveNumber);
   sub->add_flag("-q,--quiet", args->quiet, "No progress lines");
   return [args] { return runMesh(*args); };
 }

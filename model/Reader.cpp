@@ -6,12 +6,16 @@
 #include <cctype>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 
 #include <BRepTools.hxx>
 #include <BRep_Builder.hxx>
 #include <IFSelect_ReturnStatus.hxx>
 #include <IGESCAFControl_Reader.hxx>
 #include <IGESControl_Reader.hxx>
+#include <Message.hxx>
+#include <Message_Messenger.hxx>
+#include <Message_Printer.hxx>
 #include <Interface_Static.hxx>
 #include <STEPCAFControl_Reader.hxx>
 #include <STEPControl_Reader.hxx>
@@ -244,7 +248,20 @@ ReadResult readBrep(const std::string& path) {
 
 }  // namespace
 
+// OCCT's readers report progress ("Total number of loaded entities", "*** ... ***") on
+// stdout through the default messenger; galm prints its own progress and turns any OCCT
+// failure into an Error, so only OCCT's failures and worse are let through.
+void quietenOcctMessages() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    for (Message_SequenceOfPrinters::Iterator it(Message::DefaultMessenger()->Printers()); it.More();
+         it.Next())
+      it.Value()->SetTraceLevel(Message_Fail);
+  });
+}
+
 ReadResult readShapeFile(const std::string& path) {
+  quietenOcctMessages();
   const Format format = formatOf(path);
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throwInput(path + ": file not found");

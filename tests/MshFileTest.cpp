@@ -63,3 +63,18 @@ TEST(MshFile, WritingIntoAMissingFolderLeavesNothing) {
   EXPECT_THROW(surface::writeMsh(r.mesh, {}, "/nonexistent-dir/out.msh"), Error);
   EXPECT_FALSE(std::filesystem::exists("/nonexistent-dir/out.msh"));
 }
+
+TEST(MshFile, GmshWorksAgainAfterAFailedRead) {
+  // A failed gmsh::open leaves Gmsh "busy"; the session must restart it so that later
+  // meshing in the same process still works.
+  std::string bad = std::string(GALM_BINARY_DIR) + "/garbage2.msh";
+  {
+    std::ofstream(bad) << "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n1 2 garbage";
+  }
+  EXPECT_THROW(surface::readMsh(bad), Error);
+  model::Model box = model::makeBox(Vec3(0, 0, 0), Vec3(1, 1, 1));
+  driver::PipelineOptions opt;
+  opt.surface.size = 0.5;
+  auto r = driver::runPipeline(box, opt);
+  EXPECT_GT(r.mesh.count(mesh::Topo::Tet), 0);
+}

@@ -4,8 +4,10 @@
 #include <map>
 
 #include "common/Error.h"
+#include "driver/ModelGeometry.h"
 #include "driver/Pipeline.h"
 #include "io/QualityReport.h"
+#include "mesh/Modify.h"
 #include "mesh/Verify.h"
 #include "model/Construct.h"
 
@@ -122,4 +124,61 @@ TEST(Pipeline, DeterministicForTheSameInput) {
   ASSERT_EQ(a.mesh.count(Topo::Vertex), b.mesh.count(Topo::Vertex));
   auto va = a.mesh.entities(0), vb = b.mesh.entities(0);
   for (size_t i = 0; i < va.size(); ++i) EXPECT_EQ(a.mesh.point(va[i]), b.mesh.point(vb[i]));
+}
+
+TEST(Pipeline, PerFaceSizeIsHonoured) {
+  model::Model box = model::makeBox(Vec3(0, 0, 0), Vec3(1, 1, 1));
+  driver::PipelineOptions opt;
+  opt.surface.size = 0.25;
+  opt.surface.faceSizes[0] = 0.05;
+  auto r = driver::runPipeline(box, opt);
+  // Mean length of the mesh edges inside each model face.
+  std::map<int, std::pair<double, int>> lengths;
+  for (mesh::Entity e : r.mesh.entities(1)) {
+    EntityId on = r.mesh.classification(e);
+    if (on.dim != 2) continue;
+    auto v = r.mesh.vertices(e);
+    auto& [sum, n] = lengths[on.tag];
+    sum += (r.mesh.point(v[0]) - r.mesh.point(v[1])).norm();
+    ++n;
+  }
+  double fine = lengths[0].first / lengths[0].second;
+  EXPECT_NEAR(fine, 0.05, 0.3 * 0.05);
+  // The face opposite face 0 is far from it and keeps the global size.
+  int opposite = -1;
+  Vec3 c0 = box.centroid(EntityId{2, 0});
+  for (int f = 1; f < 6; ++f)
+    if ((box.centroid(EntityId{2, f}) - c0).norm() > 0.99) opposite = f;
+  ASSERT_GE(opposite, 0);
+  double coarse = lengths[opposite].first / lengths[opposite].second;
+  EXPECT_NEAR(coarse, 0.25, 0.3 * 0.25);
+}
+
+TEST(Pipeline, RepositionAlongTheCadFaceAcrossThePeriodicSeam) {
+  model::Model cyl = model::makeCylinder(1.0, 2.0);
+  driver::PipelineOptions opt;
+  opt.surface.size = 0.25;
+  opt.fillVolume = false;
+  auto r = driver::runPipeline(cyl, opt);
+  driver::ModelGeometry geometry(cyl);
+  // A vertex inside the lateral (periodic) face, moved by a small step in u: it must stay on
+  // the cylinder and the surface stays valid.
+  int lateral = -1;
+  for (int f = 0; f < cyl.count(2); ++f)
+    if (cyl.paramRange(EntityId{2, f}).periodic[0]) lateral = f;  // planes are not periodic
+  ASSERT_GE(lateral, 0);
+  int moved = 0;
+  for (mesh::Entity v : r.mesh.entities(0)) {
+    if (r.mesh.classification(v) != EntityId{2, lateral}) continue;
+    Vec2 uv = r.mesh.param(v) + Vec2(0.02, 0.0);
+    Vec3 target = cyl.facePoint(lateral, uv);
+    if (mesh::repositionVertex(r.mesh, v, target, uv, &geometry)) {
+      const Vec3& p = r.mesh.point(v);
+      EXPECT_NEAR(std::hypot(p.x(), p.y()), 1.0, 1e-9);
+      ++moved;
+    }
+    if (moved == 20) break;
+  }
+  EXPECT_EQ(moved, 20);
+  EXPECT_TRUE(mesh::verify(r.mesh).ok()) << mesh::verify(r.mesh).summary();
 }

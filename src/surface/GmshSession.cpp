@@ -2,6 +2,7 @@
 
 #include <gmsh.h>
 
+#include <exception>
 #include <mutex>
 #include <vector>
 
@@ -19,8 +20,8 @@ void initialiseOnce() {
   static std::once_flag once;
   std::call_once(once, [] {
     gmsh::initialize(0, nullptr, /*readConfigFiles=*/false);
-    // Gmsh is finalized at process exit: finalizing and re-initialising in one process is
-    // not supported reliably by Gmsh 4.8.
+    // Gmsh is finalized once, at process exit; sessions only clear the model, except after
+    // a failure (see the destructor).
     std::atexit([] { gmsh::finalize(); });
   });
 }
@@ -28,6 +29,7 @@ void initialiseOnce() {
 
 struct GmshSession::Lock {
   std::unique_lock<std::mutex> guard{gmshMutex()};
+  int exceptionsAtStart = std::uncaught_exceptions();
   size_t seen = 0;  // log lines already inspected by throwIfGmshFailed
 };
 
@@ -51,6 +53,14 @@ GmshSession::GmshSession() : lock_(std::make_unique<Lock>()) {
 GmshSession::~GmshSession() {
   try {
     gmsh::logger::stop();
+    if (std::uncaught_exceptions() > lock_->exceptionsAtStart) {
+      // An exception is leaving the session: Gmsh may have been interrupted inside a
+      // reader or mesher that holds its internal busy flag ("I'm busy! Ask me that
+      // later"), which gmsh::clear() does not release. Only a full restart does.
+      gmsh::finalize();
+      gmsh::initialize(0, nullptr, /*readConfigFiles=*/false);
+      gmsh::option::setNumber("General.Terminal", 0);
+    }
     gmsh::clear();
   } catch (...) {
     // A destructor must not throw; Gmsh's state is reset by the next session anyway.

@@ -33,6 +33,13 @@ Signature gmshSignature(int dim, int tag) {
   gmsh::model::occ::getCenterOfMass(dim, tag, x, y, z);
   s.centre = Vec3(x, y, z);
   gmsh::model::occ::getMass(dim, tag, s.measure);
+  if (!(s.measure > 0.0) || !s.centre.allFinite()) {
+    // A degenerated edge (a pole) has no centre of mass (Gmsh gives the origin); its
+    // bounding box is its point.
+    double x0, y0, z0, x1, y1, z1;
+    gmsh::model::occ::getBoundingBox(dim, tag, x0, y0, z0, x1, y1, z1);
+    s.centre = 0.5 * Vec3(x0 + x1, y0 + y1, z0 + z1);
+  }
   return s;
 }
 
