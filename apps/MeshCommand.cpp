@@ -26,6 +26,7 @@ struct MeshArgs {
   double quality = 1.5;
   double minDihedral = 10.0;
   double maxVolume = 0.0;
+  double volumeTolerance = 0.01;
   bool quiet = false;
 };
 
@@ -77,6 +78,7 @@ int runMesh(const MeshArgs& a) {
   options.volume.maxRadiusEdgeRatio = a.quality;
   options.volume.minDihedralDeg = a.minDihedral;
   options.volume.maxVolume = a.maxVolume;
+  options.volumeTolerance = a.volumeTolerance;
   driver::PipelineResult result = driver::runPipeline(model, options, log);
 
   StageTimer writeTimer(log, "write");
@@ -128,6 +130,11 @@ Command addMeshCommand(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--max-volume", args->maxVolume, "Largest interior tet volume (default: none)")
       ->check(CLI::PositiveNumber);
+  sub->add_option("--volume-tolerance", args->volumeTolerance,
+                  "Remesh the faces of regions whose tet volume misses the CAD volume by more "
+                  "than this fraction (0: off)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
   sub->add_flag("-q,--quiet", args->quiet, "No progress lines");
   return [args] { return runMesh(*args); };
 }

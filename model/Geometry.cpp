@@ -107,9 +107,15 @@ bool Model::faceContains(int face, const Vec2& uv) const {
   impl_->check({2, face}, 2);
   const Vec2 w = impl_->wrapUV(face, uv);
   try {
-    BRepClass_FaceClassifier classifier(TopoDS::Face(impl_->maps[2].FindKey(face + 1)),
-                                        occ::toPnt2d(w), impl_->faces[face].tolerance);
-    const TopAbs_State state = classifier.State();
+    // BRepTopAdaptor_FClass2d (what OCCT's Boolean operations use) classifies against a
+    // polygonal image of the wires in (u, v): BRepClass_FaceClassifier's ray casting misreads
+    // whole lines of interior points on some BSpline faces (wing_fuselage.step).
+    const FaceGeom& g = impl_->faces[face];
+    std::call_once(*g.classifierOnce, [&] {
+      g.classifier = std::make_shared<BRepTopAdaptor_FClass2d>(
+          TopoDS::Face(impl_->maps[2].FindKey(face + 1)), g.tolerance);
+    });
+    const TopAbs_State state = g.classifier->Perform(occ::toPnt2d(w));
     return state == TopAbs_IN || state == TopAbs_ON;
   } catch (const Standard_Failure& failure) {
     rethrowOcc(failure, impl_->source, "classifying a point on face " + std::to_string(face));

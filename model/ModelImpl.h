@@ -12,8 +12,12 @@
 #include <Geom_Curve.hxx>
 #include <Geom_Surface.hxx>
 #include <Standard_Failure.hxx>
+#include <BRepTopAdaptor_FClass2d.hxx>
 #include <TopTools_IndexedMapOfShape.hxx>
 #include <TopoDS_Shape.hxx>
+
+#include <memory>
+#include <mutex>
 
 #include "common/Check.h"
 #include "common/Error.h"
@@ -58,6 +62,9 @@ ConformResult conformShape(const TopoDS_Shape& shape, NameList names,
 /// cache is not, so queries evaluate the located surface directly.
 struct FaceGeom {
   Handle(Geom_Surface) surface;  ///< located surface
+  /// Point-in-face classifier in (u, v), built once on first use (see faceContains()).
+  mutable std::shared_ptr<BRepTopAdaptor_FClass2d> classifier;
+  std::shared_ptr<std::once_flag> classifierOnce = std::make_shared<std::once_flag>();
   double sign = 1.0;             ///< -1 if the stored face is TopAbs_REVERSED
   double umin = 0, umax = 0, vmin = 0, vmax = 0;  ///< UV bounds of the trimmed face
   double tolerance = 1e-7;       ///< BRep_Tool::Tolerance of the face

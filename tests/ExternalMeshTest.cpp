@@ -58,6 +58,33 @@ TEST_P(ExternalMesh, ValidConformingMeshWithTheCadVolume) {
     ASSERT_TRUE(q.regionVolume.count(reg)) << "region " << reg << " has no tets";
     EXPECT_NEAR(q.regionVolume.at(reg), cad, 0.01 * cad) << c.file << " region " << reg;
   }
+  // Gmsh's entities map to the right model entities: surface vertices lie on the model
+  // edge or face they are classified on (sampled), and each face's triangles follow its +1
+  // normal.
+  const double tol = 1e-6 * model.boundingBox().diagonal();
+  int sampled = 0;
+  for (mesh::Entity v : r.mesh.entities(0)) {
+    EntityId on = r.mesh.classification(v);
+    if (on.dim == 0 || on.dim == 3 || (v.index % 7) != 0) continue;
+    const Vec3& p = r.mesh.point(v);
+    double d = on.dim == 1 ? model.closestPointOnEdge(on.tag, p).distance
+                           : model.closestPointOnFace(on.tag, p).distance;
+    EXPECT_LT(d, tol + model.tolerance(on)) << c.file << " vertex " << v.index << " on " << toString(on);
+    ++sampled;
+  }
+  EXPECT_GT(sampled, 0);
+  std::vector<double> vote(model.count(2), 0.0);
+  for (mesh::Entity t : r.mesh.entities(2)) {
+    EntityId on = r.mesh.classification(t);
+    if (on.dim != 2) continue;
+    auto vs = r.mesh.vertices(t);
+    const Vec3 &a = r.mesh.point(vs[0]), &b = r.mesh.point(vs[1]), &cc = r.mesh.point(vs[2]);
+    Vec3 n = (b - a).cross(cc - a);
+    if (n.squaredNorm() == 0) continue;
+    Vec2 uv = model.closestPointOnFace(on.tag, (a + b + cc) / 3).param;
+    vote[on.tag] += n.normalized().dot(model.normal(FaceUse{on.tag, +1}, uv));
+  }
+  for (int f = 0; f < model.count(2); ++f) EXPECT_GT(vote[f], 0.0) << c.file << " face " << f;
   std::printf("%s: %d tets, surface %.2f s, volume %.2f s\n", c.file,
               r.mesh.count(mesh::Topo::Tet), r.times.surface, r.times.volume);
 }

@@ -182,3 +182,21 @@ TEST(Pipeline, RepositionAlongTheCadFaceAcrossThePeriodicSeam) {
   EXPECT_EQ(moved, 20);
   EXPECT_TRUE(mesh::verify(r.mesh).ok()) << mesh::verify(r.mesh).summary();
 }
+
+TEST(Pipeline, RefinesRegionsUntilTheirVolumeMatchesTheCad) {
+  model::Model cyl = model::makeCylinder(1.0, 1.0);
+  driver::PipelineOptions opt;
+  opt.surface.size = 0.8;
+  opt.surface.elementsPerCircle = 0;  // chords alone: a coarse polygon loses volume
+  opt.volumeTolerance = 0;
+  auto coarse = driver::runPipeline(cyl, opt);
+  double before = driver::volumeDeviations(coarse.mesh, cyl)[0];
+  EXPECT_LT(before, -0.02);
+  EXPECT_EQ(coarse.refinements, 0);
+  opt.volumeTolerance = 0.005;
+  auto fine = driver::runPipeline(cyl, opt);
+  double after = driver::volumeDeviations(fine.mesh, cyl)[0];
+  EXPECT_GT(fine.refinements, 0);
+  EXPECT_LE(std::abs(after), 0.005);
+  EXPECT_TRUE(driver::checkAgainstModel(fine.mesh, cyl).empty());
+}

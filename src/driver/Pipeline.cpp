@@ -1,8 +1,12 @@
 #include "driver/Pipeline.h"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <set>
 
 #include "common/Error.h"
+#include "common/Predicates.h"
 #include "mesh/Verify.h"
 
 namespace galm::driver {
@@ -16,6 +20,47 @@ volume::FaceRegions faceRegionsOf(const model::Model& model) {
     }
   return regions;
 }
+
+std::vector<double> volumeDeviations(const mesh::Mesh& m, const model::Model& model) {
+  std::vector<double> volume(model.count(3), 0.0);
+  for (mesh::Entity r : m.entities(3)) {
+    EntityId on = m.classification(r);
+    if (on.dim != 3 || on.tag >= model.count(3)) continue;
+    auto v = m.vertices(r);
+    volume[on.tag] += tetVolume(m.point(v[0]), m.point(v[1]), m.point(v[2]), m.point(v[3]));
+  }
+  std::vector<double> deviation(model.count(3), 0.0);
+  for (int r = 0; r < model.count(3); ++r) {
+    double cad = model.measure(EntityId{3, r});
+    deviation[r] = cad != 0.0 ? (volume[r] - cad) / cad : 0.0;
+  }
+  return deviation;
+}
+
+namespace {
+
+// Mean edge length of the triangles on each model face (0 where it has none).
+std::vector<double> meanEdgeLengthOnFaces(const mesh::Mesh& m, const model::Model& model) {
+  std::vector<double> sum(model.count(2), 0.0);
+  std::vector<int> n(model.count(2), 0);
+  for (mesh::Entity t : m.entities(2)) {
+    EntityId on = m.classification(t);
+    if (on.dim != 2) continue;
+    auto v = m.vertices(t);
+    for (int i = 0; i < 3; ++i) sum[on.tag] += (m.point(v[i]) - m.point(v[(i + 1) % 3])).norm();
+    n[on.tag] += 3;
+  }
+  for (int f = 0; f < model.count(2); ++f) sum[f] = n[f] ? sum[f] / n[f] : 0.0;
+  return sum;
+}
+
+std::string percent(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2f%%", 100.0 * x);
+  return buf;
+}
+
+}  // namespace
 
 std::vector<std::string> checkAgainstModel(const mesh::Mesh& m, const model::Model& model) {
   std::vector<std::string> problems;
@@ -57,12 +102,14 @@ std::vector<std::string> checkAgainstModel(const mesh::Mesh& m, const model::Mod
   return problems;
 }
 
-PipelineResult runPipeline(const model::Model& model, const PipelineOptions& options,
-                           const Logger& log) {
-  PipelineResult result;
+namespace {
+
+// One pass of surface mesh, volume fill and checks with the surface options in `result`.
+void runMeshingPass(const model::Model& model, const PipelineOptions& options,
+                    PipelineResult& result, const Logger& log) {
   {
     StageTimer timer(log, "surface");
-    result.mesh = surface::meshSurface(model, options.surface, log);
+    result.mesh = surface::meshSurface(model, result.surface, log);
     result.times.surface = timer.done(std::to_string(result.mesh.count(mesh::Topo::Vertex)) +
                                       " vertices, " +
                                       std::to_string(result.mesh.count(mesh::Topo::Triangle)) +
@@ -85,6 +132,45 @@ PipelineResult runPipeline(const model::Model& model, const PipelineOptions& opt
       throwMeshing(msg);
     }
     result.times.check = timer.done("valid");
+  }
+}
+
+}  // namespace
+
+PipelineResult runPipeline(const model::Model& model, const PipelineOptions& options,
+                           const Logger& log) {
+  PipelineResult result;
+  result.surface = options.surface;
+  for (;;) {
+    runMeshingPass(model, options, result, log);
+    if (!options.fillVolume || options.volumeTolerance <= 0) break;
+    // Volume accuracy: regions whose tets miss the CAD volume by more than the tolerance
+    // have their faces meshed again, finer (chords on curved faces cut volume off).
+    std::vector<double> dev = volumeDeviations(result.mesh, model);
+    std::vector<int> bad;
+    for (int r = 0; r < model.count(3); ++r)
+      if (std::abs(dev[r]) > options.volumeTolerance) bad.push_back(r);
+    if (bad.empty()) break;
+    if (result.refinements == options.maxRefinements) {
+      for (int r : bad)
+        log.warn(model.sourceName() + ": region " + std::to_string(r) + " volume is off by " +
+                 percent(dev[r]) + " from the CAD volume after " +
+                 std::to_string(result.refinements) + " refinements");
+      break;
+    }
+    std::vector<double> h = meanEdgeLengthOnFaces(result.mesh, model);
+    std::set<int> faces;
+    for (int r : bad)
+      for (const FaceUse& u : model.usesOfRegion(r)) faces.insert(u.face);
+    for (int f : faces)
+      if (h[f] > 0) result.surface.faceSizes[f] = 0.5 * h[f];
+    ++result.refinements;
+    log.info("refine: " + std::to_string(bad.size()) + " region(s) off the CAD volume by more than " +
+             percent(options.volumeTolerance) + " (worst " +
+             percent(*std::max_element(dev.begin(), dev.end(), [](double a, double b) {
+               return std::abs(a) < std::abs(b);
+             })) +
+             "): meshing their " + std::to_string(faces.size()) + " faces again at half size");
   }
   return result;
 }

@@ -20,6 +20,11 @@ struct PipelineOptions {
   surface::SurfaceOptions surface;  ///< surface mesh sizes
   volume::VolumeOptions volume;     ///< TetGen quality and size
   bool fillVolume = true;           ///< false: stop after the surface mesh
+  /// Largest relative difference allowed between a region's tet volume and its CAD volume;
+  /// where it is exceeded, the faces of that region are meshed again with half their edge
+  /// length (up to maxRefinements times), then a warning is given. 0: no such check.
+  double volumeTolerance = 0.01;
+  int maxRefinements = 4;           ///< passes of the volume-accuracy refinement
 };
 
 /// Per-stage wall times in seconds (for progress lines and benchmarks).
@@ -33,7 +38,12 @@ struct StageTimes {
 struct PipelineResult {
   mesh::Mesh mesh;   ///< the classified mesh
   StageTimes times;  ///< seconds per stage
+  int refinements = 0;  ///< volume-accuracy passes that were needed
+  surface::SurfaceOptions surface;  ///< the surface options of the final pass
 };
+
+/// Relative difference (tet volume - CAD volume) / CAD volume of every region.
+std::vector<double> volumeDeviations(const mesh::Mesh& mesh, const model::Model& model);
 
 /// The region bounded by each use of each model face, in the volume fill's format.
 volume::FaceRegions faceRegionsOf(const model::Model& model);

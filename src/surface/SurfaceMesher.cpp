@@ -90,11 +90,13 @@ mesh::Mesh meshSurface(const model::Model& model, const SurfaceOptions& opt, con
   if (!(global > 0)) throwInput(model.sourceName() + ": the model is empty");
   double hmax = global;
   for (auto& [f, h] : opt.faceSizes) hmax = std::max(hmax, h);
-  double hmin = opt.minSize > 0 ? opt.minSize : global / 20.0;
-  for (auto& [f, h] : opt.faceSizes) hmin = std::min(hmin, h / 10.0);
+  // hmin bounds curvature sizing; explicit face sizes may go below it.
+  const double hmin = opt.minSize > 0 ? opt.minSize : global / 20.0;
+  double gmshMin = hmin;
+  for (auto& [f, h] : opt.faceSizes) gmshMin = std::min(gmshMin, h);
 
   gmsh::option::setNumber("Mesh.MeshSizeMax", hmax);
-  gmsh::option::setNumber("Mesh.MeshSizeMin", hmin);
+  gmsh::option::setNumber("Mesh.MeshSizeMin", gmshMin);
   // Curvature sizing is galm's own (CurvatureSizing.h), passed through the size callback.
   gmsh::option::setNumber("Mesh.MeshSizeFromCurvature", 0);
   // Interior sizes come from the callback alone: extending boundary sizes inwards would
