@@ -8,7 +8,6 @@
 
 #include <BRepBndLib.hxx>
 #include <BRepClass3d_SolidClassifier.hxx>
-#include <BRepClass_FaceClassifier.hxx>
 #include <BRepGProp.hxx>
 #include <BRep_Tool.hxx>
 #include <Bnd_Box.hxx>
@@ -159,8 +158,7 @@ ClosestPoint Model::closestPointOnFace(int face, const Vec3& p,
     gp_Pnt2d uv = guess ? analysis.NextValueOfUV(occ::toPnt2d(*guess), P, precision)
                         : analysis.ValueOfUV(P, precision);
     const Vec2 w = m.wrapUV(face, toVec(uv));
-    BRepClass_FaceClassifier classifier(F, occ::toPnt2d(w), g.tolerance);
-    if (classifier.State() == TopAbs_IN || classifier.State() == TopAbs_ON) {
+    if (faceContains(face, w)) {
       const Vec3 q = toVec(g.surface->Value(w.x(), w.y()));
       return ClosestPoint{q, w, (q - p).norm()};
     }
