@@ -8,6 +8,7 @@
 
 #include "common/AtomicFile.h"
 #include "common/Error.h"
+#include "surface/GmshNodes.h"
 #include "surface/GmshSession.h"
 
 namespace galm::surface {
@@ -137,19 +138,7 @@ MshContents readMsh(const std::string& path) {
   for (int dim = 0; dim <= 3; ++dim) {
     gmsh::vectorpair ents;
     gmsh::model::getEntities(ents, dim);
-    for (auto& [d, tag] : ents) {
-      std::vector<size_t> nodes;
-      std::vector<double> xyz, par;
-      gmsh::model::mesh::getNodes(nodes, xyz, par, d, tag, false, true);
-      for (size_t i = 0; i < nodes.size(); ++i) {
-        Vec2 uv = Vec2::Zero();
-        if (d == 1 && par.size() == nodes.size()) uv = Vec2(par[i], 0);
-        if (d == 2 && par.size() == 2 * nodes.size()) uv = Vec2(par[2 * i], par[2 * i + 1]);
-        if (nodes[i] >= vertexOfNode.size()) vertexOfNode.resize(nodes[i] + 1);
-        vertexOfNode[nodes[i]] = m.createVertex(Vec3(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]),
-                                                EntityId{d, tag - 1}, uv);
-      }
-    }
+    for (auto& [d, tag] : ents) copyEntityNodes(d, tag, EntityId{d, tag - 1}, m, vertexOfNode);
   }
   for (int dim = 1; dim <= 3; ++dim) {
     gmsh::vectorpair ents;

@@ -8,6 +8,7 @@
 
 #include "common/Error.h"
 #include "surface/CurvatureSizing.h"
+#include "surface/GmshNodes.h"
 #include "surface/GmshSession.h"
 
 namespace galm::surface {
@@ -136,22 +137,9 @@ mesh::Mesh meshSurface(const model::Model& model, const SurfaceOptions& opt, con
 
   // Nodes, entity by entity, so that each vertex is classified on the entity Gmsh put it
   // on, with its parameters there.
-  for (int dim = 0; dim <= 2; ++dim) {
-    for (int tag = 0; tag < model.count(dim); ++tag) {
-      int gtag = map.gmshOfModel[dim][tag];
-      std::vector<size_t> nodes;
-      std::vector<double> xyz, par;
-      gmsh::model::mesh::getNodes(nodes, xyz, par, dim, gtag, false, true);
-      for (size_t i = 0; i < nodes.size(); ++i) {
-        Vec2 uv = Vec2::Zero();
-        if (dim == 1 && par.size() == nodes.size()) uv = Vec2(par[i], 0.0);
-        if (dim == 2 && par.size() == 2 * nodes.size()) uv = Vec2(par[2 * i], par[2 * i + 1]);
-        if (nodes[i] >= vertexOfNode.size()) vertexOfNode.resize(nodes[i] + 1);
-        vertexOfNode[nodes[i]] =
-            m.createVertex(Vec3(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]), EntityId{dim, tag}, uv);
-      }
-    }
-  }
+  for (int dim = 0; dim <= 2; ++dim)
+    for (int tag = 0; tag < model.count(dim); ++tag)
+      copyEntityNodes(dim, map.gmshOfModel[dim][tag], EntityId{dim, tag}, m, vertexOfNode);
 
   // Edges on model edges.
   for (int tag = 0; tag < model.count(1); ++tag) {
