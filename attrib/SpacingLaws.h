@@ -1,0 +1,66 @@
+#pragma once
+/// \file SpacingLaws.h
+/// Node spacing along growth curves (thesis 5.8): the thickness of every boundary layer from
+/// the parameters a user gives for a face use, in any consistent combination, for the
+/// geometric (eqs. 5.1-5.3), exponential (eqs. 5.4-5.6, read in its dimensionally sound
+/// form; see docs/attributes.md) and adaptive (alpha * local mesh size) laws; and the
+/// first-layer height from a target y+ by a flat-plate skin-friction correlation.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace galm::attrib {
+
+/// How layer thicknesses grow away from the wall.
+enum class GrowthLaw {
+  Geometric,    ///< t_{i+1} = r t_i (eq. 5.1)
+  Exponential,  ///< see docs/attributes.md for the sound reading of eqs. 5.4-5.6
+  Adaptive,     ///< geometric, r chosen so that the last layer is alpha * local mesh size
+};
+
+/// Name of a law ("geometric", "exponential", "adaptive").
+const char* nameOf(GrowthLaw law);
+
+/// What a user gave for the layers of one face use, evaluated at one point. Any consistent
+/// subset: first + ratio + count, first + total + count, first + total + ratio (geometric),
+/// first + count (exponential), first + count (adaptive, with the local mesh size).
+struct LayerParams {
+  std::optional<double> first;  ///< first layer thickness t_0
+  std::optional<double> total;  ///< total thickness T
+  std::optional<double> ratio;  ///< growth ratio r
+  std::optional<double> count;  ///< number of layers n (rounded to the nearest integer)
+  GrowthLaw law = GrowthLaw::Geometric;  ///< growth law
+};
+
+/// The resolved layers of one growth curve.
+struct LayerStack {
+  double first = 0;                ///< t_0
+  double total = 0;                ///< T = sum of the thicknesses
+  double ratio = 1;                ///< r (for exponential: the ratio of the last two layers)
+  int count = 0;                   ///< n
+  std::vector<double> thickness;   ///< t_0 .. t_{n-1}
+  /// Heights of the layer tops above the wall: h_k = t_0 + ... + t_k (size n).
+  std::vector<double> heights() const;
+};
+
+/// Solves eq. 5.3, T = t0 (r^n - 1) / (r - 1), for r >= 1 by Newton's method (r = 1 when
+/// T = n t0). Throws std::invalid_argument if T < n t0 (no ratio >= 1 exists).
+double solveGeometricRatio(double first, double total, int count);
+
+/// Solves eq. 5.3 for n given t0, T and r > 1 (rounded to the nearest integer >= 1).
+int solveGeometricCount(double first, double total, double ratio);
+
+/// Resolves the parameters into layer thicknesses. `localMeshSize` is the average mesh size
+/// at the base vertex (adaptive law only); alpha is the adaptive law's fraction (0.5 in the
+/// thesis). Throws std::invalid_argument with a one-line reason for an inconsistent,
+/// insufficient or impossible combination (first > total, count < 1, ratio < 1, ...).
+LayerStack resolveLayers(const LayerParams& params, double localMeshSize = 0.0,
+                         double alpha = 0.5);
+
+/// First layer height for a target y+ on a flat plate: y = y+ L / (Re sqrt(Cf / 2)) with
+/// Cf = 0.026 Re^(-1/7) (White's turbulent flat-plate correlation), Re = U L / nu based on
+/// the reference length L.
+double firstLayerFromYPlus(double yPlus, double reynolds, double referenceLength);
+
+}  // namespace galm::attrib
