@@ -1,13 +1,17 @@
 // End-to-end invariants of surface + volume on models built in code.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <map>
+#include <set>
 
 #include "common/Error.h"
 #include "driver/ModelGeometry.h"
 #include "driver/Pipeline.h"
 #include "io/QualityReport.h"
 #include "mesh/Modify.h"
+#include "mesh/Quality.h"
 #include "mesh/Verify.h"
 #include "model/Construct.h"
 
@@ -199,4 +203,43 @@ TEST(Pipeline, RefinesRegionsUntilTheirVolumeMatchesTheCad) {
   EXPECT_GT(fine.refinements, 0);
   EXPECT_LE(std::abs(after), 0.005);
   EXPECT_TRUE(driver::checkAgainstModel(fine.mesh, cyl).empty());
+}
+
+TEST(Pipeline, SliverRemovalKeepsTheBoundaryAndRemovesSlivers) {
+  model::Model m = model::makeTwoBoxes();
+  auto run = [&](double threshold) {
+    driver::PipelineOptions opt;
+    opt.surface.size = 0.2;
+    opt.volume.maxRadiusEdgeRatio = 0;  // no TetGen quality refinement: slivers remain
+    opt.volume.slivers.maxDihedralToFixDeg = threshold;
+    return driver::runPipeline(m, opt);
+  };
+  auto countSlivers = [](const mesh::Mesh& mesh) {
+    int n = 0;
+    for (mesh::Entity t : mesh.entities(3)) {
+      auto v = mesh.vertices(t);
+      double a[6];
+      mesh::tetDihedralAngles(mesh.point(v[0]), mesh.point(v[1]), mesh.point(v[2]),
+                              mesh.point(v[3]), a);
+      n += *std::min_element(a, a + 6) < 10.0;
+    }
+    return n;
+  };
+  auto boundary = [](const mesh::Mesh& mesh) {
+    std::set<std::array<int, 4>> tris;
+    for (mesh::Entity t : mesh.entities(2)) {
+      if (mesh.classification(t).dim != 2) continue;
+      auto v = mesh.vertices(t);
+      std::array<int, 4> k{v[0].index, v[1].index, v[2].index, mesh.classification(t).tag};
+      std::sort(k.begin(), k.begin() + 3);
+      tris.insert(k);
+    }
+    return tris;
+  };
+  auto raw = run(0), fixed = run(10);
+  ASSERT_GT(countSlivers(raw.mesh), 0) << "the case must start with slivers";
+  EXPECT_LT(countSlivers(fixed.mesh), countSlivers(raw.mesh));
+  EXPECT_EQ(boundary(fixed.mesh), boundary(raw.mesh));
+  EXPECT_TRUE(driver::checkAgainstModel(fixed.mesh, m).empty());
+  expectVolumes(m, fixed.mesh, 1e-12);
 }

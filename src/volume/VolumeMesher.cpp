@@ -206,6 +206,14 @@ void fillVolume(mesh::Mesh& m, const FaceRegions& faceRegions, const VolumeOptio
     ++kept;
   }
   if (kept == 0) throwMeshing("volume: no tetrahedron lies inside a model region");
+  SliverStats slivers = removeSlivers(m, opt.slivers);
+  if (slivers.slivers > 0) {
+    char line[160];
+    std::snprintf(line, sizeof line,
+                  "slivers: %d tets with a dihedral angle under %g deg, %d edge swaps, %d left",
+                  slivers.slivers, opt.slivers.maxDihedralToFixDeg, slivers.swaps, slivers.left);
+    log.info(line);
+  }
   if (opt.verbose)
     log.info("volume: TetGen -" + sw + ": " + std::to_string(kept) + " tets, " +
              std::to_string(out.numberofpoints - in.numberofpoints) + " interior points");
