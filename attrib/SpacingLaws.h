@@ -3,7 +3,7 @@
 /// Node spacing along growth curves (thesis 5.8): the thickness of every boundary layer from
 /// the parameters a user gives for a face use, in any consistent combination, for the
 /// geometric (eqs. 5.1-5.3), exponential (eqs. 5.4-5.6, read in its dimensionally sound
-/// form; see docs/attributes.md) and adaptive (alpha * local mesh size) laws; and the
+/// form; see docs/spacing-laws.md) and adaptive (alpha * local mesh size) laws; and the
 /// first-layer height from a target y+ by a flat-plate skin-friction correlation.
 
 #include <optional>
@@ -15,12 +15,26 @@ namespace galm::attrib {
 /// How layer thicknesses grow away from the wall.
 enum class GrowthLaw {
   Geometric,    ///< t_{i+1} = r t_i (eq. 5.1)
-  Exponential,  ///< see docs/attributes.md for the sound reading of eqs. 5.4-5.6
+  Exponential,  ///< see docs/spacing-laws.md for the sound reading of eqs. 5.4-5.6
   Adaptive,     ///< geometric, r chosen so that the last layer is alpha * local mesh size
 };
 
 /// Name of a law ("geometric", "exponential", "adaptive").
 const char* nameOf(GrowthLaw law);
+
+/// The adaptive law's fraction of the local mesh size for the last layer (thesis 5.8).
+inline constexpr double kAdaptiveAlpha = 0.5;
+
+/// Largest layer count accepted (a guard against absurd attribute values).
+inline constexpr int kMaxLayerCount = 100000;
+
+/// Relative tolerance for redundant parameters (all four given, or a total/ratio given to a
+/// law that derives it) and for T == t0 when n = 1.
+inline constexpr double kConsistencyTolerance = 1e-6;
+
+/// Eq. 5.3 forwards: T = t0 (r^n - 1) / (r - 1), = n t0 for r = 1 (summed without
+/// cancellation near r = 1). Throws std::invalid_argument for invalid arguments.
+double geometricTotal(double first, double ratio, int count);
 
 /// What a user gave for the layers of one face use, evaluated at one point. Any consistent
 /// subset: first + ratio + count, first + total + count, first + total + ratio (geometric),

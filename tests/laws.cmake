@@ -1,0 +1,1 @@
+galm_test(laws_tests SpacingLawsTest.cpp LIBS attrib)
