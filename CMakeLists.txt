@@ -70,6 +70,7 @@ add_subdirectory(src/volume)
 add_subdirectory(src/io)
 add_subdirectory(src/driver)
 add_subdirectory(apps)
+add_subdirectory(bench)
 
 option(GALM_BUILD_TESTS "Build the tests" ON)
 if(GALM_BUILD_TESTS)
