@@ -15,6 +15,9 @@ using Command = std::function<int()>;
 /// `galm mesh INPUT -o OUT [--size H] [--format msh|vtu] ...`.
 Command addMeshCommand(CLI::App& app);
 
+/// `galm attrib MODEL ATTRIB [--json]`.
+Command addAttribCommand(CLI::App& app);
+
 /// `galm check MESH [--json]`.
 Command addCheckCommand(CLI::App& app);
 

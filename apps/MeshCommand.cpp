@@ -6,6 +6,7 @@
 #include "common/AtomicFile.h"
 #include "common/Error.h"
 #include "common/Log.h"
+#include "attrib/AttributeSet.h"
 #include "driver/Pipeline.h"
 #include "io/QualityReport.h"
 #include "io/VtuWriter.h"
@@ -20,6 +21,7 @@ struct MeshArgs {
   std::string output;
   std::string format;
   std::string report;
+  std::string attributes;
   double size = 0.0;
   int elementsPerCircle = 32;
   double minSize = 0.0;
@@ -72,6 +74,12 @@ int runMesh(const MeshArgs& a) {
                   std::to_string(model.count(0)) + " vertices");
 
   driver::PipelineOptions options;
+  if (!a.attributes.empty()) {
+    // Read and validate before any meshing: a mistake in the file costs no meshing time.
+    auto set = std::make_shared<attrib::AttributeSet>(attrib::loadAttributes(a.attributes, model));
+    for (const std::string& w : set->warnings()) log.info("warning: " + w);
+    options.attributes = set;
+  }
   options.surface.size = a.size;
   options.surface.elementsPerCircle = a.elementsPerCircle;
   options.surface.minSize = a.minSize;
@@ -113,6 +121,9 @@ Command addMeshCommand(CLI::App& app) {
   sub->add_option("--format", args->format, "Output format (default: from the output name)")
       ->check(CLI::IsMember({"msh", "vtu"}));
   sub->add_option("--report", args->report, "Also write the quality report (JSON) here");
+  sub->add_option("--attrib", args->attributes,
+                  "Attribute file (YAML): sizes, layer specifications, thickness requests "
+                  "(docs/attributes.md); --size overrides its global size");
   sub->add_option("--min-size", args->minSize,
                   "Smallest edge length curvature sizing may ask for (default: size / 20)")
       ->check(CLI::PositiveNumber);

@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "galm 0.1.0");
   galm::apps::Command mesh = galm::apps::addMeshCommand(app);
   galm::apps::Command check = galm::apps::addCheckCommand(app);
+  galm::apps::Command attrib = galm::apps::addAttribCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -26,6 +27,7 @@ int main(int argc, char** argv) {
     for (CLI::App* sub : app.get_subcommands()) {
       if (sub->get_name() == "mesh") return mesh();
       if (sub->get_name() == "check") return check();
+      if (sub->get_name() == "attrib") return attrib();
     }
     return galm::exitCodeOf(galm::ErrorKind::Usage);
   } catch (const galm::Error& e) {

@@ -9,6 +9,7 @@
 #include "common/Error.h"
 #include "driver/ModelGeometry.h"
 #include "driver/Pipeline.h"
+#include "driver/SurfaceCheck.h"
 #include "io/QualityReport.h"
 #include "mesh/Modify.h"
 #include "mesh/Quality.h"
@@ -242,4 +243,26 @@ TEST(Pipeline, SliverRemovalKeepsTheBoundaryAndRemovesSlivers) {
   EXPECT_EQ(boundary(fixed.mesh), boundary(raw.mesh));
   EXPECT_TRUE(driver::checkAgainstModel(fixed.mesh, m).empty());
   expectVolumes(m, fixed.mesh, 1e-12);
+}
+
+TEST(SurfaceCheck, FindsFacesWhoseTrianglesMeetOffTheModelEdges) {
+  mesh::Mesh m;
+  using mesh::Entity;
+  Entity a = m.createVertex(Vec3(0, 0, 0), EntityId{0, 0});
+  Entity b = m.createVertex(Vec3(1, 0, 0), EntityId{0, 1});
+  Entity c = m.createVertex(Vec3(0, 1, 0), EntityId{0, 2});
+  Entity d = m.createVertex(Vec3(1, 1, 0), EntityId{0, 3});
+  Entity e = m.createVertex(Vec3(0, 0, 1), EntityId{0, 4});
+  // Face 0: two triangles (a, b, c) and (b, d, c) sharing the interior edge b-c; the four
+  // outer edges lie on model edges.
+  Entity outer[4][2] = {{a, b}, {b, d}, {d, c}, {c, a}};
+  for (int i = 0; i < 4; ++i) m.buildEntity(mesh::Topo::Edge, EntityId{1, i}, outer[i]);
+  Entity t0[3] = {a, b, c}, t1[3] = {b, d, c};
+  m.buildEntity(mesh::Topo::Triangle, EntityId{2, 0}, t0);
+  m.buildEntity(mesh::Topo::Triangle, EntityId{2, 0}, t1);
+  EXPECT_TRUE(driver::facesWithIncompatibleTriangles(m).empty());
+  // Face 1 touches face 0 along b-c, which is not a model edge: both are incompatible.
+  Entity t2[3] = {b, c, e};
+  m.buildEntity(mesh::Topo::Triangle, EntityId{2, 1}, t2);
+  EXPECT_EQ(driver::facesWithIncompatibleTriangles(m), (std::set<int>{0, 1}));
 }

@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <mutex>
 #include <set>
 
 #include "common/Error.h"
 #include "common/Predicates.h"
+#include "driver/SurfaceCheck.h"
 #include "mesh/Verify.h"
 
 namespace galm::driver {
@@ -107,13 +109,29 @@ namespace {
 // One pass of surface mesh, volume fill and checks with the surface options in `result`.
 void runMeshingPass(const model::Model& model, const PipelineOptions& options,
                     PipelineResult& result, const Logger& log) {
-  {
+  for (int attempt = 0;; ++attempt) {
     StageTimer timer(log, "surface");
     result.mesh = surface::meshSurface(model, result.surface, log);
     result.times.surface = timer.done(std::to_string(result.mesh.count(mesh::Topo::Vertex)) +
                                       " vertices, " +
                                       std::to_string(result.mesh.count(mesh::Topo::Triangle)) +
                                       " triangles");
+    // Faces whose triangles meet other faces' triangles off the model edges: mesh them
+    // again at half their edge length (coarse meshes of narrow faces do this).
+    std::set<int> bad = facesWithIncompatibleTriangles(result.mesh);
+    if (bad.empty()) break;
+    if (attempt == options.maxRefinements) {
+      std::string list;
+      for (int f : bad) list += (list.empty() ? "" : ", ") + std::to_string(f);
+      throwMeshing(model.sourceName() + ": the surface meshes of model faces " + list +
+                   " touch each other off the model edges even after " +
+                   std::to_string(attempt) + " refinements; try a smaller --size");
+    }
+    std::vector<double> h = meanEdgeLengthOnFaces(result.mesh, model);
+    for (int f : bad)
+      if (h[f] > 0) result.surface.faceSizes[f] = 0.5 * h[f];
+    log.info("refine: the surface meshes of " + std::to_string(bad.size()) +
+             " face(s) touch off the model edges: meshing them again at half size");
   }
   if (options.fillVolume) {
     StageTimer timer(log, "volume");
@@ -137,10 +155,58 @@ void runMeshingPass(const model::Model& model, const PipelineOptions& options,
 
 }  // namespace
 
+void applyAttributeSizes(const std::shared_ptr<const attrib::AttributeSet>& attributes,
+                         const model::Model& model, surface::SurfaceOptions& surface) {
+  if (!attributes) return;
+  const attrib::AttributeSet& set = *attributes;
+  if (!(surface.size > 0) && set.globalSize()) surface.size = *set.globalSize();
+  bool varyingFaces = false, varyingEdges = false;
+  for (int f = 0; f < model.count(2); ++f) {
+    if (surface.faceSizes.count(f)) continue;
+    if (!set.faceSizeIsConstant(f)) {
+      varyingFaces = true;
+      continue;
+    }
+    double h = set.faceSizeAt(f, model.centroid(EntityId{2, f}));
+    if (h > 0) surface.faceSizes[f] = h;
+  }
+  for (int e = 0; e < model.count(1); ++e) {
+    if (surface.edgeSizes.count(e) || !set.edgeSizes()[e]) continue;
+    if (set.edgeSizes()[e]->size.isConstant()) surface.edgeSizes[e] = set.edgeSizeAt(e, Vec3::Zero());
+    else varyingEdges = true;
+  }
+  // Expressions share one evaluator each: serialise in case Gmsh asks from several threads.
+  auto lock = std::make_shared<std::mutex>();
+  if (varyingFaces)
+    surface.faceSizeAt = [attributes, lock](int face, const Vec3& p) {
+      std::lock_guard<std::mutex> guard(*lock);
+      return attributes->faceSizeAt(face, p);
+    };
+  if (varyingEdges)
+    surface.edgeSizeAt = [attributes, lock](int edge, const Vec3& p) {
+      std::lock_guard<std::mutex> guard(*lock);
+      return attributes->edgeSizeAt(edge, p);
+    };
+}
+
 PipelineResult runPipeline(const model::Model& model, const PipelineOptions& options,
                            const Logger& log) {
   PipelineResult result;
   result.surface = options.surface;
+  if (options.attributes) {
+    const attrib::AttributeSet& set = *options.attributes;
+    applyAttributeSizes(options.attributes, model, result.surface);
+    int faceSizes = 0, edgeSizes = 0;
+    for (int f = 0; f < model.count(2); ++f)
+      faceSizes += set.faceSizeAt(f, model.centroid(EntityId{2, f})) > 0;
+    for (int e = 0; e < model.count(1); ++e) edgeSizes += set.edgeSizes()[e].has_value();
+    // The layer stage does not exist yet: say that the specifications were read.
+    log.info("attrib: " + std::to_string(set.layers().size()) + " face uses with layers, " +
+             std::to_string(faceSizes) + " faces and " + std::to_string(edgeSizes) +
+             " edges with sizes, " + std::to_string(set.thickness().size()) +
+             " thickness requests" +
+             (set.globalSize() ? ", global size " + attrib::formatNumber(*set.globalSize()) : ""));
+  }
   for (;;) {
     runMeshingPass(model, options, result, log);
     if (!options.fillVolume || options.volumeTolerance <= 0) break;

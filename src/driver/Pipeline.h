@@ -4,9 +4,11 @@
 /// surface mesh (Gmsh) -> volume fill (TetGen) -> checks against the model. Every stage
 /// reads the previous stage's mesh and the model; none reaches back.
 
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "attrib/AttributeSet.h"
 #include "common/Log.h"
 #include "mesh/Mesh.h"
 #include "model/Model.h"
@@ -25,6 +27,10 @@ struct PipelineOptions {
   /// length (up to maxRefinements times), then a warning is given. 0: no such check.
   double volumeTolerance = 0.01;
   int maxRefinements = 4;           ///< passes of the volume-accuracy refinement
+  /// The attribute file resolved against the model (null: none). Its sizes are applied to
+  /// the surface options by applyAttributeSizes (surface.size wins over the file's global
+  /// size when set); its layer specifications wait here for the layer stage.
+  std::shared_ptr<const attrib::AttributeSet> attributes;
 };
 
 /// Per-stage wall times in seconds (for progress lines and benchmarks).
@@ -53,6 +59,13 @@ volume::FaceRegions faceRegionsOf(const model::Model& model);
 /// boundary face, 2 for an interface or embedded face) and they lie in those regions; every
 /// region has tets. Returns one line per problem (empty: valid).
 std::vector<std::string> checkAgainstModel(const mesh::Mesh& mesh, const model::Model& model);
+
+/// Adds the sizes of an attribute set to surface options: the file's global size where
+/// `surface.size` is 0; per face (face rule, else the smallest size of its regions) and per
+/// edge, as constants where they are and as callbacks where they vary in space. Sizes
+/// already in `surface.faceSizes` / `edgeSizes` are kept.
+void applyAttributeSizes(const std::shared_ptr<const attrib::AttributeSet>& attributes,
+                         const model::Model& model, surface::SurfaceOptions& surface);
 
 /// Runs the pipeline. Throws Error(Meshing) naming the stage if a stage fails or if the
 /// result does not pass checkAgainstModel (an invalid mesh is never returned).

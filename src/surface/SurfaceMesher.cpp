@@ -21,39 +21,124 @@ std::string fmt(double v) {
   return buf;
 }
 
-// Per-Gmsh-entity target sizes (dims 0..2) for the size callback: a face's size, and on its
-// edges and vertices the smallest size of the faces around them.
-std::array<std::vector<double>, 3> sizesByGmshTag(const model::Model& model, const TagMap& map,
-                                                  const SurfaceOptions& opt, double global,
-                                                  double minSize) {
-  std::array<std::vector<double>, 3> sizes;
-  CurvatureSizes curved = computeCurvatureSizes(model, opt.elementsPerCircle, minSize, global);
-  std::vector<double> faceSize = curved.faces;
-  for (auto& [face, h] : opt.faceSizes) {
-    if (face < 0 || face >= model.count(2))
-      throwInput(model.sourceName() + ": size given for face " + std::to_string(face) +
-                 ", but the model has faces 0.." + std::to_string(model.count(2) - 1));
-    if (!(h > 0)) throwInput(model.sourceName() + ": size for face " + std::to_string(face) +
-                             " must be positive, got " + fmt(h));
-    // The user's size, but never coarser than the curvature asks for.
-    faceSize[face] = curved.faces[face] < global ? std::min(h, curved.faces[face]) : h;
+// Target sizes of the size callback. Constant sizes are precomputed per model entity: a
+// face's size; on an edge its own size, else the smallest size of the faces around it; on a
+// vertex the smallest size of its edges. Faces and edges with spatially varying sizes
+// (SurfaceOptions::faceSizeAt / edgeSizeAt) are evaluated at the point Gmsh asks about, by
+// the same rules. Curvature sizing stays a cap on every user size.
+class SizeField {
+ public:
+  SizeField(const model::Model& model, const TagMap& map, const SurfaceOptions& opt,
+            double global, double minSize)
+      : model_(model), map_(map), opt_(opt), global_(global),
+        curved_(computeCurvatureSizes(model, opt.elementsPerCircle, minSize, global)) {
+    faceSize_ = curved_.faces;
+    varyingFace_.assign(model.count(2), 0);
+    for (auto& [face, h] : opt.faceSizes) {
+      if (face < 0 || face >= model.count(2))
+        throwInput(model.sourceName() + ": size given for face " + std::to_string(face) +
+                   ", but the model has faces 0.." + std::to_string(model.count(2) - 1));
+      if (!(h > 0)) throwInput(model.sourceName() + ": size for face " + std::to_string(face) +
+                               " must be positive, got " + fmt(h));
+      faceSize_[face] = capFace(face, h);
+    }
+    if (opt.faceSizeAt)
+      for (int f = 0; f < model.count(2); ++f)
+        varyingFace_[f] = !opt.faceSizes.count(f);
+    for (auto& [edge, h] : opt.edgeSizes) {
+      if (edge < 0 || edge >= model.count(1))
+        throwInput(model.sourceName() + ": size given for edge " + std::to_string(edge) +
+                   ", but the model has edges 0.." + std::to_string(model.count(1) - 1));
+      if (!(h > 0)) throwInput(model.sourceName() + ": size for edge " + std::to_string(edge) +
+                               " must be positive, got " + fmt(h));
+    }
+    edgeSize_.assign(model.count(1), global);
+    varyingEdge_.assign(model.count(1), 0);
+    for (int e = 0; e < model.count(1); ++e) {
+      auto own = opt.edgeSizes.find(e);
+      if (own != opt.edgeSizes.end()) {
+        edgeSize_[e] = capEdge(e, own->second);
+        continue;
+      }
+      varyingEdge_[e] = bool(opt.edgeSizeAt);
+      edgeSize_[e] = curved_.edges[e];
+      for (int f : model.upward(EntityId{1, e})) {
+        edgeSize_[e] = std::min(edgeSize_[e], faceSize_[f]);
+        varyingEdge_[e] = varyingEdge_[e] || varyingFace_[f];
+      }
+    }
+    vertexSize_.assign(model.count(0), std::numeric_limits<double>::max());
+    varyingVertex_.assign(model.count(0), 0);
+    for (int v = 0; v < model.count(0); ++v) {
+      for (int e : model.upward(EntityId{0, v})) {
+        vertexSize_[v] = std::min(vertexSize_[v], edgeSize_[e]);
+        varyingVertex_[v] = varyingVertex_[v] || varyingEdge_[e];
+      }
+      if (vertexSize_[v] == std::numeric_limits<double>::max()) vertexSize_[v] = global;
+    }
   }
-  std::vector<double> edgeSize = curved.edges;
-  for (int e = 0; e < model.count(1); ++e)
-    for (int f : model.upward(EntityId{1, e})) edgeSize[e] = std::min(edgeSize[e], faceSize[f]);
-  std::vector<double> vertexSize(model.count(0), std::numeric_limits<double>::max());
-  for (int v = 0; v < model.count(0); ++v) {
-    for (int e : model.upward(EntityId{0, v})) vertexSize[v] = std::min(vertexSize[v], edgeSize[e]);
-    if (vertexSize[v] == std::numeric_limits<double>::max()) vertexSize[v] = global;
+
+  // Gmsh's (dim, tag, x, y, z) -> size.
+  double operator()(int dim, int gmshTag, const Vec3& p) const {
+    if (dim < 0 || dim > 2 || gmshTag < 0 || size_t(gmshTag) >= map_.modelOfGmsh[dim].size())
+      return global_;
+    const int tag = map_.modelOfGmsh[dim][gmshTag];
+    if (tag < 0) return global_;
+    if (dim == 2) return faceAt(tag, p);
+    if (dim == 1) return edgeAt(tag, p);
+    if (!varyingVertex_[tag]) return vertexSize_[tag];
+    double h = std::numeric_limits<double>::max();
+    for (int e : model_.upward(EntityId{0, tag})) h = std::min(h, edgeAt(e, p));
+    return h == std::numeric_limits<double>::max() ? global_ : h;
   }
-  const std::vector<double>* byModel[3] = {&vertexSize, &edgeSize, &faceSize};
-  for (int dim = 0; dim < 3; ++dim) {
-    sizes[dim].assign(map.modelOfGmsh[dim].size(), global);
-    for (size_t g = 0; g < map.modelOfGmsh[dim].size(); ++g)
-      if (map.modelOfGmsh[dim][g] >= 0) sizes[dim][g] = (*byModel[dim])[map.modelOfGmsh[dim][g]];
+
+  // Largest and smallest constant sizes (Gmsh clamps the callback to its min/max options).
+  double largest() const {
+    double h = global_;
+    for (double v : faceSize_) h = std::max(h, v);
+    for (double v : edgeSize_) h = std::max(h, v);
+    return h;
   }
-  return sizes;
-}
+  double smallest() const {
+    double h = global_;
+    for (double v : faceSize_) h = std::min(h, v);
+    for (double v : edgeSize_) h = std::min(h, v);
+    return h;
+  }
+  bool varying() const { return bool(opt_.faceSizeAt) || bool(opt_.edgeSizeAt); }
+
+ private:
+  // The user's size, but never coarser than the curvature asks for.
+  double capFace(int face, double h) const {
+    return curved_.faces[face] < global_ ? std::min(h, curved_.faces[face]) : h;
+  }
+  double capEdge(int edge, double h) const {
+    return curved_.edges[edge] < global_ ? std::min(h, curved_.edges[edge]) : h;
+  }
+  double faceAt(int face, const Vec3& p) const {
+    if (!varyingFace_[face]) return faceSize_[face];
+    double h = opt_.faceSizeAt(face, p);
+    return h > 0 ? capFace(face, h) : faceSize_[face];
+  }
+  double edgeAt(int edge, const Vec3& p) const {
+    if (!varyingEdge_[edge]) return edgeSize_[edge];
+    if (opt_.edgeSizeAt) {
+      double h = opt_.edgeSizeAt(edge, p);
+      if (h > 0) return capEdge(edge, h);
+    }
+    double h = curved_.edges[edge];
+    for (int f : model_.upward(EntityId{1, edge})) h = std::min(h, faceAt(f, p));
+    return h;
+  }
+
+  const model::Model& model_;
+  const TagMap& map_;
+  const SurfaceOptions& opt_;
+  double global_;
+  CurvatureSizes curved_;
+  std::vector<double> faceSize_, edgeSize_, vertexSize_;
+  std::vector<char> varyingFace_, varyingEdge_, varyingVertex_;
+};
 
 // Gmsh orients each face's triangles by its own convention; galm's invariant is that a
 // boundary triangle's right-hand normal is the model face's +1 normal. Decide per face by
@@ -89,12 +174,13 @@ mesh::Mesh meshSurface(const model::Model& model, const SurfaceOptions& opt, con
 
   double global = opt.size > 0 ? opt.size : model.boundingBox().diagonal() / 40.0;
   if (!(global > 0)) throwInput(model.sourceName() + ": the model is empty");
-  double hmax = global;
-  for (auto& [f, h] : opt.faceSizes) hmax = std::max(hmax, h);
-  // hmin bounds curvature sizing; explicit face sizes may go below it.
+  // hmin bounds curvature sizing; explicit face and edge sizes may go below it.
   const double hmin = opt.minSize > 0 ? opt.minSize : global / 20.0;
-  double gmshMin = hmin;
-  for (auto& [f, h] : opt.faceSizes) gmshMin = std::min(gmshMin, h);
+  SizeField sizes(model, map, opt, global, hmin);
+  // Sizes that vary in space are known only at the points Gmsh asks about: leave Gmsh's
+  // clamps open then (the attribute file validated them positive and finite).
+  double hmax = sizes.varying() ? 1e22 : sizes.largest();
+  double gmshMin = sizes.varying() ? 0.0 : std::min(hmin, sizes.smallest());
 
   gmsh::option::setNumber("Mesh.MeshSizeMax", hmax);
   gmsh::option::setNumber("Mesh.MeshSizeMin", gmshMin);
@@ -108,10 +194,8 @@ mesh::Mesh meshSurface(const model::Model& model, const SurfaceOptions& opt, con
   gmsh::option::setNumber("Mesh.ElementOrder", 1);
   gmsh::option::setNumber("Mesh.RecombineAll", 0);
 
-  auto sizes = sizesByGmshTag(model, map, opt, global, hmin);
-  gmsh::model::mesh::setSizeCallback([&sizes](int dim, int tag, double, double, double) {
-    if (dim >= 0 && dim < 3 && tag >= 0 && size_t(tag) < sizes[dim].size()) return sizes[dim][tag];
-    return sizes[2].empty() ? 1e22 : sizes[2][0];
+  gmsh::model::mesh::setSizeCallback([&sizes](int dim, int tag, double x, double y, double z) {
+    return sizes(dim, tag, Vec3(x, y, z));
   });
 
   try {
@@ -177,6 +261,9 @@ mesh::Mesh meshSurface(const model::Model& model, const SurfaceOptions& opt, con
     bool flip = faceNeedsFlip(model, m, face, tris);
     for (auto& t : tris) {
       if (flip) std::swap(t[1], t[2]);
+      // Two faces' meshes can share a triangle on coarse meshes of narrow faces; keep the
+      // first: the surface check then finds the faces incompatible and has them refined.
+      if (m.findEntity(mesh::Topo::Triangle, t).valid()) continue;
       m.buildEntity(mesh::Topo::Triangle, EntityId{2, face}, t);
     }
   }

@@ -5,6 +5,7 @@
 /// vertices, edges and triangles classified on model vertices, edges and faces, with
 /// parametric coordinates, and every triangle oriented along its model face's +1 normal.
 
+#include <functional>
 #include <map>
 #include <vector>
 
@@ -22,6 +23,16 @@ struct SurfaceOptions {
   /// chords on a circular section under 0.7% (1 - sin(t)/t with t = 2*pi/32).
   int elementsPerCircle = 32;
   std::map<int, double> faceSizes;  ///< per model face tag: target edge length there
+  /// Per model edge tag: target edge length there; overrides the sizes of the faces around
+  /// the edge (which otherwise give it their smallest size).
+  std::map<int, double> edgeSizes;
+  /// Spatially varying size of a model face at a point (attribute-file expressions); <= 0:
+  /// nothing asked there. Used for faces not in faceSizes (which wins, so the volume-accuracy
+  /// refinement can still halve a face). Empty: none.
+  std::function<double(int face, const Vec3& p)> faceSizeAt;
+  /// Spatially varying size of a model edge at a point; <= 0: nothing asked. Used for edges
+  /// not in edgeSizes. Empty: none.
+  std::function<double(int edge, const Vec3& p)> edgeSizeAt;
   int algorithm = 6;             ///< Gmsh 2D algorithm (6: Frontal-Delaunay, 5: Delaunay, 1: MeshAdapt)
 };
 
