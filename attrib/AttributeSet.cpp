@@ -140,7 +140,9 @@ namespace {
 // returns false after reporting the first problem.
 bool validateLayersAt(const AttributeSet& set, const UseLayers& l, const Vec3& p, Validator& check) {
   const LayerRuleSpec& s = l.spec;
-  const std::string where = "face " + std::to_string(l.use.face);
+  // A rule that selects nothing is still checked, at the model's centre (region -1).
+  const std::string where =
+      l.region < 0 ? "at the model's centre" : "face " + std::to_string(l.use.face);
   std::optional<double> first, total;
   if (s.first && !(first = check.value(*s.first, p, where, "first layer", 0, true))) return false;
   if (s.yPlus) {
