@@ -1,0 +1,1 @@
+galm_test(manifolds_tests MeshManifoldsTest.cpp LIBS layers driver)
