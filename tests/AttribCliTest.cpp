@@ -2,6 +2,8 @@
 // sample, JSON, located errors with exit code 3, and `galm mesh --attrib` progress.
 #include <gtest/gtest.h>
 
+#include "CliRun.h"
+
 #include <array>
 #include <cstdio>
 #include <fstream>
@@ -10,22 +12,9 @@
 
 namespace {
 
-struct CliRun {
-  int code = -1;
-  std::string output;
-};
+using galm::testing::CliRun;
 
-CliRun run(const std::string& args) {
-  CliRun r;
-  std::string cmd = std::string(GALM_EXECUTABLE) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
-  int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+CliRun run(const std::string& args) { return galm::testing::runGalm(args); }
 
 std::string samples(const std::string& name) { return std::string(GALM_SAMPLES_DIR) + "/" + name; }
 std::string tmp(const std::string& name) { return std::string(GALM_BINARY_DIR) + "/attrib_cli_" + name; }

@@ -2,6 +2,8 @@
 // code of the error's kind, and no output file left behind.
 #include <gtest/gtest.h>
 
+#include "CliRun.h"
+
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -13,22 +15,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct CliRun {
-  int code = -1;
-  std::string output;
-};
+using galm::testing::CliRun;
 
-CliRun run(const std::string& args) {
-  CliRun r;
-  std::string cmd = std::string(GALM_EXECUTABLE) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
-  int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+CliRun run(const std::string& args) { return galm::testing::runGalm(args); }
 
 std::string tmp(const std::string& name) { return std::string(GALM_BINARY_DIR) + "/cli_" + name; }
 
