@@ -1,0 +1,449 @@
+#include "layers/GrowthCurveRepair.h"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <map>
+#include <numbers>
+#include <set>
+#include <stdexcept>
+#include <string>
+
+#include "layers/GrowthDirection.h"
+
+namespace galm::layers {
+namespace {
+
+using Curves = std::vector<GrowthCurve>;
+
+// Per triangle, per layer: 1 if the prism is valid.
+using StackStatus = std::vector<char>;
+
+std::array<int, 3> baseIdsOf(const Curves& curves, const std::array<int, 3>& t) {
+  return {curves[t[0]].base.index, curves[t[1]].base.index, curves[t[2]].base.index};
+}
+
+StackStatus stackStatus(const Curves& curves, const std::array<int, 3>& t,
+                        const PrismCheckOptions& prism) {
+  const int n = prismCount(curves, t);
+  StackStatus status(size_t(std::max(n, 0)), 1);
+  const std::array<int, 3> ids = baseIdsOf(curves, t);
+  for (int k = 0; k < n; ++k)
+    status[k] = checkPrism(prismPoints(curves, t, k), ids, prism).valid ? 1 : 0;
+  return status;
+}
+
+bool allValid(const StackStatus& s) {
+  return std::all_of(s.begin(), s.end(), [](char v) { return v != 0; });
+}
+
+int countInvalid(const Curves& curves, const LayeredTriangles& topo,
+                 const PrismCheckOptions& prism) {
+  return int(invalidPrisms(curves, topo, prism).size());
+}
+
+// A curve the smoothing and shrinking may move: straight interior, with layers.
+bool movable(const GrowthCurve& c) { return c.isInterior() && c.layerCount() > 0; }
+
+// Scales a straight curve's heights by s about its base (nodes and layer stack), so that
+// node k stays on the same ray at s times its distance.
+void scaleCurve(GrowthCurve& c, double s) {
+  const Vec3 base = c.nodes.front();
+  for (size_t k = 1; k < c.nodes.size(); ++k) c.nodes[k] = base + s * (c.nodes[k] - base);
+  c.layers.first *= s;
+  c.layers.total *= s;
+  for (double& t : c.layers.thickness) t *= s;
+}
+
+// Thinnest layer of a curve, from its nodes (the stack may have been edited by a caller).
+double thinnestLayer(const GrowthCurve& c) {
+  double thinnest = INFINITY;
+  for (size_t k = 1; k < c.nodes.size(); ++k)
+    thinnest = std::min(thinnest, (c.nodes[k] - c.nodes[k - 1]).norm());
+  return thinnest;
+}
+
+// Smallest scale the minimum layer thickness and minimum total height allow.
+double smallestScale(const GrowthCurve& c, const ShrinkOptions& o) {
+  const double thin = thinnestLayer(c), total = curveHeight(c);
+  double s = 0;
+  if (thin > 0) s = std::max(s, o.minLayerThickness / thin);
+  if (total > 0) s = std::max(s, o.minTotalHeight / total);
+  return s;
+}
+
+// Remembers each curve's state the first time a candidate change touches it.
+struct Snapshot {
+  std::map<int, GrowthCurve> saved;
+  void keep(const Curves& curves, int i) {
+    if (!saved.count(i)) saved.emplace(i, curves[i]);
+  }
+  void restore(Curves& curves) const {
+    for (const auto& [i, c] : saved) curves[i] = c;
+  }
+};
+
+// Recursive neighbour gradation (6.4.1, Fig. 6.6c): from every curve in `queue`, an
+// adjacent curve higher than gradationBound is lowered to it, and recursed from. Heights
+// only decrease and each bound is T + const, so the recursion ends; `graded` gets the
+// curves lowered here.
+void gradeNeighbours(Curves& curves, const LayeredTriangles& topo, std::deque<int> queue,
+                     const ShrinkOptions& o, Snapshot& snap, std::set<int>& graded) {
+  const double tanMax = std::tan(o.maxGradationAngleDeg * std::numbers::pi / 180.0);
+  int guard = 0;
+  const int guardMax = 64 * int(curves.size()) + 64;
+  while (!queue.empty() && guard++ < guardMax) {
+    const int i = queue.front();
+    queue.pop_front();
+    const double bound = curveHeight(curves[i]) + tanMax * rmsEdgeLength(curves, topo, i);
+    for (int j : topo.adjacent[i]) {
+      GrowthCurve& cj = curves[j];
+      if (!movable(cj)) continue;
+      const double tj = curveHeight(cj);
+      if (tj <= bound * (1 + 1e-12)) continue;
+      const double s = std::max(bound / tj, smallestScale(cj, o));
+      if (s >= 1.0) continue;  // already at the minimum height: cannot follow
+      snap.keep(curves, j);
+      scaleCurve(cj, s);
+      graded.insert(j);
+      queue.push_back(j);
+    }
+  }
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------
+
+LayeredTriangles makeLayeredTriangles(int curveCount, std::vector<std::array<int, 3>> triangles,
+                                      std::vector<std::vector<Vec3>> faceNormals) {
+  if (curveCount < 0) throw std::invalid_argument("repair: negative curve count");
+  if (!faceNormals.empty() && int(faceNormals.size()) != curveCount)
+    throw std::invalid_argument("repair: need one face-normal list per growth curve");
+  LayeredTriangles topo;
+  topo.faceNormals = std::move(faceNormals);
+  topo.faceNormals.resize(size_t(curveCount));
+  topo.adjacent.resize(size_t(curveCount));
+  topo.trianglesOf.resize(size_t(curveCount));
+  std::vector<std::set<int>> adj(static_cast<size_t>(curveCount));
+  for (size_t t = 0; t < triangles.size(); ++t) {
+    const auto& tri = triangles[t];
+    for (int c : tri)
+      if (c < 0 || c >= curveCount)
+        throw std::invalid_argument("repair: triangle " + std::to_string(t) +
+                                    " names curve " + std::to_string(c) + " out of range");
+    if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2])
+      throw std::invalid_argument("repair: triangle " + std::to_string(t) +
+                                  " repeats a growth curve");
+    for (int a = 0; a < 3; ++a) {
+      topo.trianglesOf[tri[a]].push_back(int(t));
+      for (int b = 0; b < 3; ++b)
+        if (a != b) adj[tri[a]].insert(tri[b]);
+    }
+  }
+  for (int c = 0; c < curveCount; ++c) topo.adjacent[c].assign(adj[c].begin(), adj[c].end());
+  topo.triangles = std::move(triangles);
+  return topo;
+}
+
+std::array<Vec3, 6> prismPoints(const Curves& curves, const std::array<int, 3>& t, int layer) {
+  std::array<Vec3, 6> p;
+  for (int a = 0; a < 3; ++a) {
+    p[a] = curves[t[a]].nodes[layer];
+    p[a + 3] = curves[t[a]].nodes[layer + 1];
+  }
+  return p;
+}
+
+int prismCount(const Curves& curves, const std::array<int, 3>& t) {
+  return std::min({curves[t[0]].layerCount(), curves[t[1]].layerCount(),
+                   curves[t[2]].layerCount()});
+}
+
+std::vector<PrismRef> invalidPrisms(const Curves& curves, const LayeredTriangles& topo,
+                                    const PrismCheckOptions& prism) {
+  std::vector<PrismRef> out;
+  for (size_t t = 0; t < topo.triangles.size(); ++t) {
+    const StackStatus s = stackStatus(curves, topo.triangles[t], prism);
+    for (size_t k = 0; k < s.size(); ++k)
+      if (!s[k]) out.push_back({int(t), int(k)});
+  }
+  return out;
+}
+
+double curveHeight(const GrowthCurve& c) {
+  return c.nodes.size() < 2 ? 0.0 : (c.nodes.back() - c.nodes.front()).norm();
+}
+
+double rmsEdgeLength(const Curves& curves, const LayeredTriangles& topo, int curve) {
+  const auto& adj = topo.adjacent[curve];
+  if (adj.empty()) return 0.0;
+  double sum = 0;
+  for (int j : adj) sum += (curves[j].nodes.front() - curves[curve].nodes.front()).squaredNorm();
+  return std::sqrt(sum / double(adj.size()));
+}
+
+double gradationBound(const Curves& curves, const LayeredTriangles& topo, int curve,
+                      double maxAngleDeg) {
+  return curveHeight(curves[curve]) +
+         std::tan(maxAngleDeg * std::numbers::pi / 180.0) * rmsEdgeLength(curves, topo, curve);
+}
+
+// ---------------------------------------------------------------------------------------
+
+SmoothingStats smoothGrowthCurves(Curves& curves, const LayeredTriangles& topo,
+                                  const SmoothingOptions& o, const PrismCheckOptions& prism) {
+  SmoothingStats stats;
+  stats.invalidBefore = countInvalid(curves, topo, prism);
+  stats.invalidAfter = stats.invalidBefore;
+  // The curves to smooth: all, or those of invalid prisms grown by `rings` rings.
+  std::vector<char> inRegion(curves.size(), o.onlyNearInvalid ? 0 : 1);
+  if (o.onlyNearInvalid) {
+    std::vector<int> front;
+    for (const PrismRef& p : invalidPrisms(curves, topo, prism))
+      for (int c : topo.triangles[p.triangle])
+        if (!inRegion[c]) inRegion[c] = 1, front.push_back(c);
+    for (int r = 0; r < o.rings; ++r) {
+      std::vector<int> next;
+      for (int c : front)
+        for (int j : topo.adjacent[c])
+          if (!inRegion[j]) inRegion[j] = 1, next.push_back(j);
+      front.swap(next);
+    }
+  }
+  std::vector<int> region;
+  for (size_t c = 0; c < curves.size(); ++c)
+    if (inRegion[c] && movable(curves[c])) region.push_back(int(c));
+  if (region.empty() || (o.onlyNearInvalid && stats.invalidBefore == 0)) return stats;
+
+  Snapshot snap;
+  for (int c : region) snap.keep(curves, c);
+  for (int pass = 0; pass < o.passes; ++pass) {
+    // Jacobi: every new direction from the spans of the previous pass.
+    std::vector<std::pair<int, Vec3>> moves;
+    for (int i : region) {
+      const Vec3 base = curves[i].nodes.front();
+      Vec3 sum = Vec3::Zero();
+      double weights = 0;
+      for (int j : topo.adjacent[i]) {
+        if (curves[j].layerCount() == 0) continue;  // no direction to contribute
+        const double w = (curves[j].nodes.front() - base).norm();  // |e| of 6.3.1 (3b)
+        sum += w * curves[j].span();
+        weights += w;
+      }
+      if (weights <= 0) continue;
+      const Vec3 ave = sum / weights;
+      const double len = ave.norm();
+      if (!(len > 0) || !std::isfinite(len)) continue;
+      const Vec3 d = ave / len;
+      // Step 4: a direction some face use cannot see is discarded.
+      if (!(minDotWith(d, topo.faceNormals[i]) > o.minVisibility)) continue;
+      if (d == curves[i].span().normalized()) continue;
+      moves.emplace_back(i, d);
+    }
+    if (moves.empty()) break;
+    ++stats.passesRun;
+    for (const auto& [i, d] : moves) {
+      // Step 5: rotate every node about the base onto the new direction.
+      GrowthCurve& c = curves[i];
+      const Vec3 base = c.nodes.front();
+      for (size_t k = 1; k < c.nodes.size(); ++k)
+        c.nodes[k] = base + (c.nodes[k] - base).norm() * d;
+    }
+  }
+  stats.invalidAfter = countInvalid(curves, topo, prism);
+  if (o.keepOnlyIfImproved && stats.invalidAfter >= stats.invalidBefore) {
+    snap.restore(curves);
+    stats.reverted = stats.passesRun > 0;
+    stats.invalidAfter = stats.invalidBefore;
+    return stats;
+  }
+  for (const auto& [i, old] : snap.saved)
+    if (old.nodes != curves[i].nodes) ++stats.smoothedCurves;
+  return stats;
+}
+
+// ---------------------------------------------------------------------------------------
+
+ShrinkStats shrinkGrowthCurves(Curves& curves, const LayeredTriangles& topo,
+                               const ShrinkOptions& o, const PrismCheckOptions& prism) {
+  ShrinkStats stats;
+  std::vector<StackStatus> status(topo.triangles.size());
+  for (size_t t = 0; t < topo.triangles.size(); ++t)
+    status[t] = stackStatus(curves, topo.triangles[t], prism);
+  auto invalidCount = [&] {
+    int n = 0;
+    for (const auto& s : status) n += int(std::count(s.begin(), s.end(), 0));
+    return n;
+  };
+  stats.invalidBefore = invalidCount();
+  std::set<int> shrunk, graded, members;
+
+  for (int pass = 0; pass < o.passes && invalidCount() > 0; ++pass) {
+    ++stats.passesRun;
+    int fixedThisPass = 0;
+    for (size_t t = 0; t < topo.triangles.size(); ++t) {
+      if (allValid(status[t])) continue;  // valid, or fixed by an earlier triangle
+      const auto& tri = topo.triangles[t];
+      std::vector<int> cand;
+      for (int c : tri)
+        if (movable(curves[c])) cand.push_back(c);
+      // Subsets in the thesis' order: each curve, then pairs, then all three.
+      std::vector<std::vector<int>> subsets;
+      for (int c : cand) subsets.push_back({c});
+      if (cand.size() >= 2)
+        for (size_t a = 0; a < cand.size(); ++a)
+          for (size_t b = a + 1; b < cand.size(); ++b) subsets.push_back({cand[a], cand[b]});
+      if (cand.size() == 3) subsets.push_back(cand);
+
+      bool fixed = false;
+      for (const auto& subset : subsets) {
+        double floor = 0;
+        for (int c : subset) floor = std::max(floor, smallestScale(curves[c], o));
+        double s = 1.0;
+        for (int a = 1; a <= o.attempts && !fixed; ++a) {
+          s *= o.factor;
+          if (s < floor) break;  // the next attempts are lower still
+          Snapshot snap;
+          std::set<int> gradedHere;
+          for (int c : subset) {
+            snap.keep(curves, c);  // failed attempts were restored: s is from the start
+            scaleCurve(curves[c], s);
+          }
+          gradeNeighbours(curves, topo, std::deque<int>(subset.begin(), subset.end()), o, snap,
+                          gradedHere);
+          // Acceptance: this stack valid, and no previously valid prism made invalid.
+          std::set<int> touched;
+          for (const auto& [c, old] : snap.saved)
+            touched.insert(topo.trianglesOf[c].begin(), topo.trianglesOf[c].end());
+          std::map<int, StackStatus> fresh;
+          bool ok = true;
+          for (int u : touched) {
+            StackStatus now = stackStatus(curves, topo.triangles[u], prism);
+            for (size_t k = 0; k < now.size() && ok; ++k)
+              if (status[u][k] && !now[k]) ok = false;
+            if (u == int(t) && !allValid(now)) ok = false;
+            if (!ok) break;
+            fresh.emplace(u, std::move(now));
+          }
+          if (!ok) {
+            snap.restore(curves);
+            continue;
+          }
+          for (auto& [u, now] : fresh) status[u] = std::move(now);
+          for (const auto& [c, old] : snap.saved) shrunk.insert(c);
+          for (int c : gradedHere) graded.insert(c);
+          members.insert(subset.begin(), subset.end());
+          fixed = true;
+        }
+        if (fixed) break;
+      }
+      if (fixed) ++fixedThisPass;
+    }
+    stats.fixedTriangles += fixedThisPass;
+    if (fixedThisPass == 0) break;  // no improvement: further passes would repeat this one
+  }
+  stats.invalidAfter = invalidCount();
+  stats.shrunkCurves = int(shrunk.size());
+  // Lowered only by the gradation: never a member of an accepted subset.
+  for (int c : graded)
+    if (!members.count(c)) ++stats.gradedCurves;
+  return stats;
+}
+
+// ---------------------------------------------------------------------------------------
+
+void truncateGrowthCurve(GrowthCurve& c, int layers) {
+  layers = std::max(0, layers);
+  if (layers >= c.layerCount()) return;
+  c.nodes.resize(size_t(layers) + 1);
+  if (c.classification.size() > c.nodes.size()) c.classification.resize(c.nodes.size());
+  attrib::LayerStack& s = c.layers;
+  if (int(s.thickness.size()) > layers) s.thickness.resize(size_t(layers));
+  s.count = layers;
+  s.total = 0;
+  for (double t : s.thickness) s.total += t;
+  if (layers == 0) s.first = 0;
+}
+
+PruneStats pruneGrowthCurves(Curves& curves, const LayeredTriangles& topo,
+                             const PruneOptions& o, const PrismCheckOptions& prism) {
+  PruneStats stats;
+  std::vector<int> before(curves.size());
+  for (size_t c = 0; c < curves.size(); ++c) before[c] = curves[c].layerCount();
+  std::vector<PrismRef> bad = invalidPrisms(curves, topo, prism);
+  stats.invalidBefore = int(bad.size());
+  const int diff = std::max(0, o.maxLevelDifference);
+  // Each round removes at least one layer, so it ends; prisms below a cut keep their
+  // nodes, so only prisms already present can be invalid in the next round.
+  while (!bad.empty()) {
+    std::deque<int> queue;
+    int lastTriangle = -1;
+    for (const PrismRef& p : bad) {
+      if (p.triangle == lastTriangle) continue;  // the lowest invalid layer decides
+      lastTriangle = p.triangle;
+      for (int c : topo.triangles[p.triangle])
+        if (curves[c].layerCount() > p.layer) {
+          truncateGrowthCurve(curves[c], p.layer);
+          queue.push_back(c);
+        }
+    }
+    // Recursive neighbour pruning (Fig. 6.8c): within `diff` levels of a pruned curve.
+    while (!queue.empty()) {
+      const int i = queue.front();
+      queue.pop_front();
+      const int limit = curves[i].layerCount() + diff;
+      for (int j : topo.adjacent[i])
+        if (curves[j].layerCount() > limit) {
+          truncateGrowthCurve(curves[j], limit);
+          queue.push_back(j);
+        }
+    }
+    bad = invalidPrisms(curves, topo, prism);
+  }
+  for (size_t c = 0; c < curves.size(); ++c) {
+    const int removed = before[c] - curves[c].layerCount();
+    if (removed > 0) ++stats.prunedCurves, stats.removedLayers += removed;
+    if (curves[c].layerCount() == 0) ++stats.zeroLayerCurves;
+  }
+  stats.invalidAfter = 0;
+  return stats;
+}
+
+// ---------------------------------------------------------------------------------------
+
+RepairStats repairGrowthCurves(Curves& curves, const LayeredTriangles& topo,
+                               const RepairOptions& o) {
+  if (topo.adjacent.size() != curves.size())
+    throw std::invalid_argument("repair: the layered triangles were built for " +
+                                std::to_string(topo.adjacent.size()) + " curves, got " +
+                                std::to_string(curves.size()));
+  RepairStats stats;
+  stats.invalidBefore = countInvalid(curves, topo, o.prism);
+  int invalid = stats.invalidBefore;
+  if (o.smooth && invalid > 0) {
+    const SmoothingStats s = smoothGrowthCurves(curves, topo, o.smoothing, o.prism);
+    stats.smoothedCurves = s.smoothedCurves;
+    invalid = s.invalidAfter;
+  }
+  stats.invalidAfterSmoothing = invalid;
+  if (o.shrink && invalid > 0) {
+    const ShrinkStats s = shrinkGrowthCurves(curves, topo, o.shrinking, o.prism);
+    stats.shrunkCurves = s.shrunkCurves;
+    stats.gradedCurves = s.gradedCurves;
+    invalid = s.invalidAfter;
+  }
+  stats.invalidAfterShrinking = invalid;
+  if (o.prune && invalid > 0) {
+    const PruneStats s = pruneGrowthCurves(curves, topo, o.pruning, o.prism);
+    stats.prunedCurves = s.prunedCurves;
+    stats.removedLayers = s.removedLayers;
+    invalid = s.invalidAfter;
+  }
+  stats.remainingInvalid = invalid;
+  for (const GrowthCurve& c : curves)
+    if (c.layerCount() == 0) ++stats.zeroLayerCurves;
+  return stats;
+}
+
+}  // namespace galm::layers
