@@ -22,6 +22,7 @@ struct MeshArgs {
   std::string format;
   std::string report;
   std::string attributes;
+  bool strictLayers = false;
   double size = 0.0;
   int elementsPerCircle = 32;
   double minSize = 0.0;
@@ -80,6 +81,7 @@ int runMesh(const MeshArgs& a) {
     for (const std::string& w : set->warnings()) log.info("warning: " + w);
     options.attributes = set;
   }
+  options.strictLayers = a.strictLayers;
   options.surface.size = a.size;
   options.surface.elementsPerCircle = a.elementsPerCircle;
   options.surface.minSize = a.minSize;
@@ -146,6 +148,9 @@ Command addMeshCommand(CLI::App& app) {
                   "than this fraction (0: off)")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
+  sub->add_flag("--strict-layers", args->strictLayers,
+                "Stop (exit 4) where the attribute file's layers cannot be grown yet, instead of "
+                "meshing without layers");
   sub->add_flag("-q,--quiet", args->quiet, "No progress lines");
   return [args] { return runMesh(*args); };
 }

@@ -6,10 +6,12 @@
 #include <filesystem>
 
 #include <BRepAlgoAPI_BuilderAlgo.hxx>
+#include <BRepAlgoAPI_Cut.hxx>
 #include <BRepBuilderAPI_MakeFace.hxx>
 #include <BRepBuilderAPI_MakePolygon.hxx>
 #include <BRepPrimAPI_MakeBox.hxx>
 #include <BRepPrimAPI_MakeCylinder.hxx>
+#include <BRepPrimAPI_MakeSphere.hxx>
 #include <BRepTools.hxx>
 #include <BRep_Builder.hxx>
 #include <IFSelect_ReturnStatus.hxx>
@@ -107,6 +109,50 @@ Model makeCylinder(double r, double h) {
   } catch (const Standard_Failure& failure) {
     rethrowOcc(failure, "cylinder", "making the cylinder failed");
   }
+}
+
+namespace {
+
+// The outer box [-h, h]^3 minus `inner`, as one solid (the fluid).
+Model cutFromBox(const TopoDS_Shape& inner, double halfWidth, const std::string& name) {
+  TopoDS_Shape fluid;
+  try {
+    TopoDS_Shape box = BRepPrimAPI_MakeBox(gp_Pnt(-halfWidth, -halfWidth, -halfWidth),
+                                           gp_Pnt(halfWidth, halfWidth, halfWidth)).Shape();
+    BRepAlgoAPI_Cut cut(box, inner);
+    if (!cut.IsDone()) throwInput(name + ": the boolean cut failed");
+    fluid = cut.Shape();
+  } catch (const Standard_Failure& failure) {
+    rethrowOcc(failure, name, "making the shape failed");
+  }
+  return wrapShape(fluid, name);
+}
+
+}  // namespace
+
+Model makeSphereInBox(double radius, double halfWidth) {
+  if (!(radius > 0) || !(halfWidth > radius))
+    throwInput("sphere in box: need 0 < radius < half-width");
+  TopoDS_Shape sphere;
+  try {
+    sphere = BRepPrimAPI_MakeSphere(radius).Shape();
+  } catch (const Standard_Failure& failure) {
+    rethrowOcc(failure, "sphere in box", "making the sphere failed");
+  }
+  return cutFromBox(sphere, halfWidth, "sphere in box");
+}
+
+Model makeCubeInBox(double innerHalfWidth, double halfWidth) {
+  if (!(innerHalfWidth > 0) || !(halfWidth > innerHalfWidth))
+    throwInput("cube in box: need 0 < inner half-width < half-width");
+  TopoDS_Shape cube;
+  try {
+    const double a = innerHalfWidth;
+    cube = BRepPrimAPI_MakeBox(gp_Pnt(-a, -a, -a), gp_Pnt(a, a, a)).Shape();
+  } catch (const Standard_Failure& failure) {
+    rethrowOcc(failure, "cube in box", "making the cube failed");
+  }
+  return cutFromBox(cube, halfWidth, "cube in box");
 }
 
 void writeBrep(const Model& model, const std::string& path) {

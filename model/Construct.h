@@ -22,6 +22,15 @@ Model makeBoxWithEmbeddedFace();
 /// A cylinder of radius r and height h along +z from the origin (a periodic face).
 Model makeCylinder(double r, double h);
 
+/// The box [-h, h]^3 minus the ball of radius r at the origin (r < h): 1 region (the fluid
+/// between them), the 6 box faces and the sphere's face(s). The first model with a closed,
+/// smooth wall for boundary layers.
+Model makeSphereInBox(double radius, double halfWidth);
+
+/// The box [-h, h]^3 minus the cube [-a, a]^3 (a < h): 1 region, 12 faces. Seen from the
+/// fluid every edge of the inner cube is convex (a wall that needs layer blends).
+Model makeCubeInBox(double innerHalfWidth, double halfWidth);
+
 /// Writes the model's shape as an OCCT BREP file (samples are made this way).
 void writeBrep(const Model& model, const std::string& path);
 

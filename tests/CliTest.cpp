@@ -101,3 +101,19 @@ TEST(Cli, CheckOnAMissingMeshIsAnInputError) {
   EXPECT_EQ(r.code, 3) << r.output;
   EXPECT_NE(r.output.find("nothing.msh"), std::string::npos) << r.output;
 }
+
+TEST(Cli, StrictLayersStopWhereLayersCannotBeGrownYet) {
+  // The bracket sample has convex edges and faces without layers next to layered ones: its
+  // layers need blends and boundary growth curves, which are not implemented yet.
+  std::string out = tmp("strict.msh");
+  fs::remove(out);
+  std::string attrib = std::string(GALM_SAMPLES_DIR) + "/bracket.yaml";
+  CliRun strict = run("mesh " + sample() + " --attrib " + attrib + " --strict-layers -q -o " + out);
+  EXPECT_EQ(strict.code, 4) << strict.output;
+  EXPECT_NE(strict.output.find("not implemented yet"), std::string::npos) << strict.output;
+  EXPECT_FALSE(fs::exists(out));
+  CliRun lenient = run("mesh " + sample() + " --attrib " + attrib + " -o " + out);
+  EXPECT_EQ(lenient.code, 0) << lenient.output;
+  EXPECT_NE(lenient.output.find("meshing without layers"), std::string::npos) << lenient.output;
+  EXPECT_TRUE(fs::exists(out));
+}

@@ -4,11 +4,13 @@
 #include <cmath>
 #include <cstdio>
 #include <mutex>
+#include <optional>
 #include <set>
 
 #include "common/Error.h"
 #include "common/Predicates.h"
 #include "driver/SurfaceCheck.h"
+#include "layers/LayerGrowth.h"
 #include "mesh/Verify.h"
 
 namespace galm::driver {
@@ -133,7 +135,55 @@ void runMeshingPass(const model::Model& model, const PipelineOptions& options,
     log.info("refine: the surface meshes of " + std::to_string(bad.size()) +
              " face(s) touch off the model edges: meshing them again at half size");
   }
-  if (options.fillVolume) {
+  // Boundary layers grow from the surface mesh; the volume fill then meshes the cavity
+  // between their tops and the model faces without layers.
+  const layers::LayerSpecSource specs =
+      options.attributes ? layers::layerSpecsOf(*options.attributes) : layers::LayerSpecSource();
+  result.layerOfTet.clear();
+  result.prisms = 0;
+  std::optional<layers::LayerResult> grownLayers;
+  if (options.fillVolume && specs && layers::anyLayeredUse(model, specs)) {
+    StageTimer timer(log, "layers");
+    try {
+      grownLayers = layers::growLayers(result.mesh, model, specs);
+    } catch (const Error& e) {
+      // growLayers throws Meshing errors only before it changes the mesh (others are bugs),
+      // so the surface mesh can still be filled as if there were no layers.
+      if (options.strictLayers || e.kind() != ErrorKind::Meshing) throw;
+      log.warn(model.sourceName() + ": " + e.what() + "; meshing without layers");
+    }
+    if (grownLayers) {
+      result.layerOfTet = grownLayers->layerOfTet;
+      result.prisms = grownLayers->prisms;
+      result.times.layers = timer.done(std::to_string(grownLayers->curves.size()) +
+                                       " growth curves, " + std::to_string(grownLayers->prisms) +
+                                       " prisms, " + std::to_string(grownLayers->layerTets) +
+                                       " layer tets");
+    }
+  }
+  if (grownLayers) {
+    const layers::LayerResult& grown = *grownLayers;
+    StageTimer volumeTimer(log, "volume");
+    const int before = result.mesh.count(mesh::Topo::Vertex);
+    const int layerTets = result.mesh.count(mesh::Topo::Tet);
+    // Model face uses with layers already have their tets: that side is not cavity.
+    const std::set<FaceUse> layered(grown.layeredUses.begin(), grown.layeredUses.end());
+    std::vector<volume::CavityFace> cavity;
+    for (volume::CavityFace f : volume::modelCavityFaces(result.mesh, faceRegionsOf(model))) {
+      const int tag = result.mesh.classification(f.face).tag;
+      if (layered.count(FaceUse{tag, -1})) f.below = -1;
+      if (layered.count(FaceUse{tag, +1})) f.above = -1;
+      if (f.below >= 0 || f.above >= 0) cavity.push_back(f);
+    }
+    for (const layers::ExposedFace& e : grown.exposed)
+      cavity.push_back(e.cavitySide > 0 ? volume::CavityFace{e.face, -1, e.region}
+                                        : volume::CavityFace{e.face, e.region, -1});
+    volume::fillCavity(result.mesh, cavity, options.volume, log);
+    result.layerOfTet.resize(result.mesh.capacity(mesh::Topo::Tet), -1);
+    result.times.volume = volumeTimer.done(
+        std::to_string(result.mesh.count(mesh::Topo::Tet) - layerTets) + " tets, " +
+        std::to_string(result.mesh.count(mesh::Topo::Vertex) - before) + " interior vertices");
+  } else if (options.fillVolume) {
     StageTimer timer(log, "volume");
     const int before = result.mesh.count(mesh::Topo::Vertex);
     volume::fillVolume(result.mesh, faceRegionsOf(model), options.volume, log);
@@ -200,7 +250,6 @@ PipelineResult runPipeline(const model::Model& model, const PipelineOptions& opt
     for (int f = 0; f < model.count(2); ++f)
       faceSizes += set.faceSizeAt(f, model.centroid(EntityId{2, f})) > 0;
     for (int e = 0; e < model.count(1); ++e) edgeSizes += set.edgeSizes()[e].has_value();
-    // The layer stage does not exist yet: say that the specifications were read.
     log.info("attrib: " + std::to_string(set.layers().size()) + " face uses with layers, " +
              std::to_string(faceSizes) + " faces and " + std::to_string(edgeSizes) +
              " edges with sizes, " + std::to_string(set.thickness().size()) +

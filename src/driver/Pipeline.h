@@ -1,7 +1,8 @@
 #pragma once
 /// \file Pipeline.h
 /// The `galm mesh` pipeline as a library call (ARCHITECTURE.md, data flow): model ->
-/// surface mesh (Gmsh) -> volume fill (TetGen) -> checks against the model. Every stage
+/// surface mesh (Gmsh) -> boundary layers (where the attributes ask for them) -> volume
+/// fill of the cavity left (TetGen) -> checks against the model. Every stage
 /// reads the previous stage's mesh and the model; none reaches back.
 
 #include <memory>
@@ -31,11 +32,18 @@ struct PipelineOptions {
   /// the surface options by applyAttributeSizes (surface.size wins over the file's global
   /// size when set); its layer specifications wait here for the layer stage.
   std::shared_ptr<const attrib::AttributeSet> attributes;
+  /// What to do when the layer stage cannot grow the requested layers (convex edges,
+  /// transitions, layered next to unlayered faces, invalid prisms: not implemented yet).
+  /// false: warn and mesh without layers (the layer stage leaves the surface mesh
+  /// untouched when it fails), so `galm mesh` keeps working on every model with a layered
+  /// attribute file; true: throw the layer stage's Error(Meshing).
+  bool strictLayers = false;
 };
 
 /// Per-stage wall times in seconds (for progress lines and benchmarks).
 struct StageTimes {
   double surface = 0;  ///< Gmsh surface mesh
+  double layers = 0;   ///< boundary layers (0 without layer specifications)
   double volume = 0;   ///< TetGen fill
   double check = 0;    ///< verify() and the model checks
 };
@@ -46,6 +54,10 @@ struct PipelineResult {
   StageTimes times;  ///< seconds per stage
   int refinements = 0;  ///< volume-accuracy passes that were needed
   surface::SurfaceOptions surface;  ///< the surface options of the final pass
+  /// Boundary layer index (0 at the wall) of each tet, by tet index; -1 for the tets of the
+  /// volume fill. Empty without layers.
+  std::vector<int> layerOfTet;
+  int prisms = 0;  ///< boundary layer prisms of the final pass (3 tets each)
 };
 
 /// Relative difference (tet volume - CAD volume) / CAD volume of every region.

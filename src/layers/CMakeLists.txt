@@ -1,3 +1,4 @@
-# The advancing-layers method (thesis ch. 5-7): being built; not yet called by the pipeline.
+# The advancing-layers method (thesis ch. 5-7): growth curves, validity repair, prisms; the
+# pipeline grows layers on closed smooth layered surfaces (no blends or transitions yet).
 galm_library(layers)
 target_link_libraries(layers PUBLIC model mesh attrib common)

@@ -47,35 +47,56 @@ TriKey sortedKey(int a, int b, int c) {
   return TriKey{v};
 }
 
-// A boundary triangle as TetGen's point indices, in the mesh's orientation (+1 normal).
+// A cavity face as TetGen's point indices, in the mesh's orientation (right-hand normal).
 struct BoundaryTri {
   std::array<int, 3> v;
-  int face;
+  int face;  // index into the cavity faces
 };
 
 }  // namespace
 
+std::vector<CavityFace> modelCavityFaces(const mesh::Mesh& m, const FaceRegions& faceRegions) {
+  std::vector<CavityFace> faces;
+  for (mesh::Entity t : m.entities(2)) {
+    EntityId on = m.classification(t);
+    if (on.dim != 2) continue;
+    GALM_CHECK(t.topo == mesh::Topo::Triangle, "the volume fill takes triangles only");
+    GALM_CHECK(on.tag < int(faceRegions.size()), "face without a region entry");
+    faces.push_back(CavityFace{t, faceRegions[on.tag][0], faceRegions[on.tag][1]});
+  }
+  return faces;
+}
+
 void fillVolume(mesh::Mesh& m, const FaceRegions& faceRegions, const VolumeOptions& opt,
+                const Logger& log) {
+  fillCavity(m, modelCavityFaces(m, faceRegions), opt, log);
+}
+
+void fillCavity(mesh::Mesh& m, const std::vector<CavityFace>& faces, const VolumeOptions& opt,
                 const Logger& log) {
   using mesh::Entity;
   using mesh::Topo;
 
-  // Compact numbering of the live vertices for TetGen.
+  // Compact numbering of the cavity faces' vertices for TetGen: other vertices (inside
+  // boundary layers) must not become TetGen points, or it would mesh across them.
+  const bool hadTets = m.count(Topo::Tet) > 0;
   std::vector<Entity> vertexOfPoint;
   std::vector<int> pointOfVertex(m.capacity(Topo::Vertex), -1);
-  for (Entity v : m.entities(0)) {
-    pointOfVertex[v.index] = int(vertexOfPoint.size());
-    vertexOfPoint.push_back(v);
-  }
   std::vector<BoundaryTri> tris;
-  for (Entity t : m.entities(2)) {
-    EntityId on = m.classification(t);
-    if (on.dim != 2) continue;
-    GALM_CHECK(t.topo == Topo::Triangle, "the volume fill takes triangles only");
-    GALM_CHECK(on.tag < int(faceRegions.size()), "face without a region entry");
+  for (int i = 0; i < int(faces.size()); ++i) {
+    const Entity t = faces[i].face;
+    GALM_CHECK(t.topo == Topo::Triangle && m.alive(t), "a cavity face is not a live triangle");
     auto vs = m.vertices(t);
-    tris.push_back({{pointOfVertex[vs[0].index], pointOfVertex[vs[1].index],
-                     pointOfVertex[vs[2].index]}, on.tag});
+    BoundaryTri bt{{0, 0, 0}, i};
+    for (int k = 0; k < 3; ++k) {
+      int& p = pointOfVertex[vs[k].index];
+      if (p < 0) {
+        p = int(vertexOfPoint.size());
+        vertexOfPoint.push_back(vs[k]);
+      }
+      bt.v[k] = p;
+    }
+    tris.push_back(bt);
   }
   if (tris.empty()) throwMeshing("volume: the surface mesh has no boundary triangles");
 
@@ -96,7 +117,7 @@ void fillVolume(mesh::Mesh& m, const FaceRegions& faceRegions, const VolumeOptio
     tetgenio::init(&f.polygonlist[0]);
     f.polygonlist[0].numberofvertices = 3;
     f.polygonlist[0].vertexlist = new int[3]{tris[i].v[0], tris[i].v[1], tris[i].v[2]};
-    in.facetmarkerlist[i] = tris[i].face + 1;
+    in.facetmarkerlist[i] = tris[i].face + 1;  // cavity face index + 1
   }
 
   std::string sw = "pYnz";
@@ -146,13 +167,16 @@ void fillVolume(mesh::Mesh& m, const FaceRegions& faceRegions, const VolumeOptio
       const BoundaryTri& bt = tris[it->second];
       double side = orient3d(pointAt(bt.v[0]), pointAt(bt.v[1]), pointAt(bt.v[2]), pointAt(tv[4 * t + j]));
       GALM_CHECK(side != 0.0, "flat tet on a boundary triangle");
-      int r = faceRegions[bt.face][side > 0 ? 1 : 0];
+      int r = side > 0 ? faces[bt.face].above : faces[bt.face].below;
       if (r < 0) r = kOutside;
       if (region[t] == kUnset) {
         region[t] = r;
         queue.push_back(t);
       } else if (region[t] != r) {
-        throwMeshing("volume: a tet touches model face " + std::to_string(bt.face) +
+        const EntityId on = m.classification(faces[bt.face].face);
+        throwMeshing("volume: a tet touches " +
+                     (on.dim == 2 ? "model face " + std::to_string(on.tag)
+                                  : std::string("the top of the boundary layers")) +
                      " from a side whose region disagrees with its other faces; the surface "
                      "mesh does not separate the regions (is the model closed?)");
       }
@@ -206,13 +230,20 @@ void fillVolume(mesh::Mesh& m, const FaceRegions& faceRegions, const VolumeOptio
     ++kept;
   }
   if (kept == 0) throwMeshing("volume: no tetrahedron lies inside a model region");
-  SliverStats slivers = removeSlivers(m, opt.slivers);
-  if (slivers.slivers > 0) {
-    char line[160];
-    std::snprintf(line, sizeof line,
-                  "slivers: %d tets with a dihedral angle under %g deg, %d edge swaps, %d left",
-                  slivers.slivers, opt.slivers.maxDihedralToFixDeg, slivers.swaps, slivers.left);
-    log.info(line);
+  // Edge swaps would cut across the prisms of boundary layers (their thin tets are all
+  // "slivers"): no sliver removal next to existing tets until it can be told to keep them.
+  if (hadTets) {
+    if (opt.verbose) log.info("slivers: not removed next to boundary layers");
+  } else {
+    SliverStats slivers = removeSlivers(m, opt.slivers);
+    if (slivers.slivers > 0) {
+      char line[160];
+      std::snprintf(line, sizeof line,
+                    "slivers: %d tets with a dihedral angle under %g deg, %d edge swaps, %d left",
+                    slivers.slivers, opt.slivers.maxDihedralToFixDeg, slivers.swaps,
+                    slivers.left);
+      log.info(line);
+    }
   }
   if (opt.verbose)
     log.info("volume: TetGen -" + sw + ": " + std::to_string(kept) + " tets, " +

@@ -7,6 +7,7 @@
 /// need no seed points.
 
 #include <array>
+#include <string>
 #include <vector>
 
 #include "common/Log.h"
@@ -28,6 +29,28 @@ struct VolumeOptions {
 /// For each model face tag, the region bounded by its -1 use (index 0) and by its +1 use
 /// (index 1); -1 where that use bounds no region.
 using FaceRegions = std::vector<std::array<int, 2>>;
+
+/// A triangle bounding the cavity to fill: the model region on each side of its
+/// right-hand normal (its stored vertex order), -1 where that side is outside every region
+/// or already meshed (a boundary layer tet).
+struct CavityFace {
+  mesh::Entity face;  ///< the mesh triangle
+  int below = -1;     ///< region on the side opposite the normal
+  int above = -1;     ///< region on the side the normal points to
+};
+
+/// Fills the cavity bounded by `faces` with tets classified on the regions, flooded from
+/// the faces' sides, keeping those triangles exactly: TetGen sees only their vertices, so
+/// vertices and tets already in the mesh (boundary layers) stay as they are. Tets on a -1
+/// side are discarded. Sliver removal runs only on a mesh that had no tets before, since
+/// its edge swaps would not keep the prisms of boundary layers. Throws Error(Meshing) if
+/// TetGen fails.
+void fillCavity(mesh::Mesh& mesh, const std::vector<CavityFace>& faces,
+                const VolumeOptions& options, const Logger& log = Logger());
+
+/// The cavity faces of a mesh without tets: every triangle classified on a model face,
+/// with the regions of its face's uses.
+std::vector<CavityFace> modelCavityFaces(const mesh::Mesh& mesh, const FaceRegions& faceRegions);
 
 /// Fills the regions bounded by `mesh`'s triangles with tets classified on model regions;
 /// interior vertices, edges and faces are classified on their region. Tets outside every
