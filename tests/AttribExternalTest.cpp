@@ -14,20 +14,6 @@ using namespace galm;
 
 namespace {
 
-std::vector<double> meanEdgeLengths(const mesh::Mesh& m, int faces) {
-  std::vector<double> sum(faces, 0.0);
-  std::vector<int> n(faces, 0);
-  for (mesh::Entity t : m.entities(2)) {
-    EntityId on = m.classification(t);
-    if (on.dim != 2) continue;
-    auto v = m.vertices(t);
-    for (int i = 0; i < 3; ++i) sum[on.tag] += (m.point(v[i]) - m.point(v[(i + 1) % 3])).norm();
-    n[on.tag] += 3;
-  }
-  for (int f = 0; f < faces; ++f) sum[f] = n[f] ? sum[f] / n[f] : 0.0;
-  return sum;
-}
-
 std::string num(double v) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.9g", v);
@@ -66,7 +52,7 @@ TEST(AttribExternal, PerFaceSizesOnDlrF6Domain) {
   options.fillVolume = false;
   options.attributes = set;
   driver::PipelineResult result = driver::runPipeline(model, options);
-  std::vector<double> h = meanEdgeLengths(result.mesh, model.count(2));
+  std::vector<double> h = driver::meanEdgeLengthOnFaces(result.mesh, model);
   const double hFar = h[farFaces[0]], hTop = h[topFaces[0]];
   std::printf("far face %d: requested %g, mean edge %.3f (%.1f%%); top face %d: requested %g, "
               "mean edge %.3f (%.1f%%)\n",

@@ -41,9 +41,6 @@ std::vector<double> volumeDeviations(const mesh::Mesh& m, const model::Model& mo
   return deviation;
 }
 
-namespace {
-
-// Mean edge length of the triangles on each model face (0 where it has none).
 std::vector<double> meanEdgeLengthOnFaces(const mesh::Mesh& m, const model::Model& model) {
   std::vector<double> sum(model.count(2), 0.0);
   std::vector<int> n(model.count(2), 0);
@@ -57,6 +54,8 @@ std::vector<double> meanEdgeLengthOnFaces(const mesh::Mesh& m, const model::Mode
   for (int f = 0; f < model.count(2); ++f) sum[f] = n[f] ? sum[f] / n[f] : 0.0;
   return sum;
 }
+
+namespace {
 
 std::string percent(double x) {
   char buf[32];

@@ -63,6 +63,9 @@ struct PipelineResult {
 /// Relative difference (tet volume - CAD volume) / CAD volume of every region.
 std::vector<double> volumeDeviations(const mesh::Mesh& mesh, const model::Model& model);
 
+/// Mean edge length of the triangles on each model face (0 where it has none).
+std::vector<double> meanEdgeLengthOnFaces(const mesh::Mesh& mesh, const model::Model& model);
+
 /// The region bounded by each use of each model face, in the volume fill's format.
 volume::FaceRegions faceRegionsOf(const model::Model& model);
 
