@@ -98,7 +98,7 @@ int runMesh(const MeshArgs& a) {
     for (int r = 0; r < model.count(3); ++r) names.regions.push_back(model.name(EntityId{3, r}));
     surface::writeMsh(result.mesh, names, a.output);
   } else {
-    io::writeVtu(result.mesh, a.output);
+    io::writeVtu(result.mesh, a.output, result.layerOfTet);
   }
   if (!a.report.empty()) {
     io::QualityReport report = io::computeQualityReport(result.mesh);

@@ -229,3 +229,12 @@ TEST(VtuWriter, MissingFolderThrowsAndWritesNothing) {
   EXPECT_FALSE(fs::exists(dir));
   EXPECT_TRUE(fs::is_empty(dir.parent_path()));
 }
+
+TEST(VtuWriter, LayerIndexAsCellData) {
+  const fs::path file = testDir("layers") / "m.vtu";
+  mesh::Mesh m = twoTets();
+  io::writeVtu(m, file.string());
+  EXPECT_EQ(readFile(file).find("Name=\"layer\""), std::string::npos);  // only when given
+  io::writeVtu(m, file.string(), std::vector<int>{0, -1});
+  EXPECT_EQ(ints(readFile(file), "layer"), (std::vector<long>{0, -1, -1, -1, -1, -1, -1, -1}));
+}

@@ -65,7 +65,7 @@ struct Cell {
 
 }  // namespace
 
-void writeVtu(const mesh::Mesh& m, const std::string& path) {
+void writeVtu(const mesh::Mesh& m, const std::string& path, const std::vector<int>& layerOfTet) {
   // Throws Error(Input) naming the path when the folder is missing or read-only.
   AtomicFile file(path);
 
@@ -155,6 +155,11 @@ void writeVtu(const mesh::Mesh& m, const std::string& path) {
     return c.e.dim() == 2 && on.dim == 2 ? on.tag : -1;
   });
   intArray("dim", [&](const Cell& c) { return c.e.dim(); });
+  if (!layerOfTet.empty())
+    intArray("layer", [&](const Cell& c) {
+      return c.e.topo == Topo::Tet && size_t(c.e.index) < layerOfTet.size() ? layerOfTet[c.e.index]
+                                                                              : -1;
+    });
   out << "      </CellData>\n"
          "    </Piece>\n"
          "  </UnstructuredGrid>\n"

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <string>
+#include <vector>
 
 #include "mesh/Mesh.h"
 
@@ -21,6 +22,9 @@ inline constexpr std::array<int, 6> kPrismToVtkWedge = {0, 2, 1, 3, 5, 4};
 /// classified on a model face, with cell data "region" (model region tag, -1 for
 /// triangles), "face" (model face tag, -1 for volume elements) and "dim". Writes to a
 /// temporary file and renames it on success (common/AtomicFile.h).
-void writeVtu(const mesh::Mesh& mesh, const std::string& path);
+/// With `layerOfTet` (by tet index, as the layer stage gives it), a further cell array
+/// "layer" holds each tet's boundary layer index (0 at the wall; -1 for other cells).
+void writeVtu(const mesh::Mesh& mesh, const std::string& path,
+              const std::vector<int>& layerOfTet = {});
 
 }  // namespace galm::io
