@@ -16,11 +16,22 @@ double minDihedral(const mesh::Mesh& m, mesh::Entity tet) {
   return *std::min_element(a, a + 6);
 }
 
-std::vector<mesh::Entity> sliversOf(const mesh::Mesh& m, double threshold) {
+std::vector<mesh::Entity> sliversOf(const mesh::Mesh& m, const SliverOptions& o) {
   std::vector<mesh::Entity> out;
   for (mesh::Entity t : m.entities(3))
-    if (t.topo == mesh::Topo::Tet && minDihedral(m, t) < threshold) out.push_back(t);
+    if (t.topo == mesh::Topo::Tet && !(o.isFixed && o.isFixed(t)) &&
+        minDihedral(m, t) < o.maxDihedralToFixDeg)
+      out.push_back(t);
   return out;
+}
+
+// True if a swap of edge e would remove a fixed tet (every tet around e is removed).
+bool touchesFixed(const mesh::Mesh& m, mesh::Entity e, const SliverOptions& o) {
+  if (!o.isFixed) return false;
+  for (mesh::Entity f : m.up(e))
+    for (mesh::Entity r : m.up(f))
+      if (o.isFixed(r)) return true;
+  return false;
 }
 
 }  // namespace
@@ -28,7 +39,7 @@ std::vector<mesh::Entity> sliversOf(const mesh::Mesh& m, double threshold) {
 SliverStats removeSlivers(mesh::Mesh& m, const SliverOptions& options) {
   SliverStats stats;
   if (options.maxDihedralToFixDeg <= 0) return stats;
-  std::vector<mesh::Entity> slivers = sliversOf(m, options.maxDihedralToFixDeg);
+  std::vector<mesh::Entity> slivers = sliversOf(m, options);
   stats.slivers = int(slivers.size());
   mesh::ModifyOptions modify;
   modify.swapRequiresImprovement = true;
@@ -44,6 +55,7 @@ SliverStats removeSlivers(mesh::Mesh& m, const SliverOptions& options) {
         }
       for (mesh::Entity e : edges) {
         if (!m.alive(e) || m.classification(e).dim != 3) continue;  // keep the boundary
+        if (touchesFixed(m, e, options)) continue;
         if (mesh::swapEdge(m, e, modify)) {
           ++swapped;
           break;  // t is gone
@@ -51,7 +63,7 @@ SliverStats removeSlivers(mesh::Mesh& m, const SliverOptions& options) {
       }
     }
     stats.swaps += swapped;
-    slivers = sliversOf(m, options.maxDihedralToFixDeg);
+    slivers = sliversOf(m, options);
     if (swapped == 0) break;
   }
   stats.left = int(slivers.size());

@@ -4,6 +4,8 @@
 /// preserved boundary triangulation, so galm swaps their interior edges (thesis Appendix
 /// A.4) where the best retriangulation of the edge's ring has a better worst tet.
 
+#include <functional>
+
 #include "mesh/Mesh.h"
 
 namespace galm::volume {
@@ -12,6 +14,9 @@ namespace galm::volume {
 struct SliverOptions {
   double maxDihedralToFixDeg = 10.0;  ///< tets whose smallest dihedral angle is below this
   int passes = 3;                      ///< sweeps over the mesh (each in index order)
+  /// Tets that must stay as they are (boundary-layer tets are thin by design): they are not
+  /// counted as slivers and no edge of theirs is swapped. Empty: none.
+  std::function<bool(mesh::Entity tet)> isFixed;
 };
 
 /// What sliver removal did.

@@ -80,6 +80,7 @@ void fillCavity(mesh::Mesh& m, const std::vector<CavityFace>& faces, const Volum
   // Compact numbering of the cavity faces' vertices for TetGen: other vertices (inside
   // boundary layers) must not become TetGen points, or it would mesh across them.
   const bool hadTets = m.count(Topo::Tet) > 0;
+  const int32_t firstNewTet = m.capacity(Topo::Tet);
   std::vector<Entity> vertexOfPoint;
   std::vector<int> pointOfVertex(m.capacity(Topo::Vertex), -1);
   std::vector<BoundaryTri> tris;
@@ -230,12 +231,13 @@ void fillCavity(mesh::Mesh& m, const std::vector<CavityFace>& faces, const Volum
     ++kept;
   }
   if (kept == 0) throwMeshing("volume: no tetrahedron lies inside a model region");
-  // Edge swaps would cut across the prisms of boundary layers (their thin tets are all
-  // "slivers"): no sliver removal next to existing tets until it can be told to keep them.
-  if (hadTets) {
-    if (opt.verbose) log.info("slivers: not removed next to boundary layers");
-  } else {
-    SliverStats slivers = removeSlivers(m, opt.slivers);
+  // Tets that existed before the fill (boundary layers: thin by design) are kept as they
+  // are; none is deleted before this point, so they are exactly the indices below
+  // firstNewTet, and the swaps' reused slots all lie above it.
+  {
+    SliverOptions sliverOptions = opt.slivers;
+    if (hadTets) sliverOptions.isFixed = [firstNewTet](Entity t) { return t.index < firstNewTet; };
+    SliverStats slivers = removeSlivers(m, sliverOptions);
     if (slivers.slivers > 0) {
       char line[160];
       std::snprintf(line, sizeof line,
