@@ -194,9 +194,15 @@ LayerResult growLayers(mesh::Mesh& m, const model::Model& model, const LayerSpec
         }
       }
       stacks.push_back(ps);
+      result.faceUses.push_back(LayeredFaceUse{mu, t, ps.curve});
     }
   }
   result.layeredTriangles = int(stacks.size());
+
+  for (const GrowthCurve& c : result.curves) result.requested.push_back(c.layers);
+  result.curvesAtBase.assign(result.curves.size(), 1);
+  result.isBlendCurve.assign(result.curves.size(), 0);
+  result.counts.growthCurves = int(result.curves.size());
 
   // Phase 2: node vertices (node 0 is the base vertex) and the tets of every prism.
   result.nodeVertices.resize(result.curves.size());

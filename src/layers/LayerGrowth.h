@@ -14,6 +14,7 @@
 /// vertex (transitions, issue 4), layered faces next to faces without layers (boundary
 /// growth curves, 5.6), and invalid prisms (smoothing and shrinking, 6.2-6.3).
 
+#include <array>
 #include <functional>
 #include <optional>
 #include <vector>
@@ -56,17 +57,49 @@ struct ExposedFace {
   int cavitySide = +1;
 };
 
+/// One layered mesh face use and the growth curves its prisms stand on.
+struct LayeredFaceUse {
+  FaceUse use;                 ///< the model face use
+  mesh::Entity triangle;       ///< the surface triangle
+  std::array<int, 3> curves{}; ///< curve indices, counter-clockwise seen from the layers
+};
+
+/// Counts of what the layer stage built and repaired (the report's totals).
+struct LayerCounts {
+  int growthCurves = 0;     ///< all curves, extra blend curves included
+  int blendCurves = 0;      ///< extra growth curves of wide blends (eq. 7.2)
+  int edgeBlends = 0;       ///< mesh edges with a blend between their two prism stacks
+  int vertexBlends = 0;     ///< mesh vertices with a vertex blend (3 or more subsets)
+  int blendTriangles = 0;   ///< curve triangles of blends (each a stack of blend cells)
+  int transitionCells = 0;  ///< cells whose curves carry unequal layer counts (7.8)
+  int smoothedCurves = 0;   ///< curves whose direction smoothing changed (6.3)
+  int shrunkCurves = 0;     ///< curves lowered by shrinking or its gradation (6.4)
+  int prunedCurves = 0;     ///< curves that lost layers to pruning (6.5)
+  int endedCurves = 0;      ///< curves with fewer layers to end at unlayered faces (Fig. 7.15)
+};
+
 /// What the layer stage made.
 struct LayerResult {
-  std::vector<GrowthCurve> curves;  ///< one per layered boundary vertex, by vertex index
+  /// Every growth curve: the curve of each face-use subset at each vertex, then the extra
+  /// curves of wide blends. Nodes and `layers` are as built (after repair and ending).
+  std::vector<GrowthCurve> curves;
+  /// The layer stack asked for at each curve's base (before repair, ending, transitions).
+  std::vector<attrib::LayerStack> requested;
   /// Mesh vertices of each curve's nodes (entry 0 is the base vertex), parallel to curves.
   std::vector<std::vector<mesh::Entity>> nodeVertices;
+  std::vector<LayeredFaceUse> faceUses;  ///< every layered mesh face use
+  /// Per curve: number of curves at its base vertex that carry prisms (face-use subsets),
+  /// for the report's growth curves per vertex; 0 for extra blend curves.
+  std::vector<int> curvesAtBase;
+  /// Per curve: true for the extra curves of wide blends.
+  std::vector<char> isBlendCurve;
   int layeredTriangles = 0;  ///< mesh face uses layers were grown from
-  int prisms = 0;            ///< boundary layer prisms (layeredTriangles x layers)
-  int layerTets = 0;         ///< tets made from them (3 per prism)
+  int prisms = 0;            ///< full boundary layer prisms on face uses (3 tets each)
+  int layerTets = 0;         ///< all tets made by the layer stage
+  LayerCounts counts;        ///< blends, transitions and repairs
   /// Layer index (0 = at the wall) of each tet, by tet index; -1 for tets not made here.
   std::vector<int> layerOfTet;
-  std::vector<ExposedFace> exposed;  ///< top faces of the last layer
+  std::vector<ExposedFace> exposed;  ///< faces left on top of the layers for the volume fill
   /// Model face uses that got layers (sorted): their triangles are not cavity faces.
   std::vector<FaceUse> layeredUses;
 };
