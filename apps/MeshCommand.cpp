@@ -10,6 +10,7 @@
 #include "driver/Pipeline.h"
 #include "io/QualityReport.h"
 #include "io/VtuWriter.h"
+#include "layers/LayerReport.h"
 #include "surface/MshFile.h"
 
 namespace galm::apps {
@@ -96,17 +97,21 @@ int runMesh(const MeshArgs& a) {
     surface::PhysicalNames names;
     for (int f = 0; f < model.count(2); ++f) names.faces.push_back(model.name(EntityId{2, f}));
     for (int r = 0; r < model.count(3); ++r) names.regions.push_back(model.name(EntityId{3, r}));
-    surface::writeMsh(result.mesh, names, a.output);
+    surface::writeMsh(result.mesh, names, a.output, result.layerOfTet);
   } else {
     io::writeVtu(result.mesh, a.output, result.layerOfTet);
   }
   if (!a.report.empty()) {
     io::QualityReport report = io::computeQualityReport(result.mesh);
     for (int r = 0; r < model.count(3); ++r) report.regionCadVolume[r] = model.measure(EntityId{3, r});
-    writeText(a.report, io::toJson(report));
+    std::string json = io::toJson(report);
+    if (result.layerReport) json = layers::addLayersToJson(json, *result.layerReport);
+    writeText(a.report, json);
   }
   writeTimer.done(a.output + (a.report.empty() ? "" : ", " + a.report));
   total.done(std::to_string(result.mesh.count(mesh::Topo::Tet)) + " tets");
+  // The layer summary is the run's result (stdout), not progress (stderr): -q silences both.
+  if (result.layerReport && !a.quiet) std::cout << layers::toText(*result.layerReport) << std::flush;
   return 0;
 }
 

@@ -2,3 +2,7 @@
 add_executable(galm-bench GalmBench.cpp)
 galm_executable(galm-bench)
 target_link_libraries(galm-bench PRIVATE driver surface)
+
+add_executable(galm-bench-layers LayersBench.cpp)
+galm_executable(galm-bench-layers)
+target_link_libraries(galm-bench-layers PRIVATE driver surface model attrib)

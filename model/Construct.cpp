@@ -155,6 +155,28 @@ Model makeCubeInBox(double innerHalfWidth, double halfWidth) {
   return cutFromBox(cube, halfWidth, "cube in box");
 }
 
+Model makeNotchedCubeInBox(double innerHalfWidth, double notch, double halfWidth) {
+  if (!(innerHalfWidth > 0) || !(halfWidth > innerHalfWidth) || !(notch > 0) ||
+      !(notch < 2 * innerHalfWidth))
+    throwInput("notched cube in box: need 0 < notch < 2 inner half-width < 2 half-width");
+  TopoDS_Shape body;
+  try {
+    const double a = innerHalfWidth;
+    // The notch runs along y through the whole cube, cut from the +x +z edge: two faces
+    // meeting at a concave edge seen from the fluid.
+    const TopoDS_Shape cube = BRepPrimAPI_MakeBox(gp_Pnt(-a, -a, -a), gp_Pnt(a, a, a)).Shape();
+    const TopoDS_Shape cut =
+        BRepPrimAPI_MakeBox(gp_Pnt(a - notch, -2 * a, a - notch), gp_Pnt(2 * a, 2 * a, 2 * a))
+            .Shape();
+    BRepAlgoAPI_Cut op(cube, cut);
+    if (!op.IsDone()) throwInput("notched cube in box: cutting the notch failed");
+    body = op.Shape();
+  } catch (const Standard_Failure& failure) {
+    rethrowOcc(failure, "notched cube in box", "making the notched cube failed");
+  }
+  return cutFromBox(body, halfWidth, "notched cube in box");
+}
+
 void writeBrep(const Model& model, const std::string& path) {
   const TopoDS_Shape& shape = ModelImpl::of(model).shape;
   writeAtomically(path, "BREP", [&](const std::string& tmp) {

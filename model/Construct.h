@@ -31,6 +31,11 @@ Model makeSphereInBox(double radius, double halfWidth);
 /// fluid every edge of the inner cube is convex (a wall that needs layer blends).
 Model makeCubeInBox(double innerHalfWidth, double halfWidth);
 
+/// The box [-h, h]^3 minus the cube [-a, a]^3 with a square notch of side `notch` cut along
+/// y from its +x +z edge: 1 region, 14 faces. Seen from the fluid the notch's bottom edge
+/// is concave (growth curves from its two faces converge), the others convex.
+Model makeNotchedCubeInBox(double innerHalfWidth, double notch, double halfWidth);
+
 /// Writes the model's shape as an OCCT BREP file (samples are made this way).
 void writeBrep(const Model& model, const std::string& path);
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "CliRun.h"
+#include "model/Construct.h"
 
 #include <array>
 #include <cstdio>
@@ -102,18 +103,51 @@ TEST(Cli, CheckOnAMissingMeshIsAnInputError) {
   EXPECT_NE(r.output.find("nothing.msh"), std::string::npos) << r.output;
 }
 
-TEST(Cli, StrictLayersStopWhereLayersCannotBeGrownYet) {
-  // The bracket sample has convex edges and faces without layers next to layered ones: its
-  // layers need blends and boundary growth curves, which are not implemented yet.
+TEST(Cli, BracketLayersGrowWithStrictLayers) {
+  // The bracket sample has convex and concave edges and faces without layers next to
+  // layered ones: blends, transitions and layers ended at the unlayered faces. With
+  // --strict-layers any layer failure would stop with exit 4; it must mesh.
   std::string out = tmp("strict.msh");
   fs::remove(out);
   std::string attrib = std::string(GALM_SAMPLES_DIR) + "/bracket.yaml";
-  CliRun strict = run("mesh " + sample() + " --attrib " + attrib + " --strict-layers -q -o " + out);
-  EXPECT_EQ(strict.code, 4) << strict.output;
-  EXPECT_NE(strict.output.find("not implemented yet"), std::string::npos) << strict.output;
-  EXPECT_FALSE(fs::exists(out));
-  CliRun lenient = run("mesh " + sample() + " --attrib " + attrib + " -o " + out);
-  EXPECT_EQ(lenient.code, 0) << lenient.output;
-  EXPECT_NE(lenient.output.find("meshing without layers"), std::string::npos) << lenient.output;
+  CliRun strict = run("mesh " + sample() + " --attrib " + attrib + " --strict-layers -o " + out);
+  EXPECT_EQ(strict.code, 0) << strict.output;
+  EXPECT_EQ(strict.output.find("meshing without layers"), std::string::npos) << strict.output;
   EXPECT_TRUE(fs::exists(out));
+  CliRun check = run("check " + out);
+  EXPECT_EQ(check.code, 0) << check.output;
+}
+
+// `galm mesh --attrib` with layers that can be grown (the sphere of a sphere in a box): the
+// layer summary on stdout, the "layers" key in the report, the layer data in the MSH file;
+// -q prints nothing.
+TEST(Cli, MeshWithLayersPrintsAndWritesTheLayerReport) {
+  galm::model::Model m = galm::model::makeSphereInBox(1.0, 3.0);
+  const std::string model = tmp("sphere_in_box.brep"), attrib = tmp("sphere_layers.yaml");
+  galm::model::writeBrep(m, model);
+  write(attrib,
+        "faces:\n"
+        "  - select: {inside: [-1.01, -1.01, -1.01, 1.01, 1.01, 1.01]}\n"
+        "    layers: {first: 0.01, ratio: 1.2, count: 5}\n");
+  const std::string out = tmp("sphere_layers.msh"), report = tmp("sphere_layers.json");
+  fs::remove(out);
+  fs::remove(report);
+  CliRun r = run("mesh " + model + " --attrib " + attrib + " --size 0.3 --strict-layers -o " +
+                 out + " --report " + report);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("layers: 1 layered face use, "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("first within 20.0%"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("of the request: 100.0%"), std::string::npos) << r.output;
+  std::ifstream in(report);
+  std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(json.find("\"layers\": {"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"firstHeightShare\": 1.0"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"counts\""), std::string::npos) << json;  // the quality report stays
+  std::ifstream mesh(out);
+  std::string msh((std::istreambuf_iterator<char>(mesh)), std::istreambuf_iterator<char>());
+  EXPECT_NE(msh.find("$ElementData\n1\n\"layer\""), std::string::npos);
+
+  CliRun quiet = run("mesh " + model + " --attrib " + attrib + " --size 0.3 -q -o " + out);
+  ASSERT_EQ(quiet.code, 0) << quiet.output;
+  EXPECT_EQ(quiet.output, "");
 }

@@ -5,10 +5,12 @@
 // volume.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 
 #include "driver/Pipeline.h"
 #include "io/QualityReport.h"
+#include "mesh/Quality.h"
 #include "model/Model.h"
 
 using namespace galm;
@@ -53,6 +55,21 @@ TEST_P(ExternalMesh, ValidConformingMeshWithTheCadVolume) {
   io::QualityReport q = io::computeQualityReport(r.mesh);
   EXPECT_EQ(q.inverted, 0);
   EXPECT_EQ(q.unclassifiedBoundaryTriangles, 0);
+  // The bound: no tet with a dihedral angle of 175 degrees or more, anywhere.
+  int folded = 0;
+  double maxDihedral = 0;
+  for (mesh::Entity t : r.mesh.entities(3)) {
+    if (t.topo != mesh::Topo::Tet) continue;
+    auto v = r.mesh.vertices(t);
+    double a[6];
+    mesh::tetDihedralAngles(r.mesh.point(v[0]), r.mesh.point(v[1]), r.mesh.point(v[2]),
+                            r.mesh.point(v[3]), a);
+    const double worst = *std::max_element(a, a + 6);
+    maxDihedral = std::max(maxDihedral, worst);
+    folded += worst >= 175.0;
+  }
+  EXPECT_EQ(folded, 0) << c.file << ": " << folded << " tets with a dihedral angle >= 175 deg, the largest "
+                       << maxDihedral;
   for (int reg = 0; reg < model.count(3); ++reg) {
     double cad = model.measure(EntityId{3, reg});
     ASSERT_TRUE(q.regionVolume.count(reg)) << "region " << reg << " has no tets";
@@ -85,8 +102,8 @@ TEST_P(ExternalMesh, ValidConformingMeshWithTheCadVolume) {
     vote[on.tag] += n.normalized().dot(model.normal(FaceUse{on.tag, +1}, uv));
   }
   for (int f = 0; f < model.count(2); ++f) EXPECT_GT(vote[f], 0.0) << c.file << " face " << f;
-  std::printf("%s: %d tets, surface %.2f s, volume %.2f s\n", c.file,
-              r.mesh.count(mesh::Topo::Tet), r.times.surface, r.times.volume);
+  std::printf("%s: %d tets, max dihedral %.2f deg, surface %.2f s, volume %.2f s\n", c.file,
+              r.mesh.count(mesh::Topo::Tet), maxDihedral, r.times.surface, r.times.volume);
 }
 
 INSTANTIATE_TEST_SUITE_P(Cases, ExternalMesh, ::testing::ValuesIn(kCases),

@@ -175,28 +175,6 @@ TEST(LayerSlice, SphereInBoxEndToEnd) {
 }
 
 // Convex edges need blends (ch. 6): a clear Meshing error, no mesh.
-TEST(LayerSlice, CubeInBoxSaysBlendsAreMissing) {
-  model::Model m = model::makeCubeInBox(1.0, kHalfWidth);
-  try {
-    meshWithLayers(m, kSphereLayers);
-    FAIL() << "a mesh was returned for layers around convex edges";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::Meshing) << e.what();
-    EXPECT_NE(std::string(e.what()).find("blends"), std::string::npos) << e.what();
-    std::printf("cube in box: %s\n", e.what());
-  }
-}
-
-// By default the pipeline warns and meshes without layers where they cannot be grown yet
-// (the surface mesh is left as it was), so `galm mesh` keeps working with layer files.
-TEST(LayerSlice, CubeInBoxFallsBackToNoLayers) {
-  model::Model m = model::makeCubeInBox(1.0, kHalfWidth);
-  driver::PipelineResult r = meshWithLayers(m, kSphereLayers, /*strict=*/false);
-  EXPECT_TRUE(driver::checkAgainstModel(r.mesh, m).empty());
-  EXPECT_EQ(r.prisms, 0);
-  EXPECT_TRUE(r.layerOfTet.empty());
-}
-
 // Without layer specifications the pipeline is the plain volume fill.
 TEST(LayerSlice, NoLayersMeansNoLayerTets) {
   model::Model m = model::makeSphereInBox(kRadius, kHalfWidth);

@@ -1,7 +1,12 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <vector>
 
 #include "common/Error.h"
 #include "driver/Pipeline.h"
@@ -77,4 +82,56 @@ TEST(MshFile, GmshWorksAgainAfterAFailedRead) {
   opt.surface.size = 0.5;
   auto r = driver::runPipeline(box, opt);
   EXPECT_GT(r.mesh.count(mesh::Topo::Tet), 0);
+}
+
+// The layer index of each tet survives the file as $ElementData "layer" (-1: no layer).
+TEST(MshFile, LayerDataRoundTrips) {
+  model::Model two = model::makeTwoBoxes();
+  driver::PipelineOptions opt;
+  opt.surface.size = 0.3;
+  auto r = driver::runPipeline(two, opt);
+  std::vector<int> layerOfTet(r.mesh.capacity(mesh::Topo::Tet), -1);
+  for (auto t : r.mesh.entities(3)) layerOfTet[t.index] = t.index % 4 == 0 ? -1 : t.index % 5;
+  std::string path = std::string(GALM_BINARY_DIR) + "/roundtrip_layers.msh";
+  std::filesystem::remove(path);
+  surface::writeMsh(r.mesh, {}, path, layerOfTet);
+  {
+    std::ifstream in(path);
+    std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_NE(all.find("$MeshFormat\n4.1"), std::string::npos);
+    EXPECT_NE(all.find("$ElementData\n1\n\"layer\""), std::string::npos);
+    EXPECT_EQ(all.find("$Nodes"), all.rfind("$Nodes"));  // one mesh, not a second copy
+  }
+  surface::MshContents back = surface::readMsh(path);
+  ASSERT_EQ(back.mesh.count(mesh::Topo::Tet), r.mesh.count(mesh::Topo::Tet));
+  ASSERT_EQ(int(back.layerOfTet.size()), back.mesh.capacity(mesh::Topo::Tet));
+  // Tets are renumbered by the file: match them by their sorted vertex points (rounded:
+  // the file has 16 significant digits).
+  auto key = [](const mesh::Mesh& m, mesh::Entity t) {
+    std::vector<std::array<long long, 3>> p;
+    for (auto v : m.vertices(t)) {
+      std::array<long long, 3> q;
+      for (int k = 0; k < 3; ++k) q[k] = std::llround(m.point(v)[k] * 1e9);
+      p.push_back(q);
+    }
+    std::sort(p.begin(), p.end());
+    return p;
+  };
+  std::map<std::vector<std::array<long long, 3>>, int> want;
+  for (auto t : r.mesh.entities(3)) want[key(r.mesh, t)] = layerOfTet[t.index];
+  int matched = 0, layered = 0;
+  for (auto t : back.mesh.entities(3)) {
+    auto it = want.find(key(back.mesh, t));
+    ASSERT_NE(it, want.end());
+    EXPECT_EQ(back.layerOfTet[t.index], it->second);
+    ++matched;
+    layered += back.layerOfTet[t.index] >= 0;
+  }
+  EXPECT_EQ(matched, r.mesh.count(mesh::Topo::Tet));
+  EXPECT_GT(layered, 0);
+  EXPECT_TRUE(mesh::verify(back.mesh).ok());
+
+  // Without layer data the file has no $ElementData and reads back with none.
+  surface::writeMsh(r.mesh, {}, path);
+  EXPECT_TRUE(surface::readMsh(path).layerOfTet.empty());
 }

@@ -108,6 +108,20 @@ std::vector<std::string> checkAgainstModel(const mesh::Mesh& m, const model::Mod
 namespace {
 
 // One pass of surface mesh, volume fill and checks with the surface options in `result`.
+// The volume options with the model's closest-point query, so that the flat-triangle
+// repair can split a model edge or face and put the new vertex on the CAD geometry.
+volume::VolumeOptions volumeOptionsFor(const model::Model& model, volume::VolumeOptions o) {
+  if (!o.flatTriangles.closestPoint)
+    o.flatTriangles.closestPoint = [&model](EntityId on, const Vec3& x, Vec3& point, Vec2& param) {
+      const model::ClosestPoint c =
+          on.dim == 1 ? model.closestPointOnEdge(on.tag, x) : model.closestPointOnFace(on.tag, x);
+      point = c.point;
+      param = c.param;
+      return true;
+    };
+  return o;
+}
+
 void runMeshingPass(const model::Model& model, const PipelineOptions& options,
                     PipelineResult& result, const Logger& log) {
   for (int attempt = 0;; ++attempt) {
@@ -140,6 +154,7 @@ void runMeshingPass(const model::Model& model, const PipelineOptions& options,
       options.attributes ? layers::layerSpecsOf(*options.attributes) : layers::LayerSpecSource();
   result.layerOfTet.clear();
   result.prisms = 0;
+  result.layerReport.reset();
   std::optional<layers::LayerResult> grownLayers;
   if (options.fillVolume && specs && layers::anyLayeredUse(model, specs)) {
     StageTimer timer(log, "layers");
@@ -154,6 +169,7 @@ void runMeshingPass(const model::Model& model, const PipelineOptions& options,
     if (grownLayers) {
       result.layerOfTet = grownLayers->layerOfTet;
       result.prisms = grownLayers->prisms;
+      result.layerReport = layers::makeLayerReport(*grownLayers, result.mesh, model);
       result.times.layers = timer.done(std::to_string(grownLayers->curves.size()) +
                                        " growth curves, " + std::to_string(grownLayers->prisms) +
                                        " prisms, " + std::to_string(grownLayers->layerTets) +
@@ -177,7 +193,7 @@ void runMeshingPass(const model::Model& model, const PipelineOptions& options,
     for (const layers::ExposedFace& e : grown.exposed)
       cavity.push_back(e.cavitySide > 0 ? volume::CavityFace{e.face, -1, e.region}
                                         : volume::CavityFace{e.face, e.region, -1});
-    volume::fillCavity(result.mesh, cavity, options.volume, log);
+    volume::fillCavity(result.mesh, cavity, volumeOptionsFor(model, options.volume), log);
     result.layerOfTet.resize(result.mesh.capacity(mesh::Topo::Tet), -1);
     result.times.volume = volumeTimer.done(
         std::to_string(result.mesh.count(mesh::Topo::Tet) - layerTets) + " tets, " +
@@ -185,7 +201,8 @@ void runMeshingPass(const model::Model& model, const PipelineOptions& options,
   } else if (options.fillVolume) {
     StageTimer timer(log, "volume");
     const int before = result.mesh.count(mesh::Topo::Vertex);
-    volume::fillVolume(result.mesh, faceRegionsOf(model), options.volume, log);
+    volume::fillVolume(result.mesh, faceRegionsOf(model), volumeOptionsFor(model, options.volume),
+                       log);
     result.times.volume = timer.done(
         std::to_string(result.mesh.count(mesh::Topo::Tet)) + " tets, " +
         std::to_string(result.mesh.count(mesh::Topo::Vertex) - before) + " interior vertices");

@@ -6,11 +6,13 @@
 /// reads the previous stage's mesh and the model; none reaches back.
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "attrib/AttributeSet.h"
 #include "common/Log.h"
+#include "layers/LayerReport.h"
 #include "mesh/Mesh.h"
 #include "model/Model.h"
 #include "surface/SurfaceMesher.h"
@@ -58,6 +60,8 @@ struct PipelineResult {
   /// volume fill. Empty without layers.
   std::vector<int> layerOfTet;
   int prisms = 0;  ///< boundary layer prisms of the final pass (3 tets each)
+  /// The boundary layer report of the final pass (LayerReport.h); empty without layers.
+  std::optional<layers::LayerReport> layerReport;
 };
 
 /// Relative difference (tet volume - CAD volume) / CAD volume of every region.

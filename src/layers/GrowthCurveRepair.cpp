@@ -10,6 +10,7 @@
 #include <string>
 
 #include "layers/GrowthDirection.h"
+#include "layers/LayerCells.h"
 
 namespace galm::layers {
 namespace {
@@ -19,17 +20,11 @@ using Curves = std::vector<GrowthCurve>;
 // Per triangle, per layer: 1 if the prism is valid.
 using StackStatus = std::vector<char>;
 
-std::array<int, 3> baseIdsOf(const Curves& curves, const std::array<int, 3>& t) {
-  return {curves[t[0]].base.index, curves[t[1]].base.index, curves[t[2]].base.index};
-}
-
 StackStatus stackStatus(const Curves& curves, const std::array<int, 3>& t,
                         const PrismCheckOptions& prism) {
-  const int n = prismCount(curves, t);
+  const int n = cellCount(curves, t);
   StackStatus status(size_t(std::max(n, 0)), 1);
-  const std::array<int, 3> ids = baseIdsOf(curves, t);
-  for (int k = 0; k < n; ++k)
-    status[k] = checkPrism(prismPoints(curves, t, k), ids, prism).valid ? 1 : 0;
+  for (int k = 0; k < n; ++k) status[k] = checkCell(curves, t, k, prism).valid ? 1 : 0;
   return status;
 }
 
@@ -149,15 +144,14 @@ LayeredTriangles makeLayeredTriangles(int curveCount, std::vector<std::array<int
 std::array<Vec3, 6> prismPoints(const Curves& curves, const std::array<int, 3>& t, int layer) {
   std::array<Vec3, 6> p;
   for (int a = 0; a < 3; ++a) {
-    p[a] = curves[t[a]].nodes[layer];
-    p[a + 3] = curves[t[a]].nodes[layer + 1];
+    p[a] = nodePointOf(curves, t[a], layer);
+    p[a + 3] = nodePointOf(curves, t[a], layer + 1);
   }
   return p;
 }
 
 int prismCount(const Curves& curves, const std::array<int, 3>& t) {
-  return std::min({curves[t[0]].layerCount(), curves[t[1]].layerCount(),
-                   curves[t[2]].layerCount()});
+  return cellCount(curves, t);
 }
 
 std::vector<PrismRef> invalidPrisms(const Curves& curves, const LayeredTriangles& topo,
@@ -351,6 +345,25 @@ ShrinkStats shrinkGrowthCurves(Curves& curves, const LayeredTriangles& topo,
   return stats;
 }
 
+int shrinkWithGradation(Curves& curves, const LayeredTriangles& topo,
+                        const std::vector<int>& seeds, const ShrinkOptions& o) {
+  Snapshot snap;
+  std::set<int> changed;
+  std::deque<int> queue;
+  for (int c : seeds) {
+    GrowthCurve& curve = curves[c];
+    if (!movable(curve)) continue;
+    const double s = std::max(o.factor, smallestScale(curve, o));
+    if (s >= 1.0) continue;  // at its minimum height already
+    snap.keep(curves, c);
+    scaleCurve(curve, s);
+    changed.insert(c);
+    queue.push_back(c);
+  }
+  gradeNeighbours(curves, topo, queue, o, snap, changed);
+  return int(changed.size());
+}
+
 // ---------------------------------------------------------------------------------------
 
 void truncateGrowthCurve(GrowthCurve& c, int layers) {
@@ -374,8 +387,8 @@ PruneStats pruneGrowthCurves(Curves& curves, const LayeredTriangles& topo,
   std::vector<PrismRef> bad = invalidPrisms(curves, topo, prism);
   stats.invalidBefore = int(bad.size());
   const int diff = std::max(0, o.maxLevelDifference);
-  // Each round removes at least one layer, so it ends; prisms below a cut keep their
-  // nodes, so only prisms already present can be invalid in the next round.
+  // Each round removes at least one layer (an invalid cell l has a curve with more than l
+  // layers), so it ends.
   while (!bad.empty()) {
     std::deque<int> queue;
     int lastTriangle = -1;
@@ -388,6 +401,8 @@ PruneStats pruneGrowthCurves(Curves& curves, const LayeredTriangles& topo,
           queue.push_back(c);
         }
     }
+    // A cell above a cut is now a transition whose cut curves stay at their new tops; it is
+    // checked again in the next round.
     // Recursive neighbour pruning (Fig. 6.8c): within `diff` levels of a pruned curve.
     while (!queue.empty()) {
       const int i = queue.front();

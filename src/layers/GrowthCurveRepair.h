@@ -5,12 +5,11 @@
 /// smoothing (6.3.1), then shrinking (6.4.1), then pruning (6.5), in that order.
 ///
 /// The module works on an abstract description so that it is independent of how the
-/// growth curves were made: the curves, the layered triangles (mesh face uses carrying
-/// prisms) as triples of curve indices, and per curve the unit normals of the face uses it
-/// must stay visible from. Prism l of a triangle (c0, c1, c2) has bottom = node l and top =
-/// node l + 1 of the three curves (PrismTemplates.h numbering, the triangle counter-
-/// clockwise seen from the side the layers grow to); a triangle carries min(layer counts)
-/// prisms (7.7), split by the curves' base vertex indices (7.7's ID rule).
+/// growth curves were made: the curves, the curve triangles (mesh face uses carrying
+/// prisms, and blend triangles) as triples of curve indices, and per curve the unit normals
+/// of the face uses it must stay visible from. The column of a triangle (c0, c1, c2) has
+/// one cell per layer of its tallest curve, split by LayerCells.h (prisms, transitions and
+/// blends by one rule, curve indices as the IDs of 7.7); "prism" below means such a cell.
 ///
 /// Readings of the thesis (see also the comments at each option):
 ///  - Adjacent growth curves (6.1, Def. 6.2 case 2) are the curves sharing a layered
@@ -56,11 +55,12 @@ struct PrismRef {
   auto operator<=>(const PrismRef&) const = default;
 };
 
-/// The six corner points of a prism (bottom node `layer`, top node `layer + 1`).
+/// The six corner points of a cell (bottom node `layer`, top node `layer + 1`, clamped to
+/// each curve's top node).
 std::array<Vec3, 6> prismPoints(const std::vector<GrowthCurve>& curves,
                                 const std::array<int, 3>& triangle, int layer);
 
-/// Number of prisms a triangle carries: the smallest layer count of its curves.
+/// Number of cells a triangle carries: the largest layer count of its curves (cellCount).
 int prismCount(const std::vector<GrowthCurve>& curves, const std::array<int, 3>& triangle);
 
 /// Every invalid prism by checkPrism (6.2.3), ordered by triangle then layer.
@@ -148,6 +148,12 @@ struct ShrinkStats {
 ShrinkStats shrinkGrowthCurves(std::vector<GrowthCurve>& curves, const LayeredTriangles& topo,
                                const ShrinkOptions& options = {},
                                const PrismCheckOptions& prism = {});
+
+/// Lowers each seed curve once by `factor` (not below the minimum heights), then grades
+/// its neighbours recursively as shrinking does (Fig. 6.7). Returns the number of curves
+/// lowered. For repairs driven by something other than an invalid prism (collisions, 8.1).
+int shrinkWithGradation(std::vector<GrowthCurve>& curves, const LayeredTriangles& topo,
+                        const std::vector<int>& seeds, const ShrinkOptions& options = {});
 
 // ---------------------------------------------------------------------------------------
 // Pruning (6.5)

@@ -3,11 +3,14 @@
 #include <algorithm>
 #include <cstdio>
 #include <map>
+#include <queue>
 #include <set>
 #include <string>
 
 #include "common/Check.h"
 #include "common/Error.h"
+#include "layers/LayerCells.h"
+#include "layers/LayerCollisions.h"
 
 namespace galm::layers {
 
@@ -43,15 +46,6 @@ std::set<FaceUse> layeredUsesOf(const model::Model& model, const LayerSpecSource
   return uses;
 }
 
-// One boundary layer face use, ready to be stacked: its three growth curves in the face
-// use's counter-clockwise order seen from the side the layers grow to.
-struct PlannedStack {
-  std::array<int, 3> curve;  // indices into LayerResult::curves
-  std::array<int, 3> ids;    // base vertex indices: the IDs of the diagonal rule (7.3)
-  int region = -1;
-  int face = -1;             // model face, for messages
-};
-
 }  // namespace
 
 LayerSpecSource layerSpecsOf(const attrib::AttributeSet& attributes) {
@@ -65,6 +59,187 @@ LayerSpecSource layerSpecsOf(const attrib::AttributeSet& attributes) {
 bool anyLayeredUse(const model::Model& model, const LayerSpecSource& specs) {
   return !layeredUsesOf(model, specs).empty();
 }
+
+namespace {
+
+// The layer stack of a face-use subset at its vertex: the spec of its use with the fewest
+// layers (the others transition down to it, 7.8). Throws if a layered use has none there.
+attrib::LayerStack subsetStack(const mesh::Mesh& m, const FaceUseSubset& subset,
+                               const LayerSpecSource& specs, const Vec3& x) {
+  std::optional<attrib::LayerStack> stack;
+  for (MeshFaceUse u : subset.uses) {
+    const FaceUse mu = modelUseOf(m, u);
+    std::optional<attrib::LayerStack> s = specs(mu, x);
+    if (!s || s->count < 1)
+      throwMeshing("layers: model face " + std::to_string(mu.face) +
+                   " has layers but none are given at " + pointText(x));
+    if (!stack || s->count < stack->count) stack = std::move(s);
+  }
+  return *stack;
+}
+
+// True if a model face use without layers bounds `region` at vertex v: the layers must end
+// there (Fig. 7.15).
+bool touchesUnlayered(const mesh::Mesh& m, const model::Model& model, Entity v, int region,
+                      const std::set<FaceUse>& layered) {
+  for (Entity t : m.computeAdjacent(v, 2)) {
+    const EntityId on = m.classification(t);
+    if (on.dim != 2) continue;
+    for (int side : {-1, +1}) {
+      const FaceUse use{on.tag, side};
+      const auto r = model.regionOf(use);
+      if (r && *r == region && !layered.count(use)) return true;
+    }
+  }
+  return false;
+}
+
+// Fig. 7.15: curves at distance d (along the curve triangles' edges) from a curve that was
+// given no layers keep only the layers whose tops lie below slope * d. Returns the number
+// of curves that lost layers.
+int endLayers(std::vector<GrowthCurve>& curves, const LayeredTriangles& topo,
+              const std::vector<char>& source, double slope) {
+  std::vector<double> dist(curves.size(), INFINITY);
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+  for (size_t c = 0; c < curves.size(); ++c)
+    if (source[c]) dist[c] = 0, queue.push({0.0, int(c)});
+  while (!queue.empty()) {
+    const auto [d, c] = queue.top();
+    queue.pop();
+    if (d > dist[c]) continue;
+    for (int j : topo.adjacent[c]) {
+      const double nd = d + (curves[j].nodes.front() - curves[c].nodes.front()).norm();
+      if (nd < dist[j]) dist[j] = nd, queue.push({nd, j});
+    }
+  }
+  int ended = 0;
+  for (size_t c = 0; c < curves.size(); ++c) {
+    GrowthCurve& curve = curves[c];
+    if (!std::isfinite(dist[c]) || curve.layerCount() == 0) continue;
+    const double bound = slope * dist[c];
+    int keep = 0;
+    while (keep < curve.layerCount() &&
+           (curve.nodes[size_t(keep) + 1] - curve.nodes.front()).norm() <= bound * (1 + 1e-9))
+      ++keep;
+    if (keep < curve.layerCount()) {
+      truncateGrowthCurve(curve, keep);
+      ++ended;
+    }
+  }
+  return ended;
+}
+
+std::string cellText(const std::vector<GrowthCurve>& curves, const CurveTriangle& t, int l,
+                     const PrismCheck& check) {
+  const bool inverted = std::find(check.positive.begin(), check.positive.end(), false) !=
+                        check.positive.end();
+  char detail[128];
+  std::snprintf(detail, sizeof detail, "%s (largest dihedral %.1f deg)",
+                inverted ? "an inverted tet" : "a flat tet", check.maxDihedralDeg);
+  return "layer " + std::to_string(l) + " of a " +
+         (t.kind == ConstructKind::Prism ? "prism" : "blend") + " on model face " +
+         std::to_string(t.face) + " near " + pointText(curves[t.curves[0]].nodes.front()) +
+         " has " + detail;
+}
+
+// A node identity for the collision check: mesh vertex index for base vertices, above
+// every vertex index for curve nodes.
+int64_t nodeIdentity(const NodeKey& k) {
+  return k.curve < 0 ? int64_t(k.level) : (int64_t(1) << 40) + int64_t(k.curve) * 4096 + k.level;
+}
+
+// Thesis 8.1: the faces the volume fill will see (layer tops and the model faces without
+// layers) must not cross. The repair of chapter 8 is not here yet: a collision is an error
+// naming where and what, never an invalid mesh.
+struct Collisions {
+  std::vector<std::pair<int, int>> pairs;  // indices into `triangleOf` / `faceOf`
+  std::vector<int> triangleOf;              // curve triangle of each checked face, -1: model
+  std::vector<int> faceOf;                  // model face of each checked face
+  std::vector<Vec3> centre;                 // centroid of each checked face
+};
+
+Collisions findCollisions(const mesh::Mesh& m, const model::Model& model,
+                          const std::vector<GrowthCurve>& curves,
+                          const std::vector<CurveTriangle>& triangles,
+                          const std::set<FaceUse>& layered) {
+  std::vector<CheckedTriangle> checked;
+  Collisions out;
+  auto add = [&](const CheckedTriangle& c, int triangle, int face) {
+    checked.push_back(c);
+    out.triangleOf.push_back(triangle);
+    out.faceOf.push_back(face);
+    out.centre.push_back((c.points[0] + c.points[1] + c.points[2]) / 3.0);
+  };
+  for (size_t ti = 0; ti < triangles.size(); ++ti) {
+    const CurveTriangle& t = triangles[ti];
+    const ColumnTop top = columnTop(curves, t.curves);
+    if (top.degenerate) continue;
+    CheckedTriangle c;
+    for (int i = 0; i < 3; ++i) {
+      c.points[i] = nodePointOf(curves, t.curves[i], curves[t.curves[i]].layerCount());
+      c.nodes[i] = nodeIdentity(top.keys[i]);
+    }
+    add(c, int(ti), t.face);
+  }
+  for (Entity t : m.entities(2)) {
+    const EntityId on = m.classification(t);
+    if (on.dim != 2) continue;
+    bool open = false;  // some use bounds a region without layers
+    for (int side : {-1, +1})
+      open = open || (model.regionOf(FaceUse{on.tag, side}) && !layered.count({on.tag, side}));
+    if (!open) continue;
+    CheckedTriangle c;
+    const auto vs = m.vertices(t);
+    for (int i = 0; i < 3; ++i) c.points[i] = m.point(vs[i]), c.nodes[i] = vs[i].index;
+    add(c, -1, on.tag);
+  }
+  out.pairs = findIntersectingTriangles(checked, 100000);
+  return out;
+}
+
+// Thesis 8.1: the faces the volume fill will see (layer tops and the model faces without
+// layers) must not cross. Where they do, the curves of the layer tops involved are lowered
+// (with the neighbour gradation) and the check repeated; what shrinking cannot clear is
+// pruned a layer at a time. A crossing that no layer causes (the model's own faces) is an
+// error naming where. Returns the number of curves changed.
+int repairCollisions(const mesh::Mesh& m, const model::Model& model,
+                     std::vector<GrowthCurve>& curves, const std::vector<CurveTriangle>& triangles,
+                     const LayeredTriangles& topo, const std::set<FaceUse>& layered,
+                     const RepairOptions& repair) {
+  std::set<int> changed;
+  const int shrinkRounds = repair.shrinking.attempts;
+  for (int round = 0;; ++round) {
+    const Collisions found = findCollisions(m, model, curves, triangles, layered);
+    if (found.pairs.empty()) break;
+    std::set<int> seeds;
+    for (const auto& [i, j] : found.pairs)
+      for (int k : {i, j})
+        if (found.triangleOf[k] >= 0)
+          for (int c : triangles[found.triangleOf[k]].curves)
+            if (curves[c].layerCount() > 0) seeds.insert(c);
+    if (seeds.empty()) {
+      const auto [i, j] = found.pairs.front();
+      throwMeshing("layers: model faces " + std::to_string(found.faceOf[i]) + " and " +
+                   std::to_string(found.faceOf[j]) + " intersect near " +
+                   pointText(found.centre[i]) + " (" + std::to_string(found.pairs.size()) +
+                   " pairs of their triangles): the surface mesh crosses itself");
+    }
+    changed.insert(seeds.begin(), seeds.end());
+    const std::vector<int> list(seeds.begin(), seeds.end());
+    if (round < shrinkRounds) {
+      if (shrinkWithGradation(curves, topo, list, repair.shrinking) > 0) continue;
+    }
+    // Shrinking is exhausted: prune the top layer of the curves involved (6.5's rule keeps
+    // their neighbours within one level).
+    for (int c : list) truncateGrowthCurve(curves[c], curves[c].layerCount() - 1);
+    PruneOptions prune = repair.pruning;
+    pruneGrowthCurves(curves, topo, prune, repair.prism);
+  }
+  return int(changed.size());
+}
+
+}  // namespace
 
 LayerResult growLayers(mesh::Mesh& m, const model::Model& model, const LayerSpecSource& specs,
                        const LayerOptions& options) {
@@ -80,168 +255,183 @@ LayerResult growLayers(mesh::Mesh& m, const model::Model& model, const LayerSpec
   std::map<int, std::vector<const FaceUseSubset*>> subsetsOfVertex;
   for (const FaceUseSubset& s : subsets) subsetsOfVertex[s.vertex.index].push_back(&s);
 
-  // Phase 1: growth curves and prism checks, without touching the mesh, so that a stage
-  // that cannot finish leaves the surface mesh as it was.
-  std::vector<int> curveOfVertex(m.capacity(Topo::Vertex), -1);
+  // Phase 1 (nothing is added to the mesh until every check has passed): one growth curve
+  // per face-use subset.
+  std::vector<GrowthCurve>& curves = result.curves;
+  std::vector<Vec3> direction;                 // unit growth direction per curve
+  std::vector<std::vector<Vec3>> seenFrom;     // face-use normals each curve must see
+  std::vector<char> endedHere;                 // curves given no layers (Fig. 7.15)
+  std::map<std::pair<int, MeshFaceUse>, int> curveAt;
   for (const auto& [vi, list] : subsetsOfVertex) {
     const Entity v{Topo::Vertex, vi};
     const Vec3& x = m.point(v);
-    std::set<int> faces;
-    for (const FaceUseSubset* s : list)
-      for (MeshFaceUse u : s->uses) faces.insert(modelUseOf(m, u).face);
-    if (list.size() != 1)
-      throwMeshing("layers: the layered face uses at the vertex " + pointText(x) +
-                   " (model faces " + facesText(faces) + ") need " +
-                   std::to_string(list.size()) +
-                   " growth curves (a convex edge or corner): not implemented yet: blends");
-    const FaceUseSubset& subset = *list.front();
-
-    // The region the layers grow into, the same for every use of the subset.
-    const int region = *model.regionOf(modelUseOf(m, subset.uses.front()));
-    for (MeshFaceUse u : subset.uses)
-      GALM_CHECK(*model.regionOf(modelUseOf(m, u)) == region,
-                 "a face-use subset spans two regions");
-    // Every boundary triangle at the vertex that bounds this region must be layered: a
-    // neighbour without layers needs a boundary growth curve on it (5.6).
-    for (Entity t : m.computeAdjacent(v, 2)) {
-      EntityId on = m.classification(t);
-      if (on.dim != 2) continue;
-      for (int side : {-1, +1}) {
-        FaceUse use{on.tag, side};
-        auto r = model.regionOf(use);
-        if (r && *r == region && !layered.count(use))
-          throwMeshing("layers: model face " + std::to_string(on.tag) +
-                       " has no layers but touches layered model faces " + facesText(faces) +
-                       " at " + pointText(x) +
-                       ": not implemented yet: boundary growth curves (layered next to "
-                       "unlayered faces)");
-      }
+    for (size_t j = 0; j < list.size(); ++j) {
+      const FaceUseSubset& subset = *list[j];
+      const int region = *model.regionOf(modelUseOf(m, subset.uses.front()));
+      for (MeshFaceUse u : subset.uses)
+        GALM_CHECK(*model.regionOf(modelUseOf(m, u)) == region,
+                   "a face-use subset spans two regions");
+      std::vector<Vec3> normals;
+      for (MeshFaceUse u : subset.uses) normals.push_back(normalOf(m, u));
+      const GrowthDirection dir = growthDirection(normals, options.direction);
+      const attrib::LayerStack stack = subsetStack(m, subset, specs, x);
+      // No direction every face use sees (a needle-like corner), or a face without layers
+      // next to it: this curve carries no layers, its neighbours transition down to it.
+      const bool ended = !dir.visible || touchesUnlayered(m, model, v, region, layered);
+      Vec3 d = dir.direction;
+      if (!(d.norm() > 0)) d = normals.front();
+      const int c = int(curves.size());
+      curves.push_back(makeInteriorGrowthCurve(v, x, m.classification(v), int(j), d,
+                                               ended ? attrib::LayerStack{} : stack,
+                                               EntityId{3, region}));
+      result.requested.push_back(stack);
+      direction.push_back(d.normalized());
+      seenFrom.push_back(normals);
+      endedHere.push_back(ended ? 1 : 0);
+      result.curvesAtBase.push_back(int(list.size()));
+      result.isBlendCurve.push_back(0);
+      for (MeshFaceUse u : subset.uses) curveAt[{vi, u}] = c;
     }
-
-    std::vector<Vec3> normals;
-    for (MeshFaceUse u : subset.uses) normals.push_back(normalOf(m, u));
-    const GrowthDirection dir = growthDirection(normals, options.direction);
-    if (!dir.visible)
-      throwMeshing("layers: no growth direction is visible from every face use at " +
-                   pointText(x) + " (model faces " + facesText(faces) + ")");
-
-    // The layer stack at the vertex: the same count from every face around it.
-    std::optional<attrib::LayerStack> stack;
-    for (MeshFaceUse u : subset.uses) {
-      const FaceUse mu = modelUseOf(m, u);
-      std::optional<attrib::LayerStack> s = specs(mu, x);
-      if (!s || s->count < 1)
-        throwMeshing("layers: model face " + std::to_string(mu.face) +
-                     " has layers but none are given at " + pointText(x));
-      if (!stack) stack = std::move(s);
-      else if (s->count != stack->count)
-        throwMeshing("layers: the faces around " + pointText(x) + " (model faces " +
-                     facesText(faces) + ") ask for " + std::to_string(stack->count) +
-                     " and " + std::to_string(s->count) +
-                     " layers: transitions are not implemented yet (issue 4)");
-    }
-    curveOfVertex[vi] = int(result.curves.size());
-    result.curves.push_back(makeInteriorGrowthCurve(v, x, m.classification(v), 0,
-                                                    dir.direction, *stack,
-                                                    EntityId{3, region}));
   }
 
-  // One prism stack per layered mesh face use, checked layer by layer (6.2.3).
-  std::vector<PlannedStack> stacks;
+  // Columns: one per layered mesh face use, counter-clockwise seen from the layers.
+  std::vector<UseColumn> columns;
   for (Entity t : m.entities(2)) {
     const EntityId on = m.classification(t);
     if (on.dim != 2) continue;
     for (int side : {-1, +1}) {
-      const FaceUse mu = modelUseOf(m, MeshFaceUse{t, side});
+      const MeshFaceUse use{t, side};
+      const FaceUse mu = modelUseOf(m, use);
       if (!layered.count(mu)) continue;
       const auto vs = m.vertices(t);
-      // Counter-clockwise seen from the layers' side: the stored order for the +1 use.
-      const std::array<Entity, 3> base =
-          side > 0 ? std::array<Entity, 3>{vs[0], vs[1], vs[2]}
-                   : std::array<Entity, 3>{vs[0], vs[2], vs[1]};
-      PlannedStack ps;
-      ps.region = *model.regionOf(mu);
-      ps.face = on.tag;
+      UseColumn col;
+      col.use = use;
+      col.vertices = side > 0 ? std::array<Entity, 3>{vs[0], vs[1], vs[2]}
+                              : std::array<Entity, 3>{vs[0], vs[2], vs[1]};
+      col.region = *model.regionOf(mu);
+      col.face = on.tag;
       for (int i = 0; i < 3; ++i) {
-        ps.curve[i] = curveOfVertex[base[i].index];
-        GALM_CHECK(ps.curve[i] >= 0, "a vertex of a layered triangle has no growth curve");
-        ps.ids[i] = base[i].index;
+        auto it = curveAt.find({col.vertices[i].index, use});
+        GALM_CHECK(it != curveAt.end(), "a vertex of a layered triangle has no growth curve");
+        col.curves[i] = it->second;
       }
-      const int n = result.curves[ps.curve[0]].layerCount();
-      for (int i = 1; i < 3; ++i)
-        if (result.curves[ps.curve[i]].layerCount() != n)
-          throwMeshing("layers: a triangle of model face " + std::to_string(on.tag) +
-                       " has growth curves with different layer counts: transitions are "
-                       "not implemented yet (issue 4)");
-      for (int k = 0; k < n; ++k) {
-        std::array<Vec3, 6> pts;
-        for (int i = 0; i < 3; ++i) {
-          pts[i] = result.curves[ps.curve[i]].nodes[k];
-          pts[i + 3] = result.curves[ps.curve[i]].nodes[k + 1];
-        }
-        const PrismCheck check = checkPrism(pts, ps.ids, options.prisms);
-        if (!check.valid) {
-          const bool inverted =
-              std::find(check.positive.begin(), check.positive.end(), false) !=
-              check.positive.end();
-          char detail[96];
-          std::snprintf(detail, sizeof detail, "%s (largest dihedral %.1f deg)",
-                        inverted ? "an inverted tet" : "a flat tet", check.maxDihedralDeg);
-          throwMeshing("layers: the prism of layer " + std::to_string(k) +
-                       " on a triangle of model face " + std::to_string(on.tag) + " near " +
-                       pointText(pts[0]) + " has " + detail +
-                       ": smoothing and shrinking of growth curves are not implemented yet");
-        }
-      }
-      stacks.push_back(ps);
-      result.faceUses.push_back(LayeredFaceUse{mu, t, ps.curve});
+      columns.push_back(col);
+      result.faceUses.push_back(LayeredFaceUse{mu, t, col.curves});
     }
   }
-  result.layeredTriangles = int(stacks.size());
+  result.layeredTriangles = int(columns.size());
 
-  for (const GrowthCurve& c : result.curves) result.requested.push_back(c.layers);
-  result.curvesAtBase.assign(result.curves.size(), 1);
-  result.isBlendCurve.assign(result.curves.size(), 0);
-  result.counts.growthCurves = int(result.curves.size());
+  // Blends between the columns, with the extra curves of wide blends (7.9, eq. 7.2).
+  const MakeBlendCurve makeBlendCurve = [&](Entity v, const Vec3& d, int like) {
+    const int c = int(curves.size());
+    GrowthCurve curve = makeInteriorGrowthCurve(v, m.point(v), m.classification(v), -1, d,
+                                                curves[like].layers,
+                                                curves[like].classification.back());
+    curves.push_back(std::move(curve));
+    result.requested.push_back(result.requested[like]);
+    direction.push_back(d);
+    seenFrom.push_back({d});
+    endedHere.push_back(0);
+    result.curvesAtBase.push_back(0);
+    result.isBlendCurve.push_back(1);
+    return c;
+  };
+  const BlendResult blends =
+      buildBlends(m, columns, curves, direction, makeBlendCurve, options.blends);
+  if (!blends.untriangulated.empty())
+    throwMeshing("layers: the vertex blend at " + pointText(m.point(blends.untriangulated[0])) +
+                 " cannot be closed: its growth curves do not surround a convex cone");
+  std::vector<CurveTriangle> triangles;
+  for (const UseColumn& col : columns)
+    triangles.push_back(CurveTriangle{col.curves, ConstructKind::Prism, col.region, col.face});
+  triangles.insert(triangles.end(), blends.triangles.begin(), blends.triangles.end());
+  result.counts.blendCurves = blends.blendCurves;
+  result.counts.edgeBlends = blends.edgeBlends;
+  result.counts.vertexBlends = blends.vertexBlends;
+  result.counts.blendTriangles = int(blends.triangles.size());
 
-  // Phase 2: node vertices (node 0 is the base vertex) and the tets of every prism.
-  result.nodeVertices.resize(result.curves.size());
-  for (size_t c = 0; c < result.curves.size(); ++c) {
-    const GrowthCurve& curve = result.curves[c];
-    auto& nodes = result.nodeVertices[c];
-    nodes.push_back(curve.base);
-    for (size_t k = 1; k < curve.nodes.size(); ++k)
-      nodes.push_back(m.createVertex(curve.nodes[k], curve.classification[k]));
+  std::vector<std::array<int, 3>> triples;
+  for (const CurveTriangle& t : triangles) triples.push_back(t.curves);
+  const LayeredTriangles topo = makeLayeredTriangles(int(curves.size()), triples, seenFrom);
+
+  // Layers end at faces without layers (Fig. 7.15), then validity (ch. 6).
+  result.counts.endedCurves =
+      int(std::count(endedHere.begin(), endedHere.end(), 1)) +
+      endLayers(curves, topo, endedHere, options.endSlope);
+  RepairOptions repair = options.repair;
+  repair.prism = options.prisms;
+  double thinnest = INFINITY;
+  for (const attrib::LayerStack& s : result.requested)
+    if (s.count > 0) thinnest = std::min(thinnest, s.first);
+  if (std::isfinite(thinnest))
+    repair.shrinking.minLayerThickness =
+        std::max(repair.shrinking.minLayerThickness, 1e-3 * thinnest);
+  const RepairStats repaired = repairGrowthCurves(curves, topo, repair);
+  result.counts.smoothedCurves = repaired.smoothedCurves;
+  result.counts.shrunkCurves = repaired.shrunkCurves;
+  result.counts.prunedCurves = repaired.prunedCurves;
+  result.counts.collisionCurves =
+      repairCollisions(m, model, curves, triangles, topo, layered, repair);
+  // Lowering curves can leave cells invalid again; the repair is re-run (pruning ends it).
+  if (result.counts.collisionCurves > 0) {
+    const RepairStats again = repairGrowthCurves(curves, topo, repair);
+    result.counts.shrunkCurves += again.shrunkCurves;
+    result.counts.prunedCurves += again.prunedCurves;
+    if (again.prunedCurves > 0 &&
+        !findCollisions(m, model, curves, triangles, layered).pairs.empty())
+      throwMeshing("layers: the boundary layers still run into each other after shrinking "
+                   "and pruning");
   }
-  for (const PlannedStack& ps : stacks) {
-    const PrismTets tets = splitPrism(ps.ids);  // the same split for every layer (7.7)
-    const int n = result.curves[ps.curve[0]].layerCount();
-    for (int k = 0; k < n; ++k) {
-      std::array<Entity, 6> corner;
-      for (int i = 0; i < 3; ++i) {
-        corner[i] = result.nodeVertices[ps.curve[i]][k];
-        corner[i + 3] = result.nodeVertices[ps.curve[i]][k + 1];
-      }
-      for (const auto& tet : tets) {
-        const Entity vs[4] = {corner[tet[0]], corner[tet[1]], corner[tet[2]], corner[tet[3]]};
-        const Entity r = m.buildEntity(Topo::Tet, EntityId{3, ps.region}, vs);
+  for (size_t t = 0; t < triangles.size(); ++t)
+    for (int l = 0; l < cellCount(curves, triangles[t].curves); ++l) {
+      const PrismCheck check = checkCell(curves, triangles[t].curves, l, options.prisms);
+      if (!check.valid)
+        throwMeshing("layers: " + cellText(curves, triangles[t], l, check) +
+                     " after the repair (smoothing, shrinking, pruning)");
+    }
+  result.counts.growthCurves = int(curves.size());
+
+  // Phase 2: node vertices (node 0 is the base vertex) and the tets of every cell.
+  result.nodeVertices.resize(curves.size());
+  for (size_t c = 0; c < curves.size(); ++c) {
+    auto& nodes = result.nodeVertices[c];
+    nodes.push_back(curves[c].base);
+    for (size_t k = 1; k < curves[c].nodes.size(); ++k)
+      nodes.push_back(m.createVertex(curves[c].nodes[k], curves[c].classification[k]));
+  }
+  auto vertexOf = [&](const NodeKey& k) {
+    return k.curve < 0 ? Entity{Topo::Vertex, k.level} : result.nodeVertices[k.curve][k.level];
+  };
+  for (const CurveTriangle& t : triangles) {
+    const int n = cellCount(curves, t.curves);
+    for (int l = 0; l < n; ++l) {
+      const std::vector<CellTet> tets = cellTets(curves, t.curves, l);
+      for (const CellTet& ct : tets) {
+        const Entity vs[4] = {vertexOf(ct.keys[0]), vertexOf(ct.keys[1]), vertexOf(ct.keys[2]),
+                              vertexOf(ct.keys[3])};
+        const Entity r = m.buildEntity(Topo::Tet, EntityId{3, t.region}, vs);
         if (int(result.layerOfTet.size()) <= r.index) result.layerOfTet.resize(r.index + 1, -1);
-        result.layerOfTet[r.index] = k;
+        result.layerOfTet[r.index] = l;
         ++result.layerTets;
       }
-      ++result.prisms;
+      if (t.kind == ConstructKind::Prism && isFullPrism(curves, t.curves, l)) ++result.prisms;
+      bool clamped = false;  // a curve already at its top: a transition cell (7.8)
+      for (int c : t.curves) clamped = clamped || curves[c].layerCount() <= l;
+      if (clamped && !tets.empty()) ++result.counts.transitionCells;
     }
-    // The top of the last layer faces the cavity; its stored order may be either way round.
-    std::array<Entity, 3> top;
-    for (int i = 0; i < 3; ++i) top[i] = result.nodeVertices[ps.curve[i]][n];
-    const Entity f = m.findEntity(Topo::Triangle, top);
-    GALM_CHECK(f.valid(), "the top of a layer prism is not a mesh triangle");
+    // The top of the column faces the cavity; its stored order may be either way round.
+    const ColumnTop top = columnTop(curves, t.curves);
+    if (top.degenerate) continue;
+    const std::array<Entity, 3> tv = {vertexOf(top.keys[0]), vertexOf(top.keys[1]),
+                                      vertexOf(top.keys[2])};
+    const Entity f = m.findEntity(Topo::Triangle, tv);
+    GALM_CHECK(f.valid(), "the top of a layer column is not a mesh triangle");
     const auto sv = m.vertices(f);
     int rot = 0;
-    while (rot < 3 && sv[rot] != top[0]) ++rot;
+    while (rot < 3 && sv[rot] != tv[0]) ++rot;
     GALM_CHECK(rot < 3, "the top triangle lost a vertex");
-    const bool same = sv[(rot + 1) % 3] == top[1];
-    result.exposed.push_back(ExposedFace{f, ps.region, same ? +1 : -1});
+    const bool same = sv[(rot + 1) % 3] == tv[1];
+    result.exposed.push_back(ExposedFace{f, t.region, same ? +1 : -1});
   }
   result.layerOfTet.resize(m.capacity(Topo::Tet), -1);
   return result;

@@ -1,18 +1,24 @@
 #pragma once
 /// \file LayerGrowth.h
-/// The layer stage of the Generalized Advancing Layers Method (thesis ch. 4, 7.1, 7.7) in
-/// its first form: boundary layers grown from closed, smooth layered walls. Per boundary
-/// vertex of a layered face use one straight interior growth curve (5.7) in the most
-/// visible direction of its face uses, nodes at the spacing law's heights (5.8); per
-/// layered mesh face use and layer one prism between the curves' nodes l and l + 1, split
-/// into three tets by the vertex-ID rule (7.7). The top faces of the last layer are the
-/// exposed faces that bound, with the unlayered model faces, the cavity left for the
-/// volume fill.
+/// The layer stage of the Generalized Advancing Layers Method (thesis ch. 4-7): boundary
+/// layers grown from the layered face uses of the surface mesh into their regions.
 ///
-/// Not implemented yet (clear Error(Meshing), never an invalid mesh): several face-use
-/// subsets at a vertex (convex edges: blends, ch. 6), different layer counts around a
-/// vertex (transitions, issue 4), layered faces next to faces without layers (boundary
-/// growth curves, 5.6), and invalid prisms (smoothing and shrinking, 6.2-6.3).
+///  1. Face-use subsets at every vertex (5.4, 5.5): one straight interior growth curve per
+///     subset (5.7) in the most visible direction of its face uses, nodes at the spacing
+///     law's heights (5.8). Several subsets at convex edges and corners.
+///  2. Columns (LayerCells.h) on every layered mesh face use and blends between them
+///     (LayerConstructs.h): edge blends with the extra curves of wide blends, vertex blends.
+///  3. Layers end where a layered face meets a face without layers in the same region
+///     (Fig. 7.15): the curves there get no layers and their neighbours at most as many as
+///     fit under a slope from them, so the layer is transitioned out (7.8) and no
+///     stretched face is left exposed.
+///  4. Validity (6.2): every cell checked tet by tet, repaired by smoothing, shrinking and
+///     pruning (ch. 6) until all are valid.
+///  5. The tets of every cell, and the faces left on top for the volume fill.
+///
+///  6. Collisions (8.1): the exposed faces are checked against each other and the faces
+///     without layers; where they cross, the curves involved are shrunk (with gradation),
+///     then pruned, until none do.
 
 #include <array>
 #include <functional>
@@ -24,6 +30,8 @@
 #include "common/EntityId.h"
 #include "common/Vec.h"
 #include "layers/GrowthCurve.h"
+#include "layers/GrowthCurveRepair.h"
+#include "layers/LayerConstructs.h"
 #include "layers/GrowthDirection.h"
 #include "layers/MeshManifolds.h"
 #include "layers/PrismTemplates.h"
@@ -46,6 +54,11 @@ struct LayerOptions {
   SubsetOptions subsets;  ///< the convex-edge tolerance of the face-use subset rule (5.5)
   GrowthDirectionOptions direction;  ///< max-min growth direction (5.7)
   PrismCheckOptions prisms;          ///< prism validity, largest dihedral 174 deg (6.2.3)
+  BlendOptions blends;               ///< extra growth curves in wide blends (eq. 7.2)
+  RepairOptions repair;              ///< smoothing, shrinking, pruning (ch. 6)
+  /// Where layers end at faces without layers (Fig. 7.15): a curve at distance d from the
+  /// nearest curve without layers keeps only the layers below endSlope * d.
+  double endSlope = 1.0;
 };
 
 /// A triangle left on top of the layers: one side is a layer tet, the other the cavity.
@@ -71,11 +84,12 @@ struct LayerCounts {
   int edgeBlends = 0;       ///< mesh edges with a blend between their two prism stacks
   int vertexBlends = 0;     ///< mesh vertices with a vertex blend (3 or more subsets)
   int blendTriangles = 0;   ///< curve triangles of blends (each a stack of blend cells)
-  int transitionCells = 0;  ///< cells whose curves carry unequal layer counts (7.8)
+  int transitionCells = 0;  ///< cells with a curve already at its top node (7.8), any kind
   int smoothedCurves = 0;   ///< curves whose direction smoothing changed (6.3)
   int shrunkCurves = 0;     ///< curves lowered by shrinking or its gradation (6.4)
   int prunedCurves = 0;     ///< curves that lost layers to pruning (6.5)
   int endedCurves = 0;      ///< curves with fewer layers to end at unlayered faces (Fig. 7.15)
+  int collisionCurves = 0;  ///< curves lowered or pruned because exposed faces crossed (8.1)
 };
 
 /// What the layer stage made.
@@ -109,8 +123,9 @@ bool anyLayeredUse(const model::Model& model, const LayerSpecSource& specs);
 
 /// Grows the boundary layers from the surface mesh into the regions, adding the nodes as
 /// vertices classified on their region and the layer tets (classified likewise) to `mesh`.
-/// Throws Error(Meshing) naming the model face or vertex for what is not implemented yet
-/// (see the file comment) or an invalid prism, before any entity is added.
+/// Throws Error(Meshing) naming the model face or vertex where layers cannot be built (a
+/// layered face without a layer spec at a vertex, a blend that cannot be closed), before
+/// any entity is added.
 LayerResult growLayers(mesh::Mesh& surface, const model::Model& model,
                        const LayerSpecSource& specs, const LayerOptions& options = {});
 

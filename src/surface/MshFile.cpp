@@ -2,6 +2,7 @@
 
 #include <gmsh.h>
 
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -36,7 +37,8 @@ std::string nameOr(const std::vector<std::string>& names, int tag, const char* p
 
 }  // namespace
 
-void writeMsh(const mesh::Mesh& m, const PhysicalNames& names, const std::string& path) {
+void writeMsh(const mesh::Mesh& m, const PhysicalNames& names, const std::string& path,
+              const std::vector<int>& layerOfTet) {
   using mesh::Entity;
   AtomicFile file(path);
   GmshSession session;
@@ -69,11 +71,16 @@ void writeMsh(const mesh::Mesh& m, const PhysicalNames& names, const std::string
   // Elements: triangles on model faces, edges on model edges, points on model vertices and
   // every volume element, each block on its model entity.
   size_t nextElement = 1;
-  std::map<std::pair<EntityId, int>, std::vector<size_t>> blocks;  // (entity, type) -> nodes
+  struct Block {
+    std::vector<size_t> nodes;
+    std::vector<Entity> elements;
+  };
+  std::map<std::pair<EntityId, int>, Block> blocks;  // (entity, type) -> nodes, elements
   auto addElement = [&](Entity e) {
     EntityId on = m.classification(e);
-    auto& nodes = blocks[{on, gmshType(e.topo)}];
-    for (Entity v : m.vertices(e)) nodes.push_back(nodeOfVertex[v.index]);
+    Block& block = blocks[{on, gmshType(e.topo)}];
+    for (Entity v : m.vertices(e)) block.nodes.push_back(nodeOfVertex[v.index]);
+    block.elements.push_back(e);
   };
   for (Entity v : m.entities(0))
     if (m.classification(v).dim == 0) addElement(v);
@@ -82,13 +89,22 @@ void writeMsh(const mesh::Mesh& m, const PhysicalNames& names, const std::string
   for (Entity f : m.entities(2))
     if (m.classification(f).dim == 2) addElement(f);
   for (Entity r : m.entities(3)) addElement(r);
-  for (auto& [key, nodes] : blocks) {
+  // The layer index of every volume element, keyed by its element tag.
+  std::vector<size_t> layerTags;
+  std::vector<double> layerValues;
+  for (auto& [key, block] : blocks) {
     int type = key.second;
-    size_t perElement = type == 15 ? 1 : type == 1 ? 2 : type == 2 ? 3 : type == 3 ? 4
-                      : type == 4 ? 4 : type == 6 ? 6 : 5;
-    std::vector<size_t> tags(nodes.size() / perElement);
-    for (auto& t : tags) t = nextElement++;
-    gmsh::model::mesh::addElementsByType(key.first.tag + 1, type, tags, nodes);
+    std::vector<size_t> tags(block.elements.size());
+    for (size_t i = 0; i < tags.size(); ++i) {
+      tags[i] = nextElement++;
+      const Entity e = block.elements[i];
+      if (layerOfTet.empty() || e.dim() != 3) continue;
+      layerTags.push_back(tags[i]);
+      layerValues.push_back(e.topo == mesh::Topo::Tet && e.index < int32_t(layerOfTet.size())
+                                ? double(layerOfTet[e.index])
+                                : -1.0);
+    }
+    gmsh::model::mesh::addElementsByType(key.first.tag + 1, type, tags, block.nodes);
   }
 
   for (const EntityId& id : used) {
@@ -109,6 +125,23 @@ void writeMsh(const mesh::Mesh& m, const PhysicalNames& names, const std::string
   session.throwIfGmshFailed(path + ": writing MSH");
   if (!std::filesystem::exists(file.tempPath()))
     throwInput(path + ": Gmsh did not write the file");
+  if (!layerTags.empty()) {
+    // A model-based view appended to the same file: only its $ElementData block (no second
+    // copy of the mesh), so any MSH 4.1 reader sees one mesh with a "layer" field.
+    const int view = gmsh::view::add("layer");
+    gmsh::view::addHomogeneousModelData(view, 0, "galm", "ElementData", layerTags, layerValues,
+                                        0.0, 1);
+    // Gmsh's options outlive the session: put back what was there.
+    double saveMesh = 1, saveMatrices = 1;
+    gmsh::option::getNumber("PostProcessing.SaveMesh", saveMesh);
+    gmsh::option::getNumber("PostProcessing.SaveInterpolationMatrices", saveMatrices);
+    gmsh::option::setNumber("PostProcessing.SaveMesh", 0);
+    gmsh::option::setNumber("PostProcessing.SaveInterpolationMatrices", 0);
+    gmsh::view::write(view, file.tempPath(), true);
+    gmsh::option::setNumber("PostProcessing.SaveMesh", saveMesh);
+    gmsh::option::setNumber("PostProcessing.SaveInterpolationMatrices", saveMatrices);
+    session.throwIfGmshFailed(path + ": writing the layer data");
+  }
   file.commit();
 }
 
@@ -135,6 +168,7 @@ MshContents readMsh(const std::string& path) {
   MshContents out;
   mesh::Mesh& m = out.mesh;
   std::vector<mesh::Entity> vertexOfNode;
+  std::map<size_t, mesh::Entity> tetOfElement;  // element tag -> tet (for element data)
   for (int dim = 0; dim <= 3; ++dim) {
     gmsh::vectorpair ents;
     gmsh::model::getEntities(ents, dim);
@@ -169,7 +203,9 @@ MshContents readMsh(const std::string& path) {
               throwInput(path + ": element refers to missing node " + std::to_string(node));
             vs[j] = vertexOfNode[node];
           }
-          m.buildEntity(topo, EntityId{d, tag - 1}, std::span<const mesh::Entity>(vs, n));
+          const mesh::Entity e =
+              m.buildEntity(topo, EntityId{d, tag - 1}, std::span<const mesh::Entity>(vs, n));
+          if (topo == mesh::Topo::Tet) tetOfElement[elems[k][i / n]] = e;
         }
       }
     }
@@ -187,6 +223,28 @@ MshContents readMsh(const std::string& path) {
       if (e - 1 >= int(list.size())) list.resize(e);
       list[e - 1] = name;
     }
+  }
+  // The "layer" element data written by writeMsh (a view named "layer"), if any.
+  std::vector<int> views;
+  gmsh::view::getTags(views);
+  for (int view : views) {
+    std::string name;
+    gmsh::option::getString("View[" + std::to_string(gmsh::view::getIndex(view)) + "].Name", name);
+    if (name != "layer") continue;
+    std::string type;
+    std::vector<size_t> tags;
+    std::vector<std::vector<double>> data;
+    double time = 0;
+    int components = 0;
+    gmsh::view::getModelData(view, 0, type, tags, data, time, components);
+    if (type != "ElementData") continue;
+    out.layerOfTet.assign(m.capacity(mesh::Topo::Tet), -1);
+    for (size_t i = 0; i < tags.size() && i < data.size(); ++i) {
+      auto it = tetOfElement.find(tags[i]);
+      if (it != tetOfElement.end() && !data[i].empty())
+        out.layerOfTet[it->second.index] = int(std::lround(data[i][0]));
+    }
+    break;
   }
   return out;
 }

@@ -20,13 +20,20 @@ struct PhysicalNames {
 
 /// Writes `mesh` as MSH 4.1 (ASCII) to `path` via a temporary file renamed on success:
 /// nodes with their classification and parameters, triangles on model faces, tets (prisms,
-/// pyramids) in model regions, with physical groups. Throws Error on failure.
-void writeMsh(const mesh::Mesh& mesh, const PhysicalNames& names, const std::string& path);
+/// pyramids) in model regions, with physical groups. With a non-empty `layerOfTet` (the
+/// boundary layer index of each tet, by tet index, -1 for others) the file also has an
+/// $ElementData block named "layer" with one value per volume element (-1 where there is
+/// no layer). Throws Error on failure.
+void writeMsh(const mesh::Mesh& mesh, const PhysicalNames& names, const std::string& path,
+              const std::vector<int>& layerOfTet = {});
 
 /// A mesh read back from an MSH file, with its physical group names.
 struct MshContents {
   mesh::Mesh mesh;                  ///< entities classified on EntityId{dim, gmshTag - 1}
   PhysicalNames names;              ///< names of the physical groups found, by tag - 1
+  /// The file's "layer" element data by tet index of `mesh` (-1 for tets without a value);
+  /// empty if the file has no such data.
+  std::vector<int> layerOfTet;
 };
 
 /// Reads an MSH file (any version Gmsh reads) into a mesh: vertices, triangles, tets, prisms,

@@ -1,8 +1,11 @@
 #pragma once
 /// \file SliverRemoval.h
-/// Removing slivers left by the volume fill: TetGen cannot improve tets that lean on the
-/// preserved boundary triangulation, so galm swaps their interior edges (thesis Appendix
-/// A.4) where the best retriangulation of the edge's ring has a better worst tet.
+/// Removing bad tets left by the volume fill: TetGen cannot improve tets that lean on the
+/// preserved boundary triangulation, so galm reconnects the interior around them (thesis
+/// Appendix A.4): face removal (2 tets -> 3 across an interior face) and edge removal (the
+/// ring of an interior edge retriangulated, 3 -> 2 included), choosing and accepting by the
+/// sine of the dihedral angles (tetDihedralQuality), which is small both for flat (near 0)
+/// and for folded (near 180 degree) angles.
 
 #include <functional>
 
@@ -13,22 +16,35 @@ namespace galm::volume {
 /// Options of sliver removal.
 struct SliverOptions {
   double maxDihedralToFixDeg = 10.0;  ///< tets whose smallest dihedral angle is below this
-  int passes = 3;                      ///< sweeps over the mesh (each in index order)
+  /// Tets whose largest dihedral angle is above this are bad too; 0: only small angles.
+  double minLargeDihedralToFixDeg = 165.0;
+  int passes = 4;                      ///< sweeps over the bad tets (each in index order)
   /// Tets that must stay as they are (boundary-layer tets are thin by design): they are not
-  /// counted as slivers and no edge of theirs is swapped. Empty: none.
+  /// counted as slivers and no entity of theirs is reconnected. Empty: none.
   std::function<bool(mesh::Entity tet)> isFixed;
 };
 
 /// What sliver removal did.
 struct SliverStats {
-  int slivers = 0;  ///< tets below the angle before the first pass
-  int swaps = 0;    ///< edge swaps made
-  int left = 0;     ///< tets below the angle after the last pass
+  int slivers = 0;  ///< bad tets (either angle bound) before the first pass
+  int swaps = 0;    ///< reconnections made (face and edge removals)
+  int left = 0;     ///< bad tets after the last pass
 };
 
-/// Swaps edges inside model regions (never on model faces or edges: the boundary
-/// triangulation is kept) around tets whose smallest dihedral angle is below the
-/// threshold, accepting only swaps that raise the worst tet quality. Deterministic.
+/// Weight of the sine of an obtuse dihedral angle in tetDihedralQuality: a fold of 180 - x
+/// degrees counts as bad as a flat angle of about x / 2, because a folded angle is what the
+/// mesh must not have (the solver's bound is on the largest angle).
+inline constexpr double kObtuseWeight = 0.5;
+
+/// Dihedral quality of tet (a, b, c, d) in (0, 1]: the smallest over its six dihedral
+/// angles of their sine, weighted by kObtuseWeight for obtuse angles; <= 0 if the tet is
+/// not positively oriented (exact predicate).
+double tetDihedralQuality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
+
+/// Reconnects the interior of model regions (never a model face or edge: the boundary
+/// triangulation is kept) around tets whose smallest dihedral angle is below the first
+/// bound or whose largest is above the second, accepting only changes that raise the
+/// smallest dihedral sine of the tets they replace. Deterministic.
 SliverStats removeSlivers(mesh::Mesh& mesh, const SliverOptions& options = {});
 
 }  // namespace galm::volume

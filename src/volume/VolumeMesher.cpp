@@ -72,10 +72,56 @@ void fillVolume(mesh::Mesh& m, const FaceRegions& faceRegions, const VolumeOptio
   fillCavity(m, modelCavityFaces(m, faceRegions), opt, log);
 }
 
-void fillCavity(mesh::Mesh& m, const std::vector<CavityFace>& faces, const VolumeOptions& opt,
-                const Logger& log) {
+namespace {
+
+// Repairs the flat triangles of the cavity faces that may change (see FlatTriangles.h):
+// triangles on model faces with nothing on either side yet, whose model face has one pair of
+// sides throughout. Returns the cavity faces after the repair.
+std::vector<CavityFace> repairCavityFaces(mesh::Mesh& m, const std::vector<CavityFace>& faces,
+                                          const VolumeOptions& opt, const Logger& log) {
+  if (opt.flatTriangles.maxAngleDeg <= 0) return faces;
+  std::unordered_map<int, std::array<int, 2>> sidesOfTag;
+  std::unordered_map<int, bool> mixed;
+  auto candidate = [&](const CavityFace& f) {
+    return m.classification(f.face).dim == 2 && m.up(f.face).empty();
+  };
+  for (const CavityFace& f : faces) {
+    if (!candidate(f)) continue;
+    const int tag = m.classification(f.face).tag;
+    auto [it, fresh] = sidesOfTag.emplace(tag, std::array<int, 2>{f.below, f.above});
+    if (!fresh && it->second != std::array<int, 2>{f.below, f.above}) mixed[tag] = true;
+  }
+  std::vector<CavityFace> kept;
+  std::vector<mesh::Entity> changeable;
+  for (const CavityFace& f : faces) {
+    if (candidate(f) && !mixed.count(m.classification(f.face).tag))
+      changeable.push_back(f.face);
+    else
+      kept.push_back(f);
+  }
+  FlatTriangleStats st = repairFlatTriangles(m, changeable, opt.flatTriangles);
+  if (st.flat > 0) {
+    char line[200];
+    std::snprintf(line, sizeof line,
+                  "flat triangles: %d with an angle over %g deg, %d edge swaps, %d edge splits, "
+                  "%d left",
+                  st.flat, opt.flatTriangles.maxAngleDeg, st.swaps, st.splits, st.left);
+    log.info(line);
+  }
+  for (mesh::Entity t : changeable) {
+    const auto& sides = sidesOfTag.at(m.classification(t).tag);
+    kept.push_back(CavityFace{t, sides[0], sides[1]});
+  }
+  return kept;
+}
+
+}  // namespace
+
+void fillCavity(mesh::Mesh& m, const std::vector<CavityFace>& cavityFaces,
+                const VolumeOptions& opt, const Logger& log) {
   using mesh::Entity;
   using mesh::Topo;
+  const std::vector<CavityFace> faces = repairCavityFaces(m, cavityFaces, opt, log);
 
   // Compact numbering of the cavity faces' vertices for TetGen: other vertices (inside
   // boundary layers) must not become TetGen points, or it would mesh across them.
@@ -239,11 +285,12 @@ void fillCavity(mesh::Mesh& m, const std::vector<CavityFace>& faces, const Volum
     if (hadTets) sliverOptions.isFixed = [firstNewTet](Entity t) { return t.index < firstNewTet; };
     SliverStats slivers = removeSlivers(m, sliverOptions);
     if (slivers.slivers > 0) {
-      char line[160];
+      char line[200];
       std::snprintf(line, sizeof line,
-                    "slivers: %d tets with a dihedral angle under %g deg, %d edge swaps, %d left",
-                    slivers.slivers, opt.slivers.maxDihedralToFixDeg, slivers.swaps,
-                    slivers.left);
+                    "slivers: %d tets with a dihedral angle under %g or over %g deg, %d "
+                    "reconnections, %d left",
+                    slivers.slivers, opt.slivers.maxDihedralToFixDeg,
+                    opt.slivers.minLargeDihedralToFixDeg, slivers.swaps, slivers.left);
       log.info(line);
     }
   }

@@ -12,6 +12,7 @@
 
 #include "common/Log.h"
 #include "mesh/Mesh.h"
+#include "volume/FlatTriangles.h"
 #include "volume/SliverRemoval.h"
 
 namespace galm::volume {
@@ -23,7 +24,8 @@ struct VolumeOptions {
   double maxVolume = 0.0;           ///< largest tet volume [a]; 0: none (grade from boundary)
   int maxSteinerPoints = -1;        ///< bound on added interior points [S]; -1: unlimited
   bool verbose = false;             ///< TetGen's own output on stdout (else quiet [Q])
-  SliverOptions slivers;            ///< edge swaps around slivers after TetGen
+  FlatTriangleOptions flatTriangles;  ///< repair of flat boundary triangles before TetGen
+  SliverOptions slivers;            ///< local reconnection around bad tets after TetGen
 };
 
 /// For each model face tag, the region bounded by its -1 use (index 0) and by its +1 use

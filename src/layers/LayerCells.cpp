@@ -1,0 +1,142 @@
+#include "layers/LayerCells.h"
+
+#include <algorithm>
+
+#include "common/Predicates.h"
+#include "mesh/Quality.h"
+
+namespace galm::layers {
+
+namespace {
+
+int clampedLevel(const GrowthCurve& c, int level) {
+  return std::clamp(level, 0, c.layerCount());
+}
+
+}  // namespace
+
+NodeKey nodeKeyOf(const std::vector<GrowthCurve>& curves, int c, int level) {
+  const int k = clampedLevel(curves[c], level);
+  if (k == 0) return NodeKey{-1, curves[c].base.index};
+  return NodeKey{c, k};
+}
+
+const Vec3& nodePointOf(const std::vector<GrowthCurve>& curves, int c, int level) {
+  return curves[c].nodes[size_t(clampedLevel(curves[c], level))];
+}
+
+int cellCount(const std::vector<GrowthCurve>& curves, const std::array<int, 3>& t) {
+  return std::max({curves[t[0]].layerCount(), curves[t[1]].layerCount(),
+                   curves[t[2]].layerCount()});
+}
+
+std::vector<CellTet> cellTets(const std::vector<GrowthCurve>& curves,
+                              const std::array<int, 3>& t, int layer) {
+  std::array<NodeKey, 6> keys;
+  std::array<const Vec3*, 6> points;
+  for (int i = 0; i < 6; ++i) {
+    const int level = layer + i / 3;
+    keys[i] = nodeKeyOf(curves, t[i % 3], level);
+    points[i] = &nodePointOf(curves, t[i % 3], level);
+  }
+  // The cell's faces, oriented outwards (bottom 0 1 2 is counter-clockwise seen from the
+  // top): bottom, top, and the side over each base edge.
+  static constexpr int kFaces[5][4] = {
+      {0, 2, 1, -1}, {3, 4, 5, -1}, {0, 1, 4, 3}, {1, 2, 5, 4}, {2, 0, 3, 5}};
+  std::vector<std::array<int, 3>> boundary;  // triangles, local corner indices
+  for (const auto& face : kFaces) {
+    // Drop corners that coincide with the previous one (collapsed edges).
+    std::vector<int> poly;
+    for (int v : face) {
+      if (v < 0) break;
+      if (!poly.empty() && keys[poly.back()] == keys[v]) continue;
+      poly.push_back(v);
+    }
+    while (poly.size() > 1 && keys[poly.front()] == keys[poly.back()]) poly.pop_back();
+    if (poly.size() == 3) {
+      boundary.push_back({poly[0], poly[1], poly[2]});
+    } else if (poly.size() == 4) {
+      // The diagonal from the smallest node (7.3): decided by the quad alone, so the
+      // neighbouring cell splits it the same way.
+      int k = 0;
+      for (int i = 1; i < 4; ++i)
+        if (keys[poly[i]] < keys[poly[k]]) k = i;
+      boundary.push_back({poly[k], poly[(k + 1) % 4], poly[(k + 2) % 4]});
+      boundary.push_back({poly[k], poly[(k + 2) % 4], poly[(k + 3) % 4]});
+    }
+  }
+  // Two copies of one triangle with opposite orientations are a fold of the collapsed
+  // cell (the coincident faces of Fig. 7.13c(ii)): they bound nothing.
+  auto same = [&](const std::array<int, 3>& a, const std::array<int, 3>& b) {
+    std::array<NodeKey, 3> x{keys[a[0]], keys[a[1]], keys[a[2]]};
+    std::array<NodeKey, 3> y{keys[b[0]], keys[b[1]], keys[b[2]]};
+    std::sort(x.begin(), x.end());
+    std::sort(y.begin(), y.end());
+    return x == y;
+  };
+  std::vector<char> folded(boundary.size(), 0);
+  for (size_t i = 0; i < boundary.size(); ++i)
+    for (size_t j = i + 1; j < boundary.size(); ++j)
+      if (!folded[i] && !folded[j] && same(boundary[i], boundary[j])) folded[i] = folded[j] = 1;
+  // Cone from the smallest node: the tets (v*, f) over the boundary triangles f without it.
+  // For a whole prism this is the three-tet split of 7.7 (Fig. 7.8); collapsed cells give
+  // the transition and blend tets.
+  int star = 0;
+  for (int i = 1; i < 6; ++i)
+    if (keys[i] < keys[star]) star = i;
+  std::vector<CellTet> out;
+  for (size_t i = 0; i < boundary.size(); ++i) {
+    if (folded[i]) continue;
+    const auto& f = boundary[i];
+    if (keys[f[0]] == keys[star] || keys[f[1]] == keys[star] || keys[f[2]] == keys[star])
+      continue;
+    CellTet ct;
+    const int corner[4] = {star, f[0], f[1], f[2]};
+    for (int v = 0; v < 4; ++v) {
+      ct.keys[v] = keys[corner[v]];
+      ct.points[v] = *points[corner[v]];
+    }
+    out.push_back(ct);
+  }
+  return out;
+}
+
+bool isFullPrism(const std::vector<GrowthCurve>& curves, const std::array<int, 3>& t,
+                 int layer) {
+  for (int c : t)
+    if (curves[c].layerCount() <= layer) return false;
+  return curves[t[0]].base != curves[t[1]].base && curves[t[1]].base != curves[t[2]].base &&
+         curves[t[0]].base != curves[t[2]].base;
+}
+
+PrismCheck checkCell(const std::vector<GrowthCurve>& curves, const std::array<int, 3>& t,
+                     int layer, const PrismCheckOptions& options) {
+  PrismCheck check;
+  check.positive = {true, true, true};
+  const std::vector<CellTet> tets = cellTets(curves, t, layer);
+  bool allPositive = true;
+  for (size_t i = 0; i < tets.size(); ++i) {
+    const auto& p = tets[i].points;
+    check.positive[i] = orient3d(p[0], p[1], p[2], p[3]) > 0;
+    allPositive = allPositive && check.positive[i];
+    double angles[6];
+    mesh::tetDihedralAngles(p[0], p[1], p[2], p[3], angles);
+    check.maxDihedralPerTet[i] = *std::max_element(angles, angles + 6);
+    if (check.worstTet < 0 || check.maxDihedralPerTet[i] > check.maxDihedralDeg) {
+      check.maxDihedralDeg = check.maxDihedralPerTet[i];
+      check.worstTet = int(i);
+    }
+  }
+  check.valid = allPositive && check.maxDihedralDeg < options.maxDihedralDeg;
+  return check;
+}
+
+ColumnTop columnTop(const std::vector<GrowthCurve>& curves, const std::array<int, 3>& t) {
+  ColumnTop top;
+  for (int i = 0; i < 3; ++i) top.keys[i] = nodeKeyOf(curves, t[i], curves[t[i]].layerCount());
+  top.degenerate = top.keys[0] == top.keys[1] || top.keys[1] == top.keys[2] ||
+                   top.keys[0] == top.keys[2];
+  return top;
+}
+
+}  // namespace galm::layers

@@ -1,0 +1,289 @@
+#include "layers/LayerConstructs.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <set>
+#include <tuple>
+
+#include "layers/MeshManifolds.h"
+
+namespace galm::layers {
+
+namespace {
+
+using mesh::Entity;
+
+double angleBetween(const Vec3& a, const Vec3& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b));
+}
+
+// Rotation of unit vector d about unit axis k by angle t (Rodrigues).
+Vec3 rotate(const Vec3& d, const Vec3& k, double t) {
+  return d * std::cos(t) + k.cross(d) * std::sin(t) + k * k.dot(d) * (1 - std::cos(t));
+}
+
+double curveHeightOf(const GrowthCurve& c) {
+  return c.nodes.size() < 2 ? 0.0 : (c.nodes.back() - c.nodes.front()).norm();
+}
+
+// The fans of one layered surface: per vertex and pair of curves, the curves from the lower
+// index to the higher, extra blend curves in between (eq. 7.2).
+class Fans {
+ public:
+  Fans(const std::vector<GrowthCurve>& curves, std::vector<Vec3>& direction,
+       const std::vector<double>& meshSize, const MakeBlendCurve& make,
+       const BlendOptions& options)
+      : curves_(curves), direction_(direction), meshSize_(meshSize), make_(make),
+        options_(options) {}
+
+  // The fan at vertex v from curve a to curve b (both ends included). `outward` is a
+  // direction into the gap, used only where a and b are opposite (a folded free edge).
+  std::vector<int> between(Entity v, int a, int b, const Vec3& outward) {
+    if (a == b) return {a};
+    const auto key = std::make_tuple(v.index, std::min(a, b), std::max(a, b));
+    auto it = fans_.find(key);
+    if (it == fans_.end()) it = fans_.emplace(key, make(v, std::min(a, b), std::max(a, b), outward)).first;
+    std::vector<int> f = it->second;
+    if (a > b) std::reverse(f.begin(), f.end());
+    return f;
+  }
+
+  int extraCurves() const { return extra_; }
+
+ private:
+  std::vector<int> make(Entity v, int a, int b, const Vec3& outward) {
+    std::vector<int> fan{a};
+    // No references into curves_ are kept: make_ appends to it.
+    const int na = curves_[a].layerCount(), nb = curves_[b].layerCount();
+    const double height = std::min(curveHeightOf(curves_[a]), curveHeightOf(curves_[b]));
+    if (options_.extraCurves && na > 0 && nb > 0) {
+      const Vec3 da = direction_[a], db = direction_[b];
+      const double theta = angleBetween(da, db);
+      const double h = meshSize_[v.index];
+      const double sector = options_.maxSectorDeg * std::numbers::pi / 180.0;
+      // Eq. 7.2: the outer arc H theta split into pieces near the mesh size h, and no
+      // sector wider than the largest angle a blend cell stays well shaped with.
+      int pieces = int(std::ceil(theta / sector - 1e-9));
+      if (h > 0) pieces = std::max(pieces, int(std::ceil(height * theta / h - 1e-9)));
+      pieces = std::clamp(pieces, 1, 16);
+      Vec3 axis = da.cross(db);
+      if (axis.norm() < 1e-6) axis = da.cross(outward);  // opposite: turn towards the gap
+      if (axis.norm() > 1e-12) {
+        axis.normalize();
+        const int like = na <= nb ? a : b;
+        for (int k = 1; k < pieces; ++k) {
+          const Vec3 d = rotate(da, axis, theta * double(k) / double(pieces)).normalized();
+          const int c = make_(v, d, like);
+          fan.push_back(c);
+          ++extra_;
+        }
+      }
+    }
+    fan.push_back(b);
+    return fan;
+  }
+
+  const std::vector<GrowthCurve>& curves_;
+  std::vector<Vec3>& direction_;
+  const std::vector<double>& meshSize_;
+  const MakeBlendCurve& make_;
+  const BlendOptions& options_;
+  std::map<std::tuple<int, int, int>, std::vector<int>> fans_;
+  int extra_ = 0;
+};
+
+// Removes repeated neighbours and spikes (x, y, x) from a closed polygon until none is left:
+// a fan walked out and back (two curves around a vertex on an edge) encloses nothing.
+std::vector<int> cleanPolygon(std::vector<int> p) {
+  bool changed = true;
+  while (changed && p.size() >= 2) {
+    changed = false;
+    for (size_t i = 0; i < p.size() && p.size() >= 2; ++i) {
+      const size_t n = p.size(), j = (i + 1) % n;
+      if (p[i] == p[j]) {
+        p.erase(p.begin() + long(j));
+        changed = true;
+        break;
+      }
+      if (n >= 3 && p[i] == p[(i + 2) % n]) {
+        // drop the spike tip and one copy of its base
+        const size_t tip = j, other = (i + 2) % n;
+        p.erase(p.begin() + long(std::max(tip, other)));
+        p.erase(p.begin() + long(std::min(tip, other)));
+        changed = true;
+        break;
+      }
+    }
+  }
+  if (p.size() < 3) p.clear();
+  return p;
+}
+
+double det3(const Vec3& a, const Vec3& b, const Vec3& c) { return a.dot(b.cross(c)); }
+
+}  // namespace
+
+std::vector<std::array<int, 3>> triangulateCurvePolygon(const std::vector<int>& polygon,
+                                                        const std::vector<Vec3>& d) {
+  std::vector<std::array<int, 3>> out;
+  std::vector<int> p = polygon;
+  while (p.size() > 3) {
+    const size_t n = p.size();
+    int best = -1;
+    double bestScore = 0;
+    for (size_t i = 0; i < n; ++i) {
+      const int a = p[(i + n - 1) % n], b = p[i], c = p[(i + 1) % n];
+      const double o = det3(d[a], d[b], d[c]);
+      if (!(o > 0)) continue;
+      bool empty = true;
+      for (size_t j = 0; j < n && empty; ++j) {
+        const int x = p[j];
+        if (x == a || x == b || x == c) continue;
+        if (det3(d[a], d[b], d[x]) > 0 && det3(d[b], d[c], d[x]) > 0 &&
+            det3(d[c], d[a], d[x]) > 0)
+          empty = false;
+      }
+      if (!empty) continue;
+      // Openness: the determinant over the product of the two sides' lengths on the sphere.
+      const double score = o / ((d[a] - d[b]).norm() * (d[c] - d[b]).norm() + 1e-300);
+      if (best < 0 || score > bestScore) best = int(i), bestScore = score;
+    }
+    if (best < 0) return out;
+    const size_t i = size_t(best);
+    out.push_back({p[(i + n - 1) % n], p[i], p[(i + 1) % n]});
+    p.erase(p.begin() + long(i));
+  }
+  if (p.size() == 3) out.push_back({p[0], p[1], p[2]});
+  return out;
+}
+
+BlendResult buildBlends(const mesh::Mesh& mesh, const std::vector<UseColumn>& uses,
+                        const std::vector<GrowthCurve>& curves, std::vector<Vec3>& direction,
+                        const MakeBlendCurve& make, const BlendOptions& options) {
+  BlendResult result;
+  // The curve of each layered use at each of its vertices, and the mean length of the
+  // layered surface's edges at each vertex (h_ave of eq. 7.2).
+  std::map<std::pair<int, MeshFaceUse>, int> curveAt;
+  std::map<MeshFaceUse, int> columnOf;
+  std::vector<double> meshSize(size_t(mesh.capacity(mesh::Topo::Vertex)), 0.0);
+  std::vector<int> edgeCount(meshSize.size(), 0);
+  for (size_t k = 0; k < uses.size(); ++k) {
+    const UseColumn& u = uses[k];
+    columnOf[u.use] = int(k);
+    for (int i = 0; i < 3; ++i) {
+      curveAt[{u.vertices[i].index, u.use}] = u.curves[i];
+      const double len = (mesh.point(u.vertices[(i + 1) % 3]) - mesh.point(u.vertices[i])).norm();
+      for (Entity v : {u.vertices[i], u.vertices[(i + 1) % 3]}) {
+        meshSize[v.index] += len;
+        ++edgeCount[v.index];
+      }
+    }
+  }
+  for (size_t v = 0; v < meshSize.size(); ++v)
+    if (edgeCount[v]) meshSize[v] /= edgeCount[v];
+
+  Fans fans(curves, direction, meshSize, make, options);
+
+  // Edge blends: each pair of face uses across a mesh edge once, from the smaller use.
+  for (const UseColumn& u : uses) {
+    for (int i = 0; i < 3; ++i) {
+      const Entity a = u.vertices[i], b = u.vertices[(i + 1) % 3];
+      const MeshFaceUse w = nextUseOf(mesh, b, u.use);  // runs b -> a
+      auto wc = columnOf.find(w);
+      if (wc == columnOf.end() || !(u.use < w)) continue;
+      const UseColumn& wu = uses[wc->second];
+      if (wu.region != u.region) continue;
+      const int ua = u.curves[i], ub = u.curves[(i + 1) % 3];
+      const int wa = curveAt.at({a.index, w}), wb = curveAt.at({b.index, w});
+      if (ua == wa && ub == wb) continue;
+      // Into the gap: away from u's third vertex, in u's plane (only for folded edges).
+      const Vec3 e = (mesh.point(b) - mesh.point(a)).normalized();
+      Vec3 in = mesh.point(u.vertices[(i + 2) % 3]) - mesh.point(a);
+      in -= in.dot(e) * e;
+      const Vec3 outward = -in.normalized();
+      // The strip (u_a, w_a, w_b, u_b): fan f at a from u's curve to w's, fan h at b.
+      const std::vector<int> f = fans.between(a, ua, wa, outward);
+      const std::vector<int> h = fans.between(b, ub, wb, outward);
+      const size_t m = f.size() - 1, n = h.size() - 1;
+      size_t fi = 0, hj = 0;
+      while (fi < m || hj < n) {
+        // Advance along the fan that lags behind in proportion (ties: along f).
+        const bool alongF =
+            hj == n || (fi < m && double(fi + 1) * double(n) <= double(hj + 1) * double(m));
+        CurveTriangle t;
+        t.kind = ConstructKind::EdgeBlend;
+        t.region = u.region;
+        t.face = u.face;
+        if (alongF) {
+          t.curves = {f[fi], f[fi + 1], h[hj]};
+          ++fi;
+        } else {
+          t.curves = {f[fi], h[hj + 1], h[hj]};
+          ++hj;
+        }
+        result.triangles.push_back(t);
+      }
+      ++result.edgeBlends;
+    }
+  }
+
+  // Vertex blends: walk each manifold of layered uses around a vertex (nextUseOf crosses
+  // the edge a use arrives at the vertex by) and close the polygon of its fans.
+  std::map<int, std::vector<MeshFaceUse>> usesAt;
+  for (const UseColumn& u : uses)
+    for (Entity v : u.vertices) usesAt[v.index].push_back(u.use);
+  for (auto& [vi, list] : usesAt) {
+    std::set<int> distinct;
+    for (const MeshFaceUse& use : list) distinct.insert(curveAt.at({vi, use}));
+    if (distinct.size() < 3) continue;  // two curves: the edge blends meet along one fan
+    const Entity v{mesh::Topo::Vertex, vi};
+    std::sort(list.begin(), list.end());
+    std::set<MeshFaceUse> seen;
+    for (const MeshFaceUse& start : list) {
+      if (seen.count(start)) continue;
+      std::vector<MeshFaceUse> ring;
+      MeshFaceUse cur = start;
+      bool closed = false;
+      const int region = uses[columnOf.at(start)].region;
+      while (true) {
+        seen.insert(cur);
+        ring.push_back(cur);
+        const MeshFaceUse next = nextUseOf(mesh, v, cur);
+        auto nc = columnOf.find(next);
+        if (nc == columnOf.end() || uses[nc->second].region != region) break;
+        if (next == start) {
+          closed = true;
+          break;
+        }
+        if (seen.count(next)) break;
+        cur = next;
+      }
+      if (!closed) continue;  // an open run ends at faces without layers: no layers here
+      std::vector<int> polygon;
+      for (size_t k = 0; k < ring.size(); ++k) {
+        const int a = curveAt.at({vi, ring[k]});
+        const int b = curveAt.at({vi, ring[(k + 1) % ring.size()]});
+        const std::vector<int> f = fans.between(v, a, b, Vec3::Zero());
+        polygon.insert(polygon.end(), f.begin(), f.end() - 1);
+      }
+      polygon = cleanPolygon(polygon);
+      if (polygon.empty()) continue;
+      const auto tris = triangulateCurvePolygon(polygon, direction);
+      for (const auto& c : tris) {
+        CurveTriangle t;
+        t.curves = c;
+        t.kind = ConstructKind::VertexBlend;
+        t.region = region;
+        t.face = uses[columnOf.at(start)].face;
+        result.triangles.push_back(t);
+      }
+      if (tris.size() + 2 != polygon.size()) result.untriangulated.push_back(v);
+      ++result.vertexBlends;
+    }
+  }
+  result.blendCurves = fans.extraCurves();
+  return result;
+}
+
+}  // namespace galm::layers

@@ -1,0 +1,289 @@
+#include "layers/LayerReport.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <stdexcept>
+
+#include "common/Check.h"
+
+namespace galm::layers {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+ValueRange rangeOf(std::vector<double> v) {
+  if (v.empty()) return {kNaN, kNaN, kNaN};
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  const double median = n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  return {v.front(), median, v.back()};
+}
+
+MeanRange meanRangeOf(const std::vector<double>& v) {
+  if (v.empty()) return {kNaN, kNaN, kNaN};
+  double sum = 0;
+  for (double x : v) sum += x;
+  return {*std::min_element(v.begin(), v.end()), sum / double(v.size()),
+          *std::max_element(v.begin(), v.end())};
+}
+
+double triangleArea(const mesh::Mesh& m, mesh::Entity t) {
+  const mesh::EntityList v = m.vertices(t);
+  const Vec3 a = m.point(v[0]), b = m.point(v[1]), c = m.point(v[2]);
+  return 0.5 * (b - a).cross(c - a).norm();
+}
+
+// The first-height test of one curve: it has layers and |t_0 - t_0 requested| <= tol t_0
+// requested. A curve without layers has no first layer, so it fails (pruned or ended
+// curves are exactly what the share is meant to reveal).
+bool firstWithin(const LayerResult& r, int c, double tolerance) {
+  const GrowthCurve& curve = r.curves[c];
+  if (curve.layerCount() < 1) return false;
+  const double want = r.requested[c].first;
+  const double got = (curve.nodes[1] - curve.nodes[0]).norm();
+  return want > 0 && std::abs(got - want) <= tolerance * want;
+}
+
+bool isBlend(const LayerResult& r, int c) {
+  return c < int(r.isBlendCurve.size()) && r.isBlendCurve[c];
+}
+
+// Distinct base vertices of `curves` (non-blend) and whether each meets the tolerance.
+void countWallNodes(const LayerResult& r, const std::set<int>& curves, double tolerance,
+                    int& nodes, int& within, std::vector<double>* curvesPerVertex) {
+  std::map<int32_t, std::pair<bool, int>> ok;  // base index -> (all within, curvesAtBase)
+  for (int c : curves) {
+    auto [it, fresh] = ok.try_emplace(r.curves[c].base.index, true, 0);
+    it->second.first = it->second.first && firstWithin(r, c, tolerance);
+    if (c < int(r.curvesAtBase.size()))
+      it->second.second = std::max(it->second.second, r.curvesAtBase[c]);
+  }
+  nodes = int(ok.size());
+  within = 0;
+  for (const auto& [v, s] : ok) {
+    within += s.first;
+    if (curvesPerVertex) curvesPerVertex->push_back(double(s.second));
+  }
+}
+
+// JSON has no infinity or NaN: write null rather than a silent garbage value.
+nlohmann::ordered_json number(double x) {
+  if (!std::isfinite(x)) return nullptr;
+  return x;
+}
+
+nlohmann::ordered_json toObject(const ValueRange& v) {
+  return {{"min", number(v.min)}, {"median", number(v.median)}, {"max", number(v.max)}};
+}
+
+nlohmann::ordered_json toObject(const MeanRange& v) {
+  return {{"min", number(v.min)}, {"mean", number(v.mean)}, {"max", number(v.max)}};
+}
+
+nlohmann::ordered_json toObject(const LayerReport& r) {
+  nlohmann::ordered_json j;
+  j["tolerance"] = r.tolerance;
+  nlohmann::ordered_json faces = nlohmann::ordered_json::array();
+  for (const FaceLayerReport& f : r.faces) {
+    nlohmann::ordered_json o;
+    o["face"] = f.use.face;
+    o["side"] = f.use.side;
+    o["name"] = f.name;
+    o["triangles"] = f.triangles;
+    o["curves"] = f.curves;
+    o["area"] = number(f.area);
+    o["requested"] = {{"first", number(f.requestedFirst)},
+                      {"total", number(f.requestedTotal)},
+                      {"count", number(f.requestedCount)}};
+    o["achieved"] = {{"first", toObject(f.first)},
+                     {"total", toObject(f.total)},
+                     {"count", toObject(f.count)}};
+    o["coverage"] = number(f.coverage);
+    o["curvesPerVertex"] = toObject(f.curvesPerVertex);
+    o["wallNodes"] = f.wallNodes;
+    o["wallNodesWithinTolerance"] = f.wallNodesWithinTolerance;
+    o["firstHeightShare"] = number(f.firstHeightShare);
+    faces.push_back(std::move(o));
+  }
+  j["faces"] = std::move(faces);
+  const LayerCounts& c = r.counts;
+  j["totals"] = {{"layeredTriangles", r.layeredTriangles},
+                 {"prisms", r.prisms},
+                 {"layerTets", r.layerTets},
+                 {"area", number(r.area)},
+                 {"coverage", number(r.coverage)},
+                 {"wallNodes", r.wallNodes},
+                 {"wallNodesWithinTolerance", r.wallNodesWithinTolerance},
+                 {"firstHeightShare", number(r.firstHeightShare)},
+                 {"growthCurves", c.growthCurves},
+                 {"blendCurves", c.blendCurves},
+                 {"edgeBlends", c.edgeBlends},
+                 {"vertexBlends", c.vertexBlends},
+                 {"blendTriangles", c.blendTriangles},
+                 {"transitionCells", c.transitionCells},
+                 {"smoothedCurves", c.smoothedCurves},
+                 {"shrunkCurves", c.shrunkCurves},
+                 {"prunedCurves", c.prunedCurves},
+                 {"endedCurves", c.endedCurves}};
+  return j;
+}
+
+std::string fmt(double x) {
+  if (!std::isfinite(x)) return "-";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", x);
+  return buf;
+}
+
+std::string percent(double x) {
+  if (!std::isfinite(x)) return "-";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f%%", 100.0 * x);
+  return buf;
+}
+
+std::string slashed(double a, double b, double c) { return fmt(a) + "/" + fmt(b) + "/" + fmt(c); }
+
+}  // namespace
+
+LayerReport makeLayerReport(const LayerResult& r, const mesh::Mesh& m, const model::Model& model,
+                            double tolerance) {
+  GALM_CHECK(r.requested.size() == r.curves.size(),
+             "layer report: one requested stack per growth curve");
+  LayerReport out;
+  out.tolerance = tolerance;
+  out.layeredTriangles = r.layeredTriangles;
+  out.prisms = r.prisms;
+  out.layerTets = r.layerTets;
+  out.counts = r.counts;
+
+  std::map<FaceUse, std::vector<int>> usesOf;  // model face use -> its LayeredFaceUse indices
+  for (int i = 0; i < int(r.faceUses.size()); ++i) usesOf[r.faceUses[i].use].push_back(i);
+
+  std::set<int> allCurves;
+  double coveredArea = 0;
+  for (const auto& [use, indices] : usesOf) {
+    FaceLayerReport f;
+    f.use = use;
+    f.name = use.face < model.count(2) ? model.name(EntityId{2, use.face}) : std::string();
+    if (f.name.empty()) f.name = "face_" + std::to_string(use.face);
+    f.triangles = int(indices.size());
+    std::set<int> curves;
+    double covered = 0;
+    for (int i : indices) {
+      const LayeredFaceUse& t = r.faceUses[i];
+      const double a = triangleArea(m, t.triangle);
+      f.area += a;
+      bool full = true;
+      for (int c : t.curves) {
+        GALM_CHECK(c >= 0 && c < int(r.curves.size()), "layer report: curve index out of range");
+        full = full && r.curves[c].layerCount() >= r.requested[c].count;
+        if (!isBlend(r, c)) curves.insert(c);
+      }
+      if (full) covered += a;
+    }
+    f.coverage = f.area > 0 ? covered / f.area : (covered > 0 ? 1.0 : 0.0);
+    coveredArea += covered;
+    out.area += f.area;
+    f.curves = int(curves.size());
+    std::vector<double> reqFirst, reqTotal, reqCount, first, total, count;
+    for (int c : curves) {
+      const GrowthCurve& curve = r.curves[c];
+      reqFirst.push_back(r.requested[c].first);
+      reqTotal.push_back(r.requested[c].total);
+      reqCount.push_back(double(r.requested[c].count));
+      count.push_back(double(curve.layerCount()));
+      if (curve.layerCount() >= 1) {
+        first.push_back((curve.nodes[1] - curve.nodes[0]).norm());
+        total.push_back((curve.nodes.back() - curve.nodes[0]).norm());
+      }
+    }
+    f.requestedFirst = rangeOf(reqFirst).median;
+    f.requestedTotal = rangeOf(reqTotal).median;
+    f.requestedCount = rangeOf(reqCount).median;
+    f.first = rangeOf(first);
+    f.total = rangeOf(total);
+    f.count = rangeOf(count);
+    std::vector<double> perVertex;
+    countWallNodes(r, curves, tolerance, f.wallNodes, f.wallNodesWithinTolerance, &perVertex);
+    f.curvesPerVertex = meanRangeOf(perVertex);
+    f.firstHeightShare = f.wallNodes ? double(f.wallNodesWithinTolerance) / f.wallNodes : 1.0;
+    allCurves.insert(curves.begin(), curves.end());
+    out.faces.push_back(std::move(f));
+  }
+  countWallNodes(r, allCurves, tolerance, out.wallNodes, out.wallNodesWithinTolerance, nullptr);
+  out.firstHeightShare = out.wallNodes ? double(out.wallNodesWithinTolerance) / out.wallNodes : 1.0;
+  out.coverage = out.area > 0 ? coveredArea / out.area : 0.0;
+  return out;
+}
+
+std::string toJson(const LayerReport& report) { return toObject(report).dump(2) + "\n"; }
+
+std::string addLayersToJson(const std::string& reportJson, const LayerReport& report) {
+  nlohmann::ordered_json j;
+  try {
+    j = nlohmann::ordered_json::parse(reportJson);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(std::string("the report is not JSON: ") + e.what());
+  }
+  if (!j.is_object()) throw std::invalid_argument("the report is not a JSON object");
+  j["layers"] = toObject(report);
+  return j.dump(2) + "\n";
+}
+
+std::string toText(const LayerReport& r) {
+  const std::string within = "first within " + percent(r.tolerance);
+  std::vector<std::vector<std::string>> rows;
+  rows.push_back({"face", "side", "tris", "first req", "first min/med/max", "total req",
+                  "total min/med/max", "layers req", "layers min/med/max", "coverage",
+                  "curves/vertex min/mean/max", within});
+  for (const FaceLayerReport& f : r.faces)
+    rows.push_back({f.name, f.use.side > 0 ? "+1" : "-1", std::to_string(f.triangles),
+                    fmt(f.requestedFirst), slashed(f.first.min, f.first.median, f.first.max),
+                    fmt(f.requestedTotal), slashed(f.total.min, f.total.median, f.total.max),
+                    fmt(f.requestedCount), slashed(f.count.min, f.count.median, f.count.max),
+                    percent(f.coverage),
+                    slashed(f.curvesPerVertex.min, f.curvesPerVertex.mean, f.curvesPerVertex.max),
+                    percent(f.firstHeightShare) + " (" + std::to_string(f.wallNodesWithinTolerance) +
+                        "/" + std::to_string(f.wallNodes) + ")"});
+  std::vector<size_t> width(rows[0].size(), 0);
+  for (const auto& row : rows)
+    for (size_t k = 0; k < row.size(); ++k) width[k] = std::max(width[k], row[k].size());
+
+  std::string out = "layers: " + std::to_string(r.faces.size()) + " layered face use" +
+                    (r.faces.size() == 1 ? ", " : "s, ") +
+                    std::to_string(r.layeredTriangles) + " triangles, " +
+                    std::to_string(r.prisms) + " prisms, " + std::to_string(r.layerTets) +
+                    " layer tets\n";
+  for (const auto& row : rows) {
+    std::string line = "  ";
+    for (size_t k = 0; k < row.size(); ++k) {
+      // Names left-aligned, numbers right-aligned so that their digits line up.
+      const std::string pad(width[k] - row[k].size(), ' ');
+      line += k == 0 ? row[k] + pad : pad + row[k];
+      if (k + 1 < row.size()) line += "  ";
+    }
+    out += line + "\n";
+  }
+  const LayerCounts& c = r.counts;
+  out += "  totals: coverage " + percent(r.coverage) + ", wall nodes with the first height within " +
+         percent(r.tolerance) + " of the request: " + percent(r.firstHeightShare) + " (" +
+         std::to_string(r.wallNodesWithinTolerance) + " of " + std::to_string(r.wallNodes) + ")\n";
+  out += "  growth curves: " + std::to_string(c.growthCurves) + " (" +
+         std::to_string(c.blendCurves) + " blend curves); blends: " +
+         std::to_string(c.edgeBlends) + " edge, " + std::to_string(c.vertexBlends) + " vertex, " +
+         std::to_string(c.blendTriangles) + " blend triangles; transitions: " +
+         std::to_string(c.transitionCells) + " cells\n";
+  out += "  repairs: " + std::to_string(c.smoothedCurves) + " smoothed, " +
+         std::to_string(c.shrunkCurves) + " shrunk, " + std::to_string(c.prunedCurves) +
+         " pruned, " + std::to_string(c.endedCurves) + " ended curves\n";
+  return out;
+}
+
+}  // namespace galm::layers

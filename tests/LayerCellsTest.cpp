@@ -1,0 +1,145 @@
+// Small exact tests of the layer cells (LayerCells.h): one rule gives prisms, transitions
+// (7.8) and blend cells (7.9) with conforming faces and positive tets.
+#include <gtest/gtest.h>
+
+#include <set>
+#include <vector>
+
+#include "common/Predicates.h"
+#include "layers/GrowthCurve.h"
+#include "layers/LayerCells.h"
+#include "layers/LayerConstructs.h"
+#include "mesh/Quality.h"
+
+using namespace galm;
+using namespace galm::layers;
+
+namespace {
+
+// A straight curve at base vertex `vertex` (point p) with the given heights along d.
+GrowthCurve curve(int vertex, const Vec3& p, const Vec3& d, std::vector<double> heights) {
+  GrowthCurve c;
+  c.base = mesh::Entity{mesh::Topo::Vertex, vertex};
+  c.nodes.push_back(p);
+  for (double h : heights) c.nodes.push_back(p + h * d.normalized());
+  c.classification.assign(c.nodes.size(), EntityId{3, 0});
+  c.layers.count = int(heights.size());
+  return c;
+}
+
+double cellVolume(const std::vector<CellTet>& tets) {
+  double v = 0;
+  for (const CellTet& t : tets) v += tetVolume(t.points[0], t.points[1], t.points[2], t.points[3]);
+  return v;
+}
+
+const Vec3 kUp(0, 0, 1);
+
+}  // namespace
+
+TEST(LayerCells, RightPrismIsThreePositiveTets) {
+  std::vector<GrowthCurve> c = {curve(0, {0, 0, 0}, kUp, {1, 2}), curve(1, {1, 0, 0}, kUp, {1, 2}),
+                                curve(2, {0, 1, 0}, kUp, {1, 2})};
+  for (int l = 0; l < 2; ++l) {
+    const auto tets = cellTets(c, {0, 1, 2}, l);
+    ASSERT_EQ(tets.size(), 3u);
+    for (const CellTet& t : tets)
+      EXPECT_GT(orient3d(t.points[0], t.points[1], t.points[2], t.points[3]), 0);
+    EXPECT_NEAR(cellVolume(tets), 0.5, 1e-12);
+    EXPECT_TRUE(isFullPrism(c, {0, 1, 2}, l));
+    EXPECT_TRUE(checkCell(c, {0, 1, 2}, l).valid);
+  }
+  EXPECT_EQ(cellCount(c, {0, 1, 2}), 2);
+}
+
+// Type II (one short curve): a pyramid of two tets; Type I (two short curves): one tet.
+TEST(LayerCells, TransitionsOverSeveralLevels) {
+  std::vector<GrowthCurve> c = {curve(0, {0, 0, 0}, kUp, {1}), curve(1, {1, 0, 0}, kUp, {1, 2, 3}),
+                                curve(2, {0, 1, 0}, kUp, {1, 2, 3, 4})};
+  const std::array<int, 3> t = {0, 1, 2};
+  EXPECT_EQ(cellCount(c, t), 4);
+  EXPECT_EQ(cellTets(c, t, 0).size(), 3u);
+  EXPECT_EQ(cellTets(c, t, 1).size(), 2u);  // Type II
+  EXPECT_EQ(cellTets(c, t, 2).size(), 2u);
+  EXPECT_EQ(cellTets(c, t, 3).size(), 1u);  // Type I
+  double total = 0;
+  for (int l = 0; l < 4; ++l) {
+    EXPECT_TRUE(checkCell(c, t, l).valid) << "layer " << l;
+    EXPECT_FALSE(l > 0 && isFullPrism(c, t, l));
+    total += cellVolume(cellTets(c, t, l));
+  }
+  // The column is the solid under the plane through the three tops (0,0,1) (1,0,3) (0,1,4).
+  EXPECT_NEAR(total, 0.5 * (1 + 3 + 4) / 3.0, 1e-12);
+  const ColumnTop top = columnTop(c, t);
+  EXPECT_FALSE(top.degenerate);
+  EXPECT_EQ(top.keys[0], (NodeKey{0, 1}));
+  EXPECT_EQ(top.keys[2], (NodeKey{2, 4}));
+}
+
+// A fixed edge blend (Fig. 7.12) at a convex 90-degree edge along y: two curves at each
+// end, the strip split into two curve triangles. The first cell is the thesis' prism, the
+// one above its hexahedron; together they fill the quarter-cylinder-like wedge exactly.
+TEST(LayerCells, EdgeBlendFillsTheWedge) {
+  const Vec3 x(1, 0, 0), z(0, 0, 1);
+  // Vertex 0 at y = 0 and vertex 1 at y = 1; curves 0,1 at vertex 0; 2,3 at vertex 1.
+  std::vector<GrowthCurve> c = {curve(0, {0, 0, 0}, z, {1, 2}), curve(0, {0, 0, 0}, x, {1, 2}),
+                                curve(1, {0, 1, 0}, z, {1, 2}), curve(1, {0, 1, 0}, x, {1, 2})};
+  // The strip (u_a, w_a, w_b, u_b) with u = the z-facing curves: counter-clockwise seen
+  // from outside the edge.
+  const std::array<int, 3> t1 = {0, 1, 2}, t2 = {1, 3, 2};
+  double volume = 0;
+  std::set<std::array<NodeKey, 3>> faces;
+  for (const auto& t : {t1, t2})
+    for (int l = 0; l < 2; ++l) {
+      const auto tets = cellTets(c, t, l);
+      EXPECT_FALSE(tets.empty());
+      EXPECT_TRUE(checkCell(c, t, l).valid) << "layer " << l;
+      volume += cellVolume(tets);
+    }
+  // The wedge between the z and x stacks over 0 <= y <= 1: a quarter of the square [0,2]^2
+  // cut by the x-z diagonal... exactly the right triangle (0,0) (2,0) (0,2) times 1.
+  EXPECT_NEAR(volume, 2.0, 1e-12);
+  EXPECT_EQ(cellTets(c, t1, 0).size() + cellTets(c, t2, 0).size(), 3u);  // the prism
+}
+
+// A vertex blend (three curves at one vertex): one tet, then prisms.
+TEST(LayerCells, VertexBlendStartsWithOneTet) {
+  std::vector<GrowthCurve> c = {curve(0, {0, 0, 0}, {1, 0, 0}, {1, 2}),
+                                curve(0, {0, 0, 0}, {0, 1, 0}, {1, 2}),
+                                curve(0, {0, 0, 0}, {0, 0, 1}, {1, 2})};
+  const std::array<int, 3> t = {0, 1, 2};
+  ASSERT_EQ(cellTets(c, t, 0).size(), 1u);
+  EXPECT_NEAR(cellVolume(cellTets(c, t, 0)), 1.0 / 6.0, 1e-12);
+  EXPECT_EQ(cellTets(c, t, 1).size(), 3u);
+  EXPECT_NEAR(cellVolume(cellTets(c, t, 1)), 8.0 / 6.0 - 1.0 / 6.0, 1e-12);
+  EXPECT_TRUE(checkCell(c, t, 0).valid);
+  EXPECT_TRUE(checkCell(c, t, 1).valid);
+}
+
+// Curves without layers at a shared vertex are one node: a blend between them vanishes.
+TEST(LayerCells, CurvesWithoutLayersAreOneNode) {
+  std::vector<GrowthCurve> c = {curve(0, {0, 0, 0}, {0, 0, 1}, {}), curve(0, {0, 0, 0}, {1, 0, 0}, {}),
+                                curve(1, {0, 1, 0}, {0, 0, 1}, {1})};
+  EXPECT_EQ(nodeKeyOf(c, 0, 0), nodeKeyOf(c, 1, 0));
+  EXPECT_EQ(nodeKeyOf(c, 0, 3), (NodeKey{-1, 0}));
+  EXPECT_TRUE(columnTop(c, {0, 1, 2}).degenerate);
+  EXPECT_TRUE(cellTets(c, {0, 1, 2}, 0).empty());
+}
+
+// An inverted cell is reported invalid.
+TEST(LayerCells, CrossedCurvesAreInvalid) {
+  std::vector<GrowthCurve> c = {curve(0, {0, 0, 0}, {2, 0, 1}, {1}), curve(1, {1, 0, 0}, {-2, 0, 1}, {1}),
+                                curve(2, {0, 1, 0}, kUp, {1})};
+  EXPECT_FALSE(checkCell(c, {0, 1, 2}, 0).valid);
+}
+
+// Ear clipping of the curve polygon of a vertex blend.
+TEST(LayerCells, CurvePolygonTriangulation) {
+  std::vector<Vec3> d = {Vec3(1, 0, 0.2).normalized(), Vec3(0, 1, 0.2).normalized(),
+                         Vec3(-1, 0, 0.2).normalized(), Vec3(0, -1, 0.2).normalized()};
+  const auto tris = triangulateCurvePolygon({0, 1, 2, 3}, d);
+  ASSERT_EQ(tris.size(), 2u);
+  for (const auto& t : tris) EXPECT_GT(d[t[0]].dot(d[t[1]].cross(d[t[2]])), 0);
+  // Clockwise: no ear.
+  EXPECT_TRUE(triangulateCurvePolygon({3, 2, 1, 0}, d).size() < 2);
+}

@@ -1,0 +1,2 @@
+# The volume fill's own repairs: flat boundary triangles and bad tets, on meshes built in code.
+galm_test(volume_tests VolumeRepairTest.cpp LIBS volume mesh)
