@@ -11,6 +11,7 @@
 #include "common/Predicates.h"
 #include "driver/SurfaceCheck.h"
 #include "layers/LayerGrowth.h"
+#include "mesh/Quality.h"
 #include "mesh/Verify.h"
 
 namespace galm::driver {
@@ -215,7 +216,24 @@ void runMeshingPass(const model::Model& model, const PipelineOptions& options,
       for (size_t i = 0; i < problems.size() && i < 10; ++i) msg += "\n  " + problems[i];
       throwMeshing(msg);
     }
-    result.times.check = timer.done("valid");
+    // The largest dihedral angle, in the layers and in the fill: a flat tet (near 180
+    // degrees) is what solvers choke on, so say where it is.
+    double worstLayer = 0, worstFill = 0;
+    int flat = 0;
+    for (mesh::Entity t : result.mesh.entities(3)) {
+      const auto v = result.mesh.vertices(t);
+      double angles[6];
+      mesh::tetDihedralAngles(result.mesh.point(v[0]), result.mesh.point(v[1]),
+                              result.mesh.point(v[2]), result.mesh.point(v[3]), angles);
+      const double worst = *std::max_element(angles, angles + 6);
+      const bool layer = t.index < int(result.layerOfTet.size()) && result.layerOfTet[t.index] >= 0;
+      (layer ? worstLayer : worstFill) = std::max(layer ? worstLayer : worstFill, worst);
+      if (worst >= 175.0) ++flat;
+    }
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "valid; largest dihedral %.1f deg in the layers, %.1f deg in the fill; %d tets at 175 deg or more",
+                  worstLayer, worstFill, flat);
+    result.times.check = timer.done(buf);
   }
 }
 

@@ -9,6 +9,7 @@
 
 #include "common/Check.h"
 #include "common/Error.h"
+#include "common/Predicates.h"
 #include "layers/LayerCells.h"
 #include "layers/LayerCollisions.h"
 
@@ -402,6 +403,7 @@ LayerResult growLayers(mesh::Mesh& m, const model::Model& model, const LayerSpec
   auto vertexOf = [&](const NodeKey& k) {
     return k.curve < 0 ? Entity{Topo::Vertex, k.level} : result.nodeVertices[k.curve][k.level];
   };
+  std::vector<Entity> madeTets;
   for (const CurveTriangle& t : triangles) {
     const int n = cellCount(curves, t.curves);
     for (int l = 0; l < n; ++l) {
@@ -410,6 +412,7 @@ LayerResult growLayers(mesh::Mesh& m, const model::Model& model, const LayerSpec
         const Entity vs[4] = {vertexOf(ct.keys[0]), vertexOf(ct.keys[1]), vertexOf(ct.keys[2]),
                               vertexOf(ct.keys[3])};
         const Entity r = m.buildEntity(Topo::Tet, EntityId{3, t.region}, vs);
+        madeTets.push_back(r);
         if (int(result.layerOfTet.size()) <= r.index) result.layerOfTet.resize(r.index + 1, -1);
         result.layerOfTet[r.index] = l;
         ++result.layerTets;
@@ -419,19 +422,44 @@ LayerResult growLayers(mesh::Mesh& m, const model::Model& model, const LayerSpec
       for (int c : t.curves) clamped = clamped || curves[c].layerCount() <= l;
       if (clamped && !tets.empty()) ++result.counts.transitionCells;
     }
-    // The top of the column faces the cavity; its stored order may be either way round.
-    const ColumnTop top = columnTop(curves, t.curves);
-    if (top.degenerate) continue;
-    const std::array<Entity, 3> tv = {vertexOf(top.keys[0]), vertexOf(top.keys[1]),
-                                      vertexOf(top.keys[2])};
-    const Entity f = m.findEntity(Topo::Triangle, tv);
-    GALM_CHECK(f.valid(), "the top of a layer column is not a mesh triangle");
-    const auto sv = m.vertices(f);
-    int rot = 0;
-    while (rot < 3 && sv[rot] != tv[0]) ++rot;
-    GALM_CHECK(rot < 3, "the top triangle lost a vertex");
-    const bool same = sv[(rot + 1) % 3] == tv[1];
-    result.exposed.push_back(ExposedFace{f, t.region, same ? +1 : -1});
+  }
+  // The faces left for the volume fill: faces of layer tets with no second tet that are not
+  // on the model (layer tops, and the faces of empty cells passed through to them), and the
+  // triangles of layered face uses whose columns carry no tets at all. Taken from the tets
+  // themselves, so that however cells collapse nothing is missed.
+  std::set<Entity> seen;
+  for (const Entity tet : madeTets) {
+    for (const Entity f : m.downs(tet)) {
+      if (!seen.insert(f).second) continue;
+      if (m.classification(f).dim == 2) continue;
+      std::vector<Entity> tets;
+      for (const Entity r : m.up(f))
+        if (r.topo == Topo::Tet) tets.push_back(r);
+      if (tets.size() != 1) continue;
+      const auto fv = m.vertices(f);
+      Entity apex{};
+      for (const Entity v : m.vertices(tets[0]))
+        if (v != fv[0] && v != fv[1] && v != fv[2]) apex = v;
+      // The tet lies on the side its apex is on; the cavity on the other.
+      const bool tetAbove =
+          orient3d(m.point(fv[0]), m.point(fv[1]), m.point(fv[2]), m.point(apex)) > 0;
+      result.exposed.push_back(
+          ExposedFace{f, m.classification(tets[0]).tag, tetAbove ? -1 : +1});
+    }
+  }
+  for (const UseColumn& col : columns) {
+    bool hasTet = false;
+    for (const Entity r : m.up(col.use.face))
+      if (r.topo == Topo::Tet) {
+        const auto fv = m.vertices(col.use.face);
+        Entity apex{};
+        for (const Entity v : m.vertices(r))
+          if (v != fv[0] && v != fv[1] && v != fv[2]) apex = v;
+        const int side =
+            orient3d(m.point(fv[0]), m.point(fv[1]), m.point(fv[2]), m.point(apex)) > 0 ? +1 : -1;
+        hasTet = hasTet || side == col.use.side;
+      }
+    if (!hasTet) result.exposed.push_back(ExposedFace{col.use.face, col.region, col.use.side});
   }
   result.layerOfTet.resize(m.capacity(Topo::Tet), -1);
   return result;
