@@ -1,2 +1,3 @@
 # The volume fill's own repairs: flat boundary triangles and bad tets, on meshes built in code.
 galm_test(volume_tests VolumeRepairTest.cpp LIBS volume mesh)
+galm_test(vertex_improvement_tests VertexImprovementTest.cpp LIBS volume mesh)

@@ -158,6 +158,11 @@ void runMeshingPass(const model::Model& model, const PipelineOptions& options,
   result.layerReport.reset();
   std::optional<layers::LayerResult> grownLayers;
   if (options.fillVolume && specs && layers::anyLayeredUse(model, specs)) {
+    // Flat surface triangles are repaired now, while no layer rests on them yet: on a
+    // layered face they would give folded prisms, and next to one the fill could not
+    // change them any more.
+    volume::repairFlatSurfaceTriangles(result.mesh, faceRegionsOf(model),
+                                       volumeOptionsFor(model, options.volume), log);
     StageTimer timer(log, "layers");
     try {
       grownLayers = layers::growLayers(result.mesh, model, specs);

@@ -56,4 +56,52 @@ GrowthCurve makeInteriorGrowthCurve(mesh::Entity base, const Vec3& basePoint, En
   return curve;
 }
 
+attrib::LayerStack limitTotal(const attrib::LayerStack& s, double limit) {
+  if (s.count == 0 || s.total <= limit) return s;
+  attrib::LayerStack out = s;
+  if (s.count * s.first <= limit) {
+    // Keep the first height and the count; the ratio falls, thinning the upper layers.
+    out.ratio = attrib::solveGeometricRatio(s.first, limit, s.count);
+    out.thickness.clear();
+    double t = s.first, sum = 0;
+    for (int k = 0; k < s.count; ++k, t *= out.ratio) out.thickness.push_back(t), sum += t;
+    // Scale away the solver's rounding so that the total is exactly the limit.
+    for (double& x : out.thickness) x *= limit / sum;
+    out.first = out.thickness.front();
+    out.total = limit;
+    return out;
+  }
+  int count = int(std::floor(limit / s.first));
+  double first = s.first;
+  if (count == 0) {
+    if (limit < 0.5 * s.first) return attrib::LayerStack{};
+    count = 1, first = limit;
+  }
+  out.count = count;
+  out.first = first;
+  out.ratio = 1;
+  out.thickness.assign(count, first);
+  out.total = count * first;
+  return out;
+}
+
+void thinGrowthCurve(GrowthCurve& c, double total) {
+  if (c.layerCount() == 0) return;
+  attrib::LayerStack s;
+  for (size_t k = 1; k < c.nodes.size(); ++k)
+    s.thickness.push_back((c.nodes[k] - c.nodes[k - 1]).norm());
+  s.count = int(s.thickness.size());
+  s.first = s.thickness.front();
+  for (double t : s.thickness) s.total += t;
+  s.ratio = s.count > 1 ? s.thickness[s.count - 1] / s.thickness[s.count - 2] : 1.0;
+  if (s.total <= total) return;
+  const Vec3 direction = (c.nodes.back() - c.nodes.front()).normalized();
+  const attrib::LayerStack thin = limitTotal(s, total);
+  const EntityId region = c.classification.back(), baseOn = c.classification.front();
+  c.layers = thin;
+  c.nodes = placeStraightNodes(c.nodes.front(), direction, thin);
+  c.classification.assign(c.nodes.size(), region);
+  c.classification[0] = baseOn;
+}
+
 }  // namespace galm::layers

@@ -51,4 +51,15 @@ GrowthCurve makeInteriorGrowthCurve(mesh::Entity base, const Vec3& basePoint, En
                                     int subset, const Vec3& direction,
                                     const attrib::LayerStack& layers, EntityId region);
 
+/// The stack `s` with total thickness at most `limit`: with its first height and count if
+/// they fit (the geometric ratio re-solved, upper layers thinner), else with its first
+/// height and as many uniform layers as fit, else one layer of thickness `limit` if that
+/// is at least half the first height, else no layer. Returns s itself if it fits.
+attrib::LayerStack limitTotal(const attrib::LayerStack& s, double limit);
+
+/// Lowers growth curve c (straight, with layers) to total height `total` with limitTotal:
+/// the stack is taken from its node spacing and the nodes re-placed along its direction;
+/// nodes past the new count are dropped (a pruning of the top).
+void thinGrowthCurve(GrowthCurve& c, double total);
+
 }  // namespace galm::layers

@@ -50,6 +50,14 @@ void scaleCurve(GrowthCurve& c, double s) {
   for (double& t : c.layers.thickness) t *= s;
 }
 
+// Lowers curve c to s times its height, by the way the options ask for.
+void lowerCurve(GrowthCurve& c, double s, const ShrinkOptions& o) {
+  if (o.thinUpperLayers)
+    thinGrowthCurve(c, s * curveHeight(c));
+  else
+    scaleCurve(c, s);
+}
+
 // Thinnest layer of a curve, from its nodes (the stack may have been edited by a caller).
 double thinnestLayer(const GrowthCurve& c) {
   double thinnest = INFINITY;
@@ -99,7 +107,7 @@ void gradeNeighbours(Curves& curves, const LayeredTriangles& topo, std::deque<in
       const double s = std::max(bound / tj, smallestScale(cj, o));
       if (s >= 1.0) continue;  // already at the minimum height: cannot follow
       snap.keep(curves, j);
-      scaleCurve(cj, s);
+      lowerCurve(cj, s, o);
       graded.insert(j);
       queue.push_back(j);
     }
@@ -356,7 +364,7 @@ int shrinkWithGradation(Curves& curves, const LayeredTriangles& topo,
     const double s = std::max(o.factor, smallestScale(curve, o));
     if (s >= 1.0) continue;  // at its minimum height already
     snap.keep(curves, c);
-    scaleCurve(curve, s);
+    lowerCurve(curve, s, o);
     changed.insert(c);
     queue.push_back(c);
   }

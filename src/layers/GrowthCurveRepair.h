@@ -127,6 +127,9 @@ struct ShrinkOptions {
   double minLayerThickness = 1e-8;
   double minTotalHeight = 0.0;        ///< no curve may become lower than this (absolute)
   double maxGradationAngleDeg = 45.0; ///< theta_max of Fig. 6.7 (pi/4 in the thesis)
+  /// Lower a curve by thinning its upper layers (thinGrowthCurve: the first height kept
+  /// while the count fits, then fewer layers) rather than scaling every layer (6.4.1).
+  bool thinUpperLayers = false;
 };
 
 /// What shrinking did.

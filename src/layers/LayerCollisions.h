@@ -23,10 +23,20 @@ namespace galm::layers {
 struct CheckedTriangle {
   std::array<Vec3, 3> points;    ///< corners
   std::array<int64_t, 3> nodes;  ///< corner node identities
+  /// The distance every triangle sharing no node with this one must keep from it (a gap
+  /// much thinner than the triangles around it can only be filled with folded tets); 0:
+  /// only intersections count.
+  double clearance = 0;
+  /// True if the corner order's right-hand normal points into the cavity (layer tops);
+  /// false if that side is not known (the model's faces).
+  bool oriented = false;
 };
 
 /// Pairs (i, j), i < j, of triangles that intersect other than in shared nodes and the
-/// edges between them, sorted; at most `maxPairs` (the search stops there).
+/// edges between them, or that share no node, face each other across the cavity (each in
+/// front of the other, normals more than 60 degrees apart from parallel and the same way)
+/// and are closer than the larger of their clearances; sorted, at most `maxPairs` (the
+/// search stops there).
 std::vector<std::pair<int, int>> findIntersectingTriangles(
     const std::vector<CheckedTriangle>& triangles, int maxPairs = 1000);
 

@@ -26,12 +26,6 @@ std::string pointText(const Vec3& p) {
   return buf;
 }
 
-std::string facesText(const std::set<int>& faces) {
-  std::string s;
-  for (int f : faces) s += (s.empty() ? "" : ", ") + std::to_string(f);
-  return s;
-}
-
 // The model face uses that get layers: decided once per use at its face's centroid (a use
 // bounding no region cannot grow layers anywhere).
 std::set<FaceUse> layeredUsesOf(const model::Model& model, const LayerSpecSource& specs) {
@@ -163,7 +157,7 @@ struct Collisions {
 Collisions findCollisions(const mesh::Mesh& m, const model::Model& model,
                           const std::vector<GrowthCurve>& curves,
                           const std::vector<CurveTriangle>& triangles,
-                          const std::set<FaceUse>& layered) {
+                          const std::set<FaceUse>& layered, double clearance) {
   std::vector<CheckedTriangle> checked;
   Collisions out;
   auto add = [&](const CheckedTriangle& c, int triangle, int face) {
@@ -177,10 +171,19 @@ Collisions findCollisions(const mesh::Mesh& m, const model::Model& model,
     const ColumnTop top = columnTop(curves, t.curves);
     if (top.degenerate) continue;
     CheckedTriangle c;
+    bool raised = false;
     for (int i = 0; i < 3; ++i) {
       c.points[i] = nodePointOf(curves, t.curves[i], curves[t.curves[i]].layerCount());
       c.nodes[i] = nodeIdentity(top.keys[i]);
+      raised = raised || curves[t.curves[i]].layerCount() > 0;
     }
+    // Layer tops keep a clearance from other faces of a share of their size; the model's
+    // own faces do not (a thin wall without layers is the model, not a collision).
+    c.oriented = true;  // counter-clockwise seen from the layers: the normal is the cavity's
+    if (raised && clearance > 0)
+      c.clearance = clearance * std::max({(c.points[1] - c.points[0]).norm(),
+                                          (c.points[2] - c.points[1]).norm(),
+                                          (c.points[0] - c.points[2]).norm()});
     add(c, int(ti), t.face);
   }
   for (Entity t : m.entities(2)) {
@@ -207,11 +210,11 @@ Collisions findCollisions(const mesh::Mesh& m, const model::Model& model,
 int repairCollisions(const mesh::Mesh& m, const model::Model& model,
                      std::vector<GrowthCurve>& curves, const std::vector<CurveTriangle>& triangles,
                      const LayeredTriangles& topo, const std::set<FaceUse>& layered,
-                     const RepairOptions& repair) {
+                     const RepairOptions& repair, double clearance) {
   std::set<int> changed;
   const int shrinkRounds = repair.shrinking.attempts;
   for (int round = 0;; ++round) {
-    const Collisions found = findCollisions(m, model, curves, triangles, layered);
+    const Collisions found = findCollisions(m, model, curves, triangles, layered, clearance);
     if (found.pairs.empty()) break;
     std::set<int> seeds;
     for (const auto& [i, j] : found.pairs)
@@ -229,7 +232,10 @@ int repairCollisions(const mesh::Mesh& m, const model::Model& model,
     changed.insert(seeds.begin(), seeds.end());
     const std::vector<int> list(seeds.begin(), seeds.end());
     if (round < shrinkRounds) {
-      if (shrinkWithGradation(curves, topo, list, repair.shrinking) > 0) continue;
+      // Keep the first layer where it fits: thin the upper layers (then drop some).
+      ShrinkOptions thinning = repair.shrinking;
+      thinning.thinUpperLayers = true;
+      if (shrinkWithGradation(curves, topo, list, thinning) > 0) continue;
     }
     // Shrinking is exhausted: prune the top layer of the curves involved (6.5's rule keeps
     // their neighbours within one level).
@@ -294,6 +300,9 @@ LayerResult growLayers(mesh::Mesh& m, const model::Model& model, const LayerSpec
       for (MeshFaceUse u : subset.uses) curveAt[{vi, u}] = c;
     }
   }
+
+  // Proximity: no stack takes more of the gap to the opposite wall than the rule allows.
+  result.counts.thinnedCurves = limitByProximity(m, curves, direction, options.proximity);
 
   // Columns: one per layered mesh face use, counter-clockwise seen from the layers.
   std::vector<UseColumn> columns;
@@ -372,14 +381,14 @@ LayerResult growLayers(mesh::Mesh& m, const model::Model& model, const LayerSpec
   result.counts.shrunkCurves = repaired.shrunkCurves;
   result.counts.prunedCurves = repaired.prunedCurves;
   result.counts.collisionCurves =
-      repairCollisions(m, model, curves, triangles, topo, layered, repair);
+      repairCollisions(m, model, curves, triangles, topo, layered, repair, options.clearance);
   // Lowering curves can leave cells invalid again; the repair is re-run (pruning ends it).
   if (result.counts.collisionCurves > 0) {
     const RepairStats again = repairGrowthCurves(curves, topo, repair);
     result.counts.shrunkCurves += again.shrunkCurves;
     result.counts.prunedCurves += again.prunedCurves;
     if (again.prunedCurves > 0 &&
-        !findCollisions(m, model, curves, triangles, layered).pairs.empty())
+        !findCollisions(m, model, curves, triangles, layered, options.clearance).pairs.empty())
       throwMeshing("layers: the boundary layers still run into each other after shrinking "
                    "and pruning");
   }

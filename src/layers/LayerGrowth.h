@@ -31,6 +31,7 @@
 #include "common/Vec.h"
 #include "layers/GrowthCurve.h"
 #include "layers/GrowthCurveRepair.h"
+#include "layers/LayerProximity.h"
 #include "layers/LayerConstructs.h"
 #include "layers/GrowthDirection.h"
 #include "layers/MeshManifolds.h"
@@ -56,6 +57,10 @@ struct LayerOptions {
   PrismCheckOptions prisms;          ///< prism validity, largest dihedral 174 deg (6.2.3)
   BlendOptions blends;               ///< extra growth curves in wide blends (eq. 7.2)
   RepairOptions repair;              ///< smoothing, shrinking, pruning (ch. 6)
+  ProximityOptions proximity;        ///< layers thinned to fit the gap to the opposite wall
+  /// Layer tops closer to another exposed face than this share of their longest edge
+  /// count as colliding (8.1): the fill could only put folded tets in such a gap.
+  double clearance = 0.04;
   /// Where layers end at faces without layers (Fig. 7.15): a curve at distance d from the
   /// nearest curve without layers keeps only the layers below endSlope * d.
   double endSlope = 1.0;
@@ -90,6 +95,7 @@ struct LayerCounts {
   int prunedCurves = 0;     ///< curves that lost layers to pruning (6.5)
   int endedCurves = 0;      ///< curves with fewer layers to end at unlayered faces (Fig. 7.15)
   int collisionCurves = 0;  ///< curves lowered or pruned because exposed faces crossed (8.1)
+  int thinnedCurves = 0;    ///< curves thinned to fit the gap to the opposite wall
 };
 
 /// What the layer stage made.

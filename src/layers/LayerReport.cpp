@@ -130,7 +130,9 @@ nlohmann::ordered_json toObject(const LayerReport& r) {
                  {"smoothedCurves", c.smoothedCurves},
                  {"shrunkCurves", c.shrunkCurves},
                  {"prunedCurves", c.prunedCurves},
-                 {"endedCurves", c.endedCurves}};
+                 {"endedCurves", c.endedCurves},
+                 {"collisionCurves", c.collisionCurves},
+                 {"thinnedCurves", c.thinnedCurves}};
   return j;
 }
 
@@ -282,7 +284,9 @@ std::string toText(const LayerReport& r) {
          std::to_string(c.transitionCells) + " cells\n";
   out += "  repairs: " + std::to_string(c.smoothedCurves) + " smoothed, " +
          std::to_string(c.shrunkCurves) + " shrunk, " + std::to_string(c.prunedCurves) +
-         " pruned, " + std::to_string(c.endedCurves) + " ended curves\n";
+         " pruned, " + std::to_string(c.endedCurves) + " ended curves; " +
+         std::to_string(c.thinnedCurves) + " thinned to fit the gap to the opposite wall, " +
+         std::to_string(c.collisionCurves) + " lowered where exposed faces met or came close\n";
   return out;
 }
 

@@ -13,7 +13,8 @@ namespace galm::volume {
 using mesh::Entity;
 using mesh::Topo;
 
-double tetDihedralQuality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+double tetDihedralQuality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d,
+                          double obtuseWeight) {
   if (orient3d(a, b, c, d) <= 0.0) return -1.0;
   // sin(angle at edge ij) = 6V |ij| / (4 A_k A_l), A_k: area of the face opposite k; the
   // angle is obtuse where the outward normals of those faces point the same way.
@@ -36,7 +37,7 @@ double tetDihedralQuality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec
       const double den = 4.0 * area[k] * area[l];
       if (den <= 0.0) return 0.0;
       double sine = sixV * (p[j] - p[i]).norm() / den;
-      if (normal[k].dot(normal[l]) > 0) sine *= kObtuseWeight;
+      if (normal[k].dot(normal[l]) > 0) sine *= obtuseWeight;
       worst = std::min(worst, sine);
     }
   return worst;
@@ -58,10 +59,12 @@ class Improver {
 
   double quality(Entity t) const {
     auto v = m_.vertices(t);
-    return tetDihedralQuality(m_.point(v[0]), m_.point(v[1]), m_.point(v[2]), m_.point(v[3]));
+    return tetDihedralQuality(m_.point(v[0]), m_.point(v[1]), m_.point(v[2]), m_.point(v[3]),
+                              o_.obtuseWeight);
   }
   double quality(const std::array<Entity, 4>& v) const {
-    return tetDihedralQuality(m_.point(v[0]), m_.point(v[1]), m_.point(v[2]), m_.point(v[3]));
+    return tetDihedralQuality(m_.point(v[0]), m_.point(v[1]), m_.point(v[2]), m_.point(v[3]),
+                              o_.obtuseWeight);
   }
 
   bool bad(Entity t) const {

@@ -13,12 +13,18 @@
 
 namespace galm::volume {
 
+/// Weight of the sine of an obtuse dihedral angle in tetDihedralQuality: a fold of 180 - x
+/// degrees counts as bad as a flat angle of about x / 2, because a folded angle is what the
+/// mesh must not have (the solver's bound is on the largest angle).
+inline constexpr double kObtuseWeight = 0.5;
+
 /// Options of sliver removal.
 struct SliverOptions {
   double maxDihedralToFixDeg = 10.0;  ///< tets whose smallest dihedral angle is below this
   /// Tets whose largest dihedral angle is above this are bad too; 0: only small angles.
   double minLargeDihedralToFixDeg = 165.0;
   int passes = 4;                      ///< sweeps over the bad tets (each in index order)
+  double obtuseWeight = kObtuseWeight;  ///< weight of obtuse angles (tetDihedralQuality)
   /// Tets that must stay as they are (boundary-layer tets are thin by design): they are not
   /// counted as slivers and no entity of theirs is reconnected. Empty: none.
   std::function<bool(mesh::Entity tet)> isFixed;
@@ -31,15 +37,11 @@ struct SliverStats {
   int left = 0;     ///< bad tets after the last pass
 };
 
-/// Weight of the sine of an obtuse dihedral angle in tetDihedralQuality: a fold of 180 - x
-/// degrees counts as bad as a flat angle of about x / 2, because a folded angle is what the
-/// mesh must not have (the solver's bound is on the largest angle).
-inline constexpr double kObtuseWeight = 0.5;
-
 /// Dihedral quality of tet (a, b, c, d) in (0, 1]: the smallest over its six dihedral
-/// angles of their sine, weighted by kObtuseWeight for obtuse angles; <= 0 if the tet is
+/// angles of their sine, weighted by obtuseWeight for obtuse angles; <= 0 if the tet is
 /// not positively oriented (exact predicate).
-double tetDihedralQuality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
+double tetDihedralQuality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d,
+                          double obtuseWeight = kObtuseWeight);
 
 /// Reconnects the interior of model regions (never a model face or edge: the boundary
 /// triangulation is kept) around tets whose smallest dihedral angle is below the first

@@ -117,6 +117,11 @@ std::vector<CavityFace> repairCavityFaces(mesh::Mesh& m, const std::vector<Cavit
 
 }  // namespace
 
+void repairFlatSurfaceTriangles(mesh::Mesh& m, const FaceRegions& faceRegions,
+                                const VolumeOptions& opt, const Logger& log) {
+  repairCavityFaces(m, modelCavityFaces(m, faceRegions), opt, log);
+}
+
 void fillCavity(mesh::Mesh& m, const std::vector<CavityFace>& cavityFaces,
                 const VolumeOptions& opt, const Logger& log) {
   using mesh::Entity;
@@ -284,13 +289,39 @@ void fillCavity(mesh::Mesh& m, const std::vector<CavityFace>& cavityFaces,
     SliverOptions sliverOptions = opt.slivers;
     if (hadTets) sliverOptions.isFixed = [firstNewTet](Entity t) { return t.index < firstNewTet; };
     SliverStats slivers = removeSlivers(m, sliverOptions);
+    char line[300];
     if (slivers.slivers > 0) {
-      char line[200];
       std::snprintf(line, sizeof line,
                     "slivers: %d tets with a dihedral angle under %g or over %g deg, %d "
                     "reconnections, %d left",
                     slivers.slivers, opt.slivers.maxDihedralToFixDeg,
                     opt.slivers.minLargeDihedralToFixDeg, slivers.swaps, slivers.left);
+      log.info(line);
+    }
+    // Folded tets against the kept boundary need interior vertices moved or inserted;
+    // reconnect around them afterwards.
+    VertexImprovementOptions vertexOptions = opt.vertices;
+    vertexOptions.isFixed = sliverOptions.isFixed;
+    VertexImprovementStats folded = improveByVertices(m, vertexOptions);
+    if (folded.bad > 0) {
+      // Reconnection around the moved and new vertices, weighing folds as vertex
+      // improvement does; it may still trade a near-zero angle for a fold, which a last
+      // round of vertex improvement takes out.
+      sliverOptions.obtuseWeight = kFoldWeight;
+      if (folded.moved + folded.inserted > 0) {
+        removeSlivers(m, sliverOptions);
+        const VertexImprovementStats again = improveByVertices(m, vertexOptions);
+        folded.moved += again.moved;
+        folded.inserted += again.inserted;
+        folded.left = again.left;
+        folded.leftOnFlatBoundaryTriangles = again.leftOnFlatBoundaryTriangles;
+      }
+      std::snprintf(line, sizeof line,
+                    "folded tets: %d with a dihedral angle over %g deg, %d vertices moved, %d "
+                    "inserted, %d left (%d on a kept triangle with an angle over %g deg)",
+                    folded.bad, opt.vertices.minLargeDihedralToFixDeg, folded.moved,
+                    folded.inserted, folded.left, folded.leftOnFlatBoundaryTriangles,
+                    opt.vertices.minLargeDihedralToFixDeg);
       log.info(line);
     }
   }

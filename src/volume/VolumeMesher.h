@@ -14,6 +14,7 @@
 #include "mesh/Mesh.h"
 #include "volume/FlatTriangles.h"
 #include "volume/SliverRemoval.h"
+#include "volume/VertexImprovement.h"
 
 namespace galm::volume {
 
@@ -26,6 +27,7 @@ struct VolumeOptions {
   bool verbose = false;             ///< TetGen's own output on stdout (else quiet [Q])
   FlatTriangleOptions flatTriangles;  ///< repair of flat boundary triangles before TetGen
   SliverOptions slivers;            ///< local reconnection around bad tets after TetGen
+  VertexImprovementOptions vertices;  ///< interior vertices moved and inserted at folded tets
 };
 
 /// For each model face tag, the region bounded by its -1 use (index 0) and by its +1 use
@@ -53,6 +55,13 @@ void fillCavity(mesh::Mesh& mesh, const std::vector<CavityFace>& faces,
 /// The cavity faces of a mesh without tets: every triangle classified on a model face,
 /// with the regions of its face's uses.
 std::vector<CavityFace> modelCavityFaces(const mesh::Mesh& mesh, const FaceRegions& faceRegions);
+
+/// Repairs the flat triangles on model faces of a mesh without tets (see FlatTriangles.h),
+/// logging what it did: run before boundary layers grow, so that they grow from (and the
+/// fill later meets) triangles without a corner near 180 degrees, while every triangle
+/// may still change.
+void repairFlatSurfaceTriangles(mesh::Mesh& mesh, const FaceRegions& faceRegions,
+                                const VolumeOptions& options, const Logger& log = Logger());
 
 /// Fills the regions bounded by `mesh`'s triangles with tets classified on model regions;
 /// interior vertices, edges and faces are classified on their region. Tets outside every

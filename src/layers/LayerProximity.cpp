@@ -1,0 +1,108 @@
+#include "layers/LayerProximity.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/AABB_triangle_primitive.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
+namespace galm::layers {
+
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Triangle = K::Triangle_3;
+using Triangles = std::vector<Triangle>;
+using Primitive = CGAL::AABB_triangle_primitive<K, Triangles::const_iterator>;
+using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
+
+K::Point_3 toCgal(const Vec3& p) { return K::Point_3(p.x(), p.y(), p.z()); }
+
+}  // namespace
+
+std::vector<double> distancesToWalls(const mesh::Mesh& m, const std::vector<WallRay>& rays) {
+  Triangles triangles;
+  std::vector<std::array<mesh::Entity, 3>> corners;
+  for (mesh::Entity t : m.entities(2)) {
+    if (m.classification(t).dim != 2) continue;
+    auto v = m.vertices(t);
+    const Triangle tri(toCgal(m.point(v[0])), toCgal(m.point(v[1])), toCgal(m.point(v[2])));
+    if (tri.is_degenerate()) continue;
+    triangles.push_back(tri);
+    corners.push_back({v[0], v[1], v[2]});
+  }
+  std::vector<double> out(rays.size(), std::numeric_limits<double>::infinity());
+  if (triangles.empty()) return out;
+  Tree tree(triangles.begin(), triangles.end());
+  tree.accelerate_distance_queries();
+  for (size_t i = 0; i < rays.size(); ++i) {
+    const WallRay& r = rays[i];
+    // The ray starts a little off the wall: one from a model edge or corner runs in the
+    // plane of the faces there, and inexact constructions could see them at distance 0.
+    const Vec3 start = r.origin + r.offset * r.direction;
+    const K::Ray_3 ray(toCgal(start), K::Vector_3(r.direction.x(), r.direction.y(),
+                                                  r.direction.z()));
+    // The base vertex's own triangles touch the ray at its origin, and a triangle in the
+    // ray's plane runs along it: neither is a wall across.
+    const K::Point_3 ahead = ray.point(1);
+    auto skip = [&](Triangles::const_iterator id) {
+      const auto& c = corners[size_t(id - triangles.cbegin())];
+      if (c[0] == r.base || c[1] == r.base || c[2] == r.base) return true;
+      return CGAL::coplanar((*id)[0], (*id)[1], (*id)[2], ray.source()) &&
+             CGAL::coplanar((*id)[0], (*id)[1], (*id)[2], ahead);
+    };
+    const auto hit = tree.first_intersection(ray, skip);
+    if (!hit) continue;
+    double d = std::numeric_limits<double>::infinity();
+    if (const K::Point_3* p = boost::get<K::Point_3>(&hit->first))
+      d = std::sqrt(CGAL::to_double(CGAL::squared_distance(*p, ray.source())));
+    else if (const K::Segment_3* s = boost::get<K::Segment_3>(&hit->first))
+      d = std::sqrt(std::min(CGAL::to_double(CGAL::squared_distance(s->source(), ray.source())),
+                             CGAL::to_double(CGAL::squared_distance(s->target(), ray.source()))));
+    out[i] = d + r.offset;
+  }
+  return out;
+}
+
+double proximityLimit(double gap, double meshSize, const ProximityOptions& o) {
+  if (!std::isfinite(gap)) return std::numeric_limits<double>::infinity();
+  double limit = std::numeric_limits<double>::infinity();
+  if (o.gapFraction > 0) limit = o.gapFraction * gap;
+  // Both walls may grow into the gap: each keeps to half of what leaves the fill its gap.
+  if (o.minFillGap > 0) limit = std::min(limit, 0.5 * (gap - o.minFillGap * meshSize));
+  return std::max(0.0, limit);
+}
+
+int limitByProximity(const mesh::Mesh& m, std::vector<GrowthCurve>& curves,
+                     const std::vector<Vec3>& direction, const ProximityOptions& o) {
+  if (o.gapFraction <= 0 && o.minFillGap <= 0) return 0;
+  std::vector<WallRay> rays;
+  std::vector<int> which;
+  for (size_t c = 0; c < curves.size(); ++c)
+    if (curves[c].layerCount() > 0) {
+      rays.push_back(WallRay{curves[c].base, curves[c].nodes[0], direction[c],
+                             1e-3 * curves[c].layers.first});
+      which.push_back(int(c));
+    }
+  const std::vector<double> gaps = distancesToWalls(m, rays);
+  int thinned = 0;
+  for (size_t i = 0; i < which.size(); ++i) {
+    GrowthCurve& curve = curves[which[i]];
+    // The local mesh size: the mean length of the surface edges at the base vertex.
+    double sum = 0;
+    int n = 0;
+    for (mesh::Entity e : m.up(curve.base))
+      if (m.classification(e).dim < 3)
+        sum += (m.point(m.down(e, 0)) - m.point(m.down(e, 1))).norm(), ++n;
+    const double limit = proximityLimit(gaps[i], n > 0 ? sum / n : 0.0, o);
+    if (curve.layers.total <= limit) continue;
+    thinGrowthCurve(curve, limit);
+    ++thinned;
+  }
+  return thinned;
+}
+
+}  // namespace galm::layers

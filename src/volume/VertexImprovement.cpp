@@ -1,0 +1,434 @@
+#include "volume/VertexImprovement.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <set>
+
+#include "common/Predicates.h"
+#include "mesh/Quality.h"
+#include "volume/SliverRemoval.h"
+
+namespace galm::volume {
+
+using mesh::Entity;
+using mesh::Topo;
+
+double foldQuality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  return tetDihedralQuality(a, b, c, d, kFoldWeight);
+}
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+/// Cavities larger than this are not tried (the search cost grows with the boundary).
+constexpr size_t kMaxCavityTets = 48;
+/// A cavity grows across a face whose star tet would be worse than this: a fold of about
+/// 166 degrees or a flat angle of about 1.7 degrees.
+constexpr double kGrowBelow = 0.03;
+/// Cavities searched for the best vertex position, of the up to 18 tried per tet.
+constexpr size_t kSearched = 6;
+/// Evaluations of one pattern search.
+constexpr int kMaxEvaluations = 300;
+
+/// Tets of one region and the triangles bounding them, each ordered so that the tets lie
+/// on its positive side. For a smoothed vertex: its star and link.
+struct Cavity {
+  std::vector<Entity> tets;
+  std::vector<std::array<Entity, 3>> boundary;
+  std::vector<Entity> outside;  ///< the tet across each boundary triangle (or invalid)
+};
+
+double largestDihedral(const mesh::Mesh& m, Entity t) {
+  auto v = m.vertices(t);
+  double a[6];
+  mesh::tetDihedralAngles(m.point(v[0]), m.point(v[1]), m.point(v[2]), m.point(v[3]), a);
+  return *std::max_element(a, a + 6);
+}
+
+double largestTriangleAngle(const Vec3& a, const Vec3& b, const Vec3& c) {
+  auto angle = [](const Vec3& o, const Vec3& x, const Vec3& y) {
+    const Vec3 u = x - o, w = y - o;
+    return std::atan2(u.cross(w).norm(), u.dot(w)) * 180.0 / M_PI;
+  };
+  return std::max({angle(a, b, c), angle(b, c, a), angle(c, a, b)});
+}
+
+/// Compass search from x on f (to maximise), steps halving from `step`; returns f(x).
+template <class F>
+double patternSearch(const F& f, Vec3& x, double step) {
+  static const double kDirections[14][3] = {
+      {1, 0, 0},  {-1, 0, 0}, {0, 1, 0},  {0, -1, 0}, {0, 0, 1},   {0, 0, -1},  {1, 1, 1},
+      {-1, 1, 1}, {1, -1, 1}, {1, 1, -1}, {-1, -1, 1}, {-1, 1, -1}, {1, -1, -1}, {-1, -1, -1}};
+  double best = f(x);
+  const double maxStep = step, minStep = step * 1e-3;
+  int evaluations = 0, last = 0;
+  while (step > minStep && evaluations < kMaxEvaluations) {
+    bool moved = false;
+    // The direction that last succeeded is tried first, with a longer step.
+    for (int k = 0; k < 14 && !moved; ++k) {
+      const int i = (last + k) % 14;
+      const auto& d = kDirections[i];
+      const Vec3 y = x + step * Vec3(d[0], d[1], d[2]).normalized();
+      const double v = f(y);
+      ++evaluations;
+      if (v > best) best = v, x = y, moved = true, last = i;
+    }
+    step = moved ? std::min(2 * step, maxStep) : 0.5 * step;
+  }
+  return best;
+}
+
+class Improver {
+ public:
+  Improver(mesh::Mesh& m, const VertexImprovementOptions& o) : m_(m), o_(o) {}
+
+  bool free(Entity t) const { return t.topo == Topo::Tet && !(o_.isFixed && o_.isFixed(t)); }
+
+  bool bad(Entity t) const {
+    return free(t) && o_.minLargeDihedralToFixDeg > 0 &&
+           largestDihedral(m_, t) > o_.minLargeDihedralToFixDeg;
+  }
+
+  std::vector<Entity> badTets() const {
+    std::vector<Entity> out;
+    for (Entity t : m_.entities(3))
+      if (bad(t)) out.push_back(t);
+    return out;
+  }
+
+  double quality(Entity t) const {
+    auto v = m_.vertices(t);
+    return foldQuality(m_.point(v[0]), m_.point(v[1]), m_.point(v[2]), m_.point(v[3]));
+  }
+
+  /// The tet across face f from tet t, if the fill may change it (same region, free, and
+  /// f not on a model face); else invalid.
+  Entity changeableAcross(Entity f, Entity t) const {
+    if (m_.classification(f).dim != 3) return {};
+    for (Entity u : m_.up(f))
+      if (u != t) return free(u) && m_.classification(u) == m_.classification(t) ? u : Entity{};
+    return {};
+  }
+
+  /// True if one of t's faces that must stay (on a model face, or against a tet that may
+  /// not change) has an angle above the bound.
+  bool onFlatBoundaryTriangle(Entity t) const {
+    for (Entity f : m_.downs(t)) {
+      if (changeableAcross(f, t).valid()) continue;
+      auto v = m_.vertices(f);
+      if (largestTriangleAngle(m_.point(v[0]), m_.point(v[1]), m_.point(v[2])) >
+          o_.minLargeDihedralToFixDeg)
+        return true;
+    }
+    return false;
+  }
+
+  /// Fills c's boundary from c.tets; false unless it bounds a ball (every edge on two
+  /// triangles, no vertex where the boundary pinches, Euler characteristic 2: a pinched
+  /// or hollow cavity has no valid star). Where it does not, `defects` gets the edges on
+  /// more than two triangles and the pinching vertices.
+  bool computeBoundary(Cavity& c, std::vector<Entity>* defects = nullptr) const {
+    c.boundary.clear();
+    c.outside.clear();
+    std::map<std::pair<Entity, Entity>, int> edgeUses;
+    std::map<Entity, std::vector<int>> trianglesAt;
+    for (Entity x : c.tets) {
+      auto xv = m_.vertices(x);
+      for (Entity f : m_.downs(x)) {
+        Entity other;
+        for (Entity u : m_.up(f))
+          if (u != x) other = u;
+        if (other.valid() && std::binary_search(c.tets.begin(), c.tets.end(), other)) continue;
+        auto fv = m_.vertices(f);
+        std::array<Entity, 3> tri{fv[0], fv[1], fv[2]};
+        Entity opposite;
+        for (Entity w : xv)
+          if (w != tri[0] && w != tri[1] && w != tri[2]) opposite = w;
+        if (orient3d(m_.point(tri[0]), m_.point(tri[1]), m_.point(tri[2]),
+                     m_.point(opposite)) < 0)
+          std::swap(tri[1], tri[2]);
+        for (int k = 0; k < 3; ++k) {
+          ++edgeUses[std::minmax(tri[k], tri[(k + 1) % 3])];
+          trianglesAt[tri[k]].push_back(int(c.boundary.size()));
+        }
+        c.boundary.push_back(tri);
+        c.outside.push_back(changeableAcross(f, x));
+      }
+    }
+    bool ball = true;
+    for (const auto& [edge, uses] : edgeUses)
+      if (uses != 2) {
+        ball = false;
+        if (defects) defects->push_back(m_.findEdge(edge.first, edge.second));
+      }
+    if (!ball) return false;
+    // The triangles at each vertex must form one fan (connected across their edges).
+    for (const auto& [v, tris] : trianglesAt) {
+      std::vector<int> group(tris.size());
+      for (size_t i = 0; i < tris.size(); ++i) group[i] = int(i);
+      bool merged = true;
+      while (merged) {
+        merged = false;
+        for (size_t i = 0; i < tris.size(); ++i)
+          for (size_t j = i + 1; j < tris.size(); ++j) {
+            if (group[i] == group[j]) continue;
+            int shared = 0;
+            for (Entity a : c.boundary[tris[i]])
+              for (Entity b : c.boundary[tris[j]]) shared += a == b;
+            if (shared < 2) continue;
+            const int from = std::max(group[i], group[j]), to = std::min(group[i], group[j]);
+            for (int& g : group)
+              if (g == from) g = to;
+            merged = true;
+          }
+      }
+      if (std::any_of(group.begin(), group.end(), [](int g) { return g != 0; })) {
+        ball = false;
+        if (defects) defects->push_back(v);
+      }
+    }
+    if (!ball) return false;
+    return int(trianglesAt.size()) - int(edgeUses.size()) + int(c.boundary.size()) == 2;
+  }
+
+  /// The changeable tets of t's region around mesh entity e (an edge or a vertex).
+  void addAround(Entity e, Entity t, std::vector<Entity>& out) const {
+    std::vector<Entity> edges;
+    if (e.topo == Topo::Vertex)
+      edges.assign(m_.up(e).begin(), m_.up(e).end());
+    else
+      edges.push_back(e);
+    for (Entity edge : edges)
+      for (Entity f : m_.up(edge))
+        for (Entity u : m_.up(f))
+          if (free(u) && m_.classification(u) == m_.classification(t)) out.push_back(u);
+  }
+
+  /// The worst foldQuality of the star of x over c's boundary; below -1 (and growing as x
+  /// nears their planes) if x is behind some boundary triangles, so that a search walks
+  /// into the cavity's kernel.
+  double starQuality(const Cavity& c, const Vec3& x) const {
+    double worst = kInf, behind = 0;
+    for (const auto& tri : c.boundary) {
+      const Vec3 &a = m_.point(tri[0]), &b = m_.point(tri[1]), &d = m_.point(tri[2]);
+      if (orient3d(a, b, d, x) <= 0) {
+        const Vec3 n = (b - a).cross(d - a);
+        const double len = n.norm();
+        behind += len > 0 ? 1e-12 + std::max(0.0, -n.dot(x - a) / len) / std::sqrt(len) : 1.0;
+        continue;
+      }
+      worst = std::min(worst, foldQuality(a, b, d, x));
+    }
+    return behind > 0 ? -1.0 - behind : worst;
+  }
+
+  double sizeOf(const Cavity& c) const {
+    Vec3 lo = m_.point(c.boundary[0][0]), hi = lo;
+    for (const auto& tri : c.boundary)
+      for (Entity v : tri) lo = lo.cwiseMin(m_.point(v)), hi = hi.cwiseMax(m_.point(v));
+    return (hi - lo).norm();
+  }
+
+  double worstOf(const Cavity& c) const {
+    double q = kInf;
+    for (Entity u : c.tets) q = std::min(q, quality(u));
+    return q;
+  }
+
+  // --- Smoothing ---------------------------------------------------------------------
+
+  /// Moves interior vertex v to the best position for its star; false if it cannot move
+  /// (not interior, next to a fixed tet) or no position is better.
+  bool smooth(Entity v) {
+    if (m_.classification(v).dim != 3) return false;
+    Cavity star;
+    std::set<Entity> tets;
+    for (Entity e : m_.up(v))
+      for (Entity f : m_.up(e))
+        for (Entity t : m_.up(f)) tets.insert(t);
+    for (Entity t : tets)
+      if (!free(t)) return false;
+    star.tets.assign(tets.begin(), tets.end());
+    // The link: the faces of the star opposite v, oriented towards v.
+    for (Entity t : star.tets)
+      for (Entity f : m_.downs(t)) {
+        auto fv = m_.vertices(f);
+        if (fv[0] == v || fv[1] == v || fv[2] == v) continue;
+        std::array<Entity, 3> tri{fv[0], fv[1], fv[2]};
+        if (orient3d(m_.point(tri[0]), m_.point(tri[1]), m_.point(tri[2]), m_.point(v)) < 0)
+          std::swap(tri[1], tri[2]);
+        star.boundary.push_back(tri);
+      }
+    const double before = worstOf(star);
+    Vec3 x = m_.point(v);
+    const double after =
+        patternSearch([&](const Vec3& y) { return starQuality(star, y); }, x, 0.1 * sizeOf(star));
+    if (!(after > before * (1.0 + 1e-6))) return false;
+    m_.setPoint(v, x, Vec2::Zero());
+    return true;
+  }
+
+  // --- Insertion ---------------------------------------------------------------------
+
+  /// The cavity of a vertex at x: from t, every changeable tet across a boundary triangle
+  /// whose star tet would be inverted or below growBelow; false if it grows too large.
+  bool grow(Entity t, const Vec3& x, double growBelow, Cavity& c) const {
+    c.tets = {t};
+    for (;;) {
+      std::vector<Entity> add, defects;
+      if (!computeBoundary(c, &defects)) {
+        // Close the cavity around the edges and vertices where it is not a ball.
+        for (Entity e : defects)
+          if (e.valid()) addAround(e, t, add);
+      } else {
+        for (size_t i = 0; i < c.boundary.size(); ++i) {
+          if (!c.outside[i].valid()) continue;
+          const auto& tri = c.boundary[i];
+          const Vec3 &a = m_.point(tri[0]), &b = m_.point(tri[1]), &d = m_.point(tri[2]);
+          // Across a face whose star tet would be inverted, or bad and worse than the
+          // tet there now (growing into bad tets would not end).
+          if (orient3d(a, b, d, x) <= 0 ||
+              foldQuality(a, b, d, x) < std::min(growBelow, quality(c.outside[i])))
+            add.push_back(c.outside[i]);
+        }
+        if (add.empty()) return true;
+      }
+      const size_t size = c.tets.size();
+      for (Entity u : add) c.tets.push_back(u);
+      std::sort(c.tets.begin(), c.tets.end());
+      c.tets.erase(std::unique(c.tets.begin(), c.tets.end()), c.tets.end());
+      if (c.tets.size() == size || c.tets.size() > kMaxCavityTets) return false;
+    }
+  }
+
+  /// Starting positions for a new vertex in t: its centroid, and each face's centroid
+  /// moved off the face to either side by half its size (a fold against a kept triangle
+  /// needs the vertex well off that triangle's plane).
+  std::vector<Vec3> starts(Entity t) const {
+    auto tv = m_.vertices(t);
+    Vec3 centroid = Vec3::Zero();
+    for (Entity v : tv) centroid += m_.point(v) / 4.0;
+    std::vector<Vec3> out{centroid};
+    for (Entity f : m_.downs(t)) {
+      auto fv = m_.vertices(f);
+      const Vec3 &a = m_.point(fv[0]), &b = m_.point(fv[1]), &c = m_.point(fv[2]);
+      Vec3 n = (b - a).cross(c - a);
+      if (n.norm() == 0) continue;
+      n.normalize();
+      if (n.dot(centroid - a) < 0) n = -n;
+      const double size = ((b - a).norm() + (c - b).norm() + (a - c).norm()) / 6.0;
+      const Vec3 mid = (a + b + c) / 3.0;
+      out.push_back(mid + size * n);
+      out.push_back(mid - size * n);
+    }
+    return out;
+  }
+
+  void insert(const Cavity& c, const Vec3& x) {
+    const EntityId region = m_.classification(c.tets[0]);
+    std::vector<Entity> faces, edges, vertices;
+    for (Entity t : c.tets) {
+      for (Entity f : m_.downs(t)) faces.push_back(f);
+      m_.destroy(t);
+    }
+    for (Entity f : faces) {
+      if (!m_.alive(f) || !m_.up(f).empty() || m_.classification(f).dim != 3) continue;
+      for (Entity e : m_.downs(f)) edges.push_back(e);
+      m_.destroy(f);
+    }
+    for (Entity e : edges) {
+      if (!m_.alive(e) || !m_.up(e).empty() || m_.classification(e).dim != 3) continue;
+      for (int i = 0; i < 2; ++i) vertices.push_back(m_.down(e, i));
+      m_.destroy(e);
+    }
+    for (Entity v : vertices)
+      if (m_.alive(v) && m_.up(v).empty() && m_.classification(v).dim == 3) m_.destroy(v);
+    const Entity p = m_.createVertex(x, region);
+    for (const auto& tri : c.boundary) {
+      const Entity tet[4] = {tri[0], tri[1], tri[2], p};
+      m_.buildEntity(Topo::Tet, region, tet);
+    }
+  }
+
+  /// Inserts a vertex in the best cavity around t; false if none improves on its tets.
+  bool insertAt(Entity t) {
+    Cavity best, c;
+    Vec3 bestX = Vec3::Zero();
+    double bestGain = 0;
+    // Every start and growth rule gives a cavity; the search (the costly part) runs on the
+    // few whose star is best at the start.
+    struct Candidate {
+      double value;
+      int order;
+      Vec3 x;
+      double growBelow;
+    };
+    std::vector<Candidate> candidates;
+    for (const Vec3& start : starts(t))
+      for (double growBelow : {0.0, kGrowBelow})
+        if (grow(t, start, growBelow, c))
+          candidates.push_back({starQuality(c, start), int(candidates.size()), start, growBelow});
+    std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
+      return a.value != b.value ? a.value > b.value : a.order < b.order;
+    });
+    if (candidates.size() > kSearched) candidates.resize(kSearched);
+    for (const Candidate& k : candidates) {
+      Vec3 x = k.x;
+      if (!grow(t, x, k.growBelow, c)) continue;
+      // Search, then regrow for the position found, and search again.
+      patternSearch([&](const Vec3& y) { return starQuality(c, y); }, x, 0.1 * sizeOf(c));
+      if (!grow(t, x, k.growBelow, c)) continue;
+      patternSearch([&](const Vec3& y) { return starQuality(c, y); }, x, 0.1 * sizeOf(c));
+      const double after = starQuality(c, x), before = worstOf(c);
+      if (after > before * (1.0 + 1e-6) && after - before > bestGain)
+        bestGain = after - before, best = c, bestX = x;
+    }
+    if (best.tets.empty()) return false;
+    insert(best, bestX);
+    return true;
+  }
+
+  /// Smooths t's interior vertices, then inserts a vertex if t is still bad.
+  int improve(Entity t, VertexImprovementStats& stats) {
+    int changes = 0;
+    for (Entity v : m_.vertices(t)) {
+      if (!m_.alive(t)) break;
+      if (smooth(v)) ++stats.moved, ++changes;
+    }
+    if (m_.alive(t) && bad(t) && insertAt(t)) ++stats.inserted, ++changes;
+    return changes;
+  }
+
+ private:
+  mesh::Mesh& m_;
+  const VertexImprovementOptions& o_;
+};
+
+}  // namespace
+
+VertexImprovementStats improveByVertices(mesh::Mesh& m, const VertexImprovementOptions& options) {
+  VertexImprovementStats stats;
+  if (options.minLargeDihedralToFixDeg <= 0) return stats;
+  Improver improver(m, options);
+  std::vector<Entity> bad = improver.badTets();
+  stats.bad = int(bad.size());
+  const int passes = options.passes;
+  for (int pass = 0; pass < passes && !bad.empty(); ++pass) {
+    int made = 0;
+    for (Entity t : bad) {
+      // An earlier change may have replaced this tet (or reused its slot).
+      if (!m.alive(t) || !improver.bad(t)) continue;
+      made += improver.improve(t, stats);
+    }
+    bad = improver.badTets();
+    if (made == 0) break;
+  }
+  stats.left = int(bad.size());
+  for (Entity t : bad) stats.leftOnFlatBoundaryTriangles += improver.onFlatBoundaryTriangle(t);
+  return stats;
+}
+
+}  // namespace galm::volume
