@@ -1,7 +1,7 @@
 // Boundary layers on real CAD (label external): the runs the issue names. Each must give a
-// valid conforming mesh (runPipeline checks it against the model), no inverted tet, layer
-// tets with dihedral angles under 175 degrees, and at least 95% of the layered wall nodes
-// with their first layer height within 20% of the request.
+// valid conforming mesh (runPipeline checks it against the model), no inverted tet, no
+// dihedral angle of 175 degrees or more (layers and fill), and at least 95% of the layered
+// wall nodes with their first layer height within 20% of the request.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -23,23 +23,21 @@ namespace {
 struct Case {
   const char* file;
   const char* attributes;
-  /// Largest dihedral angle allowed anywhere (the fill included). The issue asks for 175;
-  /// where the volume fill still misses it (flat tets against the layer tops and narrow
-  /// faces, see the issue note) the bound records where we are.
-  double maxDihedralDeg;
+  /// Largest dihedral angle allowed anywhere, the fill included (the issue's bound).
+  double maxDihedralDeg = 175.0;
 };
 
 const Case kCases[] = {
     {"cylinder_head.stp", "faces:\n  - select: all\n    layers: {first: 0.01, count: 5, total: 0.15}\n",
-     177.0},  // measured 176.1
+     175.0},
     {"engine_block.stp", "faces:\n  - select: all\n    layers: {first: 0.01, count: 5, total: 0.2}\n",
-     179.9},  // measured 179.5
+     175.0},
     // The aircraft: every face inside the box (the symmetry plane y = 0 spans it, so it is
     // not selected and the layers end there).
     {"dlr_f6_box_domain.brep",
      "faces:\n  - select: {inside: [-499, -699, -299, 999, 0.01, 299]}\n"
      "    layers: {first: 0.05, count: 10, total: 5}\n",
-     179.5},  // measured 179.0
+     175.0},
 };
 
 class LayerExternal : public ::testing::TestWithParam<Case> {};

@@ -236,8 +236,14 @@ void runMeshingPass(const model::Model& model, const PipelineOptions& options,
       if (worst >= 175.0) ++flat;
     }
     char buf[160];
-    std::snprintf(buf, sizeof buf, "valid; largest dihedral %.1f deg in the layers, %.1f deg in the fill; %d tets at 175 deg or more",
-                  worstLayer, worstFill, flat);
+    if (result.layerOfTet.empty())
+      std::snprintf(buf, sizeof buf, "valid; largest dihedral %.1f deg; %d tets at 175 deg or more",
+                    worstFill, flat);
+    else
+      std::snprintf(buf, sizeof buf,
+                    "valid; largest dihedral %.1f deg in the layers, %.1f deg in the fill; %d "
+                    "tets at 175 deg or more",
+                    worstLayer, worstFill, flat);
     result.times.check = timer.done(buf);
   }
 }

@@ -1,0 +1,3 @@
+# Layers near other walls (thesis ch. 8, issue 5): the proximity rule, thinning from the
+# top and the clearance of exposed faces, on stacks, curves and triangles built in code.
+galm_test(layer_proximity_tests LayerProximityTest.cpp LIBS layers)
