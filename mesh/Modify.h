@@ -77,4 +77,10 @@ bool collapseEdge(Mesh& mesh, Entity edge, Entity remove, const ModifyOptions& o
 bool repositionVertex(Mesh& mesh, Entity vertex, const Vec3& target, const Vec2& targetParam,
                       const EntityGeometry* geometry, const ModifyOptions& options = {});
 
+/// Cavity removal: destroys the tets `regions`, then the faces, edges and vertices
+/// classified on a model region that no element uses any more (the inside of the cavity);
+/// its boundary stays. The caller fills the cavity again (a reconnection, the star of a
+/// new vertex).
+void removeCavity(Mesh& mesh, std::span<const Entity> regions);
+
 }  // namespace galm::mesh

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "mesh/Mesh.h"
+#include "mesh/Quality.h"
 #include "mesh/Verify.h"
 
 namespace galm::mesh::test {
@@ -80,6 +81,18 @@ inline Snapshot snapshot(const Mesh& mesh) {
     s.data.push_back(d);
   }
   return s;
+}
+
+/// The largest dihedral angle (degrees) over the mesh's tets.
+inline double maxDihedral(const Mesh& m) {
+  double worst = 0;
+  for (Entity t : m.entities(3)) {
+    auto v = m.vertices(t);
+    double a[6];
+    tetDihedralAngles(m.point(v[0]), m.point(v[1]), m.point(v[2]), m.point(v[3]), a);
+    worst = std::max(worst, *std::max_element(a, a + 6));
+  }
+  return worst;
 }
 
 }  // namespace galm::mesh::test

@@ -9,25 +9,16 @@
 #include "mesh/Mesh.h"
 #include "mesh/Quality.h"
 #include "mesh/Verify.h"
+#include "MeshTestUtil.h"
 #include "volume/FlatTriangles.h"
 #include "volume/SliverRemoval.h"
 
 using namespace galm;
 using mesh::Entity;
 using mesh::Topo;
+using mesh::test::maxDihedral;
 
 namespace {
-
-double maxDihedral(const mesh::Mesh& m) {
-  double worst = 0;
-  for (Entity t : m.entities(3)) {
-    auto v = m.vertices(t);
-    double a[6];
-    mesh::tetDihedralAngles(m.point(v[0]), m.point(v[1]), m.point(v[2]), m.point(v[3]), a);
-    worst = std::max(worst, *std::max_element(a, a + 6));
-  }
-  return worst;
-}
 
 void addTet(mesh::Mesh& m, Entity a, Entity b, Entity c, Entity d) {
   std::array<Entity, 4> v{a, b, c, d};

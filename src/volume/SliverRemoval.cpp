@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "common/Predicates.h"
+#include "mesh/Modify.h"
 #include "mesh/Quality.h"
 
 namespace galm::volume {
@@ -202,18 +203,7 @@ class Improver {
 
   void apply(const Reconnection& r) {
     const EntityId on = m_.classification(r.old[0]);
-    std::vector<Entity> faces, edges;
-    for (Entity t : r.old) {
-      for (Entity f : m_.downs(t)) faces.push_back(f);
-      m_.destroy(t);
-    }
-    for (Entity f : faces) {
-      if (!m_.alive(f) || !m_.up(f).empty() || m_.classification(f).dim != 3) continue;
-      for (Entity e : m_.downs(f)) edges.push_back(e);
-      m_.destroy(f);
-    }
-    for (Entity e : edges)
-      if (m_.alive(e) && m_.up(e).empty() && m_.classification(e).dim == 3) m_.destroy(e);
+    mesh::removeCavity(m_, r.old);
     for (const auto& t : r.made) m_.buildEntity(Topo::Tet, on, t);
   }
 

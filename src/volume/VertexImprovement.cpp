@@ -8,7 +8,9 @@
 #include <set>
 
 #include "common/Predicates.h"
+#include "mesh/Modify.h"
 #include "mesh/Quality.h"
+#include "volume/FlatTriangles.h"
 #include "volume/SliverRemoval.h"
 
 namespace galm::volume {
@@ -46,14 +48,6 @@ double largestDihedral(const mesh::Mesh& m, Entity t) {
   double a[6];
   mesh::tetDihedralAngles(m.point(v[0]), m.point(v[1]), m.point(v[2]), m.point(v[3]), a);
   return *std::max_element(a, a + 6);
-}
-
-double largestTriangleAngle(const Vec3& a, const Vec3& b, const Vec3& c) {
-  auto angle = [](const Vec3& o, const Vec3& x, const Vec3& y) {
-    const Vec3 u = x - o, w = y - o;
-    return std::atan2(u.cross(w).norm(), u.dot(w)) * 180.0 / M_PI;
-  };
-  return std::max({angle(a, b, c), angle(b, c, a), angle(c, a, b)});
 }
 
 /// Compass search from x on f (to maximise), steps halving from `step`; returns f(x).
@@ -119,7 +113,7 @@ class Improver {
     for (Entity f : m_.downs(t)) {
       if (changeableAcross(f, t).valid()) continue;
       auto v = m_.vertices(f);
-      if (largestTriangleAngle(m_.point(v[0]), m_.point(v[1]), m_.point(v[2])) >
+      if (maxTriangleAngleDeg(m_.point(v[0]), m_.point(v[1]), m_.point(v[2])) >
           o_.minLargeDihedralToFixDeg)
         return true;
     }
@@ -329,23 +323,7 @@ class Improver {
 
   void insert(const Cavity& c, const Vec3& x) {
     const EntityId region = m_.classification(c.tets[0]);
-    std::vector<Entity> faces, edges, vertices;
-    for (Entity t : c.tets) {
-      for (Entity f : m_.downs(t)) faces.push_back(f);
-      m_.destroy(t);
-    }
-    for (Entity f : faces) {
-      if (!m_.alive(f) || !m_.up(f).empty() || m_.classification(f).dim != 3) continue;
-      for (Entity e : m_.downs(f)) edges.push_back(e);
-      m_.destroy(f);
-    }
-    for (Entity e : edges) {
-      if (!m_.alive(e) || !m_.up(e).empty() || m_.classification(e).dim != 3) continue;
-      for (int i = 0; i < 2; ++i) vertices.push_back(m_.down(e, i));
-      m_.destroy(e);
-    }
-    for (Entity v : vertices)
-      if (m_.alive(v) && m_.up(v).empty() && m_.classification(v).dim == 3) m_.destroy(v);
+    mesh::removeCavity(m_, c.tets);
     const Entity p = m_.createVertex(x, region);
     for (const auto& tri : c.boundary) {
       const Entity tet[4] = {tri[0], tri[1], tri[2], p};
