@@ -37,11 +37,10 @@ std::vector<double> distancesToWalls(const mesh::Mesh& m, const std::vector<Wall
   std::vector<double> out(rays.size(), std::numeric_limits<double>::infinity());
   if (triangles.empty()) return out;
   Tree tree(triangles.begin(), triangles.end());
-  tree.accelerate_distance_queries();
   for (size_t i = 0; i < rays.size(); ++i) {
     const WallRay& r = rays[i];
-    // The ray starts a little off the wall: one from a model edge or corner runs in the
-    // plane of the faces there, and inexact constructions could see them at distance 0.
+    // The ray starts a little off the wall (one from a model edge or corner runs in the
+    // plane of the faces there, which must not count as hit at distance 0).
     const Vec3 start = r.origin + r.offset * r.direction;
     const K::Ray_3 ray(toCgal(start), K::Vector_3(r.direction.x(), r.direction.y(),
                                                   r.direction.z()));

@@ -35,7 +35,9 @@ struct WallRay {
 };
 
 /// Distance along each ray to the first triangle of `mesh` classified on a model face
-/// (+infinity if none is hit), with a bounding-volume tree of the triangles (CGAL).
+/// (+infinity if none is hit), with a bounding-volume tree of the triangles (CGAL's AABB
+/// tree: ray queries, which the box intersection of the collision check does not answer).
+/// The base vertex's triangles and triangles in the ray's plane are not hits.
 std::vector<double> distancesToWalls(const mesh::Mesh& mesh, const std::vector<WallRay>& rays);
 
 /// The largest total thickness the rule allows for a curve with a gap `gap` to the
