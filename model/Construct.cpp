@@ -177,6 +177,28 @@ Model makeNotchedCubeInBox(double innerHalfWidth, double notch, double halfWidth
   return cutFromBox(body, halfWidth, "notched cube in box");
 }
 
+Model makeTwoBoxesInBox(double gap, double halfWidth) {
+  if (!(gap > 0) || !(halfWidth > 1 + gap / 2))
+    throwInput("two boxes in box: need 0 < gap and 1 + gap / 2 < half-width");
+  TopoDS_Shape boxes;
+  try {
+    const double g = gap / 2;
+    const TopoDS_Shape left =
+        BRepPrimAPI_MakeBox(gp_Pnt(-1 - g, -0.5, -0.5), gp_Pnt(-g, 0.5, 0.5)).Shape();
+    const TopoDS_Shape right =
+        BRepPrimAPI_MakeBox(gp_Pnt(g, -0.5, -0.5), gp_Pnt(1 + g, 0.5, 0.5)).Shape();
+    BRep_Builder builder;
+    TopoDS_Compound both;
+    builder.MakeCompound(both);
+    builder.Add(both, left);
+    builder.Add(both, right);
+    boxes = both;
+  } catch (const Standard_Failure& failure) {
+    rethrowOcc(failure, "two boxes in box", "making the boxes failed");
+  }
+  return cutFromBox(boxes, halfWidth, "two boxes in box");
+}
+
 void writeBrep(const Model& model, const std::string& path) {
   const TopoDS_Shape& shape = ModelImpl::of(model).shape;
   writeAtomically(path, "BREP", [&](const std::string& tmp) {

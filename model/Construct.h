@@ -36,6 +36,11 @@ Model makeCubeInBox(double innerHalfWidth, double halfWidth);
 /// is concave (growth curves from its two faces converge), the others convex.
 Model makeNotchedCubeInBox(double innerHalfWidth, double notch, double halfWidth);
 
+/// The box [-h, h]^3 minus two boxes [-1 - g/2, -g/2] x [-0.5, 0.5]^2 and its mirror in
+/// x = 0, `gap` g apart: 1 region, 18 faces. The faces x = -g/2 and x = g/2 face each
+/// other across the gap (layers grown on both collide unless they fit).
+Model makeTwoBoxesInBox(double gap, double halfWidth);
+
 /// Writes the model's shape as an OCCT BREP file (samples are made this way).
 void writeBrep(const Model& model, const std::string& path);
 

@@ -175,8 +175,11 @@ faces:
   const layers::LayerResult r = growOn(m, yaml, 0.25, mesh);
   EXPECT_GT(r.counts.endedCurves, 0);
   EXPECT_GT(r.counts.transitionCells, 0);
-  for (const layers::GrowthCurve& c : r.curves)
-    if (std::abs(c.nodes.front().z() + 1) < 1e-9) EXPECT_EQ(c.layerCount(), 0);
+  for (const layers::GrowthCurve& c : r.curves) {
+    if (std::abs(c.nodes.front().z() + 1) < 1e-9) {
+      EXPECT_EQ(c.layerCount(), 0);
+    }
+  }
   expectValid(meshWith(m, yaml, 0.25), m, "cube with an unlayered face");
 }
 

@@ -91,9 +91,9 @@ bool touchesUnlayered(const mesh::Mesh& m, const model::Model& model, Entity v, 
 
 // Fig. 7.15: curves at distance d (along the curve triangles' edges) from a curve that was
 // given no layers keep only the layers whose tops lie below slope * d. Returns the number
-// of curves that lost layers.
+// of curves that lost layers; `limit` gets each curve's bound (+infinity if unbounded).
 int endLayers(std::vector<GrowthCurve>& curves, const LayeredTriangles& topo,
-              const std::vector<char>& source, double slope) {
+              const std::vector<char>& source, double slope, std::vector<double>& limit) {
   std::vector<double> dist(curves.size(), INFINITY);
   using Item = std::pair<double, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
@@ -109,8 +109,10 @@ int endLayers(std::vector<GrowthCurve>& curves, const LayeredTriangles& topo,
     }
   }
   int ended = 0;
+  limit.assign(curves.size(), INFINITY);
   for (size_t c = 0; c < curves.size(); ++c) {
     GrowthCurve& curve = curves[c];
+    if (std::isfinite(dist[c])) limit[c] = slope * dist[c];
     if (!std::isfinite(dist[c]) || curve.layerCount() == 0) continue;
     const double bound = slope * dist[c];
     int keep = 0;
@@ -367,7 +369,7 @@ LayerResult growLayers(mesh::Mesh& m, const model::Model& model, const LayerSpec
   // Layers end at faces without layers (Fig. 7.15), then validity (ch. 6).
   result.counts.endedCurves =
       int(std::count(endedHere.begin(), endedHere.end(), 1)) +
-      endLayers(curves, topo, endedHere, options.endSlope);
+      endLayers(curves, topo, endedHere, options.endSlope, result.endingLimit);
   RepairOptions repair = options.repair;
   repair.prism = options.prisms;
   double thinnest = INFINITY;

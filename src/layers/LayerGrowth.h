@@ -113,6 +113,10 @@ struct LayerResult {
   std::vector<int> curvesAtBase;
   /// Per curve: true for the extra curves of wide blends.
   std::vector<char> isBlendCurve;
+  /// Per curve: the height that ending the layers at faces without layers allows there
+  /// (Fig. 7.15; 0 on the edge itself, +infinity far from such faces). The report counts
+  /// a curve as thinned only below this and the requested total.
+  std::vector<double> endingLimit;
   int layeredTriangles = 0;  ///< mesh face uses layers were grown from
   int prisms = 0;            ///< full boundary layer prisms on face uses (3 tets each)
   int layerTets = 0;         ///< all tets made by the layer stage

@@ -50,6 +50,24 @@ bool firstWithin(const LayerResult& r, int c, double tolerance) {
   return want > 0 && std::abs(got - want) <= tolerance * want;
 }
 
+// The total curve c should have: requested, or the ending's bound where that is lower.
+double targetTotal(const LayerResult& r, int c) {
+  double t = r.requested[c].total;
+  if (c < int(r.endingLimit.size())) t = std::min(t, r.endingLimit[c]);
+  return t;
+}
+
+double achievedTotal(const LayerResult& r, int c) {
+  const GrowthCurve& curve = r.curves[c];
+  return curve.layerCount() > 0 ? (curve.nodes.back() - curve.nodes.front()).norm() : 0.0;
+}
+
+// Thinned: under 99% of its target (a target of zero, the edge where layers end, is met).
+bool isThinned(const LayerResult& r, int c) {
+  const double target = targetTotal(r, c);
+  return target > 0 && achievedTotal(r, c) < 0.99 * target;
+}
+
 bool isBlend(const LayerResult& r, int c) {
   return c < int(r.isBlendCurve.size()) && r.isBlendCurve[c];
 }
@@ -105,6 +123,7 @@ nlohmann::ordered_json toObject(const LayerReport& r) {
                      {"total", toObject(f.total)},
                      {"count", toObject(f.count)}};
     o["coverage"] = number(f.coverage);
+    o["thinnedShare"] = number(f.thinnedShare);
     o["curvesPerVertex"] = toObject(f.curvesPerVertex);
     o["wallNodes"] = f.wallNodes;
     o["wallNodesWithinTolerance"] = f.wallNodesWithinTolerance;
@@ -118,6 +137,7 @@ nlohmann::ordered_json toObject(const LayerReport& r) {
                  {"layerTets", r.layerTets},
                  {"area", number(r.area)},
                  {"coverage", number(r.coverage)},
+                 {"thinnedShare", number(r.thinnedShare)},
                  {"wallNodes", r.wallNodes},
                  {"wallNodesWithinTolerance", r.wallNodesWithinTolerance},
                  {"firstHeightShare", number(r.firstHeightShare)},
@@ -133,6 +153,16 @@ nlohmann::ordered_json toObject(const LayerReport& r) {
                  {"endedCurves", c.endedCurves},
                  {"collisionCurves", c.collisionCurves},
                  {"thinnedCurves", c.thinnedCurves}};
+  nlohmann::ordered_json worst = nlohmann::ordered_json::array();
+  for (const ThinnedPlace& p : r.worst)
+    worst.push_back({{"point", {p.point.x(), p.point.y(), p.point.z()}},
+                     {"face", p.use.face},
+                     {"side", p.use.side},
+                     {"targetTotal", number(p.targetTotal)},
+                     {"total", number(p.total)},
+                     {"requestedCount", p.requestedCount},
+                     {"count", p.count}});
+  j["worst"] = std::move(worst);
   return j;
 }
 
@@ -169,7 +199,8 @@ LayerReport makeLayerReport(const LayerResult& r, const mesh::Mesh& m, const mod
   for (int i = 0; i < int(r.faceUses.size()); ++i) usesOf[r.faceUses[i].use].push_back(i);
 
   std::set<int> allCurves;
-  double coveredArea = 0;
+  std::map<int, FaceUse> useOf;  // a face use each curve serves (the first met)
+  double coveredArea = 0, thinnedArea = 0;
   for (const auto& [use, indices] : usesOf) {
     FaceLayerReport f;
     f.use = use;
@@ -177,21 +208,26 @@ LayerReport makeLayerReport(const LayerResult& r, const mesh::Mesh& m, const mod
     if (f.name.empty()) f.name = "face_" + std::to_string(use.face);
     f.triangles = int(indices.size());
     std::set<int> curves;
-    double covered = 0;
+    double covered = 0, thinned = 0;
     for (int i : indices) {
       const LayeredFaceUse& t = r.faceUses[i];
       const double a = triangleArea(m, t.triangle);
       f.area += a;
-      bool full = true;
+      bool full = true, thin = false;
       for (int c : t.curves) {
         GALM_CHECK(c >= 0 && c < int(r.curves.size()), "layer report: curve index out of range");
         full = full && r.curves[c].layerCount() >= r.requested[c].count;
+        thin = thin || isThinned(r, c);
         if (!isBlend(r, c)) curves.insert(c);
+        useOf.try_emplace(c, use);
       }
       if (full) covered += a;
+      if (thin) thinned += a;
     }
     f.coverage = f.area > 0 ? covered / f.area : (covered > 0 ? 1.0 : 0.0);
+    f.thinnedShare = f.area > 0 ? thinned / f.area : 0.0;
     coveredArea += covered;
+    thinnedArea += thinned;
     out.area += f.area;
     f.curves = int(curves.size());
     std::vector<double> reqFirst, reqTotal, reqCount, first, total, count;
@@ -222,6 +258,18 @@ LayerReport makeLayerReport(const LayerResult& r, const mesh::Mesh& m, const mod
   countWallNodes(r, allCurves, tolerance, out.wallNodes, out.wallNodesWithinTolerance, nullptr);
   out.firstHeightShare = out.wallNodes ? double(out.wallNodesWithinTolerance) / out.wallNodes : 1.0;
   out.coverage = out.area > 0 ? coveredArea / out.area : 0.0;
+  out.thinnedShare = out.area > 0 ? thinnedArea / out.area : 0.0;
+  // The worst places: thinned wall curves by achieved / target total, lowest first.
+  std::vector<std::pair<double, int>> ranked;
+  for (int c : allCurves)
+    if (isThinned(r, c)) ranked.push_back({achievedTotal(r, c) / targetTotal(r, c), c});
+  std::sort(ranked.begin(), ranked.end());
+  for (size_t k = 0; k < ranked.size() && int(k) < kWorstPlaces; ++k) {
+    const int c = ranked[k].second;
+    out.worst.push_back(ThinnedPlace{r.curves[c].nodes.front(), useOf.at(c), targetTotal(r, c),
+                                     achievedTotal(r, c), r.requested[c].count,
+                                     r.curves[c].layerCount()});
+  }
   return out;
 }
 
@@ -244,13 +292,13 @@ std::string toText(const LayerReport& r) {
   std::vector<std::vector<std::string>> rows;
   rows.push_back({"face", "side", "tris", "first req", "first min/med/max", "total req",
                   "total min/med/max", "layers req", "layers min/med/max", "coverage",
-                  "curves/vertex min/mean/max", within});
+                  "thinned", "curves/vertex min/mean/max", within});
   for (const FaceLayerReport& f : r.faces)
     rows.push_back({f.name, f.use.side > 0 ? "+1" : "-1", std::to_string(f.triangles),
                     fmt(f.requestedFirst), slashed(f.first.min, f.first.median, f.first.max),
                     fmt(f.requestedTotal), slashed(f.total.min, f.total.median, f.total.max),
                     fmt(f.requestedCount), slashed(f.count.min, f.count.median, f.count.max),
-                    percent(f.coverage),
+                    percent(f.coverage), percent(f.thinnedShare),
                     slashed(f.curvesPerVertex.min, f.curvesPerVertex.mean, f.curvesPerVertex.max),
                     percent(f.firstHeightShare) + " (" + std::to_string(f.wallNodesWithinTolerance) +
                         "/" + std::to_string(f.wallNodes) + ")"});
@@ -274,7 +322,8 @@ std::string toText(const LayerReport& r) {
     out += line + "\n";
   }
   const LayerCounts& c = r.counts;
-  out += "  totals: coverage " + percent(r.coverage) + ", wall nodes with the first height within " +
+  out += "  totals: coverage " + percent(r.coverage) + ", thinned " + percent(r.thinnedShare) +
+         ", wall nodes with the first height within " +
          percent(r.tolerance) + " of the request: " + percent(r.firstHeightShare) + " (" +
          std::to_string(r.wallNodesWithinTolerance) + " of " + std::to_string(r.wallNodes) + ")\n";
   out += "  growth curves: " + std::to_string(c.growthCurves) + " (" +
@@ -287,6 +336,16 @@ std::string toText(const LayerReport& r) {
          " pruned, " + std::to_string(c.endedCurves) + " ended curves; " +
          std::to_string(c.thinnedCurves) + " thinned to fit the gap to the opposite wall, " +
          std::to_string(c.collisionCurves) + " lowered where exposed faces met or came close\n";
+  if (!r.worst.empty()) {
+    const ThinnedPlace& p = r.worst.front();
+    char line[240];
+    std::snprintf(line, sizeof line,
+                  "  thinnest: total %s of %s (%d of %d layers) at (%.6g, %.6g, %.6g) on face %d; "
+                  "%zu places in the JSON report\n",
+                  fmt(p.total).c_str(), fmt(p.targetTotal).c_str(), p.count, p.requestedCount,
+                  p.point.x(), p.point.y(), p.point.z(), p.use.face, r.worst.size());
+    out += line;
+  }
   return out;
 }
 

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "common/EntityId.h"
+#include "common/Vec.h"
 #include "layers/LayerGrowth.h"
 #include "mesh/Mesh.h"
 #include "model/Model.h"
@@ -59,6 +60,20 @@ struct FaceLayerReport {
   int wallNodes = 0;           ///< distinct base vertices of its non-blend curves
   int wallNodesWithinTolerance = 0;  ///< of those, with every first height within tolerance
   double firstHeightShare = 0;       ///< wallNodesWithinTolerance / wallNodes (1 if none)
+  /// Share of its area in triangles with a thinned curve: one whose total is under 99% of
+  /// its target (the requested total, or less where the layers end at a face without
+  /// layers), lowered by the proximity rule, shrinking, pruning or the collision repair.
+  double thinnedShare = 0;
+};
+
+/// A place where the layers were thinned: a growth curve's base and how low it is.
+struct ThinnedPlace {
+  Vec3 point;                ///< the curve's base point
+  FaceUse use;               ///< a layered face use the curve serves
+  double targetTotal = 0;    ///< the requested total (or the ending's bound, if lower)
+  double total = 0;          ///< the achieved total
+  int requestedCount = 0;    ///< the requested layer count
+  int count = 0;             ///< the achieved layer count
 };
 
 /// The whole layer report: per face use, then the totals of the layer stage.
@@ -74,7 +89,14 @@ struct LayerReport {
   int prisms = 0;                      ///< full boundary layer prisms (3 tets each)
   int layerTets = 0;                   ///< all tets made by the layer stage
   LayerCounts counts;                  ///< blends, transitions and repairs
+  double thinnedShare = 0;             ///< area-weighted thinned share over all layered faces
+  /// The thinned curves whose total is the smallest share of its target (up to
+  /// kWorstPlaces, worst first; ties by curve order).
+  std::vector<ThinnedPlace> worst;
 };
+
+/// Number of places the report lists in `worst`.
+inline constexpr int kWorstPlaces = 10;
 
 /// Computes the report of a layer stage result; `mesh` holds its triangles (for areas) and
 /// `model` names the faces. `tolerance` is the relative first-height tolerance (0.2: 20%).
