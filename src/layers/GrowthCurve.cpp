@@ -93,7 +93,6 @@ void thinGrowthCurve(GrowthCurve& c, double total) {
   s.count = int(s.thickness.size());
   s.first = s.thickness.front();
   for (double t : s.thickness) s.total += t;
-  s.ratio = s.count > 1 ? s.thickness[s.count - 1] / s.thickness[s.count - 2] : 1.0;
   if (s.total <= total) return;
   const Vec3 direction = (c.nodes.back() - c.nodes.front()).normalized();
   const attrib::LayerStack thin = limitTotal(s, total);

@@ -46,9 +46,8 @@ struct CavityFace {
 /// Fills the cavity bounded by `faces` with tets classified on the regions, flooded from
 /// the faces' sides, keeping those triangles exactly: TetGen sees only their vertices, so
 /// vertices and tets already in the mesh (boundary layers) stay as they are. Tets on a -1
-/// side are discarded. Sliver removal runs only on a mesh that had no tets before, since
-/// its edge swaps would not keep the prisms of boundary layers. Throws Error(Meshing) if
-/// TetGen fails.
+/// side are discarded. Sliver removal and vertex improvement then change only the new
+/// tets (the layers' prisms are kept as built). Throws Error(Meshing) if TetGen fails.
 void fillCavity(mesh::Mesh& mesh, const std::vector<CavityFace>& faces,
                 const VolumeOptions& options, const Logger& log = Logger());
 
