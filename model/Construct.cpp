@@ -2,6 +2,7 @@
 // Writers write to a temporary file beside the target and rename it, so that a failed run
 // leaves no partial output.
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 
@@ -175,6 +176,43 @@ Model makeNotchedCubeInBox(double innerHalfWidth, double notch, double halfWidth
     rethrowOcc(failure, "notched cube in box", "making the notched cube failed");
   }
   return cutFromBox(body, halfWidth, "notched cube in box");
+}
+
+Model makeRecessedCubeInBox(double innerHalfWidth, double width, double length, double depth,
+                            double halfWidth) {
+  const double a = innerHalfWidth;
+  if (!(a > 0) || !(halfWidth > a) || !(width > 0) || !(width < 2 * a) || !(length > 0) ||
+      !(depth > 0) || !(depth < 2 * a))
+    throwInput("recessed cube in box: need 0 < width, depth < 2 inner half-width < 2 "
+               "half-width and 0 < length");
+  TopoDS_Shape body;
+  try {
+    // The recess is cut from above (z = a) to depth `depth`; a length past the cube makes
+    // it a slot through the cube along y, a shorter one a closed pocket.
+    const double l = std::min(length / 2, 2 * a);
+    const TopoDS_Shape cube = BRepPrimAPI_MakeBox(gp_Pnt(-a, -a, -a), gp_Pnt(a, a, a)).Shape();
+    const TopoDS_Shape recess =
+        BRepPrimAPI_MakeBox(gp_Pnt(-width / 2, -l, a - depth), gp_Pnt(width / 2, l, 2 * a))
+            .Shape();
+    BRepAlgoAPI_Cut op(cube, recess);
+    if (!op.IsDone()) throwInput("recessed cube in box: cutting the recess failed");
+    body = op.Shape();
+  } catch (const Standard_Failure& failure) {
+    rethrowOcc(failure, "recessed cube in box", "making the recessed cube failed");
+  }
+  return cutFromBox(body, halfWidth, "recessed cube in box");
+}
+
+Model makeSphereNearWall(double radius, double gap, double halfWidth) {
+  if (!(radius > 0) || !(gap > 0) || !(halfWidth > radius + gap / 2))
+    throwInput("sphere near wall: need 0 < radius, 0 < gap and radius + gap / 2 < half-width");
+  TopoDS_Shape sphere;
+  try {
+    sphere = BRepPrimAPI_MakeSphere(gp_Pnt(0, 0, -halfWidth + gap + radius), radius).Shape();
+  } catch (const Standard_Failure& failure) {
+    rethrowOcc(failure, "sphere near wall", "making the sphere failed");
+  }
+  return cutFromBox(sphere, halfWidth, "sphere near wall");
 }
 
 Model makeTwoBoxesInBox(double gap, double halfWidth) {

@@ -41,6 +41,17 @@ Model makeNotchedCubeInBox(double innerHalfWidth, double notch, double halfWidth
 /// other across the gap (layers grown on both collide unless they fit).
 Model makeTwoBoxesInBox(double gap, double halfWidth);
 
+/// The box [-h, h]^3 minus the cube [-a, a]^3 with a recess cut into its top face z = a:
+/// {|x| <= width/2, |y| <= length/2, z >= a - depth}. With length > 2a the recess is a slot
+/// through the cube along y (1 region, 16 faces); shorter, a closed pocket (1 region, 17
+/// faces). Seen from the fluid the recess's walls face each other across `width`.
+Model makeRecessedCubeInBox(double innerHalfWidth, double width, double length, double depth,
+                            double halfWidth);
+
+/// The box [-h, h]^3 minus the ball of radius r centred at (0, 0, -h + gap + r): the sphere
+/// is `gap` from the bottom face z = -h. 1 region, the 6 box faces and the sphere's.
+Model makeSphereNearWall(double radius, double gap, double halfWidth);
+
 /// Writes the model's shape as an OCCT BREP file (samples are made this way).
 void writeBrep(const Model& model, const std::string& path);
 

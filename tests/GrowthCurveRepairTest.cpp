@@ -165,6 +165,7 @@ TEST(GrowthCurveRepair, ShrinkingFixesNotchWithGradation) {
   for (const GrowthCurve& c : s.curves) before.push_back(height(c));
   RepairOptions o;
   o.smoothing.minVisibility = 0.9;
+  o.shrinking.keepFirstLayer = false;  // the thesis' shrinking: every layer scaled
   const RepairStats r = repairGrowthCurves(s.curves, s.topo, o);
   EXPECT_GT(r.invalidBefore, 0);
   EXPECT_GT(r.invalidAfterSmoothing, 0);  // smoothing could not fix it
@@ -191,6 +192,33 @@ TEST(GrowthCurveRepair, ShrinkingFixesNotchWithGradation) {
     EXPECT_NEAR(c.layers.thickness[1] / c.layers.thickness[0], 1.3, 1e-9);
   }
   EXPECT_EQ(lowered, r.shrunkCurves);
+}
+
+// The same notch with galm's default: at each attempt's height, thinning the upper layers
+// is tried before scaling, so curves that thinning fixed keep their first height and count,
+// and no curve is lower than with scaling alone.
+TEST(GrowthCurveRepair, ShrinkingKeepsTheFirstLayerWhereThinningFixes) {
+  const attrib::LayerStack layers = geometricLayers(0.3, 1.3, 4);
+  Surface scaled = makeSurface(5, 4, [](double x, double) { return 1.5 * std::abs(x - 2); }, layers);
+  Surface s = scaled;
+  RepairOptions o;
+  o.smoothing.minVisibility = 0.9;
+  o.shrinking.keepFirstLayer = false;
+  repairGrowthCurves(scaled.curves, scaled.topo, o);
+  o.shrinking.keepFirstLayer = true;
+  const RepairStats r = repairGrowthCurves(s.curves, s.topo, o);
+  EXPECT_EQ(r.remainingInvalid, 0);
+  EXPECT_EQ(invalidByCheckPrism(s), 0);
+  int thinned = 0;
+  for (size_t i = 0; i < s.curves.size(); ++i) {
+    const GrowthCurve& c = s.curves[i];
+    ASSERT_EQ(c.layerCount(), 4);
+    EXPECT_GE(height(c), height(scaled.curves[i]) * (1 - 1e-9)) << "curve " << i;
+    if (height(c) < layers.total * (1 - 1e-9) &&
+        std::abs(c.layers.thickness[0] - 0.3) < 1e-9)
+      ++thinned;  // lowered, first height kept
+  }
+  EXPECT_GT(thinned, 0);
 }
 
 // A steeper notch with a minimum layer thickness that forbids shrinking (6.4.1): only

@@ -3,3 +3,6 @@
 galm_test(layer_proximity_tests LayerProximityTest.cpp LIBS layers)
 # Two boxes 0.1 apart with layers thicker than the gap: thinned to fit, first layer kept.
 galm_test(layer_gap_tests LayerGapTest.cpp LIBS driver layers)
+# Plates, a slot, a sphere near a wall, a pocket and two boxes: the whole pipeline, and the
+# cavity left for the fill checked for crossing faces by brute force.
+galm_test(layer_collision_cases_tests LayerCollisionCasesTest.cpp LIBS driver layers)

@@ -299,6 +299,11 @@ ShrinkStats shrinkGrowthCurves(Curves& curves, const LayeredTriangles& topo,
       if (cand.size() == 3) subsets.push_back(cand);
 
       bool fixed = false;
+      // With keepFirstLayer, each attempt's height is first reached by thinning the upper
+      // layers (the first height and the count kept), then by scaling every layer (6.4.1):
+      // never lower than scaling alone would go, and the first layer kept where that works.
+      // Thinning leaves the first cell as it is: no use where that cell is the invalid one.
+      const bool thinning = o.keepFirstLayer && !status[t].empty() && status[t][0];
       for (const auto& subset : subsets) {
         double floor = 0;
         for (int c : subset) floor = std::max(floor, smallestScale(curves[c], o));
@@ -306,37 +311,52 @@ ShrinkStats shrinkGrowthCurves(Curves& curves, const LayeredTriangles& topo,
         for (int a = 1; a <= o.attempts && !fixed; ++a) {
           s *= o.factor;
           if (s < floor) break;  // the next attempts are lower still
-          Snapshot snap;
-          std::set<int> gradedHere;
-          for (int c : subset) {
-            snap.keep(curves, c);  // failed attempts were restored: s is from the start
-            scaleCurve(curves[c], s);
+          for (int mode = thinning ? 0 : 1; mode < 2 && !fixed; ++mode) {
+            ShrinkOptions how = o;
+            how.thinUpperLayers = mode == 0 || o.thinUpperLayers;
+            Snapshot snap;
+            std::set<int> gradedHere;
+            bool countKept = true;
+            for (int c : subset) {
+              snap.keep(curves, c);  // failed attempts were restored: s is from the start
+              if (mode == 0) {
+                const int count = curves[c].layerCount();
+                thinGrowthCurve(curves[c], s * curveHeight(curves[c]));
+                countKept = countKept && curves[c].layerCount() == count;
+              } else {
+                scaleCurve(curves[c], s);
+              }
+            }
+            if (!countKept) {  // thinning would drop layers: scaling only
+              snap.restore(curves);
+              continue;
+            }
+            gradeNeighbours(curves, topo, std::deque<int>(subset.begin(), subset.end()), how,
+                            snap, gradedHere);
+            // Acceptance: this stack valid, and no previously valid prism made invalid.
+            std::set<int> touched;
+            for (const auto& [c, old] : snap.saved)
+              touched.insert(topo.trianglesOf[c].begin(), topo.trianglesOf[c].end());
+            std::map<int, StackStatus> fresh;
+            bool ok = true;
+            for (int u : touched) {
+              StackStatus now = stackStatus(curves, topo.triangles[u], prism);
+              for (size_t k = 0; k < now.size() && ok; ++k)
+                if (status[u][k] && !now[k]) ok = false;
+              if (u == int(t) && !allValid(now)) ok = false;
+              if (!ok) break;
+              fresh.emplace(u, std::move(now));
+            }
+            if (!ok) {
+              snap.restore(curves);
+              continue;
+            }
+            for (auto& [u, now] : fresh) status[u] = std::move(now);
+            for (const auto& [c, old] : snap.saved) shrunk.insert(c);
+            for (int c : gradedHere) graded.insert(c);
+            members.insert(subset.begin(), subset.end());
+            fixed = true;
           }
-          gradeNeighbours(curves, topo, std::deque<int>(subset.begin(), subset.end()), o, snap,
-                          gradedHere);
-          // Acceptance: this stack valid, and no previously valid prism made invalid.
-          std::set<int> touched;
-          for (const auto& [c, old] : snap.saved)
-            touched.insert(topo.trianglesOf[c].begin(), topo.trianglesOf[c].end());
-          std::map<int, StackStatus> fresh;
-          bool ok = true;
-          for (int u : touched) {
-            StackStatus now = stackStatus(curves, topo.triangles[u], prism);
-            for (size_t k = 0; k < now.size() && ok; ++k)
-              if (status[u][k] && !now[k]) ok = false;
-            if (u == int(t) && !allValid(now)) ok = false;
-            if (!ok) break;
-            fresh.emplace(u, std::move(now));
-          }
-          if (!ok) {
-            snap.restore(curves);
-            continue;
-          }
-          for (auto& [u, now] : fresh) status[u] = std::move(now);
-          for (const auto& [c, old] : snap.saved) shrunk.insert(c);
-          for (int c : gradedHere) graded.insert(c);
-          members.insert(subset.begin(), subset.end());
-          fixed = true;
         }
         if (fixed) break;
       }

@@ -130,6 +130,11 @@ struct ShrinkOptions {
   /// Lower a curve by thinning its upper layers (thinGrowthCurve: the first height kept
   /// while the count fits, then fewer layers) rather than scaling every layer (6.4.1).
   bool thinUpperLayers = false;
+  /// Validity shrinking (shrinkGrowthCurves) first tries to lower each subset by thinning
+  /// its upper layers, keeping the first height and the count, and scales every layer
+  /// (6.4.1) only where that cannot make the stack valid: the first layer height is what
+  /// CFD users ask to keep.
+  bool keepFirstLayer = true;
 };
 
 /// What shrinking did.

@@ -365,6 +365,8 @@ LayerResult growLayers(mesh::Mesh& m, const model::Model& model, const LayerSpec
   std::vector<std::array<int, 3>> triples;
   for (const CurveTriangle& t : triangles) triples.push_back(t.curves);
   const LayeredTriangles topo = makeLayeredTriangles(int(curves.size()), triples, seenFrom);
+  // Converging neighbours (concave corners, pockets): limited before validity is checked.
+  result.counts.convergedCurves = limitByConvergence(curves, topo, direction, options.proximity);
 
   // Layers end at faces without layers (Fig. 7.15), then validity (ch. 6).
   result.counts.endedCurves =

@@ -96,6 +96,7 @@ struct LayerCounts {
   int endedCurves = 0;      ///< curves with fewer layers to end at unlayered faces (Fig. 7.15)
   int collisionCurves = 0;  ///< curves lowered or pruned because exposed faces crossed (8.1)
   int thinnedCurves = 0;    ///< curves thinned to fit the gap to the opposite wall
+  int convergedCurves = 0;  ///< curves thinned below the height where neighbours converge
 };
 
 /// What the layer stage made.

@@ -104,4 +104,35 @@ int limitByProximity(const mesh::Mesh& m, std::vector<GrowthCurve>& curves,
   return thinned;
 }
 
+double convergenceHeight(const Vec3& a, const Vec3& da, const Vec3& b, const Vec3& db) {
+  const Vec3 ab = b - a;
+  const double length = ab.norm();
+  if (!(length > 0)) return std::numeric_limits<double>::infinity();
+  // The distance along ab shrinks by (db - da) . ab / |ab| per unit of height.
+  const double closing = -(db - da).dot(ab) / length;
+  if (!(closing > 1e-12)) return std::numeric_limits<double>::infinity();
+  return length / closing;
+}
+
+int limitByConvergence(std::vector<GrowthCurve>& curves, const LayeredTriangles& topo,
+                       const std::vector<Vec3>& direction, const ProximityOptions& o) {
+  if (o.convergenceFraction <= 0) return 0;
+  // Limits from the unchanged curves first, so that the order of the curves does not matter.
+  std::vector<double> limit(curves.size(), std::numeric_limits<double>::infinity());
+  for (size_t i = 0; i < curves.size(); ++i)
+    for (int j : topo.adjacent[i])
+      limit[i] = std::min(limit[i], o.convergenceFraction *
+                                        convergenceHeight(curves[i].nodes.front(), direction[i],
+                                                          curves[j].nodes.front(), direction[j]));
+  int thinned = 0;
+  for (size_t i = 0; i < curves.size(); ++i) {
+    GrowthCurve& curve = curves[i];
+    if (curve.layerCount() == 0 || !curve.isInterior() || curveHeight(curve) <= limit[i])
+      continue;
+    thinGrowthCurve(curve, limit[i]);
+    ++thinned;
+  }
+  return thinned;
+}
+
 }  // namespace galm::layers

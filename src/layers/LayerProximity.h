@@ -12,6 +12,7 @@
 #include "attrib/SpacingLaws.h"
 #include "common/Vec.h"
 #include "layers/GrowthCurve.h"
+#include "layers/GrowthCurveRepair.h"
 #include "mesh/Mesh.h"
 
 namespace galm::layers {
@@ -24,6 +25,9 @@ struct ProximityOptions {
   /// Smallest gap left between the layer tops of two walls, as a share of the local
   /// surface mesh size; 0: none.
   double minFillGap = 0.25;
+  /// Largest share of the height at which a curve meets a converging neighbour (in a
+  /// concave corner or pocket) its layers may reach; 0: off.
+  double convergenceFraction = 0.5;
 };
 
 /// A ray from a growth curve's base vertex along its direction.
@@ -48,5 +52,18 @@ double proximityLimit(double gap, double meshSize, const ProximityOptions& optio
 /// direction), re-placing the nodes of those it thins; returns how many it thinned.
 int limitByProximity(const mesh::Mesh& mesh, std::vector<GrowthCurve>& curves,
                      const std::vector<Vec3>& direction, const ProximityOptions& options);
+
+/// The height at which straight curves from a and b along unit directions da and db
+/// meet: where their distance along the line from a to b falls to zero (+infinity if they
+/// do not converge, or share their base point).
+double convergenceHeight(const Vec3& a, const Vec3& da, const Vec3& b, const Vec3& db);
+
+/// Limits every curve with layers to `options.convergenceFraction` of the smallest
+/// convergence height with the curves adjacent to it in `topo` (`direction`: unit growth
+/// directions), thinning from the top like the proximity rule. The shrinking of 6.4 would
+/// find the same curves invalid one by one; limited here, in one pass over the edges,
+/// they keep their first height. Returns how many curves it thinned.
+int limitByConvergence(std::vector<GrowthCurve>& curves, const LayeredTriangles& topo,
+                       const std::vector<Vec3>& direction, const ProximityOptions& options);
 
 }  // namespace galm::layers

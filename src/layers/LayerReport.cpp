@@ -50,11 +50,17 @@ bool firstWithin(const LayerResult& r, int c, double tolerance) {
   return want > 0 && std::abs(got - want) <= tolerance * want;
 }
 
-// The total curve c should have: requested, or the ending's bound where that is lower.
+// The total curve c should have: requested, or where the layers end at a face without
+// layers (Fig. 7.15), the height of the requested layers whose tops lie under the
+// ending's bound (the ending keeps whole layers).
 double targetTotal(const LayerResult& r, int c) {
-  double t = r.requested[c].total;
-  if (c < int(r.endingLimit.size())) t = std::min(t, r.endingLimit[c]);
-  return t;
+  const attrib::LayerStack& want = r.requested[c];
+  if (c >= int(r.endingLimit.size()) || !(r.endingLimit[c] < want.total)) return want.total;
+  const double bound = r.endingLimit[c];
+  double kept = 0;
+  for (double h : want.heights())
+    if (h <= bound * (1 + 1e-9)) kept = h;
+  return kept;
 }
 
 double achievedTotal(const LayerResult& r, int c) {
@@ -152,7 +158,8 @@ nlohmann::ordered_json toObject(const LayerReport& r) {
                  {"prunedCurves", c.prunedCurves},
                  {"endedCurves", c.endedCurves},
                  {"collisionCurves", c.collisionCurves},
-                 {"thinnedCurves", c.thinnedCurves}};
+                 {"thinnedCurves", c.thinnedCurves},
+                 {"convergedCurves", c.convergedCurves}};
   nlohmann::ordered_json worst = nlohmann::ordered_json::array();
   for (const ThinnedPlace& p : r.worst)
     worst.push_back({{"point", {p.point.x(), p.point.y(), p.point.z()}},
@@ -335,6 +342,7 @@ std::string toText(const LayerReport& r) {
          std::to_string(c.shrunkCurves) + " shrunk, " + std::to_string(c.prunedCurves) +
          " pruned, " + std::to_string(c.endedCurves) + " ended curves; " +
          std::to_string(c.thinnedCurves) + " thinned to fit the gap to the opposite wall, " +
+         std::to_string(c.convergedCurves) + " below converging neighbours, " +
          std::to_string(c.collisionCurves) + " lowered where exposed faces met or came close\n";
   if (!r.worst.empty()) {
     const ThinnedPlace& p = r.worst.front();

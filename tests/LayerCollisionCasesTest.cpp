@@ -1,0 +1,206 @@
+// Layers that run into each other (thesis ch. 8, issue 5) on models built in code: two
+// parallel plates closer than twice the layer thickness, a thin slot, a sphere near a
+// wall, a concave pocket and two boxes near each other. In each the whole pipeline runs
+// (runPipeline throws unless the mesh is valid against the model), and the cavity the
+// layers left for the volume fill is checked pair by pair, by brute force, for faces that
+// cross.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "CavityCheck.h"
+#include "attrib/AttributeSet.h"
+#include "driver/Pipeline.h"
+#include "layers/LayerReport.h"
+#include "model/Construct.h"
+
+using namespace galm;
+
+namespace {
+
+// Runs the pipeline with strict layers, checks the final cavity by brute force and
+// returns the result.
+driver::PipelineResult meshAndCheck(const model::Model& m, const std::string& yaml,
+                                    double size) {
+  driver::PipelineOptions opt;
+  opt.strictLayers = true;
+  opt.surface.size = size;
+  opt.attributes = std::make_shared<const attrib::AttributeSet>(
+      attrib::parseAttributes(yaml, "case.yaml", m));
+  driver::PipelineResult r = driver::runPipeline(m, opt);  // throws if invalid
+  EXPECT_TRUE(r.layerReport.has_value());
+  if (r.layerReport && getenv("GALM_TEST_VERBOSE")) std::cout << layers::toText(*r.layerReport);
+  const std::vector<cavitycheck::CavityTriangle> cavity = cavitycheck::cavityOf(r.mesh, r.layerOfTet);
+  EXPECT_GT(cavity.size(), 100u);
+  const auto crossings = cavitycheck::bruteForceCrossings(cavity);
+  EXPECT_TRUE(crossings.empty()) << crossings.size() << " pairs of cavity faces cross, e.g. near "
+                                 << cavity[crossings.front().first].p[0].transpose();
+  return r;
+}
+
+// The report of the layered use of model face f (there is one per face in these cases).
+const layers::FaceLayerReport* faceReport(const layers::LayerReport& report, int f) {
+  for (const layers::FaceLayerReport& r : report.faces)
+    if (r.use.face == f) return &r;
+  return nullptr;
+}
+
+// The model face whose centroid is nearest p.
+int faceNear(const model::Model& m, const Vec3& p) {
+  int best = -1;
+  double bestD = INFINITY;
+  for (int f = 0; f < m.count(2); ++f) {
+    const double d = (m.centroid(EntityId{2, f}) - p).norm();
+    if (d < bestD) bestD = d, best = f;
+  }
+  return best;
+}
+
+}  // namespace
+
+// The brute-force check itself, on triangles placed by hand: it must see what it is for.
+TEST(CavityCheck, FindsCrossingsAndAllowsSharedCorners) {
+  using cavitycheck::CavityTriangle;
+  using cavitycheck::cavityTrianglesCross;
+  const CavityTriangle flat{{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)}, {0, 1, 2}};
+  const CavityTriangle piercing{{Vec3(0.2, 0.2, -1), Vec3(0.2, 0.2, 1), Vec3(0.3, 0.3, 1)},
+                                {3, 4, 5}};
+  const CavityTriangle above{{Vec3(0, 0, 0.1), Vec3(1, 0, 0.1), Vec3(0, 1, 0.1)}, {6, 7, 8}};
+  EXPECT_TRUE(cavityTrianglesCross(flat, piercing));
+  EXPECT_FALSE(cavityTrianglesCross(flat, above));
+  // Coplanar and overlapping, no shared corner.
+  const CavityTriangle overlap{{Vec3(0.1, 0.1, 0), Vec3(2, 0.1, 0), Vec3(0.1, 2, 0)}, {9, 10, 11}};
+  EXPECT_TRUE(cavityTrianglesCross(flat, overlap));
+  // Touching corner to face counts (closed sets).
+  const CavityTriangle touching{{Vec3(0.2, 0.2, 0), Vec3(0.2, 0.2, 1), Vec3(0.3, 0.5, 1)},
+                                {12, 13, 14}};
+  EXPECT_TRUE(cavityTrianglesCross(flat, touching));
+  // A shared edge: a neighbour across it is fine, a fold onto the triangle is not.
+  const CavityTriangle neighbour{{Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(1, 1, 0.2)}, {1, 2, 15}};
+  const CavityTriangle folded{{Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0.2, 0.2, 0)}, {1, 2, 16}};
+  EXPECT_FALSE(cavityTrianglesCross(flat, neighbour));
+  EXPECT_TRUE(cavityTrianglesCross(flat, folded));
+  // A shared corner: apart beyond it, or through the other.
+  const CavityTriangle fan{{Vec3(0, 0, 0), Vec3(-1, 0, 0.5), Vec3(0, -1, 0.5)}, {0, 17, 18}};
+  const CavityTriangle through{{Vec3(0, 0, 0), Vec3(0.5, 0.3, -1), Vec3(0.3, 0.5, 1)}, {0, 19, 20}};
+  EXPECT_FALSE(cavityTrianglesCross(flat, fan));
+  EXPECT_TRUE(cavityTrianglesCross(flat, through));
+  // The same corners at the same points, but other vertices: a collision.
+  const CavityTriangle copy{flat.p, {21, 22, 23}};
+  EXPECT_TRUE(cavityTrianglesCross(flat, copy));
+  EXPECT_EQ(cavitycheck::bruteForceCrossings({flat, above, piercing}).size(), 2u);
+}
+
+// Two parallel plates 0.1 apart (the faces z = 0 and z = 0.1 of a thin box), layers of
+// 0.08 on every face: the plates' layers meet halfway, each at most 0.45 of the gap, with
+// the first height and the count kept (the side walls' layers, in concave corners with the
+// plates', too).
+TEST(LayerCollisionCases, ParallelPlatesMeetHalfway) {
+  const double gap = 0.1;
+  const model::Model m = model::makeBox(Vec3(0, 0, 0), Vec3(1, 1, gap));
+  const std::string yaml =
+      "faces:\n"
+      "  - select: all\n"
+      "    layers: {first: 0.002, count: 8, total: 0.08}\n";
+  const driver::PipelineResult r = meshAndCheck(m, yaml, 0.05);
+  const layers::LayerReport& report = *r.layerReport;
+  EXPECT_EQ(report.faces.size(), 6u);
+  for (const double z : {0.0, gap}) {
+    const layers::FaceLayerReport* plate = faceReport(report, faceNear(m, Vec3(0.5, 0.5, z)));
+    ASSERT_NE(plate, nullptr);
+    const layers::FaceLayerReport& f = *plate;
+    EXPECT_LE(f.total.max, 0.45 * gap * (1 + 1e-9)) << f.name << ": the tops never meet";
+    EXPECT_GE(f.total.median, 0.4 * gap) << f.name << ": they meet halfway";
+    EXPECT_NEAR(f.first.median, 0.002, 0.002 * 0.01) << f.name << ": first height kept";
+    EXPECT_EQ(f.count.median, 8) << f.name << ": count kept";
+    EXPECT_GT(f.thinnedShare, 0.5) << f.name;
+  }
+  EXPECT_GE(report.firstHeightShare, 0.95);
+  EXPECT_GT(report.counts.thinnedCurves, 0);
+}
+
+// A slot 0.08 wide and 0.4 deep through a cube, layers of 0.06 on every face: the slot's
+// walls face each other closer than twice the thickness.
+TEST(LayerCollisionCases, ThinSlot) {
+  const model::Model m = model::makeRecessedCubeInBox(0.5, 0.08, 10, 0.4, 1.0);
+  const std::string yaml =
+      "faces:\n"
+      "  - select: all\n"
+      "    layers: {first: 0.002, count: 6, total: 0.06}\n"
+      "  - select: {inside: [-0.05, -0.6, 0.05, 0.05, 0.6, 0.55]}\n"
+      "    size: 0.03\n";
+  const driver::PipelineResult r = meshAndCheck(m, yaml, 0.12);
+  const layers::LayerReport& report = *r.layerReport;
+  const layers::FaceLayerReport* wall = faceReport(report, faceNear(m, Vec3(0.04, 0, 0.3)));
+  ASSERT_NE(wall, nullptr);
+  // Across the slot (the rims' curves lean out of it and may be thicker).
+  EXPECT_LE(wall->total.median, 0.45 * 0.08 * (1 + 1e-9)) << "the slot wall's layers fit";
+  EXPECT_NEAR(wall->first.median, 0.002, 0.002 * 0.01);
+  EXPECT_GT(wall->thinnedShare, 0.5);
+  EXPECT_GE(report.firstHeightShare, 0.9);
+}
+
+// A sphere of radius 0.4 at 0.08 from the bottom wall, layers of 0.1 on the sphere and on
+// that wall: thinned where they face each other, as requested elsewhere.
+TEST(LayerCollisionCases, SphereNearAWall) {
+  const double gap = 0.08;
+  const model::Model m = model::makeSphereNearWall(0.4, gap, 0.8);
+  const std::string yaml =
+      "faces:\n"
+      "  - select: {inside: [-0.41, -0.41, -0.73, 0.41, 0.41, 0.09]}\n"
+      "    layers: {first: 0.002, count: 8, total: 0.1}\n"
+      "  - select: {inside: [-0.81, -0.81, -0.81, 0.81, 0.81, -0.79]}\n"
+      "    layers: {first: 0.002, count: 8, total: 0.1}\n"
+      "  - select: {inside: [-0.41, -0.41, -0.73, 0.41, 0.41, 0.09]}\n"
+      "    size: 0.04\n";
+  const driver::PipelineResult r = meshAndCheck(m, yaml, 0.1);
+  const layers::LayerReport& report = *r.layerReport;
+  ASSERT_EQ(report.faces.size(), 2u);
+  for (const layers::FaceLayerReport& f : report.faces) {
+    EXPECT_LE(f.total.min, 0.45 * gap * (1 + 1e-9)) << f.name << ": thinned in the gap";
+    EXPECT_NEAR(f.total.max, 0.1, 1e-6) << f.name << ": as requested away from it";
+    EXPECT_NEAR(f.first.median, 0.002, 0.002 * 0.01) << f.name;
+    EXPECT_GT(f.thinnedShare, 0.0) << f.name;
+    EXPECT_LT(f.thinnedShare, 0.5) << f.name;
+  }
+  EXPECT_GE(report.firstHeightShare, 0.9);
+  // The thinnest places are in the gap, under the sphere.
+  ASSERT_FALSE(report.worst.empty());
+  for (const layers::ThinnedPlace& p : report.worst)
+    EXPECT_LT(std::hypot(p.point.x(), p.point.y()), 0.3) << p.point.transpose();
+}
+
+// A pocket 0.2 wide and 0.2 deep in a cube's top face, layers of 0.15 on every face: its
+// four walls and its bottom all run into each other.
+TEST(LayerCollisionCases, ConcavePocket) {
+  const model::Model m = model::makeRecessedCubeInBox(0.5, 0.2, 0.2, 0.2, 1.0);
+  const std::string yaml =
+      "faces:\n"
+      "  - select: all\n"
+      "    layers: {first: 0.002, count: 6, total: 0.15}\n"
+      "  - select: {inside: [-0.11, -0.11, 0.29, 0.11, 0.11, 0.51]}\n"
+      "    size: 0.04\n";
+  const driver::PipelineResult r = meshAndCheck(m, yaml, 0.12);
+  const layers::LayerReport& report = *r.layerReport;
+  const layers::FaceLayerReport* bottom = faceReport(report, faceNear(m, Vec3(0, 0, 0.3)));
+  ASSERT_NE(bottom, nullptr);
+  EXPECT_LE(bottom->total.max, 0.45 * 0.2 * (1 + 1e-9)) << "the pocket's bottom fits";
+  EXPECT_GT(bottom->thinnedShare, 0.9);
+  EXPECT_NEAR(bottom->first.median, 0.002, 0.002 * 0.01);
+  EXPECT_GE(report.firstHeightShare, 0.9);
+}
+
+// Two boxes 0.1 apart in a larger box (the issue's model; LayerGapTest checks the heights).
+TEST(LayerCollisionCases, TwoBoxesCavityDoesNotCross) {
+  const model::Model m = model::makeTwoBoxesInBox(0.1, 2.0);
+  const std::string yaml =
+      "faces:\n"
+      "  - select: {inside: [-1.06, -0.51, -0.51, 1.06, 0.51, 0.51]}\n"
+      "    layers: {first: 0.002, count: 10, total: 0.12}\n";
+  const driver::PipelineResult r = meshAndCheck(m, yaml, 0.1);
+  EXPECT_GE(r.layerReport->firstHeightShare, 0.95);
+}
