@@ -6,3 +6,7 @@ target_link_libraries(galm-bench PRIVATE driver surface)
 add_executable(galm-bench-layers LayersBench.cpp)
 galm_executable(galm-bench-layers)
 target_link_libraries(galm-bench-layers PRIVATE driver surface model attrib)
+
+add_executable(galm-bench-collisions CollisionsBench.cpp)
+galm_executable(galm-bench-collisions)
+target_link_libraries(galm-bench-collisions PRIVATE layers surface model attrib)

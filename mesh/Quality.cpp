@@ -50,6 +50,28 @@ void tetDihedralAngles(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& 
   }
 }
 
+double tetMaxDihedralAngle(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  const Vec3 p[4] = {a, b, c, d};
+  static constexpr int kEdges[6][4] = {{0, 1, 2, 3}, {1, 2, 0, 3}, {2, 0, 1, 3},
+                                       {0, 3, 1, 2}, {1, 3, 0, 2}, {2, 3, 0, 1}};
+  // As tetDihedralAngles, with one arc cosine: the largest angle has the smallest cosine.
+  double smallest = 1.0;
+  for (const auto& e : kEdges) {
+    const Vec3& o = p[e[0]];
+    Vec3 axis = p[e[1]] - o;
+    const double len = axis.norm();
+    if (len == 0.0) continue;
+    axis /= len;
+    Vec3 u = p[e[2]] - o, w = p[e[3]] - o;
+    u -= axis * axis.dot(u);
+    w -= axis * axis.dot(w);
+    const double nu = u.norm(), nw = w.norm();
+    if (nu == 0.0 || nw == 0.0) continue;
+    smallest = std::min(smallest, std::clamp(u.dot(w) / (nu * nw), -1.0, 1.0));
+  }
+  return std::acos(smallest) * 180.0 / M_PI;
+}
+
 double tetAspectRatio(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   const double volume = std::abs(tetVolume(a, b, c, d));
   if (volume == 0.0) return std::numeric_limits<double>::infinity();

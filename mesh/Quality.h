@@ -13,6 +13,10 @@ double tetQuality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
 void tetDihedralAngles(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d,
                        double anglesDeg[6]);
 
+/// The largest of the six dihedral angles of tetDihedralAngles, in degrees (the same value,
+/// computed with one arc cosine).
+double tetMaxDihedralAngle(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
+
 /// Aspect ratio of a tet: longest edge over the smallest altitude, scaled so that a
 /// regular tet has 1 (infinite for a flat tet).
 double tetAspectRatio(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);

@@ -3,6 +3,7 @@
 // slot reuse, all topologies, and the element measures.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "common/Error.h"
@@ -288,6 +289,20 @@ TEST(Mesh, ParametersAndMoves) {
       << "an edge cannot be classified on a model vertex";
   EXPECT_THROW(mesh.buildEntity(Topo::Edge, kE0, std::array{a, a}), Error);
   EXPECT_EQ(mesh.count(Topo::Edge), 0);
+}
+
+TEST(Quality, MaxDihedralAngleIsTheLargestOfTheSix) {
+  const Vec3 pts[][4] = {
+      {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)},
+      {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(1, 1, 0.01)},   // sliver
+      {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0.5, 1, 0), Vec3(0.5, 0.3, 1e-4)},  // cap
+      {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 0, 0), Vec3(0, 0, 1)}};    // an edge of length 0
+  for (const auto& p : pts) {
+    double angles[6];
+    tetDihedralAngles(p[0], p[1], p[2], p[3], angles);
+    EXPECT_DOUBLE_EQ(tetMaxDihedralAngle(p[0], p[1], p[2], p[3]),
+                     *std::max_element(angles, angles + 6));
+  }
 }
 
 TEST(Quality, RegularAndDegenerateTets) {

@@ -6,3 +6,5 @@ galm_test(layer_gap_tests LayerGapTest.cpp LIBS driver layers)
 # Plates, a slot, a sphere near a wall, a pocket and two boxes: the whole pipeline, and the
 # cavity left for the fill checked for crossing faces by brute force.
 galm_test(layer_collision_cases_tests LayerCollisionCasesTest.cpp LIBS driver layers)
+# The collision index of the local re-checks against whole checks.
+galm_test(collision_index_tests CollisionIndexTest.cpp LIBS layers)

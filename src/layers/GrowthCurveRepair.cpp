@@ -407,18 +407,49 @@ void truncateGrowthCurve(GrowthCurve& c, int layers) {
   if (layers == 0) s.first = 0;
 }
 
-PruneStats pruneGrowthCurves(Curves& curves, const LayeredTriangles& topo,
-                             const PruneOptions& o, const PrismCheckOptions& prism) {
-  PruneStats stats;
-  std::vector<int> before(curves.size());
-  for (size_t c = 0; c < curves.size(); ++c) before[c] = curves[c].layerCount();
-  std::vector<PrismRef> bad = invalidPrisms(curves, topo, prism);
-  stats.invalidBefore = int(bad.size());
-  const int diff = std::max(0, o.maxLevelDifference);
+namespace {
+
+// Recursive neighbour pruning (Fig. 6.8c): every curve adjacent to one in `queue` keeps at
+// most `diff` layers more than it; `cut` gets the curves cut here.
+void pruneNeighbours(Curves& curves, const LayeredTriangles& topo, std::deque<int> queue,
+                     int diff, std::set<int>& cut) {
+  while (!queue.empty()) {
+    const int i = queue.front();
+    queue.pop_front();
+    const int limit = curves[i].layerCount() + diff;
+    for (int j : topo.adjacent[i])
+      if (curves[j].layerCount() > limit) {
+        truncateGrowthCurve(curves[j], limit);
+        cut.insert(j);
+        queue.push_back(j);
+      }
+  }
+}
+
+// The invalid prisms of the triangles of `changed` curves, by triangle then layer.
+std::vector<PrismRef> invalidPrismsAround(const Curves& curves, const LayeredTriangles& topo,
+                                          const std::set<int>& changed,
+                                          const PrismCheckOptions& prism) {
+  std::set<int> triangles;
+  for (int c : changed) triangles.insert(topo.trianglesOf[c].begin(), topo.trianglesOf[c].end());
+  std::vector<PrismRef> out;
+  for (int t : triangles) {
+    const StackStatus s = stackStatus(curves, topo.triangles[t], prism);
+    for (size_t k = 0; k < s.size(); ++k)
+      if (!s[k]) out.push_back({t, int(k)});
+  }
+  return out;
+}
+
+// Pruning from the invalid prisms `bad`; each round re-checks only the triangles of the
+// curves it cut (a triangle none of whose curves changed keeps its status).
+void pruneFrom(Curves& curves, const LayeredTriangles& topo, std::vector<PrismRef> bad,
+               int diff, const PrismCheckOptions& prism) {
   // Each round removes at least one layer (an invalid cell l has a curve with more than l
   // layers), so it ends.
   while (!bad.empty()) {
     std::deque<int> queue;
+    std::set<int> cut;
     int lastTriangle = -1;
     for (const PrismRef& p : bad) {
       if (p.triangle == lastTriangle) continue;  // the lowest invalid layer decides
@@ -427,23 +458,19 @@ PruneStats pruneGrowthCurves(Curves& curves, const LayeredTriangles& topo,
         if (curves[c].layerCount() > p.layer) {
           truncateGrowthCurve(curves[c], p.layer);
           queue.push_back(c);
+          cut.insert(c);
         }
     }
     // A cell above a cut is now a transition whose cut curves stay at their new tops; it is
     // checked again in the next round.
-    // Recursive neighbour pruning (Fig. 6.8c): within `diff` levels of a pruned curve.
-    while (!queue.empty()) {
-      const int i = queue.front();
-      queue.pop_front();
-      const int limit = curves[i].layerCount() + diff;
-      for (int j : topo.adjacent[i])
-        if (curves[j].layerCount() > limit) {
-          truncateGrowthCurve(curves[j], limit);
-          queue.push_back(j);
-        }
-    }
-    bad = invalidPrisms(curves, topo, prism);
+    pruneNeighbours(curves, topo, queue, diff, cut);
+    bad = invalidPrismsAround(curves, topo, cut, prism);
   }
+}
+
+PruneStats pruneStats(const Curves& curves, const std::vector<int>& before, int invalidBefore) {
+  PruneStats stats;
+  stats.invalidBefore = invalidBefore;
   for (size_t c = 0; c < curves.size(); ++c) {
     const int removed = before[c] - curves[c].layerCount();
     if (removed > 0) ++stats.prunedCurves, stats.removedLayers += removed;
@@ -451,6 +478,31 @@ PruneStats pruneGrowthCurves(Curves& curves, const LayeredTriangles& topo,
   }
   stats.invalidAfter = 0;
   return stats;
+}
+
+}  // namespace
+
+PruneStats pruneGrowthCurves(Curves& curves, const LayeredTriangles& topo,
+                             const PruneOptions& o, const PrismCheckOptions& prism) {
+  std::vector<int> before(curves.size());
+  for (size_t c = 0; c < curves.size(); ++c) before[c] = curves[c].layerCount();
+  std::vector<PrismRef> bad = invalidPrisms(curves, topo, prism);
+  const int invalidBefore = int(bad.size());
+  pruneFrom(curves, topo, std::move(bad), std::max(0, o.maxLevelDifference), prism);
+  return pruneStats(curves, before, invalidBefore);
+}
+
+PruneStats pruneAround(Curves& curves, const LayeredTriangles& topo, const std::vector<int>& cut,
+                       const PruneOptions& o, const PrismCheckOptions& prism) {
+  std::vector<int> before(curves.size());
+  for (size_t c = 0; c < curves.size(); ++c) before[c] = curves[c].layerCount();
+  const int diff = std::max(0, o.maxLevelDifference);
+  std::set<int> changed(cut.begin(), cut.end());
+  pruneNeighbours(curves, topo, std::deque<int>(cut.begin(), cut.end()), diff, changed);
+  std::vector<PrismRef> bad = invalidPrismsAround(curves, topo, changed, prism);
+  const int invalidBefore = int(bad.size());
+  pruneFrom(curves, topo, std::move(bad), diff, prism);
+  return pruneStats(curves, before, invalidBefore);
 }
 
 // ---------------------------------------------------------------------------------------

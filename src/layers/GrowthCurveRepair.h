@@ -193,6 +193,13 @@ PruneStats pruneGrowthCurves(std::vector<GrowthCurve>& curves, const LayeredTria
                              const PruneOptions& options = {},
                              const PrismCheckOptions& prism = {});
 
+/// Pruning after the caller has cut the curves `cut` (the collision repair): the neighbour
+/// rule is applied from them, then only the triangles of curves that changed are checked
+/// and pruned as pruneGrowthCurves does (the others' prisms were valid and still are).
+PruneStats pruneAround(std::vector<GrowthCurve>& curves, const LayeredTriangles& topo,
+                       const std::vector<int>& cut, const PruneOptions& options = {},
+                       const PrismCheckOptions& prism = {});
+
 // ---------------------------------------------------------------------------------------
 // Driver
 

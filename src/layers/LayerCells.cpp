@@ -119,9 +119,7 @@ PrismCheck checkCell(const std::vector<GrowthCurve>& curves, const std::array<in
     const auto& p = tets[i].points;
     check.positive[i] = orient3d(p[0], p[1], p[2], p[3]) > 0;
     allPositive = allPositive && check.positive[i];
-    double angles[6];
-    mesh::tetDihedralAngles(p[0], p[1], p[2], p[3], angles);
-    check.maxDihedralPerTet[i] = *std::max_element(angles, angles + 6);
+    check.maxDihedralPerTet[i] = mesh::tetMaxDihedralAngle(p[0], p[1], p[2], p[3]);
     if (check.worstTet < 0 || check.maxDihedralPerTet[i] > check.maxDihedralDeg) {
       check.maxDihedralDeg = check.maxDihedralPerTet[i];
       check.worstTet = int(i);

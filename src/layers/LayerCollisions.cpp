@@ -1,10 +1,16 @@
 #include "layers/LayerCollisions.h"
 
 #include <algorithm>
+#include <set>
+
+#include <boost/geometry.hpp>
+#include <boost/geometry/index/rtree.hpp>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/box_intersection_d.h>
 #include <CGAL/intersections.h>
+
+#include "common/Check.h"
 
 namespace galm::layers {
 
@@ -90,7 +96,104 @@ bool closerThan(const CheckedTriangle& a, const CheckedTriangle& b, double d) {
   return false;
 }
 
+// The pair test of findIntersectingTriangles: crossing, or too close while facing.
+bool collide(const CheckedTriangle& a, const CheckedTriangle& b) {
+  const double clearance = std::max(a.clearance, b.clearance);
+  return intersectBeyondShared(a, b) || (clearance > 0 && closerThan(a, b, clearance));
+}
+
+// The bounding box of t grown by its clearance.
+Box3 grownBox(const CheckedTriangle& t) {
+  Box3 b{t.points[0], t.points[0]};
+  for (const Vec3& p : t.points) b.lo = b.lo.cwiseMin(p), b.hi = b.hi.cwiseMax(p);
+  b.lo.array() -= t.clearance;
+  b.hi.array() += t.clearance;
+  return b;
+}
+
+namespace bg = boost::geometry;
+namespace bgi = boost::geometry::index;
+using RPoint = bg::model::point<double, 3, bg::cs::cartesian>;
+using RBox = bg::model::box<RPoint>;
+using RValue = std::pair<RBox, int>;
+
+RBox toRBox(const Box3& b) {
+  return RBox(RPoint(b.lo.x(), b.lo.y(), b.lo.z()), RPoint(b.hi.x(), b.hi.y(), b.hi.z()));
+}
+
 }  // namespace
+
+struct CollisionIndex::Impl {
+  std::vector<CheckedTriangle> triangles;
+  std::vector<Box3> bound;
+  std::vector<char> active;
+  bgi::rtree<RValue, bgi::rstar<16>> tree;
+};
+
+CollisionIndex::CollisionIndex(std::vector<CheckedTriangle> triangles,
+                               const std::vector<Box3>& bound, std::vector<char> active)
+    : impl_(std::make_unique<Impl>()) {
+  GALM_CHECK(bound.size() == triangles.size() && active.size() == triangles.size(),
+             "collision index: one bound and one flag per triangle");
+  std::vector<RValue> values;
+  values.reserve(triangles.size());
+  for (size_t i = 0; i < triangles.size(); ++i) values.emplace_back(toRBox(bound[i]), int(i));
+  impl_->tree = bgi::rtree<RValue, bgi::rstar<16>>(values.begin(), values.end());  // packed
+  impl_->triangles = std::move(triangles);
+  impl_->bound = bound;
+  impl_->active = std::move(active);
+}
+
+CollisionIndex::~CollisionIndex() = default;
+
+int CollisionIndex::size() const { return int(impl_->triangles.size()); }
+
+const CheckedTriangle& CollisionIndex::triangle(int i) const { return impl_->triangles[i]; }
+
+void CollisionIndex::update(int i, const CheckedTriangle& t, bool active) {
+  const Box3 b = grownBox(t), &in = impl_->bound[i];
+  // A tolerance for the rounding of re-placed nodes.
+  const double slack = 1e-9 * (1 + (in.hi - in.lo).norm());
+  GALM_CHECK((b.lo.array() >= in.lo.array() - slack).all() &&
+                 (b.hi.array() <= in.hi.array() + slack).all(),
+             "collision index: a triangle moved out of its bound");
+  impl_->triangles[i] = t;
+  impl_->active[i] = active ? 1 : 0;
+}
+
+std::vector<std::pair<int, int>> CollisionIndex::all(int maxPairs) const {
+  std::vector<CheckedTriangle> list;
+  std::vector<int> index;
+  for (size_t i = 0; i < impl_->triangles.size(); ++i)
+    if (impl_->active[i]) list.push_back(impl_->triangles[i]), index.push_back(int(i));
+  std::vector<std::pair<int, int>> pairs = findIntersectingTriangles(list, maxPairs);
+  for (auto& [i, j] : pairs) i = index[i], j = index[j];
+  std::sort(pairs.begin(), pairs.end());
+  return pairs;
+}
+
+std::vector<std::pair<int, int>> CollisionIndex::around(const std::vector<int>& moved,
+                                                        int maxPairs) const {
+  const std::set<int> movedSet(moved.begin(), moved.end());
+  std::vector<std::pair<int, int>> pairs;
+  std::vector<RValue> hits;
+  for (int i : movedSet) {
+    if (!impl_->active[i]) continue;
+    const CheckedTriangle& a = impl_->triangles[i];
+    hits.clear();
+    impl_->tree.query(bgi::intersects(toRBox(grownBox(a))), std::back_inserter(hits));
+    for (const RValue& h : hits) {
+      const int j = h.second;
+      // A pair of two moved triangles is tested once, from the lower index.
+      if (j == i || !impl_->active[j] || (movedSet.count(j) && j < i)) continue;
+      if (collide(a, impl_->triangles[j])) pairs.emplace_back(std::min(i, j), std::max(i, j));
+      if (int(pairs.size()) >= maxPairs) break;
+    }
+    if (int(pairs.size()) >= maxPairs) break;
+  }
+  std::sort(pairs.begin(), pairs.end());
+  return pairs;
+}
 
 std::vector<std::pair<int, int>> findIntersectingTriangles(
     const std::vector<CheckedTriangle>& triangles, int maxPairs) {
@@ -109,10 +212,7 @@ std::vector<std::pair<int, int>> findIntersectingTriangles(
   auto report = [&](const Box& a, const Box& b) {
     if (int(pairs.size()) >= maxPairs) return;
     const int i = a.info(), j = b.info();
-    const double clearance = std::max(triangles[i].clearance, triangles[j].clearance);
-    if (intersectBeyondShared(triangles[i], triangles[j]) ||
-        (clearance > 0 && closerThan(triangles[i], triangles[j], clearance)))
-      pairs.emplace_back(std::min(i, j), std::max(i, j));
+    if (collide(triangles[i], triangles[j])) pairs.emplace_back(std::min(i, j), std::max(i, j));
   };
   // Closed boxes: triangles that only touch are still tested (exactly) rather than missed.
   CGAL::box_self_intersection_d(boxes.begin(), boxes.end(), report);

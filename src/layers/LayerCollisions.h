@@ -1,16 +1,23 @@
 #pragma once
 /// \file LayerCollisions.h
-/// Detection of boundary layers that run into each other or into the model (thesis 8.1):
-/// the exposed faces (layer tops and the model faces without layers, the faces the volume
-/// mesher sees) are checked for intersections with each other. Faces that share vertices
-/// meet there legitimately; anything more is a collision. The repair of chapter 8 (local
-/// shrinking, then deletion) is built on this; until then a collision is an error.
+/// Detection of boundary layers that run into each other or into the model (thesis 8.1,
+/// 8.2): the exposed faces (layer tops and the model faces without layers, the faces the
+/// volume mesher sees) are checked for intersections with each other. Faces that share
+/// vertices meet there legitimately; anything more is a collision. Faces with the same
+/// three vertices are one face of the mesh (Mesh::buildEntity finds it): the coincident
+/// faces of 8.2 are merged by construction; faces that coincide with other vertices are
+/// collisions.
 ///
-/// CGAL (box intersection for the candidate pairs, exact predicates for the triangle
-/// tests) is confined to this file's translation unit: it compiles slowly.
+/// Candidate pairs: for a whole check, CGAL's box intersection (a sweep over sorted boxes,
+/// O(N log N), no tree to build); for the repair's local re-checks, a Boost.Geometry
+/// R-tree of boxes that bound every position a face can take while layers are lowered
+/// (built once, no updates needed: lowering keeps each top inside the prisms under it).
+/// The pair tests use CGAL's exact predicates. CGAL and Boost.Geometry are confined to
+/// this file's translation unit: they compile slowly.
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -39,5 +46,41 @@ struct CheckedTriangle {
 /// search stops there).
 std::vector<std::pair<int, int>> findIntersectingTriangles(
     const std::vector<CheckedTriangle>& triangles, int maxPairs = 1000);
+
+/// An axis-aligned box.
+struct Box3 {
+  Vec3 lo;  ///< smallest corner
+  Vec3 hi;  ///< largest corner
+};
+
+/// The collision check of a fixed list of triangles that move only inside known bounds
+/// (layer tops lowered towards their bases), re-checked locally after each move: the
+/// index is built once over each triangle's bound, and a re-check tests only the moved
+/// triangles against the others (the local queue of 8.3).
+class CollisionIndex {
+ public:
+  /// `bound[i]` must contain every position of triangle i, grown by every clearance it
+  /// can take; `active[i]` false leaves it out of every test (a collapsed top).
+  CollisionIndex(std::vector<CheckedTriangle> triangles, const std::vector<Box3>& bound,
+                 std::vector<char> active);
+  ~CollisionIndex();
+  CollisionIndex(const CollisionIndex&) = delete;
+  CollisionIndex& operator=(const CollisionIndex&) = delete;
+
+  /// Number of triangles.
+  int size() const;
+  /// Triangle i as it is now.
+  const CheckedTriangle& triangle(int i) const;
+  /// Moves triangle i (throws an internal Error if it leaves its bound).
+  void update(int i, const CheckedTriangle& t, bool active);
+  /// All colliding pairs, as findIntersectingTriangles (a whole check, no index used).
+  std::vector<std::pair<int, int>> all(int maxPairs) const;
+  /// The colliding pairs with a triangle in `moved`, sorted (i < j), at most `maxPairs`.
+  std::vector<std::pair<int, int>> around(const std::vector<int>& moved, int maxPairs) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace galm::layers

@@ -11,7 +11,7 @@
 #include "common/Error.h"
 #include "common/Predicates.h"
 #include "layers/LayerCells.h"
-#include "layers/LayerCollisions.h"
+#include "layers/LayerCollisionRepair.h"
 
 namespace galm::layers {
 
@@ -138,114 +138,6 @@ std::string cellText(const std::vector<GrowthCurve>& curves, const CurveTriangle
          (t.kind == ConstructKind::Prism ? "prism" : "blend") + " on model face " +
          std::to_string(t.face) + " near " + pointText(curves[t.curves[0]].nodes.front()) +
          " has " + detail;
-}
-
-// A node identity for the collision check: mesh vertex index for base vertices, above
-// every vertex index for curve nodes.
-int64_t nodeIdentity(const NodeKey& k) {
-  return k.curve < 0 ? int64_t(k.level) : (int64_t(1) << 40) + int64_t(k.curve) * 4096 + k.level;
-}
-
-// Thesis 8.1: the faces the volume fill will see (layer tops and the model faces without
-// layers) must not cross. The repair of chapter 8 is not here yet: a collision is an error
-// naming where and what, never an invalid mesh.
-struct Collisions {
-  std::vector<std::pair<int, int>> pairs;  // indices into `triangleOf` / `faceOf`
-  std::vector<int> triangleOf;              // curve triangle of each checked face, -1: model
-  std::vector<int> faceOf;                  // model face of each checked face
-  std::vector<Vec3> centre;                 // centroid of each checked face
-};
-
-Collisions findCollisions(const mesh::Mesh& m, const model::Model& model,
-                          const std::vector<GrowthCurve>& curves,
-                          const std::vector<CurveTriangle>& triangles,
-                          const std::set<FaceUse>& layered, double clearance) {
-  std::vector<CheckedTriangle> checked;
-  Collisions out;
-  auto add = [&](const CheckedTriangle& c, int triangle, int face) {
-    checked.push_back(c);
-    out.triangleOf.push_back(triangle);
-    out.faceOf.push_back(face);
-    out.centre.push_back((c.points[0] + c.points[1] + c.points[2]) / 3.0);
-  };
-  for (size_t ti = 0; ti < triangles.size(); ++ti) {
-    const CurveTriangle& t = triangles[ti];
-    const ColumnTop top = columnTop(curves, t.curves);
-    if (top.degenerate) continue;
-    CheckedTriangle c;
-    bool raised = false;
-    for (int i = 0; i < 3; ++i) {
-      c.points[i] = nodePointOf(curves, t.curves[i], curves[t.curves[i]].layerCount());
-      c.nodes[i] = nodeIdentity(top.keys[i]);
-      raised = raised || curves[t.curves[i]].layerCount() > 0;
-    }
-    // Layer tops keep a clearance from other faces of a share of their size; the model's
-    // own faces do not (a thin wall without layers is the model, not a collision).
-    c.oriented = true;  // counter-clockwise seen from the layers: the normal is the cavity's
-    if (raised && clearance > 0)
-      c.clearance = clearance * std::max({(c.points[1] - c.points[0]).norm(),
-                                          (c.points[2] - c.points[1]).norm(),
-                                          (c.points[0] - c.points[2]).norm()});
-    add(c, int(ti), t.face);
-  }
-  for (Entity t : m.entities(2)) {
-    const EntityId on = m.classification(t);
-    if (on.dim != 2) continue;
-    bool open = false;  // some use bounds a region without layers
-    for (int side : {-1, +1})
-      open = open || (model.regionOf(FaceUse{on.tag, side}) && !layered.count({on.tag, side}));
-    if (!open) continue;
-    CheckedTriangle c;
-    const auto vs = m.vertices(t);
-    for (int i = 0; i < 3; ++i) c.points[i] = m.point(vs[i]), c.nodes[i] = vs[i].index;
-    add(c, -1, on.tag);
-  }
-  out.pairs = findIntersectingTriangles(checked, 100000);
-  return out;
-}
-
-// Thesis 8.1: the faces the volume fill will see (layer tops and the model faces without
-// layers) must not cross. Where they do, the curves of the layer tops involved are lowered
-// (with the neighbour gradation) and the check repeated; what shrinking cannot clear is
-// pruned a layer at a time. A crossing that no layer causes (the model's own faces) is an
-// error naming where. Returns the number of curves changed.
-int repairCollisions(const mesh::Mesh& m, const model::Model& model,
-                     std::vector<GrowthCurve>& curves, const std::vector<CurveTriangle>& triangles,
-                     const LayeredTriangles& topo, const std::set<FaceUse>& layered,
-                     const RepairOptions& repair, double clearance) {
-  std::set<int> changed;
-  const int shrinkRounds = repair.shrinking.attempts;
-  for (int round = 0;; ++round) {
-    const Collisions found = findCollisions(m, model, curves, triangles, layered, clearance);
-    if (found.pairs.empty()) break;
-    std::set<int> seeds;
-    for (const auto& [i, j] : found.pairs)
-      for (int k : {i, j})
-        if (found.triangleOf[k] >= 0)
-          for (int c : triangles[found.triangleOf[k]].curves)
-            if (curves[c].layerCount() > 0) seeds.insert(c);
-    if (seeds.empty()) {
-      const auto [i, j] = found.pairs.front();
-      throwMeshing("layers: model faces " + std::to_string(found.faceOf[i]) + " and " +
-                   std::to_string(found.faceOf[j]) + " intersect near " +
-                   pointText(found.centre[i]) + " (" + std::to_string(found.pairs.size()) +
-                   " pairs of their triangles): the surface mesh crosses itself");
-    }
-    changed.insert(seeds.begin(), seeds.end());
-    const std::vector<int> list(seeds.begin(), seeds.end());
-    if (round < shrinkRounds) {
-      // Keep the first layer where it fits: thin the upper layers (then drop some).
-      ShrinkOptions thinning = repair.shrinking;
-      thinning.thinUpperLayers = true;
-      if (shrinkWithGradation(curves, topo, list, thinning) > 0) continue;
-    }
-    // Shrinking is exhausted: prune the top layer of the curves involved (6.5's rule keeps
-    // their neighbours within one level).
-    for (int c : list) truncateGrowthCurve(curves[c], curves[c].layerCount() - 1);
-    PruneOptions prune = repair.pruning;
-    pruneGrowthCurves(curves, topo, prune, repair.prism);
-  }
-  return int(changed.size());
 }
 
 }  // namespace
@@ -384,18 +276,34 @@ LayerResult growLayers(mesh::Mesh& m, const model::Model& model, const LayerSpec
   result.counts.smoothedCurves = repaired.smoothedCurves;
   result.counts.shrunkCurves = repaired.shrunkCurves;
   result.counts.prunedCurves = repaired.prunedCurves;
-  result.counts.collisionCurves =
-      repairCollisions(m, model, curves, triangles, topo, layered, repair, options.clearance);
-  // Lowering curves can leave cells invalid again; the repair is re-run (pruning ends it).
-  if (result.counts.collisionCurves > 0) {
+  // Collisions (8.3) and validity (ch. 6) alternate until neither changes anything:
+  // lowering curves can leave cells invalid, and the validity repair (smoothing moves tops
+  // sideways) can move tops into other faces.
+  constexpr int kMaxPasses = 8;
+  for (int pass = 0;; ++pass) {
+    const CollisionRepairStats c =
+        repairCollisions(m, model, curves, triangles, topo, layered, repair, options.clearance);
+    CollisionRepairStats& all = result.collisions;
+    if (pass == 0) all.firstPairs = c.firstPairs, all.checkedFaces = c.checkedFaces;
+    all.changedCurves += c.changedCurves;
+    all.rounds += c.rounds;
+    all.recheckedFaces += c.recheckedFaces;
+    ++all.passes;
+    if (c.changedCurves == 0) break;  // nothing collides
     const RepairStats again = repairGrowthCurves(curves, topo, repair);
+    result.counts.smoothedCurves += again.smoothedCurves;
     result.counts.shrunkCurves += again.shrunkCurves;
     result.counts.prunedCurves += again.prunedCurves;
-    if (again.prunedCurves > 0 &&
-        !findCollisions(m, model, curves, triangles, layered, options.clearance).pairs.empty())
-      throwMeshing("layers: the boundary layers still run into each other after shrinking "
-                   "and pruning");
+    if (again.invalidBefore == 0) break;  // nothing moved: no collision is new
+    if (pass + 1 == kMaxPasses) {
+      if (anyCollisions(m, model, curves, triangles, layered, options.clearance))
+        throwMeshing("layers: the boundary layers still run into each other after " +
+                     std::to_string(kMaxPasses) +
+                     " passes of the collision and the validity repair");
+      break;
+    }
   }
+  result.counts.collisionCurves = result.collisions.changedCurves;
   for (size_t t = 0; t < triangles.size(); ++t)
     for (int l = 0; l < cellCount(curves, triangles[t].curves); ++l) {
       const PrismCheck check = checkCell(curves, triangles[t].curves, l, options.prisms);

@@ -31,6 +31,7 @@
 #include "common/Vec.h"
 #include "layers/GrowthCurve.h"
 #include "layers/GrowthCurveRepair.h"
+#include "layers/LayerCollisionRepair.h"
 #include "layers/LayerProximity.h"
 #include "layers/LayerConstructs.h"
 #include "layers/GrowthDirection.h"
@@ -122,6 +123,7 @@ struct LayerResult {
   int prisms = 0;            ///< full boundary layer prisms on face uses (3 tets each)
   int layerTets = 0;         ///< all tets made by the layer stage
   LayerCounts counts;        ///< blends, transitions and repairs
+  CollisionRepairStats collisions;  ///< what the collision check and repair did (8.3)
   /// Layer index (0 = at the wall) of each tet, by tet index; -1 for tets not made here.
   std::vector<int> layerOfTet;
   std::vector<ExposedFace> exposed;  ///< faces left on top of the layers for the volume fill

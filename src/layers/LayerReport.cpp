@@ -160,6 +160,13 @@ nlohmann::ordered_json toObject(const LayerReport& r) {
                  {"collisionCurves", c.collisionCurves},
                  {"thinnedCurves", c.thinnedCurves},
                  {"convergedCurves", c.convergedCurves}};
+  const CollisionRepairStats& k = r.collisions;
+  j["collisions"] = {{"checkedFaces", k.checkedFaces},
+                     {"firstPairs", k.firstPairs},
+                     {"rounds", k.rounds},
+                     {"passes", k.passes},
+                     {"recheckedFaces", k.recheckedFaces},
+                     {"changedCurves", k.changedCurves}};
   nlohmann::ordered_json worst = nlohmann::ordered_json::array();
   for (const ThinnedPlace& p : r.worst)
     worst.push_back({{"point", {p.point.x(), p.point.y(), p.point.z()}},
@@ -201,6 +208,7 @@ LayerReport makeLayerReport(const LayerResult& r, const mesh::Mesh& m, const mod
   out.prisms = r.prisms;
   out.layerTets = r.layerTets;
   out.counts = r.counts;
+  out.collisions = r.collisions;
 
   std::map<FaceUse, std::vector<int>> usesOf;  // model face use -> its LayeredFaceUse indices
   for (int i = 0; i < int(r.faceUses.size()); ++i) usesOf[r.faceUses[i].use].push_back(i);
@@ -338,6 +346,11 @@ std::string toText(const LayerReport& r) {
          std::to_string(c.edgeBlends) + " edge, " + std::to_string(c.vertexBlends) + " vertex, " +
          std::to_string(c.blendTriangles) + " blend triangles; transitions: " +
          std::to_string(c.transitionCells) + " cells\n";
+  const CollisionRepairStats& k = r.collisions;
+  out += "  collisions: " + std::to_string(k.firstPairs) + " pairs of the " +
+         std::to_string(k.checkedFaces) + " exposed faces at first, cleared in " +
+         std::to_string(k.rounds) + " rounds (" + std::to_string(k.recheckedFaces) +
+         " faces re-checked locally, " + std::to_string(k.passes) + " whole checks)\n";
   out += "  repairs: " + std::to_string(c.smoothedCurves) + " smoothed, " +
          std::to_string(c.shrunkCurves) + " shrunk, " + std::to_string(c.prunedCurves) +
          " pruned, " + std::to_string(c.endedCurves) + " ended curves; " +

@@ -89,6 +89,7 @@ struct LayerReport {
   int prisms = 0;                      ///< full boundary layer prisms (3 tets each)
   int layerTets = 0;                   ///< all tets made by the layer stage
   LayerCounts counts;                  ///< blends, transitions and repairs
+  CollisionRepairStats collisions;     ///< the collision check and repair (8.3)
   double thinnedShare = 0;             ///< area-weighted thinned share over all layered faces
   /// The thinned curves whose total is the smallest share of its target (up to
   /// kWorstPlaces, worst first; ties by curve order).

@@ -1,0 +1,229 @@
+#include "layers/LayerCollisionRepair.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <string>
+
+#include "common/Error.h"
+#include "layers/LayerCells.h"
+#include "layers/LayerCollisions.h"
+
+namespace galm::layers {
+
+namespace {
+
+using mesh::Entity;
+
+std::string pointText(const Vec3& p) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "(%.6g, %.6g, %.6g)", p.x(), p.y(), p.z());
+  return buf;
+}
+
+// A node identity for the check: mesh vertex index for base vertices, above every vertex
+// index for curve nodes.
+int64_t nodeIdentity(const NodeKey& k) {
+  return k.curve < 0 ? int64_t(k.level) : (int64_t(1) << 40) + int64_t(k.curve) * 4096 + k.level;
+}
+
+double longestEdge(const std::array<Vec3, 3>& p) {
+  return std::max({(p[1] - p[0]).norm(), (p[2] - p[1]).norm(), (p[0] - p[2]).norm()});
+}
+
+// The faces the volume fill will see: the top of every curve triangle (by triangle index,
+// inactive where it collapsed), then the triangles of model faces with a use that bounds
+// a region without layers.
+struct ExposedFaces {
+  std::vector<CheckedTriangle> checked;
+  std::vector<char> active;
+  std::vector<int> faceOf;  // model face of each
+  int layerTops = 0;        // entries [0, layerTops) are the tops of the curve triangles
+};
+
+// The top of curve triangle t. Layer tops keep a clearance from other faces of a share of
+// their size; the model's own faces do not (a thin wall without layers is the model, not
+// a collision).
+CheckedTriangle topOf(const std::vector<GrowthCurve>& curves, const CurveTriangle& t,
+                      double clearance, bool& active) {
+  const ColumnTop top = columnTop(curves, t.curves);
+  active = !top.degenerate;
+  CheckedTriangle c;
+  bool raised = false;
+  for (int i = 0; i < 3; ++i) {
+    c.points[i] = nodePointOf(curves, t.curves[i], curves[t.curves[i]].layerCount());
+    c.nodes[i] = nodeIdentity(top.keys[i]);
+    raised = raised || curves[t.curves[i]].layerCount() > 0;
+  }
+  c.oriented = true;  // counter-clockwise seen from the layers: the normal is the cavity's
+  if (raised && clearance > 0) c.clearance = clearance * longestEdge(c.points);
+  return c;
+}
+
+ExposedFaces exposedFaces(const mesh::Mesh& m, const model::Model& model,
+                          const std::vector<GrowthCurve>& curves,
+                          const std::vector<CurveTriangle>& triangles,
+                          const std::set<FaceUse>& layered, double clearance) {
+  ExposedFaces out;
+  for (const CurveTriangle& t : triangles) {
+    bool active = false;
+    out.checked.push_back(topOf(curves, t, clearance, active));
+    out.active.push_back(active ? 1 : 0);
+    out.faceOf.push_back(t.face);
+  }
+  out.layerTops = int(triangles.size());
+  for (Entity t : m.entities(2)) {
+    const EntityId on = m.classification(t);
+    if (on.dim != 2) continue;
+    bool open = false;  // some use bounds a region without layers
+    for (int side : {-1, +1})
+      open = open || (model.regionOf(FaceUse{on.tag, side}) && !layered.count({on.tag, side}));
+    if (!open) continue;
+    CheckedTriangle c;
+    const auto vs = m.vertices(t);
+    for (int i = 0; i < 3; ++i) c.points[i] = m.point(vs[i]), c.nodes[i] = vs[i].index;
+    out.checked.push_back(c);
+    out.active.push_back(1);
+    out.faceOf.push_back(on.tag);
+  }
+  return out;
+}
+
+// A box holding every top curve triangle t can have while its curves are lowered (each
+// top node stays on the segment from its base to where it is now), grown by the largest
+// clearance such a top can ask for: the longest edge between points of two of the
+// segments is between two of their ends (distance is convex).
+Box3 boundOfTop(const std::vector<GrowthCurve>& curves, const CurveTriangle& t,
+                double clearance) {
+  std::array<std::array<Vec3, 2>, 3> ends;
+  for (int i = 0; i < 3; ++i) {
+    const GrowthCurve& c = curves[t.curves[i]];
+    ends[i] = {c.nodes.front(), nodePointOf(curves, t.curves[i], c.layerCount())};
+  }
+  Box3 b{ends[0][0], ends[0][0]};
+  double longest = 0;
+  for (int i = 0; i < 3; ++i)
+    for (const Vec3& p : ends[i]) {
+      b.lo = b.lo.cwiseMin(p), b.hi = b.hi.cwiseMax(p);
+      for (const Vec3& q : ends[(i + 1) % 3]) longest = std::max(longest, (p - q).norm());
+    }
+  const double grow = std::max(0.0, clearance) * longest;
+  b.lo.array() -= grow;
+  b.hi.array() += grow;
+  return b;
+}
+
+Box3 boxOf(const std::array<Vec3, 3>& p) {
+  Box3 b{p[0], p[0]};
+  for (const Vec3& x : p) b.lo = b.lo.cwiseMin(x), b.hi = b.hi.cwiseMax(x);
+  return b;
+}
+
+// Pairs of `a` and `b` (both sorted) without duplicates.
+std::vector<std::pair<int, int>> mergePairs(const std::vector<std::pair<int, int>>& a,
+                                            const std::vector<std::pair<int, int>>& b) {
+  std::vector<std::pair<int, int>> out;
+  std::set_union(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(out));
+  return out;
+}
+
+constexpr int kMaxPairs = 100000;
+
+}  // namespace
+
+bool anyCollisions(const mesh::Mesh& m, const model::Model& model,
+                   const std::vector<GrowthCurve>& curves,
+                   const std::vector<CurveTriangle>& triangles, const std::set<FaceUse>& layered,
+                   double clearance) {
+  const ExposedFaces faces = exposedFaces(m, model, curves, triangles, layered, clearance);
+  std::vector<CheckedTriangle> list;
+  for (size_t i = 0; i < faces.checked.size(); ++i)
+    if (faces.active[i]) list.push_back(faces.checked[i]);
+  return !findIntersectingTriangles(list, 1).empty();
+}
+
+CollisionRepairStats repairCollisions(const mesh::Mesh& m, const model::Model& model,
+                                      std::vector<GrowthCurve>& curves,
+                                      const std::vector<CurveTriangle>& triangles,
+                                      const LayeredTriangles& topo,
+                                      const std::set<FaceUse>& layered,
+                                      const RepairOptions& repair, double clearance) {
+  CollisionRepairStats stats;
+  ExposedFaces faces = exposedFaces(m, model, curves, triangles, layered, clearance);
+  std::vector<Box3> bounds;
+  for (size_t i = 0; i < faces.checked.size(); ++i)
+    bounds.push_back(int(i) < faces.layerTops ? boundOfTop(curves, triangles[i], clearance)
+                                              : boxOf(faces.checked[i].points));
+  const std::vector<int> faceOf = faces.faceOf;
+  const int layerTops = faces.layerTops;
+  stats.checkedFaces = int(faces.checked.size());
+  CollisionIndex index(std::move(faces.checked), bounds, std::move(faces.active));
+  std::vector<std::pair<int, int>> pairs = index.all(kMaxPairs);
+  stats.firstPairs = int(pairs.size());
+
+  std::set<int> changed;
+  std::vector<int> countBefore(curves.size());
+  std::vector<Vec3> topBefore(curves.size());
+  const int shrinkRounds = repair.shrinking.attempts;
+  for (int round = 0;; ++round) {
+    if (pairs.empty()) {
+      if (round == 0) break;          // nothing collided
+      pairs = index.all(kMaxPairs);   // the global pass: what the local checks missed
+      if (pairs.empty()) break;
+    }
+    ++stats.rounds;
+    std::set<int> seeds;
+    for (const auto& [i, j] : pairs)
+      for (int k : {i, j})
+        if (k < layerTops)
+          for (int c : triangles[k].curves)
+            if (curves[c].layerCount() > 0) seeds.insert(c);
+    if (seeds.empty()) {
+      const auto [i, j] = pairs.front();
+      const CheckedTriangle& t = index.triangle(i);
+      throwMeshing("layers: model faces " + std::to_string(faceOf[i]) + " and " +
+                   std::to_string(faceOf[j]) + " intersect near " +
+                   pointText((t.points[0] + t.points[1] + t.points[2]) / 3.0) + " (" +
+                   std::to_string(pairs.size()) +
+                   " pairs of their triangles): the surface mesh crosses itself");
+    }
+    for (size_t c = 0; c < curves.size(); ++c)
+      countBefore[c] = curves[c].layerCount(), topBefore[c] = curves[c].nodes.back();
+    const std::vector<int> list(seeds.begin(), seeds.end());
+    bool lowered = false;
+    if (round < shrinkRounds) {
+      // Keep the first layer where it fits: thin the upper layers (then drop some).
+      ShrinkOptions thinning = repair.shrinking;
+      thinning.thinUpperLayers = true;
+      lowered = shrinkWithGradation(curves, topo, list, thinning) > 0;
+    }
+    if (!lowered) {
+      // Shrinking is exhausted: prune the top layer of the curves involved (6.5's rule
+      // keeps their neighbours within one level).
+      for (int c : list) truncateGrowthCurve(curves[c], curves[c].layerCount() - 1);
+      pruneAround(curves, topo, list, repair.pruning, repair.prism);
+    }
+    // The local queue: the tops over the curves that moved are checked again, against
+    // every face their bounds reach; pairs between faces that did not move stay.
+    std::set<int> movedSet;
+    for (size_t c = 0; c < curves.size(); ++c)
+      if (curves[c].layerCount() != countBefore[c] || curves[c].nodes.back() != topBefore[c]) {
+        changed.insert(int(c));
+        movedSet.insert(topo.trianglesOf[c].begin(), topo.trianglesOf[c].end());
+      }
+    const std::vector<int> moved(movedSet.begin(), movedSet.end());
+    for (int i : moved) {
+      bool active = false;
+      const CheckedTriangle top = topOf(curves, triangles[i], clearance, active);
+      index.update(i, top, active);
+    }
+    std::vector<std::pair<int, int>> kept;
+    for (const auto& p : pairs)
+      if (!movedSet.count(p.first) && !movedSet.count(p.second)) kept.push_back(p);
+    pairs = mergePairs(kept, index.around(moved, kMaxPairs));
+    stats.recheckedFaces += int(moved.size());
+  }
+  stats.changedCurves = int(changed.size());
+  return stats;
+}
+
+}  // namespace galm::layers
