@@ -31,6 +31,8 @@ struct MeshArgs {
   double minDihedral = 10.0;
   double maxVolume = 0.0;
   double volumeTolerance = 0.01;
+  double gapFraction = 0.45;
+  double layerClearance = 0.04;
   bool quiet = false;
 };
 
@@ -90,6 +92,8 @@ int runMesh(const MeshArgs& a) {
   options.volume.minDihedralDeg = a.minDihedral;
   options.volume.maxVolume = a.maxVolume;
   options.volumeTolerance = a.volumeTolerance;
+  options.layers.proximity.gapFraction = a.gapFraction;
+  options.layers.clearance = a.layerClearance;
   driver::PipelineResult result = driver::runPipeline(model, options, log);
 
   StageTimer writeTimer(log, "write");
@@ -152,6 +156,16 @@ Command addMeshCommand(CLI::App& app) {
                   "Remesh the faces of regions whose tet volume misses the CAD volume by more "
                   "than this fraction (0: off)")
       ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  sub->add_option("--gap-fraction", args->gapFraction,
+                  "Largest share of the gap to the opposite wall one wall's layers may take "
+                  "(thinned from the top to fit)")
+      ->check(CLI::Range(0.01, 0.5))
+      ->capture_default_str();
+  sub->add_option("--layer-clearance", args->layerClearance,
+                  "Distance layer tops keep from faces across the cavity, as a share of their "
+                  "longest edge (0: only intersections count)")
+      ->check(CLI::Range(0.0, 0.5))
       ->capture_default_str();
   sub->add_flag("--strict-layers", args->strictLayers,
                 "Stop (exit 4) where the attribute file's layers cannot be grown yet, instead of "

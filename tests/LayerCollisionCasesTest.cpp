@@ -24,9 +24,10 @@ namespace {
 
 // Runs the pipeline with strict layers, checks the final cavity by brute force and
 // returns the result.
-driver::PipelineResult meshAndCheck(const model::Model& m, const std::string& yaml,
-                                    double size) {
+driver::PipelineResult meshAndCheck(const model::Model& m, const std::string& yaml, double size,
+                                    const layers::LayerOptions& layerOptions = {}) {
   driver::PipelineOptions opt;
+  opt.layers = layerOptions;
   opt.strictLayers = true;
   opt.surface.size = size;
   opt.attributes = std::make_shared<const attrib::AttributeSet>(
@@ -194,13 +195,22 @@ TEST(LayerCollisionCases, ConcavePocket) {
   EXPECT_GE(report.firstHeightShare, 0.9);
 }
 
-// Two boxes 0.1 apart in a larger box (the model; LayerGapTest checks the heights).
+// Two boxes 0.1 apart in a larger box (the model; LayerGapTest checks the heights),
+// here with the gap fraction of the proximity rule set to 0.3 through the pipeline.
 TEST(LayerCollisionCases, TwoBoxesCavityDoesNotCross) {
   const model::Model m = model::makeTwoBoxesInBox(0.1, 2.0);
   const std::string yaml =
       "faces:\n"
       "  - select: {inside: [-1.06, -0.51, -0.51, 1.06, 0.51, 0.51]}\n"
       "    layers: {first: 0.002, count: 10, total: 0.12}\n";
-  const driver::PipelineResult r = meshAndCheck(m, yaml, 0.1);
+  layers::LayerOptions options;
+  options.proximity.gapFraction = 0.3;
+  const driver::PipelineResult r = meshAndCheck(m, yaml, 0.1, options);
   EXPECT_GE(r.layerReport->firstHeightShare, 0.95);
+  for (const double x : {-0.05, 0.05}) {
+    const layers::FaceLayerReport* f = faceReport(*r.layerReport, faceNear(m, Vec3(x, 0, 0)));
+    ASSERT_NE(f, nullptr);
+    EXPECT_LE(f->total.median, 0.3 * 0.1 * (1 + 1e-9)) << f->name;
+    EXPECT_EQ(f->count.median, 10) << f->name;
+  }
 }

@@ -92,3 +92,52 @@ INSTANTIATE_TEST_SUITE_P(Cases, LayerExternal, ::testing::ValuesIn(kCases),
                              if (!isalnum(static_cast<unsigned char>(ch))) ch = '_';
                            return n;
                          });
+
+// Issue 5: layers far thicker than half the engine block's walls (total 1.0 on every face)
+// are thinned to fit, with the first height kept at 90% of the wall nodes or more, and the
+// report says where and by how much.
+TEST(LayerExternalThick, EngineBlockLayersThinnedToFitTheWalls) {
+  const model::Model model =
+      model::Model::load(std::string(GALM_EXTERNAL_DIR) + "/engine_block.stp");
+  driver::PipelineOptions opt;
+  opt.strictLayers = true;
+  opt.attributes = std::make_shared<const attrib::AttributeSet>(attrib::parseAttributes(
+      "faces:\n  - select: all\n    layers: {first: 0.01, count: 5, total: 1.0}\n",
+      "engine_block_thick.yaml", model));
+  const driver::PipelineResult r = driver::runPipeline(model, opt);  // throws if invalid
+  ASSERT_TRUE(r.layerReport.has_value());
+  const layers::LayerReport& report = *r.layerReport;
+  EXPECT_GE(report.firstHeightShare, 0.9);
+  int inverted = 0;
+  double worst = 0;
+  for (mesh::Entity t : r.mesh.entities(3)) {
+    const auto v = r.mesh.vertices(t);
+    const Vec3 &a = r.mesh.point(v[0]), &b = r.mesh.point(v[1]), &p = r.mesh.point(v[2]),
+               &d = r.mesh.point(v[3]);
+    if (orient3d(a, b, p, d) <= 0) ++inverted;
+    worst = std::max(worst, mesh::tetMaxDihedralAngle(a, b, p, d));
+  }
+  EXPECT_EQ(inverted, 0);
+  EXPECT_LT(worst, 175.0);
+  // Where and how much: most of the area is thinned (the walls are thinner than 2.0), the
+  // faces say how far, and the worst places are listed with their totals.
+  EXPECT_GT(report.thinnedShare, 0.5);
+  int thinnedFaces = 0;
+  for (const layers::FaceLayerReport& f : report.faces) {
+    thinnedFaces += f.thinnedShare > 0;
+    EXPECT_LE(f.total.max, 1.0 * (1 + 1e-9)) << f.name;
+  }
+  EXPECT_GT(thinnedFaces, 100);
+  ASSERT_EQ(int(report.worst.size()), layers::kWorstPlaces);
+  for (const layers::ThinnedPlace& p : report.worst) EXPECT_LT(p.total, p.targetTotal);
+  EXPECT_GT(report.collisions.firstPairs, 0) << "the collision repair had work to do";
+  std::printf("engine_block (total 1.0): %d tets, first height within 20%%: %.1f%% of %d wall "
+              "nodes, thinned %.1f%% of the area, coverage %.1f%%, largest dihedral %.1f deg; "
+              "%d proximity, %d convergence, %d collision curves, %d first pairs in %d rounds; "
+              "layers %.1f s\n",
+              r.mesh.count(mesh::Topo::Tet), 100 * report.firstHeightShare, report.wallNodes,
+              100 * report.thinnedShare, 100 * report.coverage, worst,
+              report.counts.thinnedCurves, report.counts.convergedCurves,
+              report.counts.collisionCurves, report.collisions.firstPairs,
+              report.collisions.rounds, r.times.layers);
+}

@@ -165,7 +165,7 @@ void runMeshingPass(const model::Model& model, const PipelineOptions& options,
                                        volumeOptionsFor(model, options.volume), log);
     StageTimer timer(log, "layers");
     try {
-      grownLayers = layers::growLayers(result.mesh, model, specs);
+      grownLayers = layers::growLayers(result.mesh, model, specs, options.layers);
     } catch (const Error& e) {
       // growLayers throws Meshing errors only before it changes the mesh (others are bugs),
       // so the surface mesh can still be filled as if there were no layers.

@@ -12,6 +12,7 @@
 
 #include "attrib/AttributeSet.h"
 #include "common/Log.h"
+#include "layers/LayerGrowth.h"
 #include "layers/LayerReport.h"
 #include "mesh/Mesh.h"
 #include "model/Model.h"
@@ -40,6 +41,8 @@ struct PipelineOptions {
   /// untouched when it fails), so `galm mesh` keeps working on every model with a layered
   /// attribute file; true: throw the layer stage's Error(Meshing).
   bool strictLayers = false;
+  /// Options of the layer stage (proximity rule, clearance, repair, blends).
+  layers::LayerOptions layers;
 };
 
 /// Per-stage wall times in seconds (for progress lines and benchmarks).

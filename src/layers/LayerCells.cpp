@@ -43,26 +43,29 @@ std::vector<CellTet> cellTets(const std::vector<GrowthCurve>& curves,
   // top): bottom, top, and the side over each base edge.
   static constexpr int kFaces[5][4] = {
       {0, 2, 1, -1}, {3, 4, 5, -1}, {0, 1, 4, 3}, {1, 2, 5, 4}, {2, 0, 3, 5}};
-  std::vector<std::array<int, 3>> boundary;  // triangles, local corner indices
+  // Fixed-size buffers, no heap: this runs for every cell of every validity check.
+  std::array<std::array<int, 3>, 8> boundary;  // triangles, local corner indices
+  int boundaryCount = 0;
   for (const auto& face : kFaces) {
     // Drop corners that coincide with the previous one (collapsed edges).
-    std::vector<int> poly;
+    std::array<int, 4> poly;
+    int n = 0;
     for (int v : face) {
       if (v < 0) break;
-      if (!poly.empty() && keys[poly.back()] == keys[v]) continue;
-      poly.push_back(v);
+      if (n > 0 && keys[poly[n - 1]] == keys[v]) continue;
+      poly[n++] = v;
     }
-    while (poly.size() > 1 && keys[poly.front()] == keys[poly.back()]) poly.pop_back();
-    if (poly.size() == 3) {
-      boundary.push_back({poly[0], poly[1], poly[2]});
-    } else if (poly.size() == 4) {
+    while (n > 1 && keys[poly[0]] == keys[poly[n - 1]]) --n;
+    if (n == 3) {
+      boundary[boundaryCount++] = {poly[0], poly[1], poly[2]};
+    } else if (n == 4) {
       // The diagonal from the smallest node (7.3): decided by the quad alone, so the
       // neighbouring cell splits it the same way.
       int k = 0;
       for (int i = 1; i < 4; ++i)
         if (keys[poly[i]] < keys[poly[k]]) k = i;
-      boundary.push_back({poly[k], poly[(k + 1) % 4], poly[(k + 2) % 4]});
-      boundary.push_back({poly[k], poly[(k + 2) % 4], poly[(k + 3) % 4]});
+      boundary[boundaryCount++] = {poly[k], poly[(k + 1) % 4], poly[(k + 2) % 4]};
+      boundary[boundaryCount++] = {poly[k], poly[(k + 2) % 4], poly[(k + 3) % 4]};
     }
   }
   // Two copies of one triangle with opposite orientations are a fold of the collapsed
@@ -74,9 +77,9 @@ std::vector<CellTet> cellTets(const std::vector<GrowthCurve>& curves,
     std::sort(y.begin(), y.end());
     return x == y;
   };
-  std::vector<char> folded(boundary.size(), 0);
-  for (size_t i = 0; i < boundary.size(); ++i)
-    for (size_t j = i + 1; j < boundary.size(); ++j)
+  std::array<char, 8> folded{};
+  for (int i = 0; i < boundaryCount; ++i)
+    for (int j = i + 1; j < boundaryCount; ++j)
       if (!folded[i] && !folded[j] && same(boundary[i], boundary[j])) folded[i] = folded[j] = 1;
   // Cone from the smallest node: the tets (v*, f) over the boundary triangles f without it.
   // For a whole prism this is the three-tet split of 7.7 (Fig. 7.8); collapsed cells give
@@ -85,7 +88,8 @@ std::vector<CellTet> cellTets(const std::vector<GrowthCurve>& curves,
   for (int i = 1; i < 6; ++i)
     if (keys[i] < keys[star]) star = i;
   std::vector<CellTet> out;
-  for (size_t i = 0; i < boundary.size(); ++i) {
+  out.reserve(3);
+  for (int i = 0; i < boundaryCount; ++i) {
     if (folded[i]) continue;
     const auto& f = boundary[i];
     if (keys[f[0]] == keys[star] || keys[f[1]] == keys[star] || keys[f[2]] == keys[star])

@@ -350,7 +350,8 @@ std::string toText(const LayerReport& r) {
   out += "  collisions: " + std::to_string(k.firstPairs) + " pairs of the " +
          std::to_string(k.checkedFaces) + " exposed faces at first, cleared in " +
          std::to_string(k.rounds) + " rounds (" + std::to_string(k.recheckedFaces) +
-         " faces re-checked locally, " + std::to_string(k.passes) + " whole checks)\n";
+         " faces re-checked locally; " + std::to_string(k.passes) +
+         " passes alternating with the validity repair)\n";
   out += "  repairs: " + std::to_string(c.smoothedCurves) + " smoothed, " +
          std::to_string(c.shrunkCurves) + " shrunk, " + std::to_string(c.prunedCurves) +
          " pruned, " + std::to_string(c.endedCurves) + " ended curves; " +
