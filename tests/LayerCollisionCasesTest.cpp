@@ -6,7 +6,9 @@
 // cross.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <iostream>
 #include <memory>
@@ -124,25 +126,40 @@ TEST(LayerCollisionCases, ParallelPlatesMeetHalfway) {
   EXPECT_GT(report.counts.thinnedCurves, 0);
 }
 
+// A cube of half-width 0.5 in a box of half-width 1, with a recess `width` wide, `length`
+// long and `depth` deep cut into its top (model::makeRecessedCubeInBox), `count` layers of
+// `total` (first 0.002) on every face and the recess meshed at size 0.04 or finer: the
+// recess's face nearest `probe` keeps its first height and is mostly thinned. Returns that
+// face's report.
+layers::FaceLayerReport recessCase(double width, double length, double depth, int count,
+                                   double total, const Vec3& probe) {
+  const model::Model m = model::makeRecessedCubeInBox(0.5, width, length, depth, 1.0);
+  const double w = width / 2 + 0.01, l = std::min(length / 2, 0.5) + 0.1;
+  char yaml[512];
+  std::snprintf(yaml, sizeof yaml,
+                "faces:\n"
+                "  - select: all\n"
+                "    layers: {first: 0.002, count: %d, total: %g}\n"
+                "  - select: {inside: [%g, %g, %g, %g, %g, 0.51]}\n"
+                "    size: %g\n",
+                count, total, -w, -l, 0.49 - depth, w, l, std::min(0.04, 0.4 * width));
+  const driver::PipelineResult r = meshAndCheck(m, yaml, 0.12);
+  const layers::LayerReport& report = *r.layerReport;
+  EXPECT_GE(report.firstHeightShare, 0.9);
+  const layers::FaceLayerReport* face = faceReport(report, faceNear(m, probe));
+  EXPECT_NE(face, nullptr);
+  if (!face) return {};
+  EXPECT_NEAR(face->first.median, 0.002, 0.002 * 0.01) << face->name;
+  EXPECT_GT(face->thinnedShare, 0.5) << face->name;
+  return *face;
+}
+
 // A slot 0.08 wide and 0.4 deep through a cube, layers of 0.06 on every face: the slot's
 // walls face each other closer than twice the thickness.
 TEST(LayerCollisionCases, ThinSlot) {
-  const model::Model m = model::makeRecessedCubeInBox(0.5, 0.08, 10, 0.4, 1.0);
-  const std::string yaml =
-      "faces:\n"
-      "  - select: all\n"
-      "    layers: {first: 0.002, count: 6, total: 0.06}\n"
-      "  - select: {inside: [-0.05, -0.6, 0.05, 0.05, 0.6, 0.55]}\n"
-      "    size: 0.03\n";
-  const driver::PipelineResult r = meshAndCheck(m, yaml, 0.12);
-  const layers::LayerReport& report = *r.layerReport;
-  const layers::FaceLayerReport* wall = faceReport(report, faceNear(m, Vec3(0.04, 0, 0.3)));
-  ASSERT_NE(wall, nullptr);
+  const layers::FaceLayerReport wall = recessCase(0.08, 10, 0.4, 6, 0.06, Vec3(0.04, 0, 0.3));
   // Across the slot (the rims' curves lean out of it and may be thicker).
-  EXPECT_LE(wall->total.median, 0.45 * 0.08 * (1 + 1e-9)) << "the slot wall's layers fit";
-  EXPECT_NEAR(wall->first.median, 0.002, 0.002 * 0.01);
-  EXPECT_GT(wall->thinnedShare, 0.5);
-  EXPECT_GE(report.firstHeightShare, 0.9);
+  EXPECT_LE(wall.total.median, 0.45 * 0.08 * (1 + 1e-9)) << "the slot wall's layers fit";
 }
 
 // A sphere of radius 0.4 at 0.08 from the bottom wall, layers of 0.1 on the sphere and on
@@ -178,21 +195,9 @@ TEST(LayerCollisionCases, SphereNearAWall) {
 // A pocket 0.2 wide and 0.2 deep in a cube's top face, layers of 0.15 on every face: its
 // four walls and its bottom all run into each other.
 TEST(LayerCollisionCases, ConcavePocket) {
-  const model::Model m = model::makeRecessedCubeInBox(0.5, 0.2, 0.2, 0.2, 1.0);
-  const std::string yaml =
-      "faces:\n"
-      "  - select: all\n"
-      "    layers: {first: 0.002, count: 6, total: 0.15}\n"
-      "  - select: {inside: [-0.11, -0.11, 0.29, 0.11, 0.11, 0.51]}\n"
-      "    size: 0.04\n";
-  const driver::PipelineResult r = meshAndCheck(m, yaml, 0.12);
-  const layers::LayerReport& report = *r.layerReport;
-  const layers::FaceLayerReport* bottom = faceReport(report, faceNear(m, Vec3(0, 0, 0.3)));
-  ASSERT_NE(bottom, nullptr);
-  EXPECT_LE(bottom->total.max, 0.45 * 0.2 * (1 + 1e-9)) << "the pocket's bottom fits";
-  EXPECT_GT(bottom->thinnedShare, 0.9);
-  EXPECT_NEAR(bottom->first.median, 0.002, 0.002 * 0.01);
-  EXPECT_GE(report.firstHeightShare, 0.9);
+  const layers::FaceLayerReport bottom = recessCase(0.2, 0.2, 0.2, 6, 0.15, Vec3(0, 0, 0.3));
+  EXPECT_LE(bottom.total.max, 0.45 * 0.2 * (1 + 1e-9)) << "the pocket's bottom fits";
+  EXPECT_GT(bottom.thinnedShare, 0.9);
 }
 
 // Two boxes 0.1 apart in a larger box (the model; LayerGapTest checks the heights),

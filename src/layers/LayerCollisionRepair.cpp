@@ -89,22 +89,18 @@ ExposedFaces exposedFaces(const mesh::Mesh& m, const model::Model& model,
 }
 
 // A box holding every top curve triangle t can have while its curves are lowered (each
-// top node stays on the segment from its base to where it is now), grown by the largest
-// clearance such a top can ask for: the longest edge between points of two of the
-// segments is between two of their ends (distance is convex).
+// top node moves to a lower node, or along the segment from the base to the top), grown by
+// the largest clearance such a top can ask for: the longest edge between points of two of
+// the curves is between two of their nodes (distance is convex along each segment).
 Box3 boundOfTop(const std::vector<GrowthCurve>& curves, const CurveTriangle& t,
                 double clearance) {
-  std::array<std::array<Vec3, 2>, 3> ends;
-  for (int i = 0; i < 3; ++i) {
-    const GrowthCurve& c = curves[t.curves[i]];
-    ends[i] = {c.nodes.front(), nodePointOf(curves, t.curves[i], c.layerCount())};
-  }
-  Box3 b{ends[0][0], ends[0][0]};
+  const GrowthCurve* c[3] = {&curves[t.curves[0]], &curves[t.curves[1]], &curves[t.curves[2]]};
+  Box3 b{c[0]->nodes.front(), c[0]->nodes.front()};
   double longest = 0;
   for (int i = 0; i < 3; ++i)
-    for (const Vec3& p : ends[i]) {
+    for (const Vec3& p : c[i]->nodes) {
       b.lo = b.lo.cwiseMin(p), b.hi = b.hi.cwiseMax(p);
-      for (const Vec3& q : ends[(i + 1) % 3]) longest = std::max(longest, (p - q).norm());
+      for (const Vec3& q : c[(i + 1) % 3]->nodes) longest = std::max(longest, (p - q).norm());
     }
   const double grow = std::max(0.0, clearance) * longest;
   b.lo.array() -= grow;
