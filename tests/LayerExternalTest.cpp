@@ -125,7 +125,8 @@ TEST(LayerExternalThick, EngineBlockLayersThinnedToFitTheWalls) {
   int thinnedFaces = 0;
   for (const layers::FaceLayerReport& f : report.faces) {
     thinnedFaces += f.thinnedShare > 0;
-    EXPECT_LE(f.total.max, 1.0 * (1 + 1e-9)) << f.name;
+    // NaN where a face kept no layers at all (its totals are an empty set).
+    EXPECT_FALSE(f.total.max > 1.0 * (1 + 1e-9)) << f.name;
   }
   EXPECT_GT(thinnedFaces, 100);
   ASSERT_EQ(int(report.worst.size()), layers::kWorstPlaces);

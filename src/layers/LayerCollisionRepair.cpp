@@ -1,6 +1,7 @@
 #include "layers/LayerCollisionRepair.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <string>
 
@@ -124,6 +125,33 @@ std::vector<std::pair<int, int>> mergePairs(const std::vector<std::pair<int, int
 
 constexpr int kMaxPairs = 100000;
 
+// A layer top with an angle over this, on a base without one, is lowered too: a fill tet on
+// so flat a kept triangle is folded (the fill cannot change the triangle).
+constexpr double kFlatTopDeg = 170.0;
+
+double largestAngleDeg(const std::array<Vec3, 3>& p) {
+  double largest = 0;
+  for (int i = 0; i < 3; ++i) {
+    const Vec3 u = p[(i + 1) % 3] - p[i], w = p[(i + 2) % 3] - p[i];
+    const double nu = u.norm(), nw = w.norm();
+    if (nu == 0 || nw == 0) return 180.0;
+    largest = std::max(largest, std::acos(std::clamp(u.dot(w) / (nu * nw), -1.0, 1.0)));
+  }
+  return largest * 180.0 / M_PI;
+}
+
+// Whether the top of curve triangle t is flat where its base is not.
+bool flatTop(const std::vector<GrowthCurve>& curves, const CurveTriangle& t,
+             const CheckedTriangle& top) {
+  bool raised = false;
+  for (int c : t.curves) raised = raised || curves[c].layerCount() > 0;
+  if (!raised || largestAngleDeg(top.points) <= kFlatTopDeg) return false;
+  const std::array<Vec3, 3> base = {curves[t.curves[0]].nodes.front(),
+                                    curves[t.curves[1]].nodes.front(),
+                                    curves[t.curves[2]].nodes.front()};
+  return largestAngleDeg(base) <= kFlatTopDeg;
+}
+
 }  // namespace
 
 bool anyCollisions(const mesh::Mesh& m, const model::Model& model,
@@ -155,15 +183,21 @@ CollisionRepairStats repairCollisions(const mesh::Mesh& m, const model::Model& m
   CollisionIndex index(std::move(faces.checked), bounds, std::move(faces.active));
   std::vector<std::pair<int, int>> pairs = index.all(kMaxPairs);
   stats.firstPairs = int(pairs.size());
+  std::set<int> flat;  // the flat tops, kept up to date as tops move
+  for (int i = 0; i < layerTops; ++i) {
+    const ColumnTop top = columnTop(curves, triangles[i].curves);
+    if (!top.degenerate && flatTop(curves, triangles[i], index.triangle(i))) flat.insert(i);
+  }
+  stats.flatTops = int(flat.size());
 
   std::set<int> changed;
   std::vector<int> countBefore(curves.size());
   std::vector<Vec3> topBefore(curves.size());
   const int shrinkRounds = repair.shrinking.attempts;
   for (int round = 0;; ++round) {
-    if (pairs.empty()) {
-      if (round == 0) break;          // nothing collided
-      pairs = index.all(kMaxPairs);   // the global pass: what the local checks missed
+    if (pairs.empty() && flat.empty()) {
+      if (round == 0) break;         // nothing to repair
+      pairs = index.all(kMaxPairs);  // the global pass: what the local checks missed
       if (pairs.empty()) break;
     }
     ++stats.rounds;
@@ -173,6 +207,9 @@ CollisionRepairStats repairCollisions(const mesh::Mesh& m, const model::Model& m
         if (k < layerTops)
           for (int c : triangles[k].curves)
             if (curves[c].layerCount() > 0) seeds.insert(c);
+    for (int k : flat)
+      for (int c : triangles[k].curves)
+        if (curves[c].layerCount() > 0) seeds.insert(c);
     if (seeds.empty()) {
       const auto [i, j] = pairs.front();
       const CheckedTriangle& t = index.triangle(i);
@@ -211,6 +248,10 @@ CollisionRepairStats repairCollisions(const mesh::Mesh& m, const model::Model& m
       bool active = false;
       const CheckedTriangle top = topOf(curves, triangles[i], clearance, active);
       index.update(i, top, active);
+      if (active && flatTop(curves, triangles[i], top))
+        flat.insert(i);
+      else
+        flat.erase(i);
     }
     std::vector<std::pair<int, int>> kept;
     for (const auto& p : pairs)

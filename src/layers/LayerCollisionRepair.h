@@ -1,7 +1,8 @@
 #pragma once
 /// \file LayerCollisionRepair.h
 /// Thesis 8.3: layers whose exposed faces run into each other, into the model or closer
-/// than their clearance are lowered until none do. The exposed faces are checked once as a
+/// than their clearance, or whose tops are flatter than their bases by over 170 degrees,
+/// are lowered until none do. The exposed faces are checked once as a
 /// whole; after each repair only the faces that moved are checked again (the local queue),
 /// with a global pass at the end to confirm. Lowering thins the upper layers first (the
 /// first height and the count kept), with the neighbour gradation of 6.4; where a curve can
@@ -25,6 +26,8 @@ struct CollisionRepairStats {
   int changedCurves = 0;   ///< distinct curves lowered or pruned (summed over passes)
   int rounds = 0;          ///< repair rounds (each lowers the curves of the pairs found)
   int firstPairs = 0;      ///< colliding pairs of the first, whole check
+  int flatTops = 0;        ///< layer tops with an angle over 170 degrees (on a base
+                           ///< without one) at first: lowered too, a fill tet on one folds
   int checkedFaces = 0;    ///< exposed faces of the whole check
   int recheckedFaces = 0;  ///< faces checked again by the local re-checks, summed
   int passes = 0;          ///< calls of repairCollisions (growLayers alternates it with

@@ -284,7 +284,11 @@ LayerResult growLayers(mesh::Mesh& m, const model::Model& model, const LayerSpec
     const CollisionRepairStats c =
         repairCollisions(m, model, curves, triangles, topo, layered, repair, options.clearance);
     CollisionRepairStats& all = result.collisions;
-    if (pass == 0) all.firstPairs = c.firstPairs, all.checkedFaces = c.checkedFaces;
+    if (pass == 0) {
+      all.firstPairs = c.firstPairs;
+      all.checkedFaces = c.checkedFaces;
+      all.flatTops = c.flatTops;
+    }
     all.changedCurves += c.changedCurves;
     all.rounds += c.rounds;
     all.recheckedFaces += c.recheckedFaces;

@@ -163,6 +163,7 @@ nlohmann::ordered_json toObject(const LayerReport& r) {
   const CollisionRepairStats& k = r.collisions;
   j["collisions"] = {{"checkedFaces", k.checkedFaces},
                      {"firstPairs", k.firstPairs},
+                     {"flatTops", k.flatTops},
                      {"rounds", k.rounds},
                      {"passes", k.passes},
                      {"recheckedFaces", k.recheckedFaces},
@@ -348,7 +349,8 @@ std::string toText(const LayerReport& r) {
          std::to_string(c.transitionCells) + " cells\n";
   const CollisionRepairStats& k = r.collisions;
   out += "  collisions: " + std::to_string(k.firstPairs) + " pairs of the " +
-         std::to_string(k.checkedFaces) + " exposed faces at first, cleared in " +
+         std::to_string(k.checkedFaces) + " exposed faces and " + std::to_string(k.flatTops) +
+         " flat tops at first, cleared in " +
          std::to_string(k.rounds) + " rounds (" + std::to_string(k.recheckedFaces) +
          " faces re-checked locally; " + std::to_string(k.passes) +
          " passes alternating with the validity repair)\n";
