@@ -7,7 +7,7 @@ packages=(
   libocct-foundation-dev libocct-modeling-data-dev libocct-modeling-algorithms-dev
   libocct-data-exchange-dev libocct-ocaf-dev libtbb-dev
   libgmsh-dev libtet1.5-dev libeigen3-dev libgtest-dev
-  libcli11-dev nlohmann-json3-dev libyaml-cpp-dev libmuparser-dev libcgal-dev
+  libcli11-dev nlohmann-json3-dev libyaml-cpp-dev libmuparser-dev libcgal-dev libboost-dev
 )
 missing=()
 for p in "${packages[@]}"; do
