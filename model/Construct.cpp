@@ -112,6 +112,22 @@ Model makeCylinder(double r, double h) {
   }
 }
 
+Model makeRing(double rInner, double rOuter, double h) {
+  if (!(rInner > 0) || !(rOuter > rInner) || !(h > 0))
+    throwInput("ring: need 0 < inner radius < outer radius and a positive height");
+  TopoDS_Shape ring;
+  try {
+    TopoDS_Shape outer = BRepPrimAPI_MakeCylinder(rOuter, h).Shape();
+    TopoDS_Shape inner = BRepPrimAPI_MakeCylinder(rInner, h).Shape();
+    BRepAlgoAPI_Cut cut(outer, inner);
+    if (!cut.IsDone()) throwInput("ring: the boolean cut failed");
+    ring = cut.Shape();
+  } catch (const Standard_Failure& failure) {
+    rethrowOcc(failure, "ring", "making the ring failed");
+  }
+  return wrapShape(ring, "ring");
+}
+
 namespace {
 
 // The outer box [-h, h]^3 minus `inner`, as one solid (the fluid).

@@ -22,6 +22,10 @@ Model makeBoxWithEmbeddedFace();
 /// A cylinder of radius r and height h along +z from the origin (a periodic face).
 Model makeCylinder(double r, double h);
 
+/// A ring (a tube): the cylinder of radius rOuter minus the one of radius rInner, height h,
+/// axis z from the origin.
+Model makeRing(double rInner, double rOuter, double h);
+
 /// The box [-h, h]^3 minus the ball of radius r at the origin (r < h): 1 region (the fluid
 /// between them), the 6 box faces and the sphere's face(s). The first model with a closed,
 /// smooth wall for boundary layers.

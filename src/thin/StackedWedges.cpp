@@ -1,0 +1,685 @@
+// Splitting of deficient paths and the rebuild of columns as stacked wedges (thesis 12.1,
+// 12.3 and 12.3.2). The plan is made on the combinatorial level first (which columns,
+// which diagonals); the mesh is changed only for columns whose new tets are all valid.
+
+#include "thin/StackedWedges.h"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <map>
+#include <set>
+
+#include "common/Check.h"
+#include "common/Predicates.h"
+#include "mesh/Modify.h"
+#include "thin/ThinTopology.h"
+#include "thin/WedgeSweep.h"
+
+namespace galm::thin {
+namespace {
+
+using mesh::Entity;
+using mesh::Mesh;
+using mesh::Topo;
+
+using Path = std::vector<Entity>;
+
+// Paths that share edges, kept up to date while edges split.
+class PathSet {
+ public:
+  int add(Path p) {
+    int id = int(paths_.size());
+    for (size_t i = 0; i + 1 < p.size(); ++i) users_[key(p[i], p[i + 1])].push_back(id);
+    paths_.push_back(std::move(p));
+    return id;
+  }
+  const Path& operator[](int id) const { return paths_[id]; }
+  int size() const { return int(paths_.size()); }
+  // Edge (u, w) was split by m: every path through it gets m.
+  void split(Entity u, Entity w, Entity m) {
+    auto it = users_.find(key(u, w));
+    if (it == users_.end()) return;
+    std::vector<int> ids = std::move(it->second);
+    users_.erase(it);
+    for (int id : ids) {
+      Path& p = paths_[id];
+      for (size_t i = 0; i + 1 < p.size(); ++i)
+        if (key(p[i], p[i + 1]) == key(u, w)) {
+          p.insert(p.begin() + i + 1, m);
+          break;
+        }
+      users_[key(u, m)].push_back(id);
+      users_[key(m, w)].push_back(id);
+    }
+  }
+
+ private:
+  static std::pair<Entity, Entity> key(Entity a, Entity b) {
+    return a < b ? std::pair{a, b} : std::pair{b, a};
+  }
+  std::vector<Path> paths_;
+  std::map<std::pair<Entity, Entity>, std::vector<int>> users_;
+};
+
+// Point and parameters on the model entity `on` closest to x (x itself in a region).
+std::pair<Vec3, Vec2> onEntity(const model::Model& model, EntityId on, const Vec3& x) {
+  if (on.dim == 2) {
+    model::ClosestPoint c = model.closestPointOnFace(on.tag, x);
+    return {c.point, c.param};
+  }
+  if (on.dim == 1) {
+    model::ClosestPoint c = model.closestPointOnEdge(on.tag, x);
+    return {c.point, c.param};
+  }
+  return {x, Vec2::Zero()};
+}
+
+enum class SideType { Boundary, Shared, Constrained };
+
+struct Column {
+  std::array<int, 3> path{};        // path ids for a, b, c (base first)
+  std::vector<Entity> tets;         // current tets of the column
+  EntityId region;
+  std::array<SideType, 3> type{};   // sides ab, bc, ca
+  std::array<std::vector<int>, 3> quad;  // per side, per level: quad id
+  std::array<SideOrder, 3> order;   // current triangulation of each side
+  std::array<int, 3> boundaryFace{-1, -1, -1};
+  bool keep = false;                // left as split
+};
+
+// One sub-quad (a level of a lateral side), shared by up to two wedges, with its diagonal.
+// Keyed by its corners, so that columns that see it from opposite walls (at levels k and
+// N - 1 - k) share one variable.
+struct Quad {
+  std::vector<std::pair<int, int>> wedges;  // (column, level)
+  bool diagThroughMin = true;  // the diagonal through the smallest vertex id of the four
+  bool fixed = false;          // constrained by the mesh around
+  bool boundary = false;       // on a free boundary strip of a model face
+};
+
+class Refiner {
+ public:
+  Refiner(Mesh& mesh, const model::Model& model, const OppositeSearch& search,
+          const StackOptions& options)
+      : mesh_(mesh), model_(model), search_(search), n_(options.through),
+        levels_(pathLevels(options.through, options.wallRatio)) {}
+
+  StackResult run() {
+    findCandidates();
+    splitPaths();
+    collectColumns();
+    plan();
+    rebuild();
+    return result_;
+  }
+
+ private:
+  // ---- candidates (the opposite face exists) --------------------------------------
+  void findCandidates() {
+    std::map<std::pair<int, int>, int> entry;  // (vertex, face) -> search entry
+    for (size_t i = 0; i < search_.vertices.size(); ++i) {
+      const OppositeVertex& ov = search_.vertices[i];
+      if (ov.opposite.valid()) entry[{ov.vertex.index, ov.face}] = int(i);
+    }
+    std::set<std::array<Entity, 6>> seen;
+    for (Entity f : mesh_.entities(2)) {
+      EntityId on = mesh_.classification(f);
+      if (on.dim != 2) continue;
+      mesh::EntityList fv = mesh_.vertices(f);
+      std::array<int, 3> ids{};
+      bool ok = true;
+      for (int k = 0; k < 3 && ok; ++k) {
+        auto it = entry.find({fv[k].index, on.tag});
+        ok = it != entry.end();
+        if (ok) ids[k] = it->second;
+      }
+      if (!ok) continue;
+      Entity opp[3];
+      bool deficient = false, tooLong = false;
+      for (int k = 0; k < 3; ++k) {
+        const OppositeVertex& ov = search_.vertices[ids[k]];
+        opp[k] = ov.opposite;
+        deficient |= ov.deficient(n_);
+        tooLong |= int(ov.path.size()) - 1 > n_;
+      }
+      if (!deficient || tooLong) continue;
+      if (opp[0] == opp[1] || opp[1] == opp[2] || opp[0] == opp[2]) continue;
+      Entity top = mesh_.findEntity(Topo::Triangle, opp);
+      if (!top.valid() || mesh_.classification(top).dim != 2) continue;
+      std::array<Entity, 6> key{fv[0], fv[1], fv[2], opp[0], opp[1], opp[2]};
+      std::sort(key.begin(), key.end());
+      if (!seen.insert(key).second) continue;
+      ++result_.candidateColumns;
+      std::array<int, 3> pid{};
+      for (int k = 0; k < 3; ++k) pid[k] = pathFor(ids[k]);
+      Column c;
+      c.path = pid;
+      columns_.push_back(c);
+    }
+  }
+
+  int pathFor(int entry) {
+    auto it = pathOfEntry_.find(entry);
+    if (it != pathOfEntry_.end()) return it->second;
+    int id = paths_.add(search_.vertices[entry].path);
+    pathOfEntry_[entry] = id;
+    return id;
+  }
+
+  // ---- 12.1: split the longest edge of each short path until it has N edges ---------
+  void splitPaths() {
+    for (int id = 0; id < paths_.size(); ++id) {
+      while (int(paths_[id].size()) - 1 < n_) {
+        const Path& p = paths_[id];
+        size_t best = 0;
+        double bestLen = -1;
+        for (size_t i = 0; i + 1 < p.size(); ++i) {
+          double len = (mesh_.point(p[i + 1]) - mesh_.point(p[i])).norm();
+          if (len > bestLen) {
+            bestLen = len;
+            best = i;
+          }
+        }
+        Entity u = p[best], w = p[best + 1];
+        Entity edge = mesh_.findEdge(u, w);
+        GALM_CHECK(edge.valid(), "thin: a path edge is missing");
+        auto [x, param] = onEntity(model_, mesh_.classification(edge),
+                                   0.5 * (mesh_.point(u) + mesh_.point(w)));
+        std::optional<Entity> m = mesh::splitEdge(mesh_, edge, x, param);
+        if (!m) {
+          ++result_.refusedSplits;
+          break;
+        }
+        ++result_.splitEdges;
+        paths_.split(u, w, *m);
+      }
+    }
+  }
+
+  // ---- columns after the splits -----------------------------------------------------
+  void collectColumns() {
+    for (size_t ci = 0; ci < columns_.size(); ++ci) {
+      Column& c = columns_[ci];
+      std::set<Entity> verts;
+      bool ok = true;
+      for (int k = 0; k < 3; ++k) {
+        ok &= int(paths_[c.path[k]].size()) - 1 == n_;
+        for (Entity v : paths_[c.path[k]]) verts.insert(v);
+      }
+      if (!ok) {
+        c.keep = true;
+        ++result_.notWedgeColumns;
+        continue;
+      }
+      std::set<Entity> tets;
+      for (Entity v : verts)
+        for (Entity t : tetsAround(mesh_, v)) {
+          if (mesh_.alive(t) && t.topo == Topo::Tet) {
+            bool inside = true;
+            for (Entity x : mesh_.vertices(t)) inside &= verts.count(x) > 0;
+            if (inside) tets.insert(t);
+          }
+        }
+      c.tets.assign(tets.begin(), tets.end());
+      if (!wedgeStructure(c)) {
+        c.keep = true;
+        ++result_.notWedgeColumns;
+        continue;
+      }
+      for (Entity t : c.tets) {
+        if (columnOfTet_.count(t)) {
+          c.keep = true;  // overlaps an earlier column
+          break;
+        }
+      }
+      if (c.keep) {
+        ++result_.notWedgeColumns;
+        continue;
+      }
+      for (Entity t : c.tets) columnOfTet_[t] = int(ci);
+    }
+    // Side types need every column's tets.
+    for (size_t ci = 0; ci < columns_.size(); ++ci)
+      if (!columns_[ci].keep) classifySides(int(ci));
+  }
+
+  // The column's tets fill a stack of wedges: 3N tets, every lateral face in a strip.
+  bool wedgeStructure(Column& c) {
+    if (int(c.tets.size()) != 3 * n_) return false;
+    c.region = mesh_.classification(c.tets[0]);
+    std::map<Entity, int> uses;
+    for (Entity t : c.tets) {
+      if (mesh_.classification(t) != c.region) return false;
+      for (Entity f : mesh_.downs(t)) ++uses[f];
+    }
+    for (int s = 0; s < 3; ++s) {
+      const Path& x = paths_[c.path[s]];
+      const Path& y = paths_[c.path[(s + 1) % 3]];
+      SideOrder order;
+      int i = 0, j = 0;
+      while (i + j < 2 * n_) {
+        auto inStrip = [&](Entity p, Entity q, Entity r) {
+          Entity tri[3] = {p, q, r};
+          Entity f = mesh_.findEntity(Topo::Triangle, tri);
+          return f.valid() && uses.count(f) && uses[f] == 1;
+        };
+        if (i < n_ && inStrip(x[i], x[i + 1], y[j])) {
+          order.push_back(0);
+          ++i;
+        } else if (j < n_ && inStrip(x[i], y[j], y[j + 1])) {
+          order.push_back(1);
+          ++j;
+        } else {
+          return false;
+        }
+      }
+      c.order[s] = order;
+    }
+    return true;
+  }
+
+  void classifySides(int ci) {
+    Column& c = columns_[ci];
+    for (int s = 0; s < 3; ++s) {
+      const Path& x = paths_[c.path[s]];
+      const Path& y = paths_[c.path[(s + 1) % 3]];
+      std::set<int> others;
+      int boundary = 0, face = -1, total = 0;
+      bool mixedFaces = false;
+      int i = 0, j = 0;
+      for (uint8_t step : c.order[s]) {
+        Entity tri[3] = {x[i], y[j], step == 0 ? x[i + 1] : y[j + 1]};
+        (step == 0 ? i : j)++;
+        Entity f = mesh_.findEntity(Topo::Triangle, tri);
+        ++total;
+        auto up = mesh_.up(f);
+        EntityId on = mesh_.classification(f);
+        if (up.size() == 1 && on.dim == 2) {
+          ++boundary;
+          if (face >= 0 && face != on.tag) mixedFaces = true;
+          face = on.tag;
+          continue;
+        }
+        for (Entity t : up) {
+          auto it = columnOfTet_.find(t);
+          if (it == columnOfTet_.end()) others.insert(-1);
+          else if (it->second != ci) others.insert(it->second);
+        }
+      }
+      if (boundary == total && !mixedFaces) {
+        c.type[s] = SideType::Boundary;
+        c.boundaryFace[s] = face;
+      } else if (boundary == 0 && others.size() == 1 && *others.begin() >= 0) {
+        c.type[s] = SideType::Shared;
+      } else {
+        c.type[s] = SideType::Constrained;
+      }
+    }
+  }
+
+  // ---- the plan: one diagonal per sub-quad, no cyclic wedge --------------------------
+  // Corners of sub-quad `level` of side s of column c: (x_k, x_k+1, y_k, y_k+1).
+  std::array<Entity, 4> corners(const Column& c, int s, int level) const {
+    const Path& x = paths_[c.path[s]];
+    const Path& y = paths_[c.path[(s + 1) % 3]];
+    return {x[level], x[level + 1], y[level], y[level + 1]};
+  }
+  // True if the diagonal of the sub-quad makes path x step first ((x_k+1, y_k)).
+  static bool xFirst(const std::array<Entity, 4>& q, bool diagThroughMin) {
+    Entity m = std::min({q[0], q[1], q[2], q[3]});
+    bool minOnXFirstDiag = m == q[1] || m == q[2];
+    return diagThroughMin == minOnXFirstDiag;
+  }
+  static bool diagThroughMinFor(const std::array<Entity, 4>& q, bool xFirstWanted) {
+    Entity m = std::min({q[0], q[1], q[2], q[3]});
+    bool minOnXFirstDiag = m == q[1] || m == q[2];
+    return xFirstWanted == minOnXFirstDiag;
+  }
+
+  int quadOf(const Column& c, int s, int k) const { return c.quad[s][k]; }
+
+  void registerQuads() {
+    quads_.clear();
+    std::map<std::array<Entity, 4>, int> byCorners;
+    for (size_t ci = 0; ci < columns_.size(); ++ci) {
+      Column& c = columns_[ci];
+      if (c.keep) continue;
+      for (int s = 0; s < 3; ++s) {
+        c.quad[s].assign(n_, -1);
+        for (int k = 0; k < n_; ++k) {
+          std::array<Entity, 4> q = corners(c, s, k);
+          std::array<Entity, 4> key = q;
+          std::sort(key.begin(), key.end());
+          auto [it, inserted] = byCorners.try_emplace(key, int(quads_.size()));
+          if (inserted) quads_.push_back(Quad{});
+          Quad& quad = quads_[it->second];
+          c.quad[s][k] = it->second;
+          quad.wedges.push_back({int(ci), k});
+          if (c.type[s] == SideType::Boundary) quad.boundary = true;
+          if (c.type[s] == SideType::Constrained) {
+            // Fixed by the mesh around (a zigzag side: one diagonal per level).
+            quad.fixed = true;
+            quad.diagThroughMin = diagThroughMinFor(q, c.order[s][2 * k] == 0);
+          }
+        }
+      }
+    }
+  }
+
+  bool cyclic(int ci, int k) const {
+    const Column& c = columns_[ci];
+    bool f[3];
+    for (int s = 0; s < 3; ++s)
+      f[s] = xFirst(corners(c, s, k), quads_[quadOf(c, s, k)].diagThroughMin);
+    return f[0] == f[1] && f[1] == f[2];
+  }
+
+  void plan() {
+    for (int round = 0; round < 50; ++round) {
+      // Columns with a constrained side that is not a zigzag cannot be stacked here.
+      bool changed = false;
+      for (Column& c : columns_) {
+        if (c.keep) continue;
+        for (int s = 0; s < 3; ++s)
+          if (c.type[s] == SideType::Constrained && kindOf(c.order[s]) != SideKind::Zigzag) {
+            c.keep = true;
+            ++result_.constrainedColumns;
+            changed = true;
+            break;
+          }
+      }
+      if (changed) {
+        reclassifyAll();
+        continue;
+      }
+      registerQuads();
+      std::vector<int> bad;
+      for (size_t ci = 0; ci < columns_.size(); ++ci) {
+        if (columns_[ci].keep) continue;
+        for (int k = 0; k < n_; ++k)
+          if (cyclic(int(ci), k) && !propagate(int(ci), k)) {
+            bad.push_back(int(ci));
+            break;
+          }
+      }
+      if (bad.empty()) return;
+      for (int ci : bad) {
+        columns_[ci].keep = true;
+        ++result_.cyclicColumns;
+      }
+      reclassifyAll();
+    }
+  }
+
+  // Columns kept as split become the mesh around their neighbours.
+  void reclassifyAll() {
+    columnOfTet_.clear();
+    for (size_t ci = 0; ci < columns_.size(); ++ci)
+      if (!columns_[ci].keep)
+        for (Entity t : columns_[ci].tets) columnOfTet_[t] = int(ci);
+    for (size_t ci = 0; ci < columns_.size(); ++ci)
+      if (!columns_[ci].keep) classifySides(int(ci));
+  }
+
+  // 12.3.2: make the cyclic wedge (column, level) valid by flipping a chain of free
+  // sub-quads that ends at another cyclic wedge, at a wedge the flip leaves valid, or at a
+  // free boundary quad (Fig. 12.11). Breadth-first, so the chain is the shortest.
+  bool propagate(int startColumn, int startLevel) {
+    using Node = std::pair<int, int>;
+    struct Visit { Node from; int via; };
+    const Node start{startColumn, startLevel};
+    std::map<Node, Visit> visited{{start, {{-1, -1}, -1}}};
+    std::deque<Node> queue{start};
+    auto flipBack = [&](Node end, int last) {
+      std::vector<int> chain{last};
+      for (Node at = end; visited[at].via >= 0; at = visited[at].from)
+        chain.push_back(visited[at].via);
+      for (int q : chain) {
+        quads_[q].diagThroughMin = !quads_[q].diagThroughMin;
+        ++result_.flippedQuads;
+      }
+    };
+    while (!queue.empty()) {
+      Node node = queue.front();
+      queue.pop_front();
+      const Column& c = columns_[node.first];
+      for (int s = 0; s < 3; ++s) {
+        int q = quadOf(c, s, node.second);
+        Quad& quad = quads_[q];
+        if (quad.fixed || q == visited[node].via) continue;
+        if (quad.boundary) {
+          flipBack(node, q);
+          return true;
+        }
+        if (quad.wedges.size() != 2) continue;
+        Node other = quad.wedges[0] == node ? quad.wedges[1] : quad.wedges[0];
+        if (visited.count(other)) continue;
+        bool wasCyclic = cyclic(other.first, other.second);
+        quad.diagThroughMin = !quad.diagThroughMin;
+        bool nowCyclic = cyclic(other.first, other.second);
+        quad.diagThroughMin = !quad.diagThroughMin;
+        if (wasCyclic || !nowCyclic) {
+          flipBack(node, q);
+          return true;
+        }
+        visited[other] = {node, q};
+        queue.push_back(other);
+      }
+    }
+    return false;
+  }
+
+  // ---- the rebuild -------------------------------------------------------------------
+  struct Plan {
+    std::vector<std::array<Entity, 4>> tets;  // positively ordered
+    std::vector<std::pair<int, std::array<Entity, 3>>> boundaryTris;  // model face, vertices
+  };
+
+  std::optional<Plan> planColumn(const Column& c) {
+    std::array<SideOrder, 3> sides;
+    for (int s = 0; s < 3; ++s) {
+      std::vector<bool> xf(n_);
+      for (int k = 0; k < n_; ++k)
+        xf[k] = xFirst(corners(c, s, k), quads_[quadOf(c, s, k)].diagThroughMin);
+      sides[s] = zigzagSide(xf);
+    }
+    std::optional<std::vector<int>> sweep = sweepOrder(sides[0], sides[1], sides[2], {n_, n_, n_});
+    if (!sweep) return std::nullopt;
+    const Path* p[3] = {&paths_[c.path[0]], &paths_[c.path[1]], &paths_[c.path[2]]};
+    Plan plan;
+    double sign = 0;
+    for (const auto& t : sweepTets(*sweep)) {
+      std::array<Entity, 4> v;
+      for (int i = 0; i < 4; ++i) v[i] = (*p[t[i][0]])[t[i][1]];
+      double o = orient3d(target(v[0]), target(v[1]), target(v[2]), target(v[3]));
+      if (o == 0) return std::nullopt;
+      if (sign == 0) sign = o;
+      if ((o > 0) != (sign > 0)) return std::nullopt;
+      if (o < 0) std::swap(v[0], v[1]);
+      plan.tets.push_back(v);
+    }
+    for (int s = 0; s < 3; ++s) {
+      if (c.type[s] != SideType::Boundary) continue;
+      const Path& x = *p[s];
+      const Path& y = *p[(s + 1) % 3];
+      int i = 0, j = 0;
+      for (uint8_t step : sides[s]) {
+        std::array<Entity, 3> tri{x[i], y[j], step == 0 ? x[i + 1] : y[j + 1]};
+        (step == 0 ? i : j)++;
+        plan.boundaryTris.push_back({c.boundaryFace[s], tri});
+      }
+    }
+    return plan;
+  }
+
+  Vec3 target(Entity v) const {
+    auto it = targets_.find(v);
+    return it == targets_.end() ? mesh_.point(v) : it->second.first;
+  }
+
+  // Equidistributed (or clustered) positions along the line between the ends (13.2).
+  void computeTargets() {
+    targets_.clear();
+    for (const Column& c : columns_) {
+      if (c.keep) continue;
+      for (int id : c.path) {
+        const Path& p = paths_[id];
+        const Vec3 a = mesh_.point(p.front()), b = mesh_.point(p.back());
+        for (int k = 1; k < n_; ++k) {
+          if (targets_.count(p[k])) continue;
+          targets_[p[k]] = onEntity(model_, mesh_.classification(p[k]), a + levels_[k] * (b - a));
+        }
+      }
+    }
+  }
+
+  void rebuild() {
+    for (int round = 0; round < 20; ++round) {
+      computeTargets();
+      std::vector<std::pair<int, Plan>> plans;
+      std::set<Entity> planned;
+      bool dropped = false;
+      for (size_t ci = 0; ci < columns_.size(); ++ci) {
+        if (columns_[ci].keep) continue;
+        std::optional<Plan> plan = planColumn(columns_[ci]);
+        if (!plan) {
+          columns_[ci].keep = true;
+          ++result_.invalidColumns;
+          dropped = true;
+          continue;
+        }
+        for (Entity t : columns_[ci].tets) planned.insert(t);
+        plans.emplace_back(int(ci), std::move(*plan));
+      }
+      // Tets that stay must stay valid where their vertices move.
+      if (!dropped) {
+        for (const auto& [v, tp] : targets_)
+          for (Entity t : tetsAround(mesh_, v)) {
+            if (planned.count(t)) continue;
+            mesh::EntityList tv = mesh_.vertices(t);
+            if (orient3d(target(tv[0]), target(tv[1]), target(tv[2]), target(tv[3])) <= 0) {
+              auto it = columnOfTet_.find(t);
+              for (Entity x : tv)
+                for (Entity u : tetsAround(mesh_, x))
+                  if (auto c = columnOfTet_.find(u); c != columnOfTet_.end() &&
+                                                     !columns_[c->second].keep) {
+                    columns_[c->second].keep = true;
+                    ++result_.invalidColumns;
+                    dropped = true;
+                  }
+              (void)it;
+            }
+          }
+      }
+      if (dropped) {
+        reclassifyAll();
+        // The plan's constraints changed: plan again (cheap) before building.
+        plan();
+        continue;
+      }
+      commit(plans);
+      return;
+    }
+  }
+
+  void commit(const std::vector<std::pair<int, Plan>>& plans) {
+    // Remove the old tets and the lateral faces and edges nothing uses any more; the
+    // path vertices stay.
+    std::vector<Entity> faces, edges;
+    for (const auto& [ci, plan] : plans)
+      for (Entity t : columns_[ci].tets) {
+        for (Entity f : mesh_.downs(t)) faces.push_back(f);
+        mesh_.destroy(t);
+      }
+    // Old boundary strips on the side walls go too (they are re-made below).
+    std::set<Entity> keepFaces;
+    for (Entity f : faces) {
+      if (!mesh_.alive(f) || !mesh_.up(f).empty()) continue;
+      EntityId on = mesh_.classification(f);
+      bool lateral = on.dim == 3 || isLateralBoundary(f, plans);
+      if (!lateral) continue;
+      for (Entity e : mesh_.downs(f)) edges.push_back(e);
+      mesh_.destroy(f);
+    }
+    for (Entity e : edges)
+      if (mesh_.alive(e) && mesh_.up(e).empty() && !isPathEdge(e)) mesh_.destroy(e);
+    for (const auto& [v, tp] : targets_) mesh_.setPoint(v, tp.first, tp.second);
+    for (const auto& [ci, plan] : plans) {
+      for (const auto& [face, tri] : plan.boundaryTris) {
+        Entity t = mesh_.findEntity(Topo::Triangle, tri);
+        if (!t.valid()) mesh_.buildEntity(Topo::Triangle, EntityId{2, face}, tri);
+      }
+      for (const auto& tet : plan.tets) mesh_.buildEntity(Topo::Tet, columns_[ci].region, tet);
+      ++result_.rebuiltColumns;
+    }
+  }
+
+  bool isLateralBoundary(Entity f, const std::vector<std::pair<int, Plan>>& plans) {
+    // A boundary face whose vertices all lie on the paths of one column's boundary side.
+    if (lateralFaces_.empty())
+      for (const auto& [ci, plan] : plans) {
+        const Column& c = columns_[ci];
+        for (int s = 0; s < 3; ++s) {
+          if (c.type[s] != SideType::Boundary) continue;
+          const Path& x = paths_[c.path[s]];
+          const Path& y = paths_[c.path[(s + 1) % 3]];
+          int i = 0, j = 0;
+          for (uint8_t step : c.order[s]) {
+            Entity tri[3] = {x[i], y[j], step == 0 ? x[i + 1] : y[j + 1]};
+            (step == 0 ? i : j)++;
+            lateralFaces_.insert(mesh_.findEntity(Topo::Triangle, tri));
+          }
+        }
+      }
+    return lateralFaces_.count(f) > 0;
+  }
+
+  bool isPathEdge(Entity e) {
+    if (pathEdges_.empty())
+      for (const Column& c : columns_)
+        for (int id : c.path)
+          for (size_t i = 0; i + 1 < paths_[id].size(); ++i)
+            pathEdges_.insert(mesh_.findEdge(paths_[id][i], paths_[id][i + 1]));
+    return pathEdges_.count(e) > 0;
+  }
+
+  Mesh& mesh_;
+  const model::Model& model_;
+  const OppositeSearch& search_;
+  int n_;
+  std::vector<double> levels_;
+  PathSet paths_;
+  std::map<int, int> pathOfEntry_;
+  std::vector<Column> columns_;
+  std::vector<Quad> quads_;
+  std::map<Entity, int> columnOfTet_;
+  std::map<Entity, std::pair<Vec3, Vec2>> targets_;
+  std::set<Entity> lateralFaces_, pathEdges_;
+  StackResult result_;
+};
+
+}  // namespace
+
+std::vector<double> pathLevels(int n, double wallRatio) {
+  // Heights grow geometrically from each wall to the middle with ratio r per element, so
+  // that the middle element is wallRatio times the wall element.
+  std::vector<double> h(n, 1.0);
+  int half = n / 2;
+  double r = half > 0 && wallRatio > 0 ? std::pow(wallRatio, 1.0 / std::max(1, (n - 1) / 2)) : 1;
+  for (int i = 0; i < n; ++i) {
+    int fromWall = std::min(i, n - 1 - i);
+    h[i] = std::pow(r, fromWall);
+  }
+  std::vector<double> s(n + 1, 0.0);
+  for (int i = 0; i < n; ++i) s[i + 1] = s[i] + h[i];
+  for (double& x : s) x /= s[n];
+  return s;
+}
+
+StackResult refineThroughThickness(Mesh& mesh, const model::Model& model,
+                                   const OppositeSearch& search, const StackOptions& options) {
+  return Refiner(mesh, model, search, options).run();
+}
+
+}  // namespace galm::thin

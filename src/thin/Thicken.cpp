@@ -1,0 +1,151 @@
+#include "thin/Thicken.h"
+
+#include <algorithm>
+#include <chrono>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "common/Error.h"
+#include "mesh/Quality.h"
+#include "mesh/Verify.h"
+
+namespace galm::thin {
+
+using mesh::Entity;
+using mesh::Topo;
+
+namespace {
+
+OppositeOptions searchOptions(const ThickenOptions& o) {
+  OppositeOptions s;
+  s.through = o.through;
+  s.alphaDeg = o.alphaDeg;
+  s.faces = o.faces;
+  return s;
+}
+
+}  // namespace
+
+ThicknessStats measureThickness(const mesh::Mesh& mesh, const model::Model& model,
+                                const ThickenOptions& options, OppositeSearch* searchOut) {
+  OppositeSearch search = findOppositeVertices(mesh, model, searchOptions(options));
+  ThicknessStats s;
+  s.startVertices = int(search.vertices.size());
+  s.withOpposite = search.withOpposite;
+  s.deficient = search.deficient;
+  s.minThrough = search.minThrough;
+  std::vector<double> worst;
+  for (Entity t : mesh.entities(3)) {
+    if (t.topo != Topo::Tet) continue;
+    mesh::EntityList v = mesh.vertices(t);
+    worst.push_back(mesh::tetMaxDihedralAngle(mesh.point(v[0]), mesh.point(v[1]),
+                                              mesh.point(v[2]), mesh.point(v[3])));
+  }
+  s.tets = int(worst.size());
+  if (!worst.empty()) {
+    std::sort(worst.begin(), worst.end());
+    s.maxDihedral = worst.back();
+    s.p999Dihedral = worst[std::min(worst.size() - 1, size_t(0.999 * double(worst.size())))];
+    s.fractionUnder170 =
+        double(std::lower_bound(worst.begin(), worst.end(), 170.0) - worst.begin()) /
+        double(worst.size());
+  }
+  if (searchOut) *searchOut = std::move(search);
+  return s;
+}
+
+ThickenReport thicken(mesh::Mesh& mesh, const model::Model& model, const ThickenOptions& options,
+                      const Logger& log) {
+  auto t0 = std::chrono::steady_clock::now();
+  ThickenReport report;
+  report.through = options.through;
+  OppositeSearch search;
+  report.before = measureThickness(mesh, model, options, &search);
+  log.info("thin sections: " + std::to_string(report.before.withOpposite) + " of " +
+           std::to_string(report.before.startVertices) + " boundary vertices have an opposite vertex, " +
+           std::to_string(report.before.deficient) + " deficient paths (fewer than " +
+           std::to_string(options.through) + " edges)");
+  StackOptions stack;
+  stack.through = options.through;
+  stack.wallRatio = options.wallRatio;
+  report.refinement = refineThroughThickness(mesh, model, search, stack);
+  mesh::VerifyReport verified = mesh::verify(mesh);
+  if (!verified.ok())
+    throw Error(ErrorKind::Meshing, "thicken: the refined mesh is not valid: " + verified.summary());
+  OppositeSearch after;
+  report.after = measureThickness(mesh, model, options, &after);
+  for (const OppositeVertex& ov : after.vertices) {
+    if (!ov.deficient(options.through)) continue;
+    RemainingPath r;
+    r.vertex = ov.vertex.index;
+    r.point = mesh.point(ov.vertex);
+    r.face = ov.face;
+    r.shortest = ov.shortest;
+    r.reason = "not in a rebuilt column (no matching opposite face, or constrained by the mesh around)";
+    report.remaining.push_back(r);
+  }
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  log.info("thicken: " + std::to_string(report.refinement.rebuiltColumns) + " columns rebuilt, " +
+           std::to_string(report.after.deficient) + " deficient paths left, " +
+           std::to_string(report.after.tets) + " tets");
+  return report;
+}
+
+namespace {
+
+nlohmann::json statsJson(const ThicknessStats& s) {
+  return {{"startVertices", s.startVertices}, {"withOpposite", s.withOpposite},
+          {"deficientPaths", s.deficient},    {"minThrough", s.minThrough},
+          {"tets", s.tets},                   {"maxDihedralDeg", s.maxDihedral},
+          {"p999DihedralDeg", s.p999Dihedral}, {"fractionUnder170", s.fractionUnder170}};
+}
+
+}  // namespace
+
+std::string toJson(const ThickenReport& r) {
+  nlohmann::json j;
+  j["through"] = r.through;
+  j["before"] = statsJson(r.before);
+  j["after"] = statsJson(r.after);
+  const StackResult& s = r.refinement;
+  j["refinement"] = {{"candidateColumns", s.candidateColumns}, {"rebuiltColumns", s.rebuiltColumns},
+                     {"splitEdges", s.splitEdges},           {"refusedSplits", s.refusedSplits},
+                     {"flippedQuads", s.flippedQuads},       {"constrainedColumns", s.constrainedColumns},
+                     {"notWedgeColumns", s.notWedgeColumns}, {"cyclicColumns", s.cyclicColumns},
+                     {"invalidColumns", s.invalidColumns}};
+  nlohmann::json rem = nlohmann::json::array();
+  for (const RemainingPath& p : r.remaining)
+    rem.push_back({{"vertex", p.vertex}, {"point", {p.point.x(), p.point.y(), p.point.z()}},
+                   {"face", p.face}, {"shortest", p.shortest}, {"reason", p.reason}});
+  j["remaining"] = rem;
+  j["seconds"] = r.seconds;
+  return j.dump(2);
+}
+
+std::string toText(const ThickenReport& r) {
+  std::ostringstream o;
+  auto line = [&](const char* name, const ThicknessStats& s) {
+    o << name << ": " << s.tets << " tets; " << s.withOpposite << " of " << s.startVertices
+      << " boundary vertices with an opposite vertex, " << s.deficient
+      << " deficient paths, fewest edges through " << s.minThrough << "; largest dihedral "
+      << s.maxDihedral << " deg, 99.9% under " << s.p999Dihedral << " deg\n";
+  };
+  line("before", r.before);
+  line("after", r.after);
+  const StackResult& s = r.refinement;
+  o << "refinement: " << s.rebuiltColumns << " of " << s.candidateColumns
+    << " columns rebuilt as stacked wedges; " << s.splitEdges << " edge splits ("
+    << s.refusedSplits << " refused), " << s.flippedQuads << " quads flipped; left as split: "
+    << s.constrainedColumns << " constrained, " << s.notWedgeColumns << " not wedges, "
+    << s.cyclicColumns << " cyclic, " << s.invalidColumns << " invalid\n";
+  for (size_t i = 0; i < r.remaining.size() && i < 10; ++i) {
+    const RemainingPath& p = r.remaining[i];
+    o << "  deficient: vertex " << p.vertex << " at (" << p.point.x() << ", " << p.point.y()
+      << ", " << p.point.z() << ") on face " << p.face << ", " << p.shortest << " edges: "
+      << p.reason << "\n";
+  }
+  if (r.remaining.size() > 10) o << "  ... " << r.remaining.size() - 10 << " more in the JSON report\n";
+  return o.str();
+}
+
+}  // namespace galm::thin

@@ -1,0 +1,131 @@
+#pragma once
+/// \file ThinMeshes.h
+/// Meshes of thin models built in code for the thin-section tests: a base triangulation
+/// whose vertices are mapped to both walls, each prism between them split into 3 tets, and
+/// every entity classified on the model entity it lies on.
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <vector>
+
+#include "common/Predicates.h"
+#include "mesh/Mesh.h"
+#include "model/Model.h"
+#include "thin/ThinTopology.h"
+#include "thin/WedgeSweep.h"
+
+namespace galm::thin::test {
+
+/// The model entity (lowest dimension first) that point p lies on within eps, given that
+/// its vertices are classified on `ends` (empty for a vertex); region 0 if none.
+inline EntityId locate(const model::Model& model, const ModelClosure& closure, const Vec3& p,
+                       const std::vector<EntityId>& ends, double eps, Vec2* param = nullptr) {
+  if (ends.empty())
+    for (int v = 0; v < model.count(0); ++v)
+      if ((model.vertexPoint(v) - p).norm() < eps) return {0, v};
+  for (int e = 0; e < model.count(1); ++e) {
+    bool ok = true;
+    for (EntityId x : ends) {
+      const auto& b = model.boundary({1, e});
+      ok &= x == EntityId{1, e} || (x.dim == 0 && std::find(b.begin(), b.end(), x.tag) != b.end());
+    }
+    if (!ok) continue;
+    model::ClosestPoint c = model.closestPointOnEdge(e, p);
+    if ((c.point - p).norm() < eps) {
+      if (param) *param = c.param;
+      return {1, e};
+    }
+  }
+  for (int f = 0; f < model.count(2); ++f) {
+    bool ok = true;
+    for (EntityId x : ends) ok &= closure.onClosure(x, f);
+    if (!ok) continue;
+    model::ClosestPoint c = model.closestPointOnFace(f, p);
+    if ((c.point - p).norm() < eps) {
+      if (param) *param = c.param;
+      return {2, f};
+    }
+  }
+  return {3, 0};
+}
+
+/// A one-element-thick mesh between two walls: vertex i of the base triangulation `tris`
+/// sits at lower[i] and upper[i]; each prism is split by the diagonal through the smallest
+/// vertex id of every lateral quad (a valid choice for every prism).
+inline mesh::Mesh extrudedMesh(const model::Model& model, const std::vector<Vec3>& lower,
+                               const std::vector<Vec3>& upper,
+                               const std::vector<std::array<int, 3>>& tris, double eps) {
+  using mesh::Entity;
+  using mesh::Topo;
+  mesh::Mesh m;
+  ModelClosure closure(model);
+  const int n = int(lower.size());
+  std::vector<Entity> v;
+  for (int layer = 0; layer < 2; ++layer)
+    for (int i = 0; i < n; ++i) {
+      Vec3 p = layer == 0 ? lower[i] : upper[i];
+      Vec2 uv = Vec2::Zero();
+      EntityId on = locate(model, closure, p, {}, eps, &uv);
+      v.push_back(m.createVertex(p, on, uv));
+    }
+  for (const auto& t : tris) {
+    std::array<Entity, 3> lo{v[t[0]], v[t[1]], v[t[2]]}, hi{v[n + t[0]], v[n + t[1]], v[n + t[2]]};
+    SideOrder side[3];
+    for (int s = 0; s < 3; ++s) {
+      int x = s, y = (s + 1) % 3;
+      Entity q[4] = {lo[x], hi[x], lo[y], hi[y]};
+      Entity mn = *std::min_element(q, q + 4);
+      bool xFirst = mn == hi[x] || mn == lo[y];  // diagonal (x1, y0) holds the minimum
+      side[s] = xFirst ? SideOrder{0, 1} : SideOrder{1, 0};
+    }
+    auto sweep = sweepOrder(side[0], side[1], side[2], {1, 1, 1});
+    if (!sweep) throw std::logic_error("extrudedMesh: a cyclic prism");
+    for (const auto& tet : sweepTets(*sweep)) {
+      std::array<Entity, 4> tv;
+      for (int i = 0; i < 4; ++i) tv[i] = tet[i][1] == 0 ? lo[tet[i][0]] : hi[tet[i][0]];
+      if (orient3d(m.point(tv[0]), m.point(tv[1]), m.point(tv[2]), m.point(tv[3])) < 0)
+        std::swap(tv[0], tv[1]);
+      m.buildEntity(Topo::Tet, {3, 0}, tv);
+    }
+  }
+  for (Entity e : m.entities(1)) {
+    Entity a = m.down(e, 0), b = m.down(e, 1);
+    EntityId on = locate(model, closure, 0.5 * (m.point(a) + m.point(b)),
+                         {m.classification(a), m.classification(b)}, eps);
+    m.reclassify(e, on.dim == 0 ? EntityId{3, 0} : on);
+  }
+  for (Entity f : m.entities(2)) {
+    if (m.up(f).size() != 1) continue;
+    mesh::EntityList fv = m.vertices(f);
+    Vec3 c = (m.point(fv[0]) + m.point(fv[1]) + m.point(fv[2])) / 3.0;
+    EntityId on = locate(model, closure, c,
+                         {m.classification(fv[0]), m.classification(fv[1]), m.classification(fv[2])},
+                         eps);
+    if (on.dim == 1) on = {3, 0};
+    m.reclassify(f, on);
+  }
+  return m;
+}
+
+/// A structured triangulation of an (nx x ny) grid of points, index i + (nx + 1) j, with
+/// alternating diagonals; `periodicX` joins the last column to the first.
+inline std::vector<std::array<int, 3>> gridTriangles(int nx, int ny, bool periodicX = false) {
+  std::vector<std::array<int, 3>> t;
+  int cols = periodicX ? nx : nx + 1;
+  auto id = [&](int i, int j) { return (i % cols) + cols * j; };
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      int a = id(i, j), b = id(i + 1, j), c = id(i + 1, j + 1), d = id(i, j + 1);
+      if ((i + j) % 2 == 0) {
+        t.push_back({a, b, c});
+        t.push_back({a, c, d});
+      } else {
+        t.push_back({a, b, d});
+        t.push_back({b, c, d});
+      }
+    }
+  return t;
+}
+
+}  // namespace galm::thin::test

@@ -1,0 +1,248 @@
+// Thin sections (thesis ch. 11-14): the wedge rules of 12.3, the opposite vertex search,
+// and the refinement of a plate (Fig. 14.1) and a ring (Fig. 14.2) through the thickness.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "ThinMeshes.h"
+#include "common/Predicates.h"
+#include "mesh/Quality.h"
+#include "mesh/Verify.h"
+#include "model/Construct.h"
+#include "thin/OppositeVertices.h"
+#include "thin/Thicken.h"
+#include "thin/WedgeSweep.h"
+
+namespace galm::thin {
+namespace {
+
+using mesh::Entity;
+using mesh::Topo;
+
+// One side of a wedge in the thesis' terms: diagonal or zigzag, with its direction
+// (+: the first path of the side, taken counter-clockwise round the base, steps first).
+struct SideSpec {
+  bool diagonal;
+  bool plus;
+};
+
+SideOrder make(const SideSpec& s, int n) {
+  return s.diagonal ? diagonalSide(n, s.plus) : zigzagSide(std::vector<bool>(n, s.plus));
+}
+
+// Rules 1-3 of 12.3 (n = 2) and the corollary (n > 2), as the thesis states them.
+bool rulesSayValid(const std::array<SideSpec, 3>& w, int n) {
+  std::vector<bool> all, diag, zig;
+  for (const SideSpec& s : w) {
+    all.push_back(s.plus);
+    (s.diagonal ? diag : zig).push_back(s.plus);
+  }
+  auto allSame = [](const std::vector<bool>& v) {
+    return std::all_of(v.begin(), v.end(), [&](bool b) { return b == v[0]; });
+  };
+  if (allSame(all)) return false;                          // Rule 1
+  if (diag.size() >= 2 && allSame(diag)) return false;     // Rule 2
+  if (zig.size() == 2) {
+    if (n > 2) return false;                               // corollary
+    if (!allSame(zig)) return false;                       // Rule 3
+  }
+  return true;
+}
+
+std::vector<std::array<SideSpec, 3>> everyWedge() {
+  std::vector<std::array<SideSpec, 3>> out;
+  for (int code = 0; code < 64; ++code) {
+    std::array<SideSpec, 3> w;
+    for (int s = 0; s < 3; ++s) w[s] = {bool((code >> (2 * s)) & 1), bool((code >> (2 * s + 1)) & 1)};
+    out.push_back(w);
+  }
+  return out;
+}
+
+TEST(WedgeRules, RulesOneToThreeDecideEveryTwoLayerWedge) {
+  int valid = 0;
+  for (const auto& w : everyWedge()) {
+    auto sweep = sweepOrder(make(w[0], 2), make(w[1], 2), make(w[2], 2), {2, 2, 2});
+    EXPECT_EQ(sweep.has_value(), rulesSayValid(w, 2));
+    valid += sweep.has_value();
+  }
+  EXPECT_GT(valid, 0);
+  EXPECT_LT(valid, 64);
+}
+
+TEST(WedgeRules, CorollaryTwoZigzagsAndADiagonalNeverFitAboveTwoLayers) {
+  for (int n : {3, 4, 6}) {
+    int twoZigzagOneDiagonal = 0;
+    for (const auto& w : everyWedge()) {
+      auto sweep = sweepOrder(make(w[0], n), make(w[1], n), make(w[2], n), {n, n, n});
+      EXPECT_EQ(sweep.has_value(), rulesSayValid(w, n)) << "n = " << n;
+      int diagonals = w[0].diagonal + w[1].diagonal + w[2].diagonal;
+      if (diagonals == 1) {
+        ++twoZigzagOneDiagonal;
+        EXPECT_FALSE(sweep.has_value());
+      }
+    }
+    EXPECT_EQ(twoZigzagOneDiagonal, 24);
+  }
+}
+
+TEST(WedgeRules, OneLayerWedgeIsInvalidExactlyWhenItsDiagonalsAreCyclic) {
+  int valid = 0;
+  for (int code = 0; code < 8; ++code) {
+    SideOrder s[3];
+    for (int k = 0; k < 3; ++k) s[k] = (code >> k) & 1 ? SideOrder{0, 1} : SideOrder{1, 0};
+    bool ok = sweepOrder(s[0], s[1], s[2], {1, 1, 1}).has_value();
+    EXPECT_EQ(ok, code != 0 && code != 7);
+    valid += ok;
+  }
+  EXPECT_EQ(valid, 6);
+}
+
+// Every sweep is a true tetrahedronization of a right prism stack: all tets positive
+// (once ordered) with one orientation, and their volumes add up to the prism's.
+TEST(WedgeSweep, EverySweepTilesAPrismStack) {
+  const int n = 3;
+  const Vec3 base[3] = {{0, 0, 0}, {1, 0, 0}, {0.3, 0.9, 0}};
+  auto at = [&](int path, int level) -> Vec3 { return base[path] + Vec3(0, 0, 0.1 * level); };
+  int checked = 0;
+  for (const auto& w : everyWedge()) {
+    auto sweep = sweepOrder(make(w[0], n), make(w[1], n), make(w[2], n), {n, n, n});
+    if (!sweep) continue;
+    double sum = 0;
+    int positive = 0;
+    for (const auto& t : sweepTets(*sweep)) {
+      double o = tetVolume(at(t[0][0], t[0][1]), at(t[1][0], t[1][1]), at(t[2][0], t[2][1]),
+                           at(t[3][0], t[3][1]));
+      ASSERT_NE(o, 0.0);
+      positive += o > 0;
+      sum += std::abs(o);
+    }
+    EXPECT_TRUE(positive == 0 || positive == 3 * n);
+    double area = 0.5 * std::abs((base[1] - base[0]).cross(base[2] - base[0]).z());
+    EXPECT_NEAR(sum, area * 0.1 * n, 1e-12);
+    // The sweep reproduces the sides it was given.
+    EXPECT_EQ(sideOf(*sweep, 0, 1), make(w[0], n));
+    EXPECT_EQ(sideOf(*sweep, 1, 2), make(w[1], n));
+    EXPECT_EQ(sideOf(*sweep, 2, 0), make(w[2], n));
+    ++checked;
+  }
+  EXPECT_GT(checked, 10);
+}
+
+TEST(PathLevels, UniformAndClustered) {
+  auto u = pathLevels(4, 1.0);
+  ASSERT_EQ(u.size(), 5u);
+  for (int i = 0; i <= 4; ++i) EXPECT_NEAR(u[i], i / 4.0, 1e-15);
+  auto c = pathLevels(4, 2.0);
+  EXPECT_NEAR(c[0], 0.0, 1e-15);
+  EXPECT_NEAR(c[4], 1.0, 1e-15);
+  EXPECT_NEAR((c[2] - c[1]) / (c[1] - c[0]), 2.0, 1e-12);  // middle twice the wall height
+  EXPECT_NEAR(c[2], 0.5, 1e-12);                           // symmetric
+}
+
+// ---- the plate of Fig. 14.1 --------------------------------------------------------
+
+struct Plate {
+  model::Model model;
+  mesh::Mesh mesh;
+};
+
+Plate makePlate(int cells, double size, double t) {
+  Plate p{model::makeBox(Vec3(0, 0, 0), Vec3(size, size, t)), {}};
+  std::vector<Vec3> lo, hi;
+  for (int j = 0; j <= cells; ++j)
+    for (int i = 0; i <= cells; ++i) {
+      Vec3 x(size * i / cells, size * j / cells, 0);
+      lo.push_back(x);
+      hi.push_back(x + Vec3(0, 0, t));
+    }
+  p.mesh = test::extrudedMesh(p.model, lo, hi, test::gridTriangles(cells, cells), t / 10);
+  return p;
+}
+
+// The model face of the box at z = z0.
+int faceAtZ(const model::Model& m, double z0) {
+  for (int f = 0; f < m.count(2); ++f)
+    if (std::abs(m.centroid({2, f}).z() - z0) < 1e-9) return f;
+  return -1;
+}
+
+TEST(OppositeVertices, PlateVerticesFindTheVertexBelowThemAcrossOneEdge) {
+  Plate p = makePlate(4, 4.0, 0.25);
+  ASSERT_TRUE(mesh::verify(p.mesh).ok());
+  ASSERT_EQ(p.mesh.count(Topo::Tet), 96);  // the thesis' initial plate
+  int top = faceAtZ(p.model, 0.25), bottom = faceAtZ(p.model, 0.0);
+  OppositeOptions o;
+  o.through = 4;
+  OppositeSearch s = findOppositeVertices(p.mesh, p.model, o);
+  int onTop = 0;
+  for (const OppositeVertex& ov : s.vertices) {
+    if (ov.face != top) continue;
+    ++onTop;
+    ASSERT_TRUE(ov.opposite.valid()) << "vertex " << ov.vertex.index;
+    EXPECT_EQ(ov.oppositeFace, bottom);
+    Vec3 d = p.mesh.point(ov.opposite) - p.mesh.point(ov.vertex);
+    EXPECT_NEAR(d.x(), 0, 1e-12);
+    EXPECT_NEAR(d.y(), 0, 1e-12);
+    EXPECT_EQ(ov.shortest, 1);
+    EXPECT_TRUE(ov.deficient(4));
+  }
+  EXPECT_EQ(onTop, 25);
+  EXPECT_EQ(s.minThrough, 1);
+  // A side wall's vertices look across the whole plate, 4 edges wide: not deficient.
+  for (const OppositeVertex& ov : s.vertices)
+    if (ov.face != top && ov.face != bottom && ov.opposite.valid()) EXPECT_GE(ov.shortest, 4);
+}
+
+// Every vertex of the two big faces has >= n edges to the opposite face.
+void expectThrough(const Plate& p, int n, int faceA, int faceB) {
+  OppositeOptions o;
+  o.through = n;
+  OppositeSearch s = findOppositeVertices(p.mesh, p.model, o);
+  int checked = 0;
+  for (const OppositeVertex& ov : s.vertices) {
+    if (ov.face != faceA && ov.face != faceB) continue;
+    ASSERT_TRUE(ov.opposite.valid()) << "vertex " << ov.vertex.index;
+    EXPECT_GE(ov.shortest, n) << "vertex " << ov.vertex.index;
+    ++checked;
+  }
+  EXPECT_GT(checked, 0);
+}
+
+double maxDihedral(const mesh::Mesh& m) {
+  double worst = 0;
+  for (Entity t : m.entities(3)) {
+    mesh::EntityList v = m.vertices(t);
+    worst = std::max(worst, mesh::tetMaxDihedralAngle(m.point(v[0]), m.point(v[1]),
+                                                      m.point(v[2]), m.point(v[3])));
+  }
+  return worst;
+}
+
+TEST(Thicken, PlateOneElementThickGetsFourThroughTheThickness) {
+  Plate p = makePlate(4, 4.0, 0.25);
+  double before = maxDihedral(p.mesh);
+  ThickenOptions o;
+  o.through = 4;
+  ThickenReport r = thicken(p.mesh, p.model, o);
+  ASSERT_TRUE(mesh::verify(p.mesh).ok()) << mesh::verify(p.mesh).summary();
+  EXPECT_EQ(r.refinement.rebuiltColumns, 32);
+  EXPECT_EQ(p.mesh.count(Topo::Tet), 384);  // as the thesis' refined plate
+  EXPECT_EQ(r.before.minThrough, 1);
+  EXPECT_EQ(r.after.deficient, 0);
+  EXPECT_EQ(r.after.minThrough, 4);
+  expectThrough(p, 4, faceAtZ(p.model, 0.25), faceAtZ(p.model, 0.0));
+  for (Entity t : p.mesh.entities(3)) {
+    mesh::EntityList v = p.mesh.vertices(t);
+    EXPECT_GT(tetVolume(p.mesh.point(v[0]), p.mesh.point(v[1]), p.mesh.point(v[2]),
+                        p.mesh.point(v[3])), 0);
+  }
+  double after = maxDihedral(p.mesh);
+  std::printf("plate: largest dihedral %.1f deg before, %.1f deg after\n", before, after);
+  EXPECT_LE(after, 96.0 + 1e-9);
+}
+
+}  // namespace
+}  // namespace galm::thin
