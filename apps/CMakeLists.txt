@@ -1,4 +1,4 @@
 # The command line: the only place that catches all errors.
-add_executable(galm main.cpp MeshCommand.cpp CheckCommand.cpp AttribCommand.cpp)
+add_executable(galm main.cpp MeshCommand.cpp CheckCommand.cpp AttribCommand.cpp ThickenCommand.cpp)
 galm_executable(galm)
-target_link_libraries(galm PRIVATE driver attrib io surface CLI11::CLI11)
+target_link_libraries(galm PRIVATE driver thin attrib io surface CLI11::CLI11)

@@ -21,4 +21,7 @@ Command addAttribCommand(CLI::App& app);
 /// `galm check MESH [--json]`.
 Command addCheckCommand(CLI::App& app);
 
+/// `galm thicken MESH --model CAD --through N -o OUT [--report R]`.
+Command addThickenCommand(CLI::App& app);
+
 }  // namespace galm::apps

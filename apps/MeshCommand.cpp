@@ -52,16 +52,6 @@ std::string formatOf(const MeshArgs& a) {
   return fromExt;
 }
 
-void writeText(const std::string& path, const std::string& text) {
-  AtomicFile file(path);
-  {
-    std::ofstream out(file.tempPath());
-    out << text;
-    if (!out) throwInput(path + ": cannot write");
-  }
-  file.commit();
-}
-
 int runMesh(const MeshArgs& a) {
   const std::string format = formatOf(a);
   std::error_code ec;
@@ -110,7 +100,7 @@ int runMesh(const MeshArgs& a) {
     for (int r = 0; r < model.count(3); ++r) report.regionCadVolume[r] = model.measure(EntityId{3, r});
     std::string json = io::toJson(report);
     if (result.layerReport) json = layers::addLayersToJson(json, *result.layerReport);
-    writeText(a.report, json);
+    writeTextAtomically(a.report, json);
   }
   writeTimer.done(a.output + (a.report.empty() ? "" : ", " + a.report));
   total.done(std::to_string(result.mesh.count(mesh::Topo::Tet)) + " tets");

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   galm::apps::Command mesh = galm::apps::addMeshCommand(app);
   galm::apps::Command check = galm::apps::addCheckCommand(app);
   galm::apps::Command attrib = galm::apps::addAttribCommand(app);
+  galm::apps::Command thicken = galm::apps::addThickenCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -28,6 +29,7 @@ int main(int argc, char** argv) {
       if (sub->get_name() == "mesh") return mesh();
       if (sub->get_name() == "check") return check();
       if (sub->get_name() == "attrib") return attrib();
+      if (sub->get_name() == "thicken") return thicken();
     }
     return galm::exitCodeOf(galm::ErrorKind::Usage);
   } catch (const galm::Error& e) {

@@ -246,3 +246,71 @@ TEST(Thicken, PlateOneElementThickGetsFourThroughTheThickness) {
 
 }  // namespace
 }  // namespace galm::thin
+
+namespace galm::thin {
+namespace {
+
+// ---- the ring of Fig. 14.2 -----------------------------------------------------------
+
+Plate makeRing(int around, int up, double rIn, double rOut, double h) {
+  Plate p{model::makeRing(rIn, rOut, h), {}};
+  std::vector<Vec3> lo, hi;
+  for (int j = 0; j <= up; ++j)
+    for (int i = 0; i < around; ++i) {
+      double a = 2 * std::numbers::pi * i / around, z = h * j / up;
+      lo.push_back(Vec3(rIn * std::cos(a), rIn * std::sin(a), z));
+      hi.push_back(Vec3(rOut * std::cos(a), rOut * std::sin(a), z));
+    }
+  p.mesh = test::extrudedMesh(p.model, lo, hi, test::gridTriangles(around, up, true),
+                              0.2 * (rOut - rIn));
+  return p;
+}
+
+// The model face that is a cylinder of radius r about z.
+int cylinderFace(const model::Model& m, double r) {
+  for (int f = 0; f < m.count(2); ++f) {
+    model::ClosestPoint c = m.closestPointOnFace(f, Vec3(r, 0, 0.5));
+    model::ClosestPoint d = m.closestPointOnFace(f, Vec3(0, -r, 0.7));
+    if ((c.point - Vec3(r, 0, 0.5)).norm() < 1e-7 && (d.point - Vec3(0, -r, 0.7)).norm() < 1e-7)
+      return f;
+  }
+  return -1;
+}
+
+TEST(Thicken, RingGetsFourThroughItsWall) {
+  Plate p = makeRing(24, 4, 1.0, 1.1, 1.0);
+  ASSERT_TRUE(mesh::verify(p.mesh).ok()) << mesh::verify(p.mesh).summary();
+  const int tets = p.mesh.count(Topo::Tet);
+  EXPECT_EQ(tets, 24 * 4 * 2 * 3);
+  int inner = cylinderFace(p.model, 1.0), outer = cylinderFace(p.model, 1.1);
+  ASSERT_GE(inner, 0);
+  ASSERT_GE(outer, 0);
+  double before = maxDihedral(p.mesh);
+  ThickenOptions o;
+  o.through = 4;
+  ThickenReport r = thicken(p.mesh, p.model, o);
+  ASSERT_TRUE(mesh::verify(p.mesh).ok()) << mesh::verify(p.mesh).summary();
+  EXPECT_EQ(r.refinement.rebuiltColumns, 24 * 4 * 2);
+  EXPECT_EQ(p.mesh.count(Topo::Tet), 4 * tets);
+  EXPECT_EQ(r.after.deficient, 0);
+  expectThrough(p, 4, inner, outer);
+  // New vertices on the annular end faces lie on them; those inside lie between the walls.
+  for (Entity v : p.mesh.entities(0)) {
+    const Vec3& x = p.mesh.point(v);
+    double rad = std::hypot(x.x(), x.y());
+    EXPECT_GE(rad, 1.0 - 1e-9);
+    EXPECT_LE(rad, 1.1 + 1e-9);
+    EntityId on = p.mesh.classification(v);
+    if (on.dim == 2) {
+      model::ClosestPoint c = p.model.closestPointOnFace(on.tag, x);
+      EXPECT_LT((c.point - x).norm(), 1e-9);
+    }
+  }
+  double after = maxDihedral(p.mesh);
+  std::printf("ring: %d -> %d tets, largest dihedral %.1f deg before, %.1f deg after\n", tets,
+              p.mesh.count(Topo::Tet), before, after);
+  EXPECT_LE(after, 150.0);
+}
+
+}  // namespace
+}  // namespace galm::thin

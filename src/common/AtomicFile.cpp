@@ -1,3 +1,4 @@
+#include <fstream>
 #include "common/AtomicFile.h"
 
 #include <unistd.h>
@@ -38,6 +39,16 @@ void AtomicFile::commit() {
   fs::rename(temp_, target_, ec);
   if (ec) throwInput(target_ + ": cannot rename the finished file into place: " + ec.message());
   committed_ = true;
+}
+
+void writeTextAtomically(const std::string& path, const std::string& text) {
+  AtomicFile file(path);
+  {
+    std::ofstream out(file.tempPath());
+    out << text;
+    if (!out) throwInput(path + ": cannot write");
+  }
+  file.commit();
 }
 
 }  // namespace galm

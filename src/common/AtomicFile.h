@@ -31,4 +31,7 @@ class AtomicFile {
   bool committed_ = false;
 };
 
+/// Writes `text` to `path` through an AtomicFile. Throws Error(Input) if it cannot.
+void writeTextAtomically(const std::string& path, const std::string& text);
+
 }  // namespace galm

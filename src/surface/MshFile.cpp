@@ -121,6 +121,9 @@ void writeMsh(const mesh::Mesh& m, const PhysicalNames& names, const std::string
   // Save the edges on model edges and the points on model vertices too (they carry no
   // physical group): the file then keeps galm's full classification and reads back exactly.
   gmsh::option::setNumber("Mesh.SaveAll", 1);
+  // Parametric coordinates too, so that a mesh read back keeps its vertices' parameters on
+  // their model edges and faces (galm thicken moves vertices along them).
+  gmsh::option::setNumber("Mesh.SaveParametric", 1);
   gmsh::write(file.tempPath());
   session.throwIfGmshFailed(path + ": writing MSH");
   if (!std::filesystem::exists(file.tempPath()))

@@ -245,9 +245,13 @@ class Searcher {
   Vec3 modelNormal(Entity v, int face) const {
     Vec3 discrete = outwardNormal(mesh_, v, face);
     if (discrete.squaredNorm() == 0) return Vec3::Zero();
-    Vec2 uv = mesh_.classification(v) == EntityId{2, face}
-                  ? mesh_.param(v)
-                  : model_.closestPointOnFace(face, mesh_.point(v)).param;
+    // The vertex's own parameters where they give its location (a mesh read from a file
+    // may carry none), else the closest point's.
+    const Vec3& x = mesh_.point(v);
+    Vec2 uv = mesh_.param(v);
+    if (mesh_.classification(v) != EntityId{2, face} ||
+        (model_.facePoint(face, uv) - x).norm() > 1e-6 * (1.0 + x.norm()))
+      uv = model_.closestPointOnFace(face, x, paramGuess(mesh_, v, face)).param;
     Vec3 n = model_.normal(FaceUse{face, +1}, uv);
     if (!std::isfinite(n.x()) || n.squaredNorm() < 0.5) return discrete;
     return n.dot(discrete) < 0 ? Vec3(-n) : n;

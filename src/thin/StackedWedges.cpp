@@ -107,8 +107,10 @@ class Refiner {
 
   StackResult run() {
     findCandidates();
+    collectColumns(false);
+    excludeConstrained();
     splitPaths();
-    collectColumns();
+    collectColumns(true);
     plan();
     rebuild();
     return result_;
@@ -169,7 +171,10 @@ class Refiner {
 
   // ---- 12.1: split the longest edge of each short path until it has N edges ---------
   void splitPaths() {
-    for (int id = 0; id < paths_.size(); ++id) {
+    std::set<int> wanted;
+    for (const Column& c : columns_)
+      if (!c.keep) wanted.insert(c.path.begin(), c.path.end());
+    for (int id : wanted) {
       while (int(paths_[id].size()) - 1 < n_) {
         const Path& p = paths_[id];
         size_t best = 0;
@@ -198,42 +203,35 @@ class Refiner {
   }
 
   // ---- columns after the splits -----------------------------------------------------
-  void collectColumns() {
+  // Finds each column's tets and side triangulations on the current mesh. Before the
+  // splits (`split` false) paths may have any number of edges up to N; after, exactly N.
+  void collectColumns(bool split) {
+    columnOfTet_.clear();
     for (size_t ci = 0; ci < columns_.size(); ++ci) {
       Column& c = columns_[ci];
+      if (c.keep) continue;
       std::set<Entity> verts;
       bool ok = true;
       for (int k = 0; k < 3; ++k) {
-        ok &= int(paths_[c.path[k]].size()) - 1 == n_;
+        int edges = int(paths_[c.path[k]].size()) - 1;
+        ok &= split ? edges == n_ : edges >= 1 && edges <= n_;
         for (Entity v : paths_[c.path[k]]) verts.insert(v);
       }
+      std::set<Entity> tets;
+      if (ok)
+        for (Entity v : verts)
+          for (Entity t : tetsAround(mesh_, v)) {
+            if (mesh_.alive(t) && t.topo == Topo::Tet) {
+              bool inside = true;
+              for (Entity x : mesh_.vertices(t)) inside &= verts.count(x) > 0;
+              if (inside) tets.insert(t);
+            }
+          }
+      c.tets.assign(tets.begin(), tets.end());
+      ok = ok && wedgeStructure(c);
+      for (Entity t : c.tets) ok = ok && !columnOfTet_.count(t);  // overlaps an earlier one
       if (!ok) {
         c.keep = true;
-        ++result_.notWedgeColumns;
-        continue;
-      }
-      std::set<Entity> tets;
-      for (Entity v : verts)
-        for (Entity t : tetsAround(mesh_, v)) {
-          if (mesh_.alive(t) && t.topo == Topo::Tet) {
-            bool inside = true;
-            for (Entity x : mesh_.vertices(t)) inside &= verts.count(x) > 0;
-            if (inside) tets.insert(t);
-          }
-        }
-      c.tets.assign(tets.begin(), tets.end());
-      if (!wedgeStructure(c)) {
-        c.keep = true;
-        ++result_.notWedgeColumns;
-        continue;
-      }
-      for (Entity t : c.tets) {
-        if (columnOfTet_.count(t)) {
-          c.keep = true;  // overlaps an earlier column
-          break;
-        }
-      }
-      if (c.keep) {
         ++result_.notWedgeColumns;
         continue;
       }
@@ -244,9 +242,35 @@ class Refiner {
       if (!columns_[ci].keep) classifySides(int(ci));
   }
 
+  // Before any split: columns next to the mesh around them can be rebuilt only where that
+  // side needs no split and is a zigzag already; leaving a column as it is makes its sides
+  // constrained for its neighbours, so the rule is applied until nothing changes. Only the
+  // columns left are split, so that no path is split for nothing.
+  void excludeConstrained() {
+    for (bool changed = true; changed;) {
+      changed = false;
+      for (Column& c : columns_) {
+        if (c.keep) continue;
+        for (int s = 0; s < 3; ++s) {
+          if (c.type[s] != SideType::Constrained) continue;
+          bool full = int(paths_[c.path[s]].size()) - 1 == n_ &&
+                      int(paths_[c.path[(s + 1) % 3]].size()) - 1 == n_;
+          if (full && kindOf(c.order[s]) == SideKind::Zigzag) continue;
+          c.keep = true;
+          ++result_.constrainedColumns;
+          changed = true;
+          break;
+        }
+      }
+      if (changed) reclassifyAll();
+    }
+  }
+
   // The column's tets fill a stack of wedges: 3N tets, every lateral face in a strip.
   bool wedgeStructure(Column& c) {
-    if (int(c.tets.size()) != 3 * n_) return false;
+    int total = 0;
+    for (int k = 0; k < 3; ++k) total += int(paths_[c.path[k]].size()) - 1;
+    if (c.tets.empty() || int(c.tets.size()) != total) return false;
     c.region = mesh_.classification(c.tets[0]);
     std::map<Entity, int> uses;
     for (Entity t : c.tets) {
@@ -257,17 +281,18 @@ class Refiner {
       const Path& x = paths_[c.path[s]];
       const Path& y = paths_[c.path[(s + 1) % 3]];
       SideOrder order;
+      const int nx = int(x.size()) - 1, ny = int(y.size()) - 1;
       int i = 0, j = 0;
-      while (i + j < 2 * n_) {
+      while (i + j < nx + ny) {
         auto inStrip = [&](Entity p, Entity q, Entity r) {
           Entity tri[3] = {p, q, r};
           Entity f = mesh_.findEntity(Topo::Triangle, tri);
           return f.valid() && uses.count(f) && uses[f] == 1;
         };
-        if (i < n_ && inStrip(x[i], x[i + 1], y[j])) {
+        if (i < nx && inStrip(x[i], x[i + 1], y[j])) {
           order.push_back(0);
           ++i;
-        } else if (j < n_ && inStrip(x[i], y[j], y[j + 1])) {
+        } else if (j < ny && inStrip(x[i], y[j], y[j + 1])) {
           order.push_back(1);
           ++j;
         } else {

@@ -26,6 +26,39 @@ OppositeOptions searchOptions(const ThickenOptions& o) {
 
 }  // namespace
 
+int repairParameters(mesh::Mesh& mesh, const model::Model& model) {
+  int repaired = 0;
+  std::vector<char> done(mesh.capacity(Topo::Vertex), 0);
+  for (Entity seed : mesh.entities(0)) {
+    EntityId on = mesh.classification(seed);
+    if (done[seed.index] || (on.dim != 1 && on.dim != 2)) continue;
+    // Breadth-first over the vertices on the same model entity, each projection starting
+    // from its parent's parameters (fast and on the right sheet of a periodic face).
+    std::vector<std::pair<Entity, std::optional<Vec2>>> queue{{seed, std::nullopt}};
+    done[seed.index] = 1;
+    for (size_t i = 0; i < queue.size(); ++i) {
+      auto [v, guess] = queue[i];
+      const Vec3& x = mesh.point(v);
+      Vec2 uv = mesh.param(v);
+      Vec3 at = on.dim == 2 ? model.facePoint(on.tag, uv) : model.edgePoint(on.tag, uv.x());
+      if (!((at - x).norm() <= 1e-7 * (1.0 + x.norm()))) {
+        model::ClosestPoint c = on.dim == 2 ? model.closestPointOnFace(on.tag, x, guess)
+                                            : model.closestPointOnEdge(on.tag, x);
+        mesh.setPoint(v, x, c.param);
+        uv = c.param;
+        ++repaired;
+      }
+      for (Entity e : mesh.up(v)) {
+        Entity j = mesh.down(e, 0) == v ? mesh.down(e, 1) : mesh.down(e, 0);
+        if (done[j.index] || mesh.classification(j) != on) continue;
+        done[j.index] = 1;
+        queue.push_back({j, uv});
+      }
+    }
+  }
+  return repaired;
+}
+
 ThicknessStats measureThickness(const mesh::Mesh& mesh, const model::Model& model,
                                 const ThickenOptions& options, OppositeSearch* searchOut) {
   OppositeSearch search = findOppositeVertices(mesh, model, searchOptions(options));
@@ -59,8 +92,16 @@ ThickenReport thicken(mesh::Mesh& mesh, const model::Model& model, const Thicken
   auto t0 = std::chrono::steady_clock::now();
   ThickenReport report;
   report.through = options.through;
+  int repaired = repairParameters(mesh, model);
+  if (repaired > 0)
+    log.info("thin sections: " + std::to_string(repaired) +
+             " boundary vertices had no valid parameters on their model entity (set again)");
   OppositeSearch search;
   report.before = measureThickness(mesh, model, options, &search);
+  auto since = [&] {
+    return std::to_string(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()) + " s";
+  };
+  log.info("thin sections: search done at " + since());
   log.info("thin sections: " + std::to_string(report.before.withOpposite) + " of " +
            std::to_string(report.before.startVertices) + " boundary vertices have an opposite vertex, " +
            std::to_string(report.before.deficient) + " deficient paths (fewer than " +
@@ -68,6 +109,20 @@ ThickenReport thicken(mesh::Mesh& mesh, const model::Model& model, const Thicken
   StackOptions stack;
   stack.through = options.through;
   stack.wallRatio = options.wallRatio;
+  // Regions thin everywhere are rebuilt whole; the columns of the others are refined in
+  // place (a fresh search: the mesh changed).
+  report.bodies = remeshThinBodies(mesh, model, search, options.through,
+                                   pathLevels(options.through, options.wallRatio));
+  bool remeshed = false;
+  for (const BodyRemesh& b : report.bodies) {
+    remeshed |= b.remeshed;
+    log.info("thin body: region " + std::to_string(b.region) +
+             (b.remeshed ? " rebuilt as " + std::to_string(b.columns) + " columns of " +
+                               std::to_string(options.through) + " wedges"
+                         : " kept (" + b.reason + ")"));
+  }
+  log.info("thin bodies done at " + since());
+  if (remeshed) search = findOppositeVertices(mesh, model, searchOptions(options));
   report.refinement = refineThroughThickness(mesh, model, search, stack);
   mesh::VerifyReport verified = mesh::verify(mesh);
   if (!verified.ok())
@@ -113,6 +168,12 @@ std::string toJson(const ThickenReport& r) {
                      {"flippedQuads", s.flippedQuads},       {"constrainedColumns", s.constrainedColumns},
                      {"notWedgeColumns", s.notWedgeColumns}, {"cyclicColumns", s.cyclicColumns},
                      {"invalidColumns", s.invalidColumns}};
+  nlohmann::json bodies = nlohmann::json::array();
+  for (const BodyRemesh& b : r.bodies)
+    bodies.push_back({{"region", b.region}, {"remeshed", b.remeshed}, {"reference", b.reference},
+                      {"opposite", b.opposite}, {"sides", b.sides}, {"columns", b.columns},
+                      {"reason", b.reason}});
+  j["bodies"] = bodies;
   nlohmann::json rem = nlohmann::json::array();
   for (const RemainingPath& p : r.remaining)
     rem.push_back({{"vertex", p.vertex}, {"point", {p.point.x(), p.point.y(), p.point.z()}},
@@ -132,6 +193,12 @@ std::string toText(const ThickenReport& r) {
   };
   line("before", r.before);
   line("after", r.after);
+  for (const BodyRemesh& b : r.bodies)
+    o << "region " << b.region << ": "
+      << (b.remeshed ? "thin everywhere, rebuilt as " + std::to_string(b.columns) +
+                           " columns of stacked wedges"
+                     : "not thin everywhere (" + b.reason + ")")
+      << "\n";
   const StackResult& s = r.refinement;
   o << "refinement: " << s.rebuiltColumns << " of " << s.candidateColumns
     << " columns rebuilt as stacked wedges; " << s.splitEdges << " edge splits ("

@@ -12,6 +12,7 @@
 #include "model/Model.h"
 #include "thin/OppositeVertices.h"
 #include "thin/StackedWedges.h"
+#include "thin/ThinBodyRemesh.h"
 
 namespace galm::thin {
 
@@ -48,10 +49,16 @@ struct RemainingPath {
 struct ThickenReport {
   int through = 0;                       ///< N requested
   ThicknessStats before, after;          ///< measures of the input and of the result
-  StackResult refinement;                ///< what the refinement did
+  std::vector<BodyRemesh> bodies;        ///< regions thin everywhere, rebuilt whole
+  StackResult refinement;                ///< what the column refinement did elsewhere
   std::vector<RemainingPath> remaining;  ///< deficient paths left
   double seconds = 0;                    ///< wall time
 };
+
+/// Sets the parameters of vertices on model edges and faces where they do not give the
+/// vertex's location (MSH files may carry none), by closest-point projection. Returns how
+/// many were set.
+int repairParameters(mesh::Mesh& mesh, const model::Model& model);
 
 /// Measures a mesh: the opposite vertex search and the dihedral angles.
 ThicknessStats measureThickness(const mesh::Mesh& mesh, const model::Model& model,

@@ -58,6 +58,15 @@ Entity thirdVertex(const Mesh& mesh, Entity face, Entity a, Entity b) {
   return Entity();
 }
 
+std::optional<Vec2> paramGuess(const Mesh& mesh, Entity v, int face) {
+  if (mesh.classification(v) == EntityId{2, face}) return mesh.param(v);
+  for (Entity e : mesh.up(v)) {
+    Entity j = otherVertex(mesh, e, v);
+    if (mesh.classification(j) == EntityId{2, face}) return mesh.param(j);
+  }
+  return std::nullopt;
+}
+
 std::vector<Entity> facesAround(const Mesh& mesh, Entity v) {
   std::vector<Entity> out;
   for (Entity e : mesh.up(v))

@@ -4,6 +4,7 @@
 /// faces, the other vertex of an edge, outward normals of mesh faces at a vertex, and the
 /// shortest edge path (Def. 11.1) by a meet-in-the-middle breadth-first search.
 
+#include <optional>
 #include <vector>
 
 #include "mesh/Mesh.h"
@@ -35,6 +36,9 @@ mesh::Entity thirdVertex(const mesh::Mesh& mesh, mesh::Entity face, mesh::Entity
 /// Area-weighted unit normal, pointing out of the mesh, of the triangles classified on
 /// model face `face` around vertex v (zero if there are none).
 Vec3 outwardNormal(const mesh::Mesh& mesh, mesh::Entity v, int face);
+/// A parameter guess on model face `face` near vertex v (for fast closest-point queries):
+/// v's own parameters if it is classified on the face, else those of a neighbour that is.
+std::optional<Vec2> paramGuess(const mesh::Mesh& mesh, mesh::Entity v, int face);
 /// Triangles around vertex v (any classification), sorted.
 std::vector<mesh::Entity> facesAround(const mesh::Mesh& mesh, mesh::Entity v);
 /// Tets around vertex v, sorted.

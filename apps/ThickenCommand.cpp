@@ -1,0 +1,92 @@
+#include <iostream>
+
+#include "apps/Commands.h"
+#include "common/AtomicFile.h"
+#include "common/Error.h"
+#include "common/Log.h"
+#include "mesh/Verify.h"
+#include "model/Model.h"
+#include "surface/MshFile.h"
+#include "thin/Thicken.h"
+
+namespace galm::apps {
+
+namespace {
+
+struct ThickenArgs {
+  std::string input;
+  std::string model;
+  std::string output;
+  std::string report;
+  int through = 4;
+  double wallRatio = 1.0;
+  bool quiet = false;
+};
+
+// The mesh must be classified on this model (as galm mesh writes it): every entity on an
+// existing model entity, and tets to refine.
+void checkMatches(const mesh::Mesh& mesh, const model::Model& model, const ThickenArgs& a) {
+  if (mesh.countDim(3) == 0) throwInput(a.input + ": the mesh has no tets");
+  for (int d = 0; d <= 3; ++d)
+    for (mesh::Entity e : mesh.entities(d)) {
+      EntityId on = mesh.classification(e);
+      if (on.dim < 0 || on.dim > 3 || on.tag < 0 || on.tag >= model.count(on.dim))
+        throwInput(a.input + ": classified on " + std::string("VEFR").substr(on.dim, 1) +
+                   std::to_string(on.tag) + ", which model " + a.model +
+                   " does not have: was it meshed from this model by galm mesh?");
+    }
+}
+
+int runThicken(const ThickenArgs& a) {
+  Logger log(a.quiet ? nullptr : &std::cerr);
+  StageTimer total(log, "total");
+  StageTimer readTimer(log, "read");
+  surface::MshContents contents = surface::readMsh(a.input);
+  model::Model model = model::Model::load(a.model);
+  checkMatches(contents.mesh, model, a);
+  if (!mesh::verify(contents.mesh).ok())
+    throwInput(a.input + ": the mesh is not valid (galm check " + a.input + " tells why)");
+  readTimer.done(std::to_string(contents.mesh.count(mesh::Topo::Tet)) + " tets, model " +
+                 std::to_string(model.count(2)) + " faces");
+
+  thin::ThickenOptions options;
+  options.through = a.through;
+  options.wallRatio = a.wallRatio;
+  StageTimer thickenTimer(log, "thicken");
+  thin::ThickenReport report = thin::thicken(contents.mesh, model, options, log);
+  thickenTimer.done(std::to_string(report.after.tets) + " tets");
+
+  StageTimer writeTimer(log, "write");
+  surface::writeMsh(contents.mesh, contents.names, a.output);
+  if (!a.report.empty()) writeTextAtomically(a.report, thin::toJson(report));
+  writeTimer.done(a.output + (a.report.empty() ? "" : ", " + a.report));
+  total.done(std::to_string(report.after.tets) + " tets");
+  if (!a.quiet) std::cout << thin::toText(report) << std::flush;
+  return 0;
+}
+
+}  // namespace
+
+Command addThickenCommand(CLI::App& app) {
+  auto args = std::make_shared<ThickenArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "thicken", "Refine a tet mesh so that thin sections have N elements through the thickness");
+  sub->add_option("mesh", args->input, "Tet mesh written by galm mesh (.msh)")->required();
+  sub->add_option("--model", args->model,
+                  "The model the mesh was made from (.step/.iges/.brep): its faces give the "
+                  "thickness direction and hold the new boundary nodes")
+      ->required();
+  sub->add_option("--through", args->through, "Elements wanted through the thickness (default 4)")
+      ->check(CLI::Range(2, 64));
+  sub->add_option("-o,--output", args->output, "Refined mesh (.msh)")->required();
+  sub->add_option("--report", args->report,
+                  "Also write the report (JSON): deficient paths, counts and angles before and after");
+  sub->add_option("--wall-ratio", args->wallRatio,
+                  "Middle to wall element height along each path (1: equal heights; 2: nodes "
+                  "clustered towards both walls)")
+      ->check(CLI::Range(0.1, 100.0));
+  sub->add_flag("-q,--quiet", args->quiet, "No progress lines");
+  return [args] { return runThicken(*args); };
+}
+
+}  // namespace galm::apps

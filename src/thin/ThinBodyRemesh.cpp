@@ -1,0 +1,613 @@
+// Thin bodies rebuilt as stacked wedges between a reference wall and its projection.
+
+#include "thin/ThinBodyRemesh.h"
+
+#include <algorithm>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "common/Predicates.h"
+#include "mesh/Modify.h"
+#include "thin/ThinTopology.h"
+#include "thin/WedgeSweep.h"
+
+namespace galm::thin {
+namespace {
+
+using mesh::Entity;
+using mesh::Mesh;
+using mesh::Topo;
+
+struct Located {
+  Vec3 point;
+  Vec2 param = Vec2::Zero();
+  EntityId on;
+};
+
+std::string where(const Vec3& x) {
+  std::ostringstream o;
+  o << "(" << x.x() << ", " << x.y() << ", " << x.z() << ")";
+  return o.str();
+}
+
+class BodyRemesher {
+ public:
+  BodyRemesher(Mesh& mesh, const model::Model& model, const OppositeSearch& search, int n,
+               const std::vector<double>& levels)
+      : mesh_(mesh), model_(model), search_(search), n_(n), levels_(levels), closure_(model) {
+    for (size_t i = 0; i < search.vertices.size(); ++i)
+      entriesOf_[search.vertices[i].face].push_back(int(i));
+  }
+
+  BodyRemesh run(int region) {
+    BodyRemesh out;
+    out.region = region;
+    out.reason = plan(region, out);
+    if (out.reason.empty()) {
+      commit(region);
+      out.remeshed = true;
+      out.columns = int(columns_.size());
+    }
+    return out;
+  }
+
+ private:
+  // ---- which faces are walls, which are side strips ---------------------------------
+  std::string classifyFaces(int region, BodyRemesh& out) {
+    std::map<int, int> uses;
+    for (FaceUse u : model_.usesOfRegion(region)) ++uses[u.face];
+    for (auto [f, count] : uses) {
+      if (count > 1) return "face " + std::to_string(f) + " lies inside the region";
+      for (int side : {-1, +1}) {
+        auto r = model_.regionOf({f, side});
+        if (r && *r != region)
+          return "face " + std::to_string(f) + " is shared with region " + std::to_string(*r);
+      }
+      faces_.insert(f);
+    }
+    std::vector<double> thickness;
+    std::map<int, std::set<int>> opposites;
+    for (int f : faces_) {
+      const auto& entries = entriesOf_[f];
+      int with = 0;
+      for (int i : entries) {
+        const OppositeVertex& ov = search_.vertices[i];
+        if (!ov.opposite.valid()) continue;
+        ++with;
+        opposites[f].insert(ov.oppositeFace);
+        thickness.push_back((mesh_.point(ov.opposite) - mesh_.point(ov.vertex)).norm());
+      }
+      // Most of a wall's vertices find their opposite vertex; those that do not (near
+      // fillets and edges, where the forward search runs out) get theirs by projection.
+      if (!entries.empty() && with >= 0.5 * double(entries.size())) thin_.insert(f);
+    }
+    if (thin_.empty()) return "no wall of the region has opposite vertices";
+    // A robust thickness: the 90th percentile of the opposite-vertex distances (a few
+    // searches end far away).
+    std::sort(thickness.begin(), thickness.end());
+    const double tmax = thickness[size_t(0.9 * double(thickness.size() - 1))];
+    tmax_ = tmax;
+    for (int f : faces_) {
+      if (thin_.count(f)) continue;
+      double perimeter = 0;
+      for (int e : model_.boundary({2, f})) perimeter += model_.measure({1, e});
+      if (model_.measure({2, f}) > 0.75 * perimeter * tmax) {
+        int with = 0;
+        for (int i : entriesOf_[f]) with += search_.vertices[i].opposite.valid();
+        std::ostringstream o;
+        o << "face " << f << " is neither a thin wall (" << with << " of "
+          << entriesOf_[f].size() << " vertices have an opposite vertex) nor a narrow side strip (area "
+          << model_.measure({2, f}) << ", perimeter " << perimeter << ", thickness up to " << tmax << ")";
+        return o.str();
+      }
+      sides_.insert(f);
+    }
+    // Two sides: opposite walls differ, walls that meet at a model edge agree.
+    std::map<int, int> colour;
+    for (int seed : thin_) {
+      if (colour.count(seed)) continue;
+      colour[seed] = 0;
+      std::vector<int> stack{seed};
+      while (!stack.empty()) {
+        int f = stack.back();
+        stack.pop_back();
+        auto visit = [&](int g, int c) -> bool {
+          if (!thin_.count(g)) return true;
+          auto it = colour.find(g);
+          if (it == colour.end()) {
+            colour[g] = c;
+            stack.push_back(g);
+            return true;
+          }
+          return it->second == c;
+        };
+        for (int g : opposites[f])
+          if (g == f || !faces_.count(g) || !visit(g, 1 - colour[f]))
+            return "walls " + std::to_string(f) + " and " + std::to_string(g) +
+                   " do not fall on two sides";
+        for (int e : model_.boundary({2, f}))
+          for (int g : model_.upward({1, e}))
+            if (g != f && thin_.count(g) && !opposites[f].count(g) && !visit(g, colour[f]))
+              return "walls " + std::to_string(f) + " and " + std::to_string(g) +
+                     " do not fall on two sides";
+      }
+    }
+    // The reference side is the one with more model faces: its extra model edges and
+    // vertices then land inside faces of the other side, while every edge and vertex of
+    // the other side has a counterpart to map onto. Ties: the side with more vertices.
+    int faceCount[2] = {0, 0}, vertexCount[2] = {0, 0};
+    for (auto [f, c] : colour) {
+      ++faceCount[c];
+      vertexCount[c] += int(entriesOf_[f].size());
+    }
+    int refColour = faceCount[1] != faceCount[0] ? (faceCount[1] > faceCount[0] ? 1 : 0)
+                                                 : (vertexCount[1] > vertexCount[0] ? 1 : 0);
+    for (auto [f, c] : colour) (c == refColour ? ref_ : opp_).insert(f);
+    if (opp_.empty()) return "no opposite wall";
+    out.reference.assign(ref_.begin(), ref_.end());
+    out.opposite.assign(opp_.begin(), opp_.end());
+    out.sides.assign(sides_.begin(), sides_.end());
+    for (int f : ref_) oppositesOfRef_[f] = opposites[f];
+    return "";
+  }
+
+  bool onRef(EntityId e) const {
+    for (int f : closure_.facesAt(e))
+      if (ref_.count(f)) return true;
+    return false;
+  }
+  bool onOpp(EntityId e) const {
+    for (int f : closure_.facesAt(e))
+      if (opp_.count(f)) return true;
+    return false;
+  }
+  std::set<int> sideFacesAt(EntityId e) const {
+    std::set<int> s;
+    for (int f : closure_.facesAt(e))
+      if (sides_.count(f)) s.insert(f);
+    return s;
+  }
+
+  // ---- the image of a reference vertex on the opposite wall -------------------------
+  // The closest point on the opposite entities of the same kind (a wall face, a model edge
+  // between the same kinds of faces, a model vertex); where the two walls' topology differs
+  // (a corner on one wall only), the closest point on the next higher kind.
+  std::optional<Located> image(Entity v) const {
+    const Vec3& x = mesh_.point(v);
+    EntityId on = mesh_.classification(v);
+    std::optional<Located> best;
+    double bestD = 1e300;
+    auto offer = [&](const Located& l) {
+      double d = (l.point - x).norm();
+      if (d < bestD) {
+        bestD = d;
+        best = l;
+      }
+    };
+    auto good = [&] { return best && bestD <= 1.5 * tmax_ && bestD > 0; };
+    if (on.dim == 0) {
+      for (int w = 0; w < model_.count(0); ++w) {
+        EntityId W{0, w};
+        if (!onOpp(W) || onRef(W)) continue;
+        offer({model_.vertexPoint(w), Vec2::Zero(), W});
+      }
+      if (good()) return best;
+    }
+    if (on.dim <= 1) {
+      std::set<int> sides = sideFacesAt(on);
+      best.reset();
+      bestD = 1e300;
+      for (int e = 0; e < model_.count(1); ++e) {
+        EntityId E{1, e};
+        if (!onOpp(E) || onRef(E)) continue;
+        // A corner or an edge next to a side strip maps onto an edge next to one.
+        std::set<int> s = sideFacesAt(E);
+        bool ok = on.dim == 1 ? s == sides : std::includes(sides.begin(), sides.end(), s.begin(), s.end());
+        if (!ok) continue;
+        model::ClosestPoint c = model_.closestPointOnEdge(e, x);
+        offer({c.point, c.param, E});
+      }
+      if (good()) return best;
+    }
+    best.reset();
+    bestD = 1e300;
+    std::set<int> candidates;
+    if (on.dim == 2) candidates = oppositesOfRef_.at(on.tag);
+    if (candidates.empty()) candidates = opp_;
+    for (int g : candidates) {
+      if (!opp_.count(g)) continue;
+      model::ClosestPoint c = model_.closestPointOnFace(g, x, guessOn(v, g));
+      offer({c.point, c.param, {2, g}});
+    }
+    lastImageDistance_ = bestD;
+    if (best && bestD <= 2.5 * tmax_ && bestD > 0) return best;
+    return std::nullopt;
+  }
+
+  // A point moved onto its model entity (a path vertex on a side strip or a model edge).
+  Located project(Located l, std::optional<Vec2> guess) const {
+    if (l.on.dim == 2) {
+      model::ClosestPoint c = model_.closestPointOnFace(l.on.tag, l.point, guess);
+      return {c.point, c.param, l.on};
+    }
+    if (l.on.dim == 1) {
+      model::ClosestPoint c = model_.closestPointOnEdge(l.on.tag, l.point);
+      return {c.point, c.param, l.on};
+    }
+    return l;
+  }
+
+  // A parameter guess on opposite face g for the image of v: from its opposite vertex.
+  std::optional<Vec2> guessOn(Entity v, int g) const {
+    auto it = oppositeOf_.find(v);
+    if (it == oppositeOf_.end()) return std::nullopt;
+    return paramGuess(mesh_, it->second, g);
+  }
+
+  // The model entity a path from reference entity a to opposite entity b runs on.
+  EntityId pathEntity(EntityId a, EntityId b, int region) const {
+    if (a.dim == 1) {
+      std::set<int> s = sideFacesAt(a);
+      if (s.size() == 1) return {2, *s.begin()};
+      return {3, region};
+    }
+    if (a.dim == 0 && b.dim == 0) {
+      for (int e : model_.upward(a)) {
+        const auto& ends = model_.boundary({1, e});
+        if (std::find(ends.begin(), ends.end(), b.tag) != ends.end() && !onRef({1, e}) &&
+            !onOpp({1, e}))
+          return {1, e};
+      }
+    }
+    if (a.dim == 0) {
+      for (int f : sideFacesAt(a))
+        if (closure_.onClosure(b, f)) return {2, f};
+    }
+    return {3, region};
+  }
+
+  // The opposite-side entity of dimension `dim` whose closure holds both a and b.
+  std::optional<EntityId> common(EntityId a, EntityId b, int dim) const {
+    if (a.dim == dim && (a == b || onClosureOf(b, a))) return a;
+    if (b.dim == dim && onClosureOf(a, b)) return b;
+    if (dim == 2) {
+      for (int g : opp_)
+        if (closure_.onClosure(a, g) && closure_.onClosure(b, g)) return EntityId{2, g};
+    } else if (dim == 1) {
+      for (int e = 0; e < model_.count(1); ++e) {
+        EntityId E{1, e};
+        if (onOpp(E) && onClosureOf(a, E) && onClosureOf(b, E)) return E;
+      }
+    }
+    return std::nullopt;
+  }
+  bool onClosureOf(EntityId x, EntityId of) const {
+    if (x == of) return true;
+    if (of.dim == 2) return closure_.onClosure(x, of.tag);
+    if (of.dim == 1 && x.dim == 0) {
+      const auto& ends = model_.boundary(of);
+      return std::find(ends.begin(), ends.end(), x.tag) != ends.end();
+    }
+    return false;
+  }
+
+  // An opposite model vertex on a model edge of the reference side's counterpart (a seam
+  // split in two on one wall only) needs a reference vertex to map onto it: the reference
+  // mesh edge nearest to its pre-image is split there (A.1; the mesh stays valid).
+  void imprintOppositeCorners() {
+    for (int w = 0; w < model_.count(0); ++w) {
+      if (!onOpp({0, w}) || onRef({0, w})) continue;
+      const Vec3 corner = model_.vertexPoint(w);
+      int bestEdge = -1;
+      model::ClosestPoint bestC;
+      bestC.distance = 1e300;
+      for (int e = 0; e < model_.count(1); ++e) {
+        if (!onRef({1, e}) || !sideFacesAt({1, e}).empty() != !sideFacesAt({0, w}).empty()) continue;
+        model::ClosestPoint c = model_.closestPointOnEdge(e, corner);
+        if (c.distance < bestC.distance) {
+          bestC = c;
+          bestEdge = e;
+        }
+      }
+      if (bestEdge < 0 || bestC.distance > 1.5 * tmax_) continue;
+      // The mesh edge on that model edge nearest to the pre-image, unless a vertex is close.
+      Entity nearest;
+      double nearestD = 1e300;
+      for (Entity e : mesh_.entities(1)) {
+        if (mesh_.classification(e) != EntityId{1, bestEdge}) continue;
+        const Vec3 a = mesh_.point(mesh_.down(e, 0)), b = mesh_.point(mesh_.down(e, 1));
+        double t = std::clamp((bestC.point - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+        double d = (a + t * (b - a) - bestC.point).norm();
+        if (d < nearestD) {
+          nearestD = d;
+          nearest = e;
+        }
+      }
+      if (!nearest.valid()) continue;
+      const Vec3 a = mesh_.point(mesh_.down(nearest, 0)), b = mesh_.point(mesh_.down(nearest, 1));
+      double len = (b - a).norm();
+      if ((bestC.point - a).norm() < 0.3 * len || (bestC.point - b).norm() < 0.3 * len) continue;
+      mesh::splitEdge(mesh_, nearest, bestC.point, bestC.param);
+    }
+  }
+
+  // ---- the plan ----------------------------------------------------------------------
+  struct PathPlan {
+    std::vector<Located> points;  // levels 1..n (n: the image)
+    EntityId on;                  // entity of levels 1..n-1 and of the path edges
+  };
+  struct ColumnPlan {
+    std::array<Entity, 3> base;  // ordered so that its normal points out of the body
+    std::vector<std::array<std::array<int, 2>, 4>> tets;  // (corner, level), positive order
+    EntityId top;                // opposite face of the image triangle
+  };
+
+  Vec3 pointAt(Entity v, int level) const {
+    return level == 0 ? mesh_.point(v) : paths_.at(v).points[level - 1].point;
+  }
+
+  std::string plan(int region, BodyRemesh& out) {
+    if (std::string why = classifyFaces(region, out); !why.empty()) return why;
+    imprintOppositeCorners();
+    // Reference vertices, their images and paths.
+    std::set<Entity> refVerts;
+    for (Entity f : mesh_.entities(2)) {
+      EntityId on = mesh_.classification(f);
+      if (on.dim != 2 || !ref_.count(on.tag)) continue;
+      for (Entity v : mesh_.vertices(f)) refVerts.insert(v);
+    }
+    for (const OppositeVertex& ov : search_.vertices)
+      if (ov.opposite.valid() && ref_.count(ov.face)) oppositeOf_.emplace(ov.vertex, ov.opposite);
+    std::map<int, Entity> oppVertexHit;
+    for (Entity v : refVerts) {
+      EntityId on = mesh_.classification(v);
+      if (onOpp(on)) return "a reference wall touches its opposite wall at " + where(mesh_.point(v));
+      std::optional<Located> img = image(v);
+      if (!img) {
+        std::ostringstream o;
+        o << "no opposite point for the vertex at " << where(mesh_.point(v)) << " on "
+          << "VEFR"[on.dim] << on.tag << " (nearest " << lastImageDistance_ << ", thickness "
+          << tmax_ << ")";
+        return o.str();
+      }
+      if (img->on.dim == 0) {
+        if (oppVertexHit.count(img->on.tag))
+          return "two reference corners map to model vertex " + std::to_string(img->on.tag);
+        oppVertexHit[img->on.tag] = v;
+      }
+      PathPlan p;
+      p.on = pathEntity(on, img->on, region);
+      const Vec3 a = mesh_.point(v);
+      std::optional<Vec2> guess;
+      if (p.on.dim == 2) guess = paramGuess(mesh_, v, p.on.tag);
+      for (int k = 1; k < n_; ++k) {
+        Vec3 x = a + levels_[k] * (img->point - a);
+        Located l{x, Vec2::Zero(), p.on};
+        if (p.on.dim == 2) {
+          model::ClosestPoint c = model_.closestPointOnFace(p.on.tag, x, guess);
+          guess = c.param;
+          l = {c.point, c.param, p.on};
+        } else if (p.on.dim == 1) {
+          model::ClosestPoint c = model_.closestPointOnEdge(p.on.tag, x);
+          l = {c.point, c.param, p.on};
+        }
+        p.points.push_back(l);
+      }
+      p.points.push_back(*img);
+      paths_[v] = std::move(p);
+    }
+    // An opposite corner with no reference corner (the walls' topology differs there):
+    // the reference vertex whose image is closest takes it, if it is close.
+    for (int w = 0; w < model_.count(0); ++w) {
+      if (!onOpp({0, w}) || onRef({0, w}) || oppVertexHit.count(w)) continue;
+      const Vec3 corner = model_.vertexPoint(w);
+      Entity best;
+      double bestD = 1e300;
+      for (auto& [v, p] : paths_) {
+        if (p.points.back().on.dim == 0) continue;
+        double d = (p.points.back().point - corner).norm();
+        if (d < bestD) {
+          bestD = d;
+          best = v;
+        }
+      }
+      double shortest = 1e300;
+      if (best.valid())
+        for (Entity e : mesh_.up(best))
+          shortest = std::min(shortest, (mesh_.point(otherVertex(mesh_, e, best)) - mesh_.point(best)).norm());
+      if (!best.valid() || bestD > 0.5 * shortest)
+        return "opposite model vertex " + std::to_string(w) + " at " + where(corner) +
+               " has no reference corner near it";
+      PathPlan& p = paths_[best];
+      p.points.back() = Located{corner, Vec2::Zero(), {0, w}};
+      p.on = pathEntity(mesh_.classification(best), {0, w}, region);
+      const Vec3 a = mesh_.point(best);
+      for (int k = 1; k < n_; ++k) {
+        Vec3 x = a + levels_[k] * (corner - a);
+        p.points[k - 1] = project(Located{x, Vec2::Zero(), p.on}, std::nullopt);
+      }
+      oppVertexHit[w] = best;
+    }
+    // The image of every reference edge is classified, and covers every opposite edge.
+    std::set<int> covered, straddled;
+    int straddling = 0;
+    for (Entity e : mesh_.entities(1)) {
+      EntityId on = mesh_.classification(e);
+      if (on.dim > 2 || !onRef(on) || (on.dim == 2 && !ref_.count(on.tag))) continue;
+      Entity a = mesh_.down(e, 0), b = mesh_.down(e, 1);
+      EntityId ia = paths_.at(a).points.back().on, ib = paths_.at(b).points.back().on;
+      std::optional<EntityId> to = on.dim == 1 ? common(ia, ib, 1) : std::nullopt;
+      if (!to) to = common(ia, ib, 2);
+      if (!to) {
+        // The walls' CAD faces are split differently here: the image runs across a
+        // boundary between opposite faces that the reference wall does not have.
+        ++straddling;
+        straddled.insert(ia.dim == 2 ? ia.tag : -1);
+        straddled.insert(ib.dim == 2 ? ib.tag : -1);
+        continue;
+      }
+      if (to->dim == 1) covered.insert(to->tag);
+      imageEdgeOn_[e] = *to;
+    }
+    if (straddling > 0) {
+      straddled.erase(-1);
+      std::ostringstream o;
+      o << "the two walls' CAD faces are split differently: " << straddling
+        << " reference edges project across the boundaries of opposite faces";
+      for (int f : straddled) o << " " << f;
+      o << " (imprinting one wall's model edges on the other is not implemented)";
+      return o.str();
+    }
+    for (int e = 0; e < model_.count(1); ++e)
+      if (onOpp({1, e}) && !onRef({1, e}) && !covered.count(e) && model_.measure({1, e}) > 0)
+        return "opposite model edge " + std::to_string(e) + " gets no image of a reference edge";
+    // Everything deleted must belong to this body alone.
+    for (int e = 0; e < model_.count(1); ++e) {
+      bool deleted = !onRef({1, e}) && (onOpp({1, e}) || !sideFacesAt({1, e}).empty());
+      if (!deleted) continue;
+      for (int f : model_.upward({1, e}))
+        if (!faces_.count(f)) return "model edge " + std::to_string(e) + " is shared with face " + std::to_string(f);
+    }
+    // Columns.
+    for (Entity f : mesh_.entities(2)) {
+      EntityId on = mesh_.classification(f);
+      if (on.dim != 2 || !ref_.count(on.tag)) continue;
+      if (mesh_.up(f).size() != 1) return "a reference triangle has no single tet";
+      mesh::EntityList fv = mesh_.vertices(f);
+      std::array<Entity, 3> b{fv[0], fv[1], fv[2]};
+      Vec3 nrm = (mesh_.point(b[1]) - mesh_.point(b[0])).cross(mesh_.point(b[2]) - mesh_.point(b[0]));
+      Entity tet = mesh_.up(f)[0];
+      for (Entity x : mesh_.vertices(tet))
+        if (x != b[0] && x != b[1] && x != b[2] && nrm.dot(mesh_.point(x) - mesh_.point(b[0])) > 0)
+          std::swap(b[1], b[2]);
+      ColumnPlan c;
+      c.base = b;
+      SideOrder side[3];
+      for (int s = 0; s < 3; ++s) {
+        Entity x = b[s], y = b[(s + 1) % 3];
+        // The diagonal through the smallest (vertex, level) corner: the bottom of the path
+        // with the smaller vertex id, so the other path steps first at every level.
+        side[s] = zigzagSide(std::vector<bool>(n_, y < x));
+      }
+      std::optional<std::vector<int>> sweep = sweepOrder(side[0], side[1], side[2], {n_, n_, n_});
+      if (!sweep) return "internal: a cyclic wedge from the vertex order";
+      for (auto t : sweepTets(*sweep)) {
+        Vec3 p[4];
+        for (int i = 0; i < 4; ++i) p[i] = pointAt(b[t[i][0]], t[i][1]);
+        if (orient3d(p[0], p[1], p[2], p[3]) >= 0)
+          return "a new tet would be inverted near " + where(p[0]) +
+                 " (the walls are too curved or too far from parallel for this mesh)";
+        std::swap(t[1], t[2]);
+        c.tets.push_back(t);
+      }
+      std::optional<EntityId> top = common(paths_[b[0]].points.back().on,
+                                           paths_[b[1]].points.back().on, 2);
+      if (top) top = common(*top, paths_[b[2]].points.back().on, 2);
+      if (!top) return "the image of the triangle at " + where(mesh_.point(b[0])) + " spans opposite faces";
+      c.top = *top;
+      columns_.push_back(c);
+    }
+    return "";
+  }
+
+  // ---- the change --------------------------------------------------------------------
+  void commit(int region) {
+    // Delete the region's tets and everything not on the reference walls' closure.
+    for (Entity t : mesh_.entities(3))
+      if (mesh_.classification(t) == EntityId{3, region}) mesh_.destroy(t);
+    auto keep = [&](Entity e) {
+      EntityId on = mesh_.classification(e);
+      return on.dim < 3 && onRef(on) && !(on.dim == 2 && !ref_.count(on.tag));
+    };
+    for (int d = 2; d >= 0; --d)
+      for (Entity e : mesh_.entities(d)) {
+        if (keep(e) || !mesh_.up(e).empty()) continue;
+        EntityId on = mesh_.classification(e);
+        bool mine = on == EntityId{3, region} || (on.dim == 2 && faces_.count(on.tag)) ||
+                    (on.dim < 2 && !closure_.facesAt(on).empty() &&
+                     std::all_of(closure_.facesAt(on).begin(), closure_.facesAt(on).end(),
+                                 [&](int f) { return faces_.count(f) > 0; }));
+        if (mine) mesh_.destroy(e);
+      }
+    // New vertices.
+    std::map<Entity, std::vector<Entity>> chain;  // reference vertex -> levels 0..n
+    for (auto& [v, p] : paths_) {
+      std::vector<Entity> c{v};
+      for (const Located& l : p.points) c.push_back(mesh_.createVertex(l.point, l.on, l.param));
+      chain[v] = std::move(c);
+    }
+    // Path edges on their entity.
+    for (auto& [v, c] : chain) {
+      EntityId on = paths_[v].on;
+      for (int k = 0; k < n_; ++k) {
+        Entity e[2] = {c[k], c[k + 1]};
+        if (!mesh_.findEdge(c[k], c[k + 1]).valid()) mesh_.buildEntity(Topo::Edge, on, e);
+      }
+    }
+    // Image edges of reference edges: on the opposite model edge or face.
+    for (Entity e : mesh_.entities(1)) {
+      EntityId on = mesh_.classification(e);
+      if (on.dim > 2 || !onRef(on) || (on.dim == 2 && !ref_.count(on.tag))) continue;
+      Entity a = mesh_.down(e, 0), b = mesh_.down(e, 1);
+      if (!chain.count(a) || !chain.count(b)) continue;
+      Entity ia = chain[a].back(), ib = chain[b].back();
+      if (mesh_.findEdge(ia, ib).valid()) continue;
+      Entity ends[2] = {ia, ib};
+      mesh_.buildEntity(Topo::Edge, imageEdgeOn_.at(e), ends);
+    }
+    for (const ColumnPlan& c : columns_) {
+      auto at = [&](int corner, int level) { return chain[c.base[corner]][level]; };
+      Entity top[3] = {at(0, n_), at(1, n_), at(2, n_)};
+      if (!mesh_.findEntity(Topo::Triangle, top).valid()) mesh_.buildEntity(Topo::Triangle, c.top, top);
+      // Side strips on the side faces.
+      for (int s = 0; s < 3; ++s) {
+        Entity ref = mesh_.findEdge(c.base[s], c.base[(s + 1) % 3]);
+        std::set<int> sides = sideFacesAt(mesh_.classification(ref));
+        if (mesh_.classification(ref).dim != 1 || sides.size() != 1) continue;
+        int side = *sides.begin();
+        int x = s, y = (s + 1) % 3, i = 0, j = 0;
+        SideOrder order = zigzagSide(std::vector<bool>(n_, c.base[y] < c.base[x]));
+        for (uint8_t step : order) {
+          Entity tri[3] = {at(x, i), at(y, j), step == 0 ? at(x, i + 1) : at(y, j + 1)};
+          (step == 0 ? i : j)++;
+          if (!mesh_.findEntity(Topo::Triangle, tri).valid())
+            mesh_.buildEntity(Topo::Triangle, {2, side}, tri);
+        }
+      }
+      for (const auto& t : c.tets) {
+        Entity v[4];
+        for (int i = 0; i < 4; ++i) v[i] = at(t[i][0], t[i][1]);
+        mesh_.buildEntity(Topo::Tet, {3, region}, v);
+      }
+    }
+  }
+
+  Mesh& mesh_;
+  const model::Model& model_;
+  const OppositeSearch& search_;
+  int n_;
+  const std::vector<double>& levels_;
+  ModelClosure closure_;
+  std::map<int, std::vector<int>> entriesOf_;
+  std::set<int> faces_, thin_, sides_, ref_, opp_;
+  std::map<int, std::set<int>> oppositesOfRef_;
+  double tmax_ = 0;
+  mutable double lastImageDistance_ = 0;
+  std::map<Entity, PathPlan> paths_;
+  std::map<Entity, Entity> oppositeOf_;
+  std::map<Entity, EntityId> imageEdgeOn_;  // reference edge -> model entity of its image  // reference vertex -> its opposite vertex
+  std::vector<ColumnPlan> columns_;
+};
+
+}  // namespace
+
+std::vector<BodyRemesh> remeshThinBodies(Mesh& mesh, const model::Model& model,
+                                         const OppositeSearch& search, int through,
+                                         const std::vector<double>& levels) {
+  std::vector<BodyRemesh> out;
+  for (int r = 0; r < model.count(3); ++r) out.push_back(BodyRemesher(mesh, model, search, through, levels).run(r));
+  return out;
+}
+
+}  // namespace galm::thin

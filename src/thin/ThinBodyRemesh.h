@@ -1,0 +1,41 @@
+#pragma once
+/// \file ThinBodyRemesh.h
+/// Local remeshing of thin bodies (thesis 12.3.2, taken to a whole model region). Where a
+/// region is thin everywhere (a shell, a formed plate: every face is a wall with an
+/// opposite wall, or a narrow side strip between them), its isotropic mesh has walls
+/// meshed independently, so that few wedges exist and local modifications cannot make the
+/// walls match (13.1.2). Instead, the region is rebuilt: the vertices of one wall (the
+/// reference side) are projected onto the opposite model faces, edges and vertices, every
+/// reference triangle becomes a column of N stacked wedges (diagonals through the smallest
+/// vertex id, which never makes a cyclic wedge), and the side strips are re-made as N
+/// rows of triangles on their model faces. The plan is checked (every new tet positive)
+/// before the mesh is touched.
+
+#include <string>
+#include <vector>
+
+#include "mesh/Mesh.h"
+#include "model/Model.h"
+#include "thin/OppositeVertices.h"
+
+namespace galm::thin {
+
+/// What happened to one model region.
+struct BodyRemesh {
+  int region = -1;              ///< the model region
+  bool remeshed = false;        ///< rebuilt as stacked wedges
+  std::vector<int> reference;   ///< reference-side model faces
+  std::vector<int> opposite;    ///< opposite-side model faces
+  std::vector<int> sides;       ///< side strips
+  int columns = 0;              ///< reference triangles, each a column of N wedges
+  std::string reason;           ///< why it was not remeshed (empty if it was)
+};
+
+/// Finds the regions of `mesh` that are thin everywhere (from `search`, made on this mesh
+/// with the same N) and rebuilds them with `through` elements through the thickness and
+/// node levels `levels` (0 to 1 along each path). Other regions are untouched.
+std::vector<BodyRemesh> remeshThinBodies(mesh::Mesh& mesh, const model::Model& model,
+                                         const OppositeSearch& search, int through,
+                                         const std::vector<double>& levels);
+
+}  // namespace galm::thin
