@@ -12,6 +12,9 @@
 #include "io/VtuWriter.h"
 #include "layers/LayerReport.h"
 #include "surface/MshFile.h"
+#include "thin/Thicken.h"
+
+#include <nlohmann/json.hpp>
 
 namespace galm::apps {
 
@@ -50,6 +53,16 @@ std::string formatOf(const MeshArgs& a) {
     throw Error(ErrorKind::Usage, "cannot tell the format of '" + a.output +
                                       "': name it .msh or .vtu, or give --format");
   return fromExt;
+}
+
+// The thin-section reports under "thickness" in the quality report's JSON.
+std::string addThicknessToJson(const std::string& json,
+                               const std::vector<thin::ThickenReport>& reports) {
+  if (reports.empty()) return json;
+  nlohmann::json j = nlohmann::json::parse(json);
+  j["thickness"] = nlohmann::json::array();
+  for (const thin::ThickenReport& r : reports) j["thickness"].push_back(nlohmann::json::parse(thin::toJson(r)));
+  return j.dump(2);
 }
 
 int runMesh(const MeshArgs& a) {
@@ -100,12 +113,16 @@ int runMesh(const MeshArgs& a) {
     for (int r = 0; r < model.count(3); ++r) report.regionCadVolume[r] = model.measure(EntityId{3, r});
     std::string json = io::toJson(report);
     if (result.layerReport) json = layers::addLayersToJson(json, *result.layerReport);
+    json = addThicknessToJson(json, result.thickness);
     writeTextAtomically(a.report, json);
   }
   writeTimer.done(a.output + (a.report.empty() ? "" : ", " + a.report));
   total.done(std::to_string(result.mesh.count(mesh::Topo::Tet)) + " tets");
   // The layer summary is the run's result (stdout), not progress (stderr): -q silences both.
   if (result.layerReport && !a.quiet) std::cout << layers::toText(*result.layerReport) << std::flush;
+  if (!a.quiet)
+    for (const thin::ThickenReport& r : result.thickness)
+      std::cout << "thickness (" << r.through << " through):\n" << thin::toText(r) << std::flush;
   return 0;
 }
 

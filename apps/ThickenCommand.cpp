@@ -25,7 +25,7 @@ struct ThickenArgs {
 
 // The mesh must be classified on this model (as galm mesh writes it): every entity on an
 // existing model entity, and tets to refine.
-void checkMatches(const mesh::Mesh& mesh, const model::Model& model, const ThickenArgs& a) {
+void checkMatches(mesh::Mesh& mesh, const model::Model& model, const ThickenArgs& a) {
   if (mesh.countDim(3) == 0) throwInput(a.input + ": the mesh has no tets");
   for (int d = 0; d <= 3; ++d)
     for (mesh::Entity e : mesh.entities(d)) {
@@ -35,6 +35,23 @@ void checkMatches(const mesh::Mesh& mesh, const model::Model& model, const Thick
                    std::to_string(on.tag) + ", which model " + a.model +
                    " does not have: was it meshed from this model by galm mesh?");
     }
+  // Every boundary vertex lies on its model entity (parameters are set again first where
+  // the file has none).
+  thin::repairParameters(mesh, model);
+  const double tol = 1e-4 * model.boundingBox().diagonal();
+  for (mesh::Entity v : mesh.entities(0)) {
+    EntityId on = mesh.classification(v);
+    const Vec3& x = mesh.point(v);
+    Vec3 at = on.dim == 0   ? model.vertexPoint(on.tag)
+              : on.dim == 1 ? model.edgePoint(on.tag, mesh.param(v).x())
+              : on.dim == 2 ? model.facePoint(on.tag, mesh.param(v))
+                            : x;
+    if ((at - x).norm() > tol)
+      throwInput(a.input + ": vertex " + std::to_string(v.index) + " is " +
+                 std::to_string((at - x).norm()) + " away from " +
+                 std::string("VEFR").substr(on.dim, 1) + std::to_string(on.tag) + " of model " +
+                 a.model + ", which it is classified on: was the mesh made from this model?");
+  }
 }
 
 int runThicken(const ThickenArgs& a) {

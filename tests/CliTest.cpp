@@ -151,3 +151,61 @@ TEST(Cli, MeshWithLayersPrintsAndWritesTheLayerReport) {
   ASSERT_EQ(quiet.code, 0) << quiet.output;
   EXPECT_EQ(quiet.output, "");
 }
+
+namespace {
+
+// A washer 1 thick (a ring of radii 10 and 30), written as STEP for the thin-section tests.
+std::string washer() {
+  std::string path = tmp("washer.step");
+  if (!fs::exists(path)) galm::model::writeStep(galm::model::makeRing(10, 30, 1), path);
+  return path;
+}
+
+}  // namespace
+
+TEST(Cli, ThickenAMeshGivesFourThroughAndReportsIt) {
+  std::string mesh = tmp("washer.msh"), out = tmp("washer4.msh"), report = tmp("washer4.json");
+  fs::remove(out);
+  fs::remove(report);
+  CliRun m = run("mesh " + washer() + " --size 3 -o " + mesh + " -q");
+  ASSERT_EQ(m.code, 0) << m.output;
+  CliRun t = run("thicken " + mesh + " --model " + washer() + " --through 4 -o " + out +
+                 " --report " + report);
+  ASSERT_EQ(t.code, 0) << t.output;
+  EXPECT_NE(t.output.find("after:"), std::string::npos) << t.output;
+  EXPECT_TRUE(std::regex_search(t.output, std::regex("after: [0-9]+ tets; [0-9]+ of [0-9]+ boundary "
+                                                     "vertices with an opposite vertex, 0 deficient paths, "
+                                                     "fewest edges through 4")))
+      << t.output;
+  EXPECT_TRUE(fs::exists(report));
+  CliRun c = run("check " + out);
+  EXPECT_EQ(c.code, 0) << c.output;
+}
+
+TEST(Cli, ThickenRefusesAMeshOfAnotherModel) {
+  std::string mesh = tmp("washer.msh"), out = tmp("wrong.msh");
+  fs::remove(out);
+  ASSERT_EQ(run("mesh " + washer() + " --size 3 -o " + mesh + " -q").code, 0);
+  std::string box = tmp("unit_box.step");
+  galm::model::writeStep(galm::model::makeBox(galm::Vec3(0, 0, 0), galm::Vec3(1, 1, 1)), box);
+  CliRun t = run("thicken " + mesh + " --model " + box + " --through 4 -o " + out);
+  EXPECT_EQ(t.code, 3) << t.output;
+  EXPECT_NE(t.output.find("was the mesh made from this model"), std::string::npos) << t.output;
+  EXPECT_FALSE(fs::exists(out));
+  CliRun u = run("thicken " + mesh + " --through 4 -o " + out);
+  EXPECT_EQ(u.code, 2) << u.output;  // --model is required
+}
+
+TEST(Cli, MeshWithAThicknessRequestRefinesAfterTheFill) {
+  std::string yaml = tmp("washer.yaml"), out = tmp("washer_req.msh"), report = tmp("washer_req.json");
+  {
+    std::ofstream f(yaml);
+    f << "thickness:\n  - select: all\n    elements: 3\n";
+  }
+  CliRun m = run("mesh " + washer() + " --size 3 --attrib " + yaml + " -o " + out + " --report " + report);
+  ASSERT_EQ(m.code, 0) << m.output;
+  EXPECT_NE(m.output.find("thickness (3 through)"), std::string::npos) << m.output;
+  std::ifstream in(report);
+  std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_TRUE(std::regex_search(json, std::regex("\"deficientPaths\":\\s*0"))) << json.substr(0, 400);
+}

@@ -1,2 +1,4 @@
 # Multiple elements through thin sections (thesis ch. 10-14).
 galm_test(thin_tests ThinTest.cpp LIBS thin model mesh)
+galm_test(thin_pipeline_tests ThinPipelineTest.cpp LIBS driver thin attrib model mesh)
+galm_test(thin_external_tests ThinExternalTest.cpp LIBS driver thin model mesh EXTERNAL TIMEOUT 1200)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <mutex>
 #include <optional>
 #include <set>
@@ -15,6 +16,41 @@
 #include "mesh/Verify.h"
 
 namespace galm::driver {
+
+namespace {
+
+// The attribute file's thin-section requests (thesis ch. 10-14), after the volume fill:
+// one thicken pass per requested element count, over the faces it names (a region request
+// names the faces bounding the region).
+void applyThicknessRequests(const model::Model& model, const PipelineOptions& options,
+                            PipelineResult& result, const Logger& log) {
+  if (!options.attributes || options.attributes->thickness().empty() || !options.fillVolume) return;
+  if (!result.layerOfTet.empty()) {
+    log.warn("thickness requests are not applied in a run with boundary layers (not combined yet)");
+    return;
+  }
+  std::map<int, std::set<int>> facesFor;  // elements -> faces
+  for (const attrib::ThicknessRequest& r : options.attributes->thickness()) {
+    if (r.entity.dim == 2) facesFor[r.elements].insert(r.entity.tag);
+    if (r.entity.dim == 3)
+      for (FaceUse u : model.usesOfRegion(r.entity.tag)) facesFor[r.elements].insert(u.face);
+  }
+  for (auto& [elements, faces] : facesFor) {
+    if (elements < 2) continue;  // one element through needs nothing
+    StageTimer timer(log, "thickness");
+    thin::ThickenOptions o;
+    o.through = elements;
+    o.faces.assign(faces.begin(), faces.end());
+    thin::ThickenReport report = thin::thicken(result.mesh, model, o, log);
+    timer.done(std::to_string(report.after.deficient) + " deficient paths left (" +
+               std::to_string(report.before.deficient) + " before), " +
+               std::to_string(report.after.tets) + " tets");
+    result.thickness.push_back(std::move(report));
+  }
+}
+
+}  // namespace
+
 
 volume::FaceRegions faceRegionsOf(const model::Model& model) {
   volume::FaceRegions regions(model.count(2));
@@ -213,6 +249,7 @@ void runMeshingPass(const model::Model& model, const PipelineOptions& options,
         std::to_string(result.mesh.count(mesh::Topo::Tet)) + " tets, " +
         std::to_string(result.mesh.count(mesh::Topo::Vertex) - before) + " interior vertices");
   }
+  applyThicknessRequests(model, options, result, log);
   {
     StageTimer timer(log, "check");
     auto problems = checkAgainstModel(result.mesh, model);

@@ -17,6 +17,7 @@
 #include "mesh/Mesh.h"
 #include "model/Model.h"
 #include "surface/SurfaceMesher.h"
+#include "thin/Thicken.h"
 #include "volume/VolumeMesher.h"
 
 namespace galm::driver {
@@ -65,6 +66,8 @@ struct PipelineResult {
   int prisms = 0;  ///< boundary layer prisms of the final pass (3 tets each)
   /// The boundary layer report of the final pass (LayerReport.h); empty without layers.
   std::optional<layers::LayerReport> layerReport;
+  /// One report per thin-section pass asked for by the attribute file's `thickness:`.
+  std::vector<thin::ThickenReport> thickness;
 };
 
 /// Relative difference (tet volume - CAD volume) / CAD volume of every region.

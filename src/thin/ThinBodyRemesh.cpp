@@ -43,7 +43,12 @@ class BodyRemesher {
   BodyRemesh run(int region) {
     BodyRemesh out;
     out.region = region;
+    // The plan may split reference edges (imprintOppositeCorners); a plan that fails
+    // leaves the mesh as it was.
+    std::optional<Mesh> saved;
+    saved.emplace(mesh_);
     out.reason = plan(region, out);
+    if (!out.reason.empty() && splits_ > 0) mesh_ = std::move(*saved);
     if (out.reason.empty()) {
       commit(region);
       out.remeshed = true;
@@ -328,7 +333,7 @@ class BodyRemesher {
       const Vec3 a = mesh_.point(mesh_.down(nearest, 0)), b = mesh_.point(mesh_.down(nearest, 1));
       double len = (b - a).norm();
       if ((bestC.point - a).norm() < 0.3 * len || (bestC.point - b).norm() < 0.3 * len) continue;
-      mesh::splitEdge(mesh_, nearest, bestC.point, bestC.param);
+      if (mesh::splitEdge(mesh_, nearest, bestC.point, bestC.param)) ++splits_;
     }
   }
 
@@ -593,6 +598,7 @@ class BodyRemesher {
   std::set<int> faces_, thin_, sides_, ref_, opp_;
   std::map<int, std::set<int>> oppositesOfRef_;
   double tmax_ = 0;
+  int splits_ = 0;
   mutable double lastImageDistance_ = 0;
   std::map<Entity, PathPlan> paths_;
   std::map<Entity, Entity> oppositeOf_;
