@@ -26,6 +26,8 @@ demo: build
 	$(GALM) mesh samples/bracket.step -o out/bracket.msh --report out/bracket.report.json
 	$(GALM) mesh samples/bracket.step -o out/bracket.vtu -q
 	$(GALM) check out/bracket.msh
+	$(GALM) mesh samples/washer.step --size 2 -o out/washer.msh -q
+	$(GALM) thicken out/washer.msh --model samples/washer.step --through 4 -o out/washer4.msh --report out/washer4.report.json
 
 clean:
 	rm -rf $(BUILD) out

@@ -10,3 +10,7 @@ target_link_libraries(galm-bench-layers PRIVATE driver surface model attrib)
 add_executable(galm-bench-collisions CollisionsBench.cpp)
 galm_executable(galm-bench-collisions)
 target_link_libraries(galm-bench-collisions PRIVATE layers surface model attrib)
+
+add_executable(galm-bench-thin ThinBench.cpp)
+galm_executable(galm-bench-thin)
+target_link_libraries(galm-bench-thin PRIVATE driver thin model)

@@ -7,6 +7,7 @@
 
 #include "driver/Pipeline.h"
 #include "mesh/Verify.h"
+#include "model/Construct.h"
 #include "thin/Thicken.h"
 
 namespace galm {
@@ -58,12 +59,19 @@ TEST(ThinExternal, ShellSectorHasFourElementsThroughEverywhere) {
   EXPECT_EQ(r.after.minThrough, 4);
   EXPECT_GE(r.after.fractionUnder170, 0.999);
   EXPECT_LT(r.after.maxDihedral, 120.0);
-  // An isotropic mesh with 4 elements through 1 mm has edges <= 0.25 mm, so at least
-  // V / (0.25^3 / (6 sqrt 2)) tets; galm's must be under a fifth of that.
-  const double t = 1.0, h = t / 4;
-  const double isotropic = volumeOf(run.mesh.mesh) / (h * h * h / (6.0 * std::sqrt(2.0)));
-  std::printf("shell sector: %d tets, isotropic with 4 through >= %.0f (ratio %.4f)\n",
-              r.after.tets, isotropic, r.after.tets / isotropic);
+  // The isotropic mesh it is compared with: galm mesh at size t / 4 on a 5 x 5 x t slab of
+  // the same thickness, measured in this run, scaled by volume. (Even that mesh is still
+  // deficient in places: size t / 4 gives shortest paths of 2 or 3 edges where the tets
+  // cut across, so the real isotropic count is higher still.)
+  const double t = 1.0;
+  model::Model slab = model::makeBox(Vec3(0, 0, 0), Vec3(5, 5, t));
+  driver::PipelineOptions iso;
+  iso.surface.size = t / 4;
+  const int slabTets = driver::runPipeline(slab, iso).mesh.count(mesh::Topo::Tet);
+  const double isotropic = slabTets / (25.0 * t) * volumeOf(run.mesh.mesh);
+  std::printf("shell sector: %d tets; isotropic at size t/4: %d tets in the 25 mm^3 slab, "
+              "%.0f for the shell's volume (ratio %.5f)\n",
+              r.after.tets, slabTets, isotropic, r.after.tets / isotropic);
   EXPECT_LT(r.after.tets, isotropic / 5);
 }
 
