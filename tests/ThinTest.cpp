@@ -11,6 +11,7 @@
 #include "mesh/Quality.h"
 #include "mesh/Verify.h"
 #include "model/Construct.h"
+#include "thin/DiagonalDirections.h"
 #include "thin/OppositeVertices.h"
 #include "thin/Thicken.h"
 #include "thin/WedgeSweep.h"
@@ -310,6 +311,92 @@ TEST(Thicken, RingGetsFourThroughItsWall) {
   std::printf("ring: %d -> %d tets, largest dihedral %.1f deg before, %.1f deg after\n", tets,
               p.mesh.count(Topo::Tet), before, after);
   EXPECT_LE(after, 150.0);
+}
+
+}  // namespace
+}  // namespace galm::thin
+
+namespace galm::thin {
+namespace {
+
+// ---- 12.3.2: fixing invalid wedge configurations (Fig. 12.11) ------------------------
+
+using Q = DirectionProblem::Quad;
+using W = DirectionProblem::Wedge;
+
+bool allValid(const DirectionProblem& p) {
+  for (size_t w = 0; w < p.wedges.size(); ++w)
+    if (isCyclic(p, int(w))) return false;
+  return true;
+}
+
+TEST(DiagonalDirections, OneFlipFixesAWedgeWhenTheNeighbourStaysValid) {  // Fig. 12.11a
+  DirectionProblem p;
+  p.quads = {Q{true, true}, Q{true, true}, Q{true, false}, Q{false, true}, Q{true, true}};
+  p.wedges = {W{{0, 1, 2}, {true, true, true}}, W{{2, 3, 4}, {false, true, true}}};
+  ASSERT_TRUE(isCyclic(p, 0));
+  ASSERT_FALSE(isCyclic(p, 1));
+  DirectionResult r = resolveDirections(p);
+  EXPECT_EQ(r.flips, 1);
+  EXPECT_TRUE(r.unresolved.empty());
+  EXPECT_TRUE(allValid(p));
+}
+
+TEST(DiagonalDirections, TwoInvalidWedgesCancelOnTheirCommonQuad) {  // Fig. 12.11b
+  DirectionProblem p;
+  p.quads = {Q{true, true}, Q{true, true}, Q{true, false}, Q{false, true}, Q{false, true}};
+  p.wedges = {W{{0, 1, 2}, {true, true, true}}, W{{2, 3, 4}, {false, true, true}}};
+  ASSERT_TRUE(isCyclic(p, 0));
+  ASSERT_TRUE(isCyclic(p, 1));
+  DirectionResult r = resolveDirections(p);
+  EXPECT_EQ(r.flips, 1);
+  EXPECT_TRUE(allValid(p));
+}
+
+TEST(DiagonalDirections, InvalidityPropagatesToAFreeBoundaryQuad) {  // Fig. 12.11c
+  // W0 - q01 - W1 - q12 - W2 - boundary quad; every other quad fixed. Flipping q01 makes
+  // W1 invalid, flipping q12 makes W2 invalid, the boundary quad takes it out of the set.
+  DirectionProblem p;
+  p.quads = {Q{true, true},   Q{true, true},  Q{true, false},  // 0, 1 fixed; 2 = q01
+             Q{true, true},   Q{true, false},                  // 3 fixed; 4 = q12
+             Q{false, true},  Q{false, false, true}};          // 5 fixed; 6 boundary, free
+  p.wedges = {W{{0, 1, 2}, {true, true, true}}, W{{2, 3, 4}, {false, true, true}},
+              W{{4, 5, 6}, {true, true, true}}};
+  ASSERT_TRUE(isCyclic(p, 0));
+  ASSERT_FALSE(isCyclic(p, 1));
+  ASSERT_FALSE(isCyclic(p, 2));
+  DirectionResult r = resolveDirections(p);
+  EXPECT_EQ(r.flips, 3);
+  EXPECT_TRUE(r.unresolved.empty());
+  EXPECT_TRUE(allValid(p));
+  EXPECT_TRUE(p.quads[0].value && p.quads[1].value && p.quads[3].value);  // fixed ones kept
+  EXPECT_FALSE(p.quads[5].value);
+}
+
+TEST(DiagonalDirections, AWedgeWithEveryQuadFixedCannotBeFixed) {  // why Fig. 12.12 exists
+  DirectionProblem p;
+  p.quads = {Q{true, true}, Q{true, true}, Q{true, true}};
+  p.wedges = {W{{0, 1, 2}, {true, true, true}}};
+  DirectionResult r = resolveDirections(p);
+  EXPECT_EQ(r.flips, 0);
+  ASSERT_EQ(r.unresolved.size(), 1u);
+  EXPECT_EQ(r.unresolved[0], 0);
+}
+
+TEST(DiagonalDirections, AnOddNumberOfInvalidWedgesInAClosedSetLeavesOne) {
+  // Three wedges in a row, every bounding quad fixed, two free quads between them, one
+  // invalid wedge: flips along the row only move the invalidity (parity), so it stays.
+  DirectionProblem p;
+  p.quads = {Q{true, true}, Q{true, true}, Q{true, false},   // W0: 0, 1 fixed, 2 free
+             Q{true, true}, Q{true, false},                  // W1: 3 fixed, 4 free
+             Q{false, true}, Q{false, true}};                // W2: 5, 6 fixed
+  p.wedges = {W{{0, 1, 2}, {true, true, true}}, W{{2, 3, 4}, {false, true, true}},
+              W{{4, 5, 6}, {true, true, true}}};
+  ASSERT_TRUE(isCyclic(p, 0));
+  ASSERT_FALSE(isCyclic(p, 1));
+  ASSERT_FALSE(isCyclic(p, 2));
+  DirectionResult r = resolveDirections(p);
+  EXPECT_EQ(r.unresolved.size(), 1u);
 }
 
 }  // namespace

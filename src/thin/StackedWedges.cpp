@@ -6,13 +6,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <deque>
 #include <map>
 #include <set>
 
 #include "common/Check.h"
 #include "common/Predicates.h"
 #include "mesh/Modify.h"
+#include "thin/DiagonalDirections.h"
 #include "thin/ThinTopology.h"
 #include "thin/WedgeSweep.h"
 
@@ -392,14 +392,6 @@ class Refiner {
     }
   }
 
-  bool cyclic(int ci, int k) const {
-    const Column& c = columns_[ci];
-    bool f[3];
-    for (int s = 0; s < 3; ++s)
-      f[s] = xFirst(corners(c, s, k), quads_[quadOf(c, s, k)].diagThroughMin);
-    return f[0] == f[1] && f[1] == f[2];
-  }
-
   void plan() {
     for (int round = 0; round < 50; ++round) {
       // Columns with a constrained side that is not a zigzag cannot be stacked here.
@@ -419,15 +411,31 @@ class Refiner {
         continue;
       }
       registerQuads();
-      std::vector<int> bad;
+      // One direction problem over every wedge (column, level) and every sub-quad.
+      DirectionProblem problem;
+      for (const Quad& q : quads_) problem.quads.push_back({q.diagThroughMin, q.fixed, q.boundary});
+      std::vector<int> columnOfWedge;
       for (size_t ci = 0; ci < columns_.size(); ++ci) {
         if (columns_[ci].keep) continue;
-        for (int k = 0; k < n_; ++k)
-          if (cyclic(int(ci), k) && !propagate(int(ci), k)) {
-            bad.push_back(int(ci));
-            break;
+        for (int k = 0; k < n_; ++k) {
+          DirectionProblem::Wedge w;
+          for (int s = 0; s < 3; ++s) {
+            w.quad[s] = quadOf(columns_[ci], s, k);
+            // xFirst == (diagThroughMin == minOnXFirstDiag): see xFirst().
+            std::array<Entity, 4> q = corners(columns_[ci], s, k);
+            Entity m = std::min({q[0], q[1], q[2], q[3]});
+            w.sameSense[s] = m == q[1] || m == q[2];
           }
+          problem.wedges.push_back(w);
+          columnOfWedge.push_back(int(ci));
+        }
       }
+      DirectionResult resolved = resolveDirections(problem);
+      result_.flippedQuads += resolved.flips;
+      for (size_t q = 0; q < quads_.size(); ++q) quads_[q].diagThroughMin = problem.quads[q].value;
+      std::set<int> badSet;
+      for (int w : resolved.unresolved) badSet.insert(columnOfWedge[w]);
+      std::vector<int> bad(badSet.begin(), badSet.end());
       if (bad.empty()) return;
       for (int ci : bad) {
         columns_[ci].keep = true;
@@ -445,54 +453,6 @@ class Refiner {
         for (Entity t : columns_[ci].tets) columnOfTet_[t] = int(ci);
     for (size_t ci = 0; ci < columns_.size(); ++ci)
       if (!columns_[ci].keep) classifySides(int(ci));
-  }
-
-  // 12.3.2: make the cyclic wedge (column, level) valid by flipping a chain of free
-  // sub-quads that ends at another cyclic wedge, at a wedge the flip leaves valid, or at a
-  // free boundary quad (Fig. 12.11). Breadth-first, so the chain is the shortest.
-  bool propagate(int startColumn, int startLevel) {
-    using Node = std::pair<int, int>;
-    struct Visit { Node from; int via; };
-    const Node start{startColumn, startLevel};
-    std::map<Node, Visit> visited{{start, {{-1, -1}, -1}}};
-    std::deque<Node> queue{start};
-    auto flipBack = [&](Node end, int last) {
-      std::vector<int> chain{last};
-      for (Node at = end; visited[at].via >= 0; at = visited[at].from)
-        chain.push_back(visited[at].via);
-      for (int q : chain) {
-        quads_[q].diagThroughMin = !quads_[q].diagThroughMin;
-        ++result_.flippedQuads;
-      }
-    };
-    while (!queue.empty()) {
-      Node node = queue.front();
-      queue.pop_front();
-      const Column& c = columns_[node.first];
-      for (int s = 0; s < 3; ++s) {
-        int q = quadOf(c, s, node.second);
-        Quad& quad = quads_[q];
-        if (quad.fixed || q == visited[node].via) continue;
-        if (quad.boundary) {
-          flipBack(node, q);
-          return true;
-        }
-        if (quad.wedges.size() != 2) continue;
-        Node other = quad.wedges[0] == node ? quad.wedges[1] : quad.wedges[0];
-        if (visited.count(other)) continue;
-        bool wasCyclic = cyclic(other.first, other.second);
-        quad.diagThroughMin = !quad.diagThroughMin;
-        bool nowCyclic = cyclic(other.first, other.second);
-        quad.diagThroughMin = !quad.diagThroughMin;
-        if (wasCyclic || !nowCyclic) {
-          flipBack(node, q);
-          return true;
-        }
-        visited[other] = {node, q};
-        queue.push_back(other);
-      }
-    }
-    return false;
   }
 
   // ---- the rebuild -------------------------------------------------------------------
