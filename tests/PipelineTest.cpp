@@ -7,7 +7,7 @@
 #include <set>
 
 #include "common/Error.h"
-#include "driver/ModelGeometry.h"
+#include "thin/ModelGeometry.h"
 #include "driver/Pipeline.h"
 #include "driver/SurfaceCheck.h"
 #include "io/QualityReport.h"
@@ -165,7 +165,7 @@ TEST(Pipeline, RepositionAlongTheCadFaceAcrossThePeriodicSeam) {
   opt.surface.size = 0.25;
   opt.fillVolume = false;
   auto r = driver::runPipeline(cyl, opt);
-  driver::ModelGeometry geometry(cyl);
+  thin::ModelGeometry geometry(cyl);
   // A vertex inside the lateral (periodic) face, moved by a small step in u: it must stay on
   // the cylinder and the surface stays valid.
   int lateral = -1;

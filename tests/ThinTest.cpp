@@ -11,6 +11,7 @@
 #include "mesh/Quality.h"
 #include "mesh/Verify.h"
 #include "model/Construct.h"
+#include "mesh/Modify.h"
 #include "thin/DiagonalDirections.h"
 #include "thin/OppositeVertices.h"
 #include "thin/Thicken.h"
@@ -229,7 +230,10 @@ TEST(Thicken, PlateOneElementThickGetsFourThroughTheThickness) {
   o.through = 4;
   ThickenReport r = thicken(p.mesh, p.model, o);
   ASSERT_TRUE(mesh::verify(p.mesh).ok()) << mesh::verify(p.mesh).summary();
-  EXPECT_EQ(r.refinement.rebuiltColumns, 32);
+  ASSERT_EQ(r.bodies.size(), 1u);
+  EXPECT_TRUE(r.bodies[0].remeshed) << r.bodies[0].reason;  // the plate is thin everywhere
+  EXPECT_EQ(r.bodies[0].columns, 32);
+  EXPECT_EQ(r.bodies[0].sides.size(), 4u);
   EXPECT_EQ(p.mesh.count(Topo::Tet), 384);  // as the thesis' refined plate
   EXPECT_EQ(r.before.minThrough, 1);
   EXPECT_EQ(r.after.deficient, 0);
@@ -291,7 +295,10 @@ TEST(Thicken, RingGetsFourThroughItsWall) {
   o.through = 4;
   ThickenReport r = thicken(p.mesh, p.model, o);
   ASSERT_TRUE(mesh::verify(p.mesh).ok()) << mesh::verify(p.mesh).summary();
-  EXPECT_EQ(r.refinement.rebuiltColumns, 24 * 4 * 2);
+  ASSERT_EQ(r.bodies.size(), 1u);
+  EXPECT_TRUE(r.bodies[0].remeshed) << r.bodies[0].reason;
+  EXPECT_EQ(r.bodies[0].columns, 24 * 4 * 2);
+  EXPECT_EQ(r.bodies[0].sides.size(), 2u);  // the annular ends
   EXPECT_EQ(p.mesh.count(Topo::Tet), 4 * tets);
   EXPECT_EQ(r.after.deficient, 0);
   expectThrough(p, 4, inner, outer);
@@ -397,6 +404,110 @@ TEST(DiagonalDirections, AnOddNumberOfInvalidWedgesInAClosedSetLeavesOne) {
   ASSERT_FALSE(isCyclic(p, 2));
   DirectionResult r = resolveDirections(p);
   EXPECT_EQ(r.unresolved.size(), 1u);
+}
+
+}  // namespace
+}  // namespace galm::thin
+
+namespace galm::thin {
+namespace {
+
+// ---- the column method (ch. 12) on its own -----------------------------------------
+
+OppositeSearch searchFor(const Plate& p, int n) {
+  OppositeOptions o;
+  o.through = n;
+  return findOppositeVertices(p.mesh, p.model, o);
+}
+
+TEST(Columns, PlateColumnsAreSplitAndRebuiltAsStackedWedges) {
+  Plate p = makePlate(4, 4.0, 0.25);
+  StackOptions o;
+  o.through = 4;
+  StackResult r = refineThroughThickness(p.mesh, p.model, searchFor(p, 4), o);
+  ASSERT_TRUE(mesh::verify(p.mesh).ok()) << mesh::verify(p.mesh).summary();
+  EXPECT_EQ(r.candidateColumns, 32);
+  EXPECT_EQ(r.rebuiltColumns, 32);
+  EXPECT_EQ(r.splitEdges, 25 * 3);  // every vertical edge split into 4
+  EXPECT_EQ(r.refusedSplits, 0);
+  EXPECT_EQ(p.mesh.count(Topo::Tet), 384);
+  expectThrough(p, 4, faceAtZ(p.model, 0.25), faceAtZ(p.model, 0.0));
+  EXPECT_LE(maxDihedral(p.mesh), 96.0 + 1e-9);
+}
+
+// A plate already split once through its thickness (2 edges per path, every lateral quad
+// in the diagonal configuration that splitting leaves, Fig. 12.4a(i)) is brought to 4 with
+// every quad a zigzag (12.2.1): a rung between the paths at every level.
+TEST(Columns, DiagonalQuadsOfASplitPlateBecomeZigzags) {
+  Plate p = makePlate(4, 4.0, 0.25);
+  const double t = 0.25;
+  for (Entity e : p.mesh.entities(1)) {
+    Vec3 a = p.mesh.point(p.mesh.down(e, 0)), b = p.mesh.point(p.mesh.down(e, 1));
+    if (std::abs(std::abs(a.z() - b.z()) - t) > 1e-12 || std::hypot(a.x() - b.x(), a.y() - b.y()) > 1e-12)
+      continue;
+    EntityId on = p.mesh.classification(e);
+    Vec2 uv = Vec2::Zero();
+    if (on.dim == 2) uv = p.model.closestPointOnFace(on.tag, 0.5 * (a + b)).param;
+    if (on.dim == 1) uv = p.model.closestPointOnEdge(on.tag, 0.5 * (a + b)).param;
+    ASSERT_TRUE(mesh::splitEdge(p.mesh, e, 0.5 * (a + b), uv));
+  }
+  ASSERT_EQ(p.mesh.count(Topo::Tet), 192);
+  OppositeSearch s = searchFor(p, 4);
+  EXPECT_EQ(s.minThrough, 2);
+  StackOptions o;
+  o.through = 4;
+  StackResult r = refineThroughThickness(p.mesh, p.model, s, o);
+  ASSERT_TRUE(mesh::verify(p.mesh).ok());
+  EXPECT_EQ(r.rebuiltColumns, 32);
+  EXPECT_EQ(p.mesh.count(Topo::Tet), 384);
+  // Rungs: for every edge of the top face, the edges between the two paths at each level.
+  int rungs = 0;
+  for (Entity e : p.mesh.entities(1)) {
+    Vec3 a = p.mesh.point(p.mesh.down(e, 0)), b = p.mesh.point(p.mesh.down(e, 1));
+    if (std::abs(a.z() - b.z()) < 1e-12 && a.z() > 1e-12 && a.z() < t - 1e-12) ++rungs;
+  }
+  const int topEdges = 4 * 5 * 2 + 16;  // grid edges plus one diagonal per square
+  EXPECT_EQ(rungs, 3 * topEdges);
+  expectThrough(p, 4, faceAtZ(p.model, 0.25), faceAtZ(p.model, 0.0));
+}
+
+// 13.1.1: the opposite vertices of a plate whose bottom mesh is shifted move under their
+// reference vertices before the split, so that the columns are right prisms.
+TEST(Columns, OppositeVerticesMoveUnderTheirReferenceVertices) {
+  const double t = 0.25, size = 4.0;
+  const int cells = 4;
+  Plate p{model::makeBox(Vec3(0, 0, 0), Vec3(size, size, t)), {}};
+  std::vector<Vec3> lo, hi;
+  for (int j = 0; j <= cells; ++j)
+    for (int i = 0; i <= cells; ++i) {
+      Vec3 x(size * i / cells, size * j / cells, 0);
+      hi.push_back(x + Vec3(0, 0, t));
+      bool inside = i > 0 && i < cells && j > 0 && j < cells;
+      lo.push_back(inside ? x + Vec3(0.12 * ((i + j) % 2 ? 1 : -1), 0.09, 0) : x);
+    }
+  p.mesh = test::extrudedMesh(p.model, lo, hi, test::gridTriangles(cells, cells), t / 10);
+  ASSERT_TRUE(mesh::verify(p.mesh).ok());
+  StackOptions o;
+  o.through = 4;
+  StackResult r = refineThroughThickness(p.mesh, p.model, searchFor(p, 4), o);
+  ASSERT_TRUE(mesh::verify(p.mesh).ok());
+  EXPECT_EQ(r.rebuiltColumns, 32);
+  // Every bottom vertex sits under a top vertex again (whichever of the two moved).
+  std::vector<Vec3> top, bottom;
+  for (Entity v : p.mesh.entities(0)) {
+    const Vec3& x = p.mesh.point(v);
+    if (std::abs(x.z()) < 1e-12) bottom.push_back(x);
+    if (std::abs(x.z() - t) < 1e-12) top.push_back(x);
+  }
+  ASSERT_EQ(top.size(), 25u);
+  ASSERT_EQ(bottom.size(), 25u);
+  for (const Vec3& b : bottom) {
+    double nearest = 1e300;
+    for (const Vec3& a : top) nearest = std::min(nearest, std::hypot(a.x() - b.x(), a.y() - b.y()));
+    EXPECT_LT(nearest, 1e-9) << b.transpose();
+  }
+  // Right prisms, on a wall whose triangles are those of the shifted grid.
+  EXPECT_LE(maxDihedral(p.mesh), 120.0);
 }
 
 }  // namespace

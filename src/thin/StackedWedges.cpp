@@ -13,6 +13,7 @@
 #include "common/Predicates.h"
 #include "mesh/Modify.h"
 #include "thin/DiagonalDirections.h"
+#include "thin/ModelGeometry.h"
 #include "thin/ThinTopology.h"
 #include "thin/WedgeSweep.h"
 
@@ -109,6 +110,7 @@ class Refiner {
     findCandidates();
     collectColumns(false);
     excludeConstrained();
+    reposition();
     splitPaths();
     collectColumns(true);
     plan();
@@ -167,6 +169,41 @@ class Refiner {
     int id = paths_.add(search_.vertices[entry].path);
     pathOfEntry_[entry] = id;
     return id;
+  }
+
+  // ---- 13.1.1: node repositioning ---------------------------------------------------
+  // The opposite vertex moves as close as it can on its model entity to the reference
+  // vertex (A.6, with bisection back towards where it was); where it cannot, the reference
+  // vertex moves towards the opposite one. Then the path's inner vertices (in the region)
+  // move onto the line between them. An opposite vertex shared by several paths stays.
+  void reposition() {
+    ModelGeometry geometry(model_);
+    std::map<Entity, int> uses;
+    std::set<int> ids;
+    for (const Column& c : columns_)
+      if (!c.keep) ids.insert(c.path.begin(), c.path.end());
+    for (int id : ids) ++uses[paths_[id].back()];
+    for (int id : ids) {
+      const Path& p = paths_[id];
+      Entity v = p.front(), o = p.back();
+      if (uses[o] > 1) continue;
+      if (!moveTowards(o, mesh_.point(v), geometry)) moveTowards(v, mesh_.point(o), geometry);
+      const Vec3 a = mesh_.point(v), b = mesh_.point(o);
+      for (size_t k = 1; k + 1 < p.size(); ++k)
+        if (mesh_.classification(p[k]).dim == 3)
+          mesh::repositionVertex(mesh_, p[k], a + double(k) / double(p.size() - 1) * (b - a),
+                                 Vec2::Zero(), nullptr);
+    }
+  }
+
+  // Moves vertex x to the point of its model entity closest to `to`; true if it moved.
+  bool moveTowards(Entity x, const Vec3& to, const ModelGeometry& geometry) {
+    EntityId on = mesh_.classification(x);
+    if (on.dim == 0 || on.dim == 3) return false;
+    model::ClosestPoint c = on.dim == 2 ? model_.closestPointOnFace(on.tag, to, mesh_.param(x))
+                                        : model_.closestPointOnEdge(on.tag, to);
+    if ((c.point - mesh_.point(x)).norm() < 1e-12) return true;
+    return mesh::repositionVertex(mesh_, x, c.point, c.param, &geometry);
   }
 
   // ---- 12.1: split the longest edge of each short path until it has N edges ---------

@@ -78,13 +78,15 @@ class BodyRemesher {
       int with = 0;
       for (int i : entries) {
         const OppositeVertex& ov = search_.vertices[i];
-        if (!ov.opposite.valid()) continue;
+        // A wall is thin where its paths are deficient (a face that sees its opposite
+        // across N or more edges already has what was asked for).
+        if (!ov.deficient(n_)) continue;
         ++with;
         opposites[f].insert(ov.oppositeFace);
         thickness.push_back((mesh_.point(ov.opposite) - mesh_.point(ov.vertex)).norm());
       }
-      // Most of a wall's vertices find their opposite vertex; those that do not (near
-      // fillets and edges, where the forward search runs out) get theirs by projection.
+      // Most of a wall's vertices have a deficient path; those that do not (near fillets
+      // and edges, where the forward search runs out) get their image by projection.
       if (!entries.empty() && with >= 0.5 * double(entries.size())) thin_.insert(f);
     }
     if (thin_.empty()) return "no wall of the region has opposite vertices";

@@ -1,8 +1,8 @@
-#include "driver/ModelGeometry.h"
+#include "thin/ModelGeometry.h"
 
 #include "common/Check.h"
 
-namespace galm::driver {
+namespace galm::thin {
 
 Vec3 ModelGeometry::point(EntityId on, const Vec2& param) const {
   GALM_CHECK(on.dim == 1 || on.dim == 2, "only model edges and faces have parameters");
@@ -14,4 +14,4 @@ Vec2 ModelGeometry::period(EntityId on) const {
   return Vec2(r.periodic[0] ? r.period.x() : 0.0, r.periodic[1] ? r.period.y() : 0.0);
 }
 
-}  // namespace galm::driver
+}  // namespace galm::thin

@@ -6,7 +6,7 @@
 #include "mesh/Modify.h"
 #include "model/Model.h"
 
-namespace galm::driver {
+namespace galm::thin {
 
 /// mesh::EntityGeometry over a model::Model (which must outlive it).
 class ModelGeometry : public mesh::EntityGeometry {
@@ -22,4 +22,4 @@ class ModelGeometry : public mesh::EntityGeometry {
   const model::Model& model_;
 };
 
-}  // namespace galm::driver
+}  // namespace galm::thin
