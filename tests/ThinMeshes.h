@@ -53,37 +53,54 @@ inline EntityId locate(const model::Model& model, const ModelClosure& closure, c
 /// A one-element-thick mesh between two walls: vertex i of the base triangulation `tris`
 /// sits at lower[i] and upper[i]; each prism is split by the diagonal through the smallest
 /// vertex id of every lateral quad (a valid choice for every prism).
+/// `lowerOf` (optional) maps base vertex i to the lower vertex it uses: base vertices that
+/// map to one lower vertex share their opposite vertex (the prisms between them lose a
+/// vertical edge and keep 2 tets: the triangle configuration of 12.2.2).
 inline mesh::Mesh extrudedMesh(const model::Model& model, const std::vector<Vec3>& lower,
                                const std::vector<Vec3>& upper,
-                               const std::vector<std::array<int, 3>>& tris, double eps) {
+                               const std::vector<std::array<int, 3>>& tris, double eps,
+                               std::vector<int> lowerOf = {}) {
   using mesh::Entity;
   using mesh::Topo;
   mesh::Mesh m;
   ModelClosure closure(model);
   const int n = int(lower.size());
-  std::vector<Entity> v;
-  for (int layer = 0; layer < 2; ++layer)
-    for (int i = 0; i < n; ++i) {
-      Vec3 p = layer == 0 ? lower[i] : upper[i];
-      Vec2 uv = Vec2::Zero();
-      EntityId on = locate(model, closure, p, {}, eps, &uv);
-      v.push_back(m.createVertex(p, on, uv));
-    }
+  if (lowerOf.empty())
+    for (int i = 0; i < n; ++i) lowerOf.push_back(i);
+  // A shared lower vertex gets the largest id of the lower ones, so that no quad's
+  // diagonal (through its smallest id) ends at it: the paths meeting there step last.
+  std::vector<int> order;
+  for (int i = 0; i < n; ++i)
+    if (lowerOf[i] == i && std::count(lowerOf.begin(), lowerOf.end(), i) == 1) order.push_back(i);
+  for (int i = 0; i < n; ++i)
+    if (lowerOf[i] == i && std::count(lowerOf.begin(), lowerOf.end(), i) > 1) order.push_back(i);
+  std::vector<Entity> v(2 * n);
+  auto make = [&](const Vec3& p) {
+    Vec2 uv = Vec2::Zero();
+    EntityId on = locate(model, closure, p, {}, eps, &uv);
+    return m.createVertex(p, on, uv);
+  };
+  for (int i : order) v[i] = make(lower[i]);
+  for (int i = 0; i < n; ++i) v[n + i] = make(upper[i]);
   for (const auto& t : tris) {
-    std::array<Entity, 3> lo{v[t[0]], v[t[1]], v[t[2]]}, hi{v[n + t[0]], v[n + t[1]], v[n + t[2]]};
+    std::array<Entity, 3> lo{v[lowerOf[t[0]]], v[lowerOf[t[1]]], v[lowerOf[t[2]]]},
+        hi{v[n + t[0]], v[n + t[1]], v[n + t[2]]};
     SideOrder side[3];
     for (int s = 0; s < 3; ++s) {
       int x = s, y = (s + 1) % 3;
-      Entity q[4] = {lo[x], hi[x], lo[y], hi[y]};
+      Entity q[4] = {hi[x], lo[x], hi[y], lo[y]};
       Entity mn = *std::min_element(q, q + 4);
-      bool xFirst = mn == hi[x] || mn == lo[y];  // diagonal (x1, y0) holds the minimum
+      bool xFirst = mn == lo[x] || mn == hi[y];  // diagonal (x1, y0) holds the minimum
       side[s] = xFirst ? SideOrder{0, 1} : SideOrder{1, 0};
     }
     auto sweep = sweepOrder(side[0], side[1], side[2], {1, 1, 1});
     if (!sweep) throw std::logic_error("extrudedMesh: a cyclic prism");
     for (const auto& tet : sweepTets(*sweep)) {
       std::array<Entity, 4> tv;
-      for (int i = 0; i < 4; ++i) tv[i] = tet[i][1] == 0 ? lo[tet[i][0]] : hi[tet[i][0]];
+      // The sweep climbs from the upper triangle to the lower one, so that paths sharing a
+      // lower vertex meet at the end of the sweep.
+      for (int i = 0; i < 4; ++i) tv[i] = tet[i][1] == 0 ? hi[tet[i][0]] : lo[tet[i][0]];
+      if (tv[3] == tv[0] || tv[3] == tv[1] || tv[3] == tv[2]) continue;  // a shared lower vertex
       if (orient3d(m.point(tv[0]), m.point(tv[1]), m.point(tv[2]), m.point(tv[3])) < 0)
         std::swap(tv[0], tv[1]);
       m.buildEntity(Topo::Tet, {3, 0}, tv);

@@ -13,6 +13,7 @@
 #include "model/Construct.h"
 #include "mesh/Modify.h"
 #include "thin/DiagonalDirections.h"
+#include "thin/ModelGeometry.h"
 #include "thin/OppositeVertices.h"
 #include "thin/Thicken.h"
 #include "thin/WedgeSweep.h"
@@ -508,6 +509,90 @@ TEST(Columns, OppositeVerticesMoveUnderTheirReferenceVertices) {
   }
   // Right prisms, on a wall whose triangles are those of the shifted grid.
   EXPECT_LE(maxDihedral(p.mesh), 120.0);
+}
+
+}  // namespace
+}  // namespace galm::thin
+
+namespace galm::thin {
+namespace {
+
+// 12.2.2: two adjacent vertices with the same opposite vertex. In a plate built with one
+// lower vertex under two upper ones (at the middle of their edge), the columns on that edge
+// end in an edge, not a face (the triangle configuration), and they are rebuilt with the
+// rest: the flat tet of the sweep where the two paths meet is left out.
+TEST(Columns, TriangleConfigurationWhereTwoVerticesShareTheirOpposite) {
+  const double t = 0.25, size = 4.0;
+  const int cells = 4;
+  Plate p{model::makeBox(Vec3(0, 0, 0), Vec3(size, size, t)), {}};
+  std::vector<Vec3> lo, hi;
+  std::vector<int> lowerOf;
+  for (int j = 0; j <= cells; ++j)
+    for (int i = 0; i <= cells; ++i) {
+      Vec3 x(size * i / cells, size * j / cells, 0);
+      hi.push_back(x + Vec3(0, 0, t));
+      lo.push_back(x);
+      lowerOf.push_back(int(lowerOf.size()));
+    }
+  const int a = 1 + 5 * 2, b = 2 + 5 * 2;  // (1, 2) and (2, 2)
+  lo[a] = Vec3(1.5, 2, 0);
+  lowerOf[b] = a;
+  p.mesh = test::extrudedMesh(p.model, lo, hi, test::gridTriangles(cells, cells), t / 10, lowerOf);
+  ASSERT_TRUE(mesh::verify(p.mesh).ok()) << mesh::verify(p.mesh).summary();
+  EXPECT_EQ(p.mesh.count(Topo::Tet), 96 - 2);  // the two prisms on edge ab have 2 tets each
+  OppositeSearch s = searchFor(p, 4);
+  Entity shared;
+  int sharing = 0;
+  for (const OppositeVertex& ov : s.vertices) {
+    const Vec3& x = p.mesh.point(ov.vertex);
+    bool isA = (x - hi[a]).norm() < 1e-12, isB = (x - hi[b]).norm() < 1e-12;
+    if ((isA || isB) && ov.face == faceAtZ(p.model, t)) {
+      ASSERT_TRUE(ov.opposite.valid());
+      EXPECT_LT((p.mesh.point(ov.opposite) - lo[a]).norm(), 1e-12);
+      ++sharing;
+    }
+  }
+  ASSERT_EQ(sharing, 2);
+  StackOptions o;
+  o.through = 4;
+  StackResult r = refineThroughThickness(p.mesh, p.model, s, o);
+  ASSERT_TRUE(mesh::verify(p.mesh).ok()) << mesh::verify(p.mesh).summary();
+  EXPECT_EQ(r.rebuiltColumns, 32);
+  EXPECT_EQ(p.mesh.count(Topo::Tet), 384 - 2);  // one flat tet left out per such column
+  // Nothing deficient between the walls. (The side walls see each other across the plate,
+  // one bottom vertex fewer on the row y = 2: 3 edges, which the request does not cover.)
+  OppositeSearch after = searchFor(p, 4);
+  for (const OppositeVertex& ov : after.vertices)
+    if (ov.deficient(4) && (ov.face == faceAtZ(p.model, t) || ov.face == faceAtZ(p.model, 0)))
+      ADD_FAILURE() << "deficient at " << p.mesh.point(ov.vertex).transpose() << " face " << ov.face
+                    << " -> " << p.mesh.point(ov.opposite).transpose() << " in " << ov.shortest;
+  for (Entity tet : p.mesh.entities(3)) {
+    mesh::EntityList v = p.mesh.vertices(tet);
+    EXPECT_GT(tetVolume(p.mesh.point(v[0]), p.mesh.point(v[1]), p.mesh.point(v[2]), p.mesh.point(v[3])), 0);
+  }
+}
+
+// A column next to tets that stay (here: a wall the column method does not own) passes its
+// fixed side on through the columns to a free boundary side (a wave); the mesh stays valid.
+TEST(Columns, FixedSidesArePassedOnToTheBoundary) {
+  Plate p = makePlate(4, 4.0, 0.25);
+  // Refine only the vertices of the left half: the columns on its border face the right
+  // half's tets, which stay.
+  OppositeSearch s = searchFor(p, 4);
+  OppositeSearch left = s;
+  left.vertices.clear();
+  for (const OppositeVertex& ov : s.vertices)
+    if (p.mesh.point(ov.vertex).x() < 2.0 + 1e-9) left.vertices.push_back(ov);
+  StackOptions o;
+  o.through = 4;
+  StackResult r = refineThroughThickness(p.mesh, p.model, left, o);
+  ASSERT_TRUE(mesh::verify(p.mesh).ok()) << mesh::verify(p.mesh).summary();
+  EXPECT_GT(r.waves, 0);
+  EXPECT_EQ(r.rebuiltColumns, 16);
+  for (Entity tet : p.mesh.entities(3)) {
+    mesh::EntityList v = p.mesh.vertices(tet);
+    EXPECT_GT(tetVolume(p.mesh.point(v[0]), p.mesh.point(v[1]), p.mesh.point(v[2]), p.mesh.point(v[3])), 0);
+  }
 }
 
 }  // namespace

@@ -87,6 +87,11 @@ struct Column {
   std::array<SideOrder, 3> order;   // current triangulation of each side
   std::array<int, 3> boundaryFace{-1, -1, -1};
   bool keep = false;                // left as split
+  int sharedTops = 0;               // paths ending at another path's end (12.2.2): 0, 1, 2
+  bool dropped = false;             // the same volume as other columns: ignored
+  // A column on a wave (see routeWaves): its entry side is fixed (by the mesh around, or
+  // by the previous column of the wave), its exit side takes what the sweep gives.
+  int wave = -1, entry = -1, exit = -1, next = -1;
 };
 
 // One sub-quad (a level of a lateral side), shared by up to two wedges, with its diagonal.
@@ -109,7 +114,7 @@ class Refiner {
   StackResult run() {
     findCandidates();
     collectColumns(false);
-    excludeConstrained();
+    routeWaves();
     reposition();
     splitPaths();
     collectColumns(true);
@@ -148,9 +153,18 @@ class Refiner {
         tooLong |= int(ov.path.size()) - 1 > n_;
       }
       if (!deficient || tooLong) continue;
-      if (opp[0] == opp[1] || opp[1] == opp[2] || opp[0] == opp[2]) continue;
-      Entity top = mesh_.findEntity(Topo::Triangle, opp);
-      if (!top.valid() || mesh_.classification(top).dim != 2) continue;
+      // The top is the opposite face; where two base vertices share an opposite vertex
+      // (12.2.2, the triangle configuration) it is the edge between the two opposite
+      // vertices; where all three do (the master tetrahedron), that one vertex.
+      int distinct = 3 - (opp[0] == opp[1]) - (opp[1] == opp[2]) - (opp[0] == opp[2]);
+      if (distinct == 0) distinct = 1;
+      if (distinct == 3) {
+        Entity top = mesh_.findEntity(Topo::Triangle, opp);
+        if (!top.valid() || mesh_.classification(top).dim != 2) continue;
+      } else if (distinct == 2) {
+        Entity a = opp[0], b = opp[0] == opp[1] ? opp[2] : opp[1];
+        if (!mesh_.findEdge(a, b).valid()) continue;
+      }
       std::array<Entity, 6> key{fv[0], fv[1], fv[2], opp[0], opp[1], opp[2]};
       std::sort(key.begin(), key.end());
       if (!seen.insert(key).second) continue;
@@ -159,6 +173,7 @@ class Refiner {
       for (int k = 0; k < 3; ++k) pid[k] = pathFor(ids[k]);
       Column c;
       c.path = pid;
+      c.sharedTops = 3 - distinct;
       columns_.push_back(c);
     }
   }
@@ -244,6 +259,7 @@ class Refiner {
   // splits (`split` false) paths may have any number of edges up to N; after, exactly N.
   void collectColumns(bool split) {
     columnOfTet_.clear();
+    std::vector<char> valid(columns_.size(), 0);
     for (size_t ci = 0; ci < columns_.size(); ++ci) {
       Column& c = columns_[ci];
       if (c.keep) continue;
@@ -265,49 +281,159 @@ class Refiner {
             }
           }
       c.tets.assign(tets.begin(), tets.end());
-      ok = ok && wedgeStructure(c);
-      for (Entity t : c.tets) ok = ok && !columnOfTet_.count(t);  // overlaps an earlier one
-      if (!ok) {
-        c.keep = true;
-        ++result_.notWedgeColumns;
+      valid[ci] = ok && wedgeStructure(c);
+    }
+    // Columns seen from both walls, or from two base triangles, overlap: the first keeps
+    // the tets. A column whose tets all belong to kept columns is the same volume seen
+    // again and is dropped; one with tets of its own is left as it is (and constrains).
+    for (size_t ci = 0; ci < columns_.size(); ++ci) {
+      if (!valid[ci]) continue;
+      bool overlap = false;
+      for (Entity t : columns_[ci].tets) overlap = overlap || columnOfTet_.count(t);
+      if (overlap) {
+        valid[ci] = 0;
         continue;
       }
-      for (Entity t : c.tets) columnOfTet_[t] = int(ci);
+      for (Entity t : columns_[ci].tets) columnOfTet_[t] = int(ci);
+    }
+    for (size_t ci = 0; ci < columns_.size(); ++ci) {
+      Column& c = columns_[ci];
+      if (c.keep || valid[ci]) continue;
+      c.keep = true;
+      bool covered = !c.tets.empty();
+      for (Entity t : c.tets) covered = covered && columnOfTet_.count(t);
+      if (covered) c.dropped = true;
+      else ++result_.notWedgeColumns;
+
     }
     // Side types need every column's tets.
     for (size_t ci = 0; ci < columns_.size(); ++ci)
       if (!columns_[ci].keep) classifySides(int(ci));
   }
 
-  // Before any split: columns next to the mesh around them can be rebuilt only where that
-  // side needs no split and is a zigzag already; leaving a column as it is makes its sides
-  // constrained for its neighbours, so the rule is applied until nothing changes. Only the
-  // columns left are split, so that no path is split for nothing.
-  void excludeConstrained() {
+  // Columns next to tets that stay (a constrained side) cannot have zigzag quads on all
+  // their sides (the corollary of 12.3 once that side is split). Each such column starts
+  // a wave: its sweep follows the fixed side and passes the rest on through its exit side
+  // to the next column, and so on, breadth-first along free shared sides, to a column with
+  // a free boundary side, which absorbs it (12.3.2's propagation, for whole sides). A
+  // column with a third fixed side is fine too: two fixed sides always merge through their
+  // common path. Columns with no route, or three fixed sides, are left as they are (their
+  // neighbours then start waves of their own). Only then are paths split.
+  void routeWaves() {
+    int waves = 0;
     for (bool changed = true; changed;) {
       changed = false;
-      for (Column& c : columns_) {
-        if (c.keep) continue;
-        for (int s = 0; s < 3; ++s) {
-          if (c.type[s] != SideType::Constrained) continue;
-          bool full = int(paths_[c.path[s]].size()) - 1 == n_ &&
-                      int(paths_[c.path[(s + 1) % 3]].size()) - 1 == n_;
-          if (full && kindOf(c.order[s]) == SideKind::Zigzag) continue;
+      for (size_t ci = 0; ci < columns_.size(); ++ci) {
+        Column& c = columns_[ci];
+        if (c.keep || c.wave >= 0) continue;
+        std::vector<int> fixed;
+        for (int s = 0; s < 3; ++s)
+          if (c.type[s] == SideType::Constrained) fixed.push_back(s);
+        if (fixed.empty()) continue;
+        if (fixed.size() == 3 || !route(int(ci), fixed, waves)) {
           c.keep = true;
           ++result_.constrainedColumns;
           changed = true;
+          reclassifyAll();
           break;
         }
+        ++waves;
       }
-      if (changed) reclassifyAll();
     }
+    result_.waves = waves;
+  }
+
+  // The side of column b that it shares with column a (-1 if none).
+  int sharedSide(int a, int b) const {
+    for (int s = 0; s < 3; ++s)
+      for (int t = 0; t < 3; ++t)
+        if (sameSide(columns_[a], t, columns_[b], s)) return s;
+    return -1;
+  }
+  // True if side t of column a and side s of column b join the same two paths.
+  bool sameSide(const Column& a, int t, const Column& b, int s) const {
+    const Path& a0 = paths_[a.path[t]];
+    const Path& a1 = paths_[a.path[(t + 1) % 3]];
+    const Path& b0 = paths_[b.path[s]];
+    const Path& b1 = paths_[b.path[(s + 1) % 3]];
+    auto same = [](const Path& x, const Path& y) {
+      return (x.front() == y.front() && x.back() == y.back()) ||
+             (x.front() == y.back() && x.back() == y.front());
+    };
+    return (same(a0, b0) && same(a1, b1)) || (same(a0, b1) && same(a1, b0));
+  }
+  // The other column on side s of column ci (shared sides only), or -1.
+  int across(int ci, int s) const {
+    if (columns_[ci].type[s] != SideType::Shared) return -1;
+    const Column& c = columns_[ci];
+    std::set<Entity> verts;
+    for (int k : {s, (s + 1) % 3})
+      for (Entity v : paths_[c.path[k]]) verts.insert(v);
+    for (Entity t0 : tetsAround(mesh_, paths_[c.path[s]].front()))
+      if (auto it = columnOfTet_.find(t0); it != columnOfTet_.end() && it->second != ci) {
+        const Column& o = columns_[it->second];
+        for (int t = 0; t < 3; ++t)
+          if (sameSide(o, t, c, s)) return it->second;
+      }
+    return -1;
+  }
+  // True if column n may join a wave: not kept, on no wave, and no side of it borders a
+  // column already on a wave except through `via`.
+  bool joinable(int n, int via) const {
+    const Column& c = columns_[n];
+    if (c.keep || c.wave >= 0) return false;
+    for (int s = 0; s < 3; ++s) {
+      int o = across(n, s);
+      if (o >= 0 && o != via && columns_[o].wave >= 0) return false;
+    }
+    return true;
+  }
+
+  bool route(int start, const std::vector<int>& fixed, int wave) {
+    // Breadth-first over (column, entry side); the first column's entry is a fixed side.
+    struct Step { int column, entry, from; };
+    std::vector<Step> steps{{start, fixed[0], -1}};
+    std::set<int> seen{start};
+    for (size_t i = 0; i < steps.size(); ++i) {
+      const Step st = steps[i];
+      const Column& c = columns_[st.column];
+      for (int e = 0; e < 3; ++e) {
+        if (e == st.entry) continue;
+        if (st.column == start && fixed.size() == 2 && e == fixed[1]) continue;
+        if (c.type[e] == SideType::Constrained) continue;
+        if (c.type[e] == SideType::Boundary) {
+          // Found: mark the chain back to the start.
+          int at = int(i), exitSide = e, nextColumn = -1;
+          while (at >= 0) {
+            Column& w = columns_[steps[at].column];
+            w.wave = wave;
+            w.entry = steps[at].entry;
+            w.exit = exitSide;
+            w.next = nextColumn;
+            nextColumn = steps[at].column;
+            int from = steps[at].from;
+            if (from >= 0) exitSide = sharedSide(steps[at].column, steps[from].column);
+            at = from;
+          }
+          return true;
+        }
+        int n = across(st.column, e);
+        if (n < 0 || seen.count(n) || !joinable(n, st.column)) continue;
+        int entryOfN = sharedSide(st.column, n);
+        if (entryOfN < 0) continue;
+        seen.insert(n);
+        steps.push_back({n, entryOfN, int(i)});
+      }
+    }
+    return false;
   }
 
   // The column's tets fill a stack of wedges: 3N tets, every lateral face in a strip.
   bool wedgeStructure(Column& c) {
     int total = 0;
     for (int k = 0; k < 3; ++k) total += int(paths_[c.path[k]].size()) - 1;
-    if (c.tets.empty() || int(c.tets.size()) != total) return false;
+    // Each shared top removes the one tet of the sweep that would be flat.
+    if (c.tets.empty() || int(c.tets.size()) != total - c.sharedTops) return false;
     c.region = mesh_.classification(c.tets[0]);
     std::map<Entity, int> uses;
     for (Entity t : c.tets) {
@@ -326,7 +452,13 @@ class Refiner {
           Entity f = mesh_.findEntity(Topo::Triangle, tri);
           return f.valid() && uses.count(f) && uses[f] == 1;
         };
-        if (i < nx && inStrip(x[i], x[i + 1], y[j])) {
+        if (i < nx && x[i + 1] == y[j]) {  // paths meeting at a shared top: no triangle
+          order.push_back(0);
+          ++i;
+        } else if (j < ny && y[j + 1] == x[i]) {
+          order.push_back(1);
+          ++j;
+        } else if (i < nx && inStrip(x[i], x[i + 1], y[j])) {
           order.push_back(0);
           ++i;
         } else if (j < ny && inStrip(x[i], y[j], y[j + 1])) {
@@ -353,6 +485,7 @@ class Refiner {
       for (uint8_t step : c.order[s]) {
         Entity tri[3] = {x[i], y[j], step == 0 ? x[i + 1] : y[j + 1]};
         (step == 0 ? i : j)++;
+        if (tri[2] == tri[0] || tri[2] == tri[1]) continue;  // flat at a shared top
         Entity f = mesh_.findEntity(Topo::Triangle, tri);
         ++total;
         auto up = mesh_.up(f);
@@ -424,6 +557,19 @@ class Refiner {
             quad.fixed = true;
             quad.diagThroughMin = diagThroughMinFor(q, c.order[s][2 * k] == 0);
           }
+          // Where two paths share their top (12.2.2), the third path must reach its top
+          // before the second of them does, or the two sides would fold onto each other:
+          // in the top quads between the third path and a shared one, it steps first.
+          if (c.sharedTops == 1 && k == n_ - 1) {
+            const Path& x = paths_[c.path[s]];
+            const Path& y = paths_[c.path[(s + 1) % 3]];
+            const Path& z = paths_[c.path[(s + 2) % 3]];
+            bool xShared = x.back() == z.back(), yShared = y.back() == z.back();
+            if (xShared != yShared && x.back() != y.back()) {
+              quad.fixed = true;
+              quad.diagThroughMin = diagThroughMinFor(q, /*x steps first*/ yShared);
+            }
+          }
         }
       }
     }
@@ -434,7 +580,7 @@ class Refiner {
       // Columns with a constrained side that is not a zigzag cannot be stacked here.
       bool changed = false;
       for (Column& c : columns_) {
-        if (c.keep) continue;
+        if (c.keep || c.wave >= 0) continue;
         for (int s = 0; s < 3; ++s)
           if (c.type[s] == SideType::Constrained && kindOf(c.order[s]) != SideKind::Zigzag) {
             c.keep = true;
@@ -453,7 +599,7 @@ class Refiner {
       for (const Quad& q : quads_) problem.quads.push_back({q.diagThroughMin, q.fixed, q.boundary});
       std::vector<int> columnOfWedge;
       for (size_t ci = 0; ci < columns_.size(); ++ci) {
-        if (columns_[ci].keep) continue;
+        if (columns_[ci].keep || columns_[ci].wave >= 0) continue;  // waves sweep whole
         for (int k = 0; k < n_; ++k) {
           DirectionProblem::Wedge w;
           for (int s = 0; s < 3; ++s) {
@@ -494,18 +640,86 @@ class Refiner {
 
   // ---- the rebuild -------------------------------------------------------------------
   struct Plan {
+    std::set<std::array<Entity, 3>> exitStrip;  // a wave column's exit side (sorted triples)
     std::vector<std::array<Entity, 4>> tets;  // positively ordered
     std::vector<std::pair<int, std::array<Entity, 3>>> boundaryTris;  // model face, vertices
   };
 
-  std::optional<Plan> planColumn(const Column& c) {
-    std::array<SideOrder, 3> sides;
-    for (int s = 0; s < 3; ++s) {
-      std::vector<bool> xf(n_);
-      for (int k = 0; k < n_; ++k)
-        xf[k] = xFirst(corners(c, s, k), quads_[quadOf(c, s, k)].diagThroughMin);
-      sides[s] = zigzagSide(xf);
+  // The zigzag a free side gets from its quads' diagonals.
+  SideOrder zigzagOf(const Column& c, int s) const {
+    std::vector<bool> xf(n_);
+    for (int k = 0; k < n_; ++k)
+      xf[k] = xFirst(corners(c, s, k), quads_[quadOf(c, s, k)].diagThroughMin);
+    return zigzagSide(xf);
+  }
+
+  // The order of side s of column c that the triangles `strip` (sorted vertex triples)
+  // make, or nullopt if they do not make one.
+  std::optional<SideOrder> orderFromStrip(const Column& c, int s,
+                                          const std::set<std::array<Entity, 3>>& strip) const {
+    const Path& x = paths_[c.path[s]];
+    const Path& y = paths_[c.path[(s + 1) % 3]];
+    const int nx = int(x.size()) - 1, ny = int(y.size()) - 1;
+    auto has = [&](Entity p, Entity q, Entity r) {
+      std::array<Entity, 3> t{p, q, r};
+      std::sort(t.begin(), t.end());
+      return strip.count(t) > 0;
+    };
+    SideOrder order;
+    int i = 0, j = 0;
+    while (i + j < nx + ny) {
+      if (i < nx && x[i + 1] == y[j]) order.push_back(0), ++i;
+      else if (j < ny && y[j + 1] == x[i]) order.push_back(1), ++j;
+      else if (i < nx && has(x[i], x[i + 1], y[j])) order.push_back(0), ++i;
+      else if (j < ny && has(x[i], y[j], y[j + 1])) order.push_back(1), ++j;
+      else return std::nullopt;
     }
+    return order;
+  }
+
+  // The sweep of a wave column: its entry side (fixed) and its third side (fixed by the
+  // mesh around, else a zigzag) merged through their common path; the exit side is what
+  // results. Each segment between two steps of the common path takes the entry side's
+  // steps and the third side's steps alternately.
+  std::optional<std::array<SideOrder, 3>> waveSides(const Column& c, const SideOrder& entry) const {
+    const int third = 3 - c.entry - c.exit;
+    const SideOrder fixedThird = c.type[third] == SideType::Constrained ? c.order[third] : zigzagOf(c, third);
+    const int e0 = c.entry, e1 = (c.entry + 1) % 3, t0 = third, t1 = (third + 1) % 3;
+    int m = (e0 == t0 || e0 == t1) ? e0 : e1;
+    int u = m == e0 ? e1 : e0, w = m == t0 ? t1 : t0;
+    auto segments = [&](const SideOrder& side, bool mIsFirst) {
+      std::vector<int> seg(n_ + 1, 0);  // other-path steps before each common-path step
+      int at = 0;
+      for (uint8_t step : side) {
+        bool isM = (step == 0) == mIsFirst;
+        if (isM) ++at;
+        else ++seg[at];
+      }
+      return seg;
+    };
+    std::vector<int> su = segments(entry, m == e0), sw = segments(fixedThird, m == t0);
+    std::vector<int> sweep;
+    for (int i = 0; i <= n_; ++i) {
+      int a = su[i], b = sw[i];
+      while (a > 0 || b > 0) {
+        if (a > 0) sweep.push_back(u), --a;
+        if (b > 0) sweep.push_back(w), --b;
+      }
+      if (i < n_) sweep.push_back(m);
+    }
+    if (int(sweep.size()) != 3 * n_) return std::nullopt;
+    std::array<SideOrder, 3> sides;
+    for (int s = 0; s < 3; ++s) sides[s] = sideOf(sweep, s, (s + 1) % 3);
+    if (sides[c.entry] != entry || sides[third] != fixedThird) return std::nullopt;
+    return sides;
+  }
+
+  std::optional<Plan> planColumn(const Column& c,
+                                 const std::optional<std::array<SideOrder, 3>>& given = std::nullopt) {
+    std::array<SideOrder, 3> sides;
+    if (given) sides = *given;
+    else
+      for (int s = 0; s < 3; ++s) sides[s] = zigzagOf(c, s);
     std::optional<std::vector<int>> sweep = sweepOrder(sides[0], sides[1], sides[2], {n_, n_, n_});
     if (!sweep) return std::nullopt;
     const Path* p[3] = {&paths_[c.path[0]], &paths_[c.path[1]], &paths_[c.path[2]]};
@@ -514,6 +728,8 @@ class Refiner {
     for (const auto& t : sweepTets(*sweep)) {
       std::array<Entity, 4> v;
       for (int i = 0; i < 4; ++i) v[i] = (*p[t[i][0]])[t[i][1]];
+      // The new vertex is already in the triangle where paths share their top: no tet.
+      if (v[3] == v[0] || v[3] == v[1] || v[3] == v[2]) continue;
       double o = orient3d(target(v[0]), target(v[1]), target(v[2]), target(v[3]));
       if (o == 0) return std::nullopt;
       if (sign == 0) sign = o;
@@ -529,7 +745,18 @@ class Refiner {
       for (uint8_t step : sides[s]) {
         std::array<Entity, 3> tri{x[i], y[j], step == 0 ? x[i + 1] : y[j + 1]};
         (step == 0 ? i : j)++;
-        plan.boundaryTris.push_back({c.boundaryFace[s], tri});
+        if (tri[2] != tri[0] && tri[2] != tri[1]) plan.boundaryTris.push_back({c.boundaryFace[s], tri});
+      }
+    }
+    if (c.wave >= 0) {
+      const Path& x = *p[c.exit];
+      const Path& y = *p[(c.exit + 1) % 3];
+      int i = 0, j = 0;
+      for (uint8_t step : sides[c.exit]) {
+        std::array<Entity, 3> tri{x[i], y[j], step == 0 ? x[i + 1] : y[j + 1]};
+        (step == 0 ? i : j)++;
+        std::sort(tri.begin(), tri.end());
+        plan.exitStrip.insert(tri);
       }
     }
     return plan;
@@ -563,7 +790,7 @@ class Refiner {
       std::set<Entity> planned;
       bool dropped = false;
       for (size_t ci = 0; ci < columns_.size(); ++ci) {
-        if (columns_[ci].keep) continue;
+        if (columns_[ci].keep || columns_[ci].wave >= 0) continue;
         std::optional<Plan> plan = planColumn(columns_[ci]);
         if (!plan) {
           columns_[ci].keep = true;
@@ -573,6 +800,42 @@ class Refiner {
         }
         for (Entity t : columns_[ci].tets) planned.insert(t);
         plans.emplace_back(int(ci), std::move(*plan));
+      }
+      // Waves, each from its first column (the one next to the fixed side) to the end.
+      std::set<int> isNext;
+      for (const Column& c : columns_)
+        if (!c.keep && c.wave >= 0 && c.next >= 0) isNext.insert(c.next);
+      for (size_t ci = 0; ci < columns_.size(); ++ci) {
+        if (columns_[ci].keep || columns_[ci].wave < 0 || isNext.count(int(ci))) continue;
+        std::vector<std::pair<int, Plan>> wavePlans;
+        std::optional<SideOrder> entry = columns_[ci].order[columns_[ci].entry];
+        bool ok = true;
+        for (int at = int(ci); at >= 0 && ok; at = columns_[at].next) {
+          const Column& c = columns_[at];
+          std::optional<std::array<SideOrder, 3>> sides = entry ? waveSides(c, *entry) : std::nullopt;
+          std::optional<Plan> plan = sides ? planColumn(c, sides) : std::nullopt;
+          if (!plan) {
+            ok = false;
+            break;
+          }
+          if (c.next >= 0) {
+            const Column& n = columns_[c.next];
+            entry = orderFromStrip(n, n.entry, plan->exitStrip);
+          }
+          wavePlans.emplace_back(at, std::move(*plan));
+        }
+        if (!ok) {
+          for (int at = int(ci); at >= 0; at = columns_[at].next) {
+            columns_[at].keep = true;
+            ++result_.invalidColumns;
+          }
+          dropped = true;
+          continue;
+        }
+        for (auto& [at, plan] : wavePlans) {
+          for (Entity t : columns_[at].tets) planned.insert(t);
+          plans.emplace_back(at, std::move(plan));
+        }
       }
       // Tets that stay must stay valid where their vertices move.
       if (!dropped) {
@@ -650,7 +913,8 @@ class Refiner {
           for (uint8_t step : c.order[s]) {
             Entity tri[3] = {x[i], y[j], step == 0 ? x[i + 1] : y[j + 1]};
             (step == 0 ? i : j)++;
-            lateralFaces_.insert(mesh_.findEntity(Topo::Triangle, tri));
+            if (tri[2] != tri[0] && tri[2] != tri[1])
+              lateralFaces_.insert(mesh_.findEntity(Topo::Triangle, tri));
           }
         }
       }
