@@ -14,6 +14,7 @@
 #include "mesh/Modify.h"
 #include "thin/DiagonalDirections.h"
 #include "thin/ModelGeometry.h"
+#include "thin/OppositeMatching.h"
 #include "thin/OppositeVertices.h"
 #include "thin/Thicken.h"
 #include "thin/WedgeSweep.h"
@@ -593,6 +594,51 @@ TEST(Columns, FixedSidesArePassedOnToTheBoundary) {
     mesh::EntityList v = p.mesh.vertices(tet);
     EXPECT_GT(tetVolume(p.mesh.point(v[0]), p.mesh.point(v[1]), p.mesh.point(v[2]), p.mesh.point(v[3])), 0);
   }
+}
+
+}  // namespace
+}  // namespace galm::thin
+
+namespace galm::thin {
+namespace {
+
+// 12.2.4, the V configuration: a bottom edge of the plate is split, so that the top edge
+// above it has opposite vertices with no edge between them, only the new vertex. The top
+// edge is split above it; then every column has its opposite face and is rebuilt.
+TEST(Columns, VConfigurationIsMatchedByASplitAbove) {
+  Plate p = makePlate(4, 4.0, 0.25);
+  const double t = 0.25;
+  auto at = [&](const Vec3& x) {
+    for (Entity v : p.mesh.entities(0))
+      if ((p.mesh.point(v) - x).norm() < 1e-12) return v;
+    return Entity();
+  };
+  Entity a0 = at({1, 2, 0}), b0 = at({2, 2, 0});
+  Entity bottomEdge = p.mesh.findEdge(a0, b0);
+  ASSERT_TRUE(bottomEdge.valid());
+  EntityId bottom = p.mesh.classification(bottomEdge);
+  ASSERT_EQ(bottom.dim, 2);
+  model::ClosestPoint mid = p.model.closestPointOnFace(bottom.tag, Vec3(1.5, 2, 0));
+  ASSERT_TRUE(mesh::splitEdge(p.mesh, bottomEdge, mid.point, mid.param));
+  OppositeSearch s = searchFor(p, 4);
+  Entity a = at({1, 2, t}), b = at({2, 2, t});
+  ASSERT_TRUE(p.mesh.findEdge(a, b).valid());
+  // Before matching, the two columns on edge ab have no opposite face.
+  StackOptions o;
+  o.through = 4;
+  const int splits = splitForOppositeEdges(p.mesh, p.model, s, 4);
+  EXPECT_EQ(splits, 1);
+  EXPECT_FALSE(p.mesh.findEdge(a, b).valid());
+  Entity m = at({1.5, 2, t});
+  ASSERT_TRUE(m.valid());
+  StackResult r = refineThroughThickness(p.mesh, p.model, s, o);
+  ASSERT_TRUE(mesh::verify(p.mesh).ok()) << mesh::verify(p.mesh).summary();
+  EXPECT_EQ(r.rebuiltColumns, 34);  // 32, and the two halves of the split ones
+  OppositeSearch after = searchFor(p, 4);
+  for (const OppositeVertex& ov : after.vertices)
+    if (ov.deficient(4) && (ov.face == faceAtZ(p.model, t) || ov.face == faceAtZ(p.model, 0)))
+      ADD_FAILURE() << "deficient at " << p.mesh.point(ov.vertex).transpose();
+  EXPECT_LE(maxDihedral(p.mesh), 120.0);
 }
 
 }  // namespace

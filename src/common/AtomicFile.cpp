@@ -1,7 +1,8 @@
-#include <fstream>
 #include "common/AtomicFile.h"
 
 #include <unistd.h>
+
+#include <fstream>
 
 #include <filesystem>
 #include <system_error>
@@ -46,7 +47,7 @@ void writeTextAtomically(const std::string& path, const std::string& text) {
   {
     std::ofstream out(file.tempPath());
     out << text;
-    if (!out) throwInput(path + ": cannot write");
+    if (!out) throwInput(std::string(path).append(": cannot write"));
   }
   file.commit();
 }

@@ -8,6 +8,7 @@
 #include "common/Error.h"
 #include "mesh/Quality.h"
 #include "mesh/Verify.h"
+#include "thin/OppositeMatching.h"
 
 namespace galm::thin {
 
@@ -123,7 +124,9 @@ ThickenReport thicken(mesh::Mesh& mesh, const model::Model& model, const Thicken
   }
   log.info("thin bodies done at " + since());
   if (remeshed) search = findOppositeVertices(mesh, model, searchOptions(options));
+  const int matched = splitForOppositeEdges(mesh, model, search, options.through);
   report.refinement = refineThroughThickness(mesh, model, search, stack);
+  report.refinement.matchingSplits = matched;
   mesh::VerifyReport verified = mesh::verify(mesh);
   if (!verified.ok())
     throw Error(ErrorKind::Meshing, "thicken: the refined mesh is not valid: " + verified.summary());
@@ -165,6 +168,7 @@ std::string toJson(const ThickenReport& r) {
   const StackResult& s = r.refinement;
   j["refinement"] = {{"candidateColumns", s.candidateColumns}, {"rebuiltColumns", s.rebuiltColumns},
                      {"splitEdges", s.splitEdges},           {"refusedSplits", s.refusedSplits},
+                     {"matchingSplits", s.matchingSplits},   {"waves", s.waves},
                      {"flippedQuads", s.flippedQuads},       {"constrainedColumns", s.constrainedColumns},
                      {"notWedgeColumns", s.notWedgeColumns}, {"cyclicColumns", s.cyclicColumns},
                      {"invalidColumns", s.invalidColumns}};
