@@ -89,6 +89,7 @@ struct Column {
   bool keep = false;                // left as split
   int sharedTops = 0;               // paths ending at another path's end (12.2.2): 0, 1, 2
   bool dropped = false;             // the same volume as other columns: ignored
+  const char* why = nullptr;        // why it was left as it is
   // A column on a wave (see routeWaves): its entry side is fixed (by the mesh around, or
   // by the previous column of the wave), its exit side takes what the sweep gives.
   int wave = -1, entry = -1, exit = -1, next = -1;
@@ -120,6 +121,9 @@ class Refiner {
     collectColumns(true);
     plan();
     rebuild();
+    for (const Column& c : columns_)
+      if (c.keep && !c.dropped && c.why)
+        for (int id : c.path) result_.columnReason[paths_[id].front().index] = c.why;
     return result_;
   }
 
@@ -302,8 +306,12 @@ class Refiner {
       c.keep = true;
       bool covered = !c.tets.empty();
       for (Entity t : c.tets) covered = covered && columnOfTet_.count(t);
-      if (covered) c.dropped = true;
-      else ++result_.notWedgeColumns;
+      if (covered) {
+        c.dropped = true;
+      } else {
+        ++result_.notWedgeColumns;
+        c.why = "its tets do not form a stack of wedges between the two walls";
+      }
 
     }
     // Side types need every column's tets.
@@ -332,6 +340,7 @@ class Refiner {
         if (fixed.empty()) continue;
         if (fixed.size() == 3 || !route(int(ci), fixed, waves)) {
           c.keep = true;
+          c.why = "next to tets that stay, with no path of columns to a free boundary side";
           ++result_.constrainedColumns;
           changed = true;
           reclassifyAll();
@@ -584,6 +593,7 @@ class Refiner {
         for (int s = 0; s < 3; ++s)
           if (c.type[s] == SideType::Constrained && kindOf(c.order[s]) != SideKind::Zigzag) {
             c.keep = true;
+            c.why = "next to tets that stay";
             ++result_.constrainedColumns;
             changed = true;
             break;
@@ -622,6 +632,7 @@ class Refiner {
       if (bad.empty()) return;
       for (int ci : bad) {
         columns_[ci].keep = true;
+        columns_[ci].why = "its wedges stay cyclic whatever the free quads (12.3, Rule 1)";
         ++result_.cyclicColumns;
       }
       reclassifyAll();
@@ -794,6 +805,7 @@ class Refiner {
         std::optional<Plan> plan = planColumn(columns_[ci]);
         if (!plan) {
           columns_[ci].keep = true;
+          columns_[ci].why = "a rebuilt tet would be inverted";
           ++result_.invalidColumns;
           dropped = true;
           continue;
@@ -827,6 +839,7 @@ class Refiner {
         if (!ok) {
           for (int at = int(ci); at >= 0; at = columns_[at].next) {
             columns_[at].keep = true;
+            columns_[at].why = "its wave could not be swept with valid tets";
             ++result_.invalidColumns;
           }
           dropped = true;
@@ -850,6 +863,7 @@ class Refiner {
                   if (auto c = columnOfTet_.find(u); c != columnOfTet_.end() &&
                                                      !columns_[c->second].keep) {
                     columns_[c->second].keep = true;
+                    columns_[c->second].why = "moving its path nodes would invert a tet that stays";
                     ++result_.invalidColumns;
                     dropped = true;
                   }

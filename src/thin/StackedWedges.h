@@ -11,6 +11,7 @@
 /// are equidistributed along the line between the vertex and its opposite vertex, on
 /// their model entity (13.2).
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,8 @@ struct StackResult {
   /// Columns left as split, by reason (constrained by the mesh around them, not a stack of
   /// wedges, unresolvable directions, invalid geometry).
   int constrainedColumns = 0, notWedgeColumns = 0, cyclicColumns = 0, invalidColumns = 0;
+  /// Why the columns on a reference vertex were left as they are, by vertex index.
+  std::map<int, std::string> columnReason;
 };
 
 /// Refines `mesh` through the thickness along the deficient paths of `search` (made on this

@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <chrono>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 
 #include "common/Error.h"
 #include "mesh/Quality.h"
 #include "mesh/Verify.h"
 #include "thin/OppositeMatching.h"
+#include "thin/ThinTopology.h"
 
 namespace galm::thin {
 
@@ -88,6 +90,24 @@ ThicknessStats measureThickness(const mesh::Mesh& mesh, const model::Model& mode
   return s;
 }
 
+namespace {
+
+// Why a deficient path is left: its region's, then its column's, else the walls' meshes.
+std::string reasonFor(const OppositeVertex& ov, const mesh::Mesh& mesh, const ThickenReport& report) {
+  std::string out;
+  std::set<int> regions;
+  for (Entity t : tetsAround(mesh, ov.vertex)) regions.insert(mesh.classification(t).tag);
+  for (const BodyRemesh& b : report.bodies)
+    if (regions.count(b.region) && !b.remeshed)
+      out = "region " + std::to_string(b.region) + " is not thin everywhere (" + b.reason + "); ";
+  auto it = report.refinement.columnReason.find(ov.vertex.index);
+  if (it != report.refinement.columnReason.end()) return out + "its column: " + it->second;
+  return out + "no column: the opposite vertices of its triangles make no face of the opposite "
+               "wall (the walls are meshed differently here)";
+}
+
+}  // namespace
+
 ThickenReport thicken(mesh::Mesh& mesh, const model::Model& model, const ThickenOptions& options,
                       const Logger& log) {
   auto t0 = std::chrono::steady_clock::now();
@@ -139,7 +159,7 @@ ThickenReport thicken(mesh::Mesh& mesh, const model::Model& model, const Thicken
     r.point = mesh.point(ov.vertex);
     r.face = ov.face;
     r.shortest = ov.shortest;
-    r.reason = "not in a rebuilt column (no matching opposite face, or constrained by the mesh around)";
+    r.reason = reasonFor(ov, mesh, report);
     report.remaining.push_back(r);
   }
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
