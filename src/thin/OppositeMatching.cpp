@@ -55,6 +55,25 @@ int splitForOppositeEdges(Mesh& mesh, const model::Model& model, OppositeSearch&
         }
       }
       if (!best.valid()) continue;
+      // Only where it makes columns: each wall triangle on the edge, (a, b, c), must find
+      // (pa, x, pc) and (x, pb, pc) on the opposite wall once the edge is split.
+      bool columns = true;
+      int triangles = 0;
+      for (Entity f : mesh.up(e)) {
+        if (mesh.classification(f) != EntityId{2, face}) continue;
+        ++triangles;
+        Entity c = thirdVertex(mesh, f, a, b);
+        auto ic = entry.find({c.index, face});
+        if (ic == entry.end()) {
+          columns = false;
+          break;
+        }
+        Entity pc = search.vertices[ic->second].opposite;
+        Entity t1[3] = {pa, best, pc}, t2[3] = {best, pb, pc};
+        columns = columns && mesh.findEntity(mesh::Topo::Triangle, t1).valid() &&
+                  mesh.findEntity(mesh::Topo::Triangle, t2).valid();
+      }
+      if (!columns || triangles == 0) continue;
       // Split the wall edge above it, on the edge's model entity.
       Vec3 m = mesh.point(a) + bestS * (mesh.point(b) - mesh.point(a));
       Vec2 param = Vec2::Zero();
@@ -81,7 +100,13 @@ int splitForOppositeEdges(Mesh& mesh, const model::Model& model, OppositeSearch&
           if (diagonal.valid() && mesh.classification(diagonal).dim == 3) mesh::swapEdge(mesh, diagonal, any);
         }
       Entity path = mesh.findEdge(*v, best);
-      if (!path.valid()) break;  // the split is kept: the mesh is valid, the V stays
+      if (!path.valid()) {
+        // No edge across: undo the split by collapsing the new vertex into a (A.5).
+        Entity back = mesh.findEdge(*v, a);
+        if (back.valid()) mesh::collapseEdge(mesh, back, *v);
+        --splits;
+        break;
+      }
       OppositeVertex ov;
       ov.vertex = *v;
       ov.face = face;

@@ -12,6 +12,7 @@
 #include "common/Check.h"
 #include "common/Predicates.h"
 #include "mesh/Modify.h"
+#include "mesh/Quality.h"
 #include "thin/DiagonalDirections.h"
 #include "thin/ModelGeometry.h"
 #include "thin/ThinTopology.h"
@@ -328,9 +329,14 @@ class Refiner {
   // common path. Columns with no route, or three fixed sides, are left as they are (their
   // neighbours then start waves of their own). Only then are paths split.
   void routeWaves() {
-    int waves = 0;
-    for (bool changed = true; changed;) {
-      changed = false;
+    // In passes: every column with a fixed side looks for its route; those without one are
+    // left as they are, all at once, which may fix sides of others (then the waves are
+    // routed again from scratch, since a wave may have run through a column that now
+    // borders kept tets).
+    for (int pass = 0; pass < 100; ++pass) {
+      int waves = 0;
+      std::vector<int> failed;
+      for (Column& c : columns_) c.wave = c.entry = c.exit = c.next = -1;
       for (size_t ci = 0; ci < columns_.size(); ++ci) {
         Column& c = columns_[ci];
         if (c.keep || c.wave >= 0) continue;
@@ -338,18 +344,18 @@ class Refiner {
         for (int s = 0; s < 3; ++s)
           if (c.type[s] == SideType::Constrained) fixed.push_back(s);
         if (fixed.empty()) continue;
-        if (fixed.size() == 3 || !route(int(ci), fixed, waves)) {
-          c.keep = true;
-          c.why = "next to tets that stay, with no path of columns to a free boundary side";
-          ++result_.constrainedColumns;
-          changed = true;
-          reclassifyAll();
-          break;
-        }
-        ++waves;
+        if (fixed.size() == 3 || !route(int(ci), fixed, waves)) failed.push_back(int(ci));
+        else ++waves;
       }
+      result_.waves = waves;
+      if (failed.empty()) return;
+      for (int ci : failed) {
+        columns_[ci].keep = true;
+        columns_[ci].why = "next to tets that stay, with no path of columns to a free boundary side";
+        ++result_.constrainedColumns;
+      }
+      reclassifyAll();
     }
-    result_.waves = waves;
   }
 
   // The side of column b that it shares with column a (-1 if none).
@@ -403,7 +409,10 @@ class Refiner {
     struct Step { int column, entry, from; };
     std::vector<Step> steps{{start, fixed[0], -1}};
     std::set<int> seen{start};
-    for (size_t i = 0; i < steps.size(); ++i) {
+    // A wave is local: a boundary side farther than this many columns is not looked for
+    // (the search would otherwise cover whole walls for every fixed side).
+    const size_t maxColumns = 64;
+    for (size_t i = 0; i < steps.size() && i < maxColumns; ++i) {
       const Step st = steps[i];
       const Column& c = columns_[st.column];
       for (int e = 0; e < 3; ++e) {
@@ -743,6 +752,10 @@ class Refiner {
       if (v[3] == v[0] || v[3] == v[1] || v[3] == v[2]) continue;
       double o = orient3d(target(v[0]), target(v[1]), target(v[2]), target(v[3]));
       if (o == 0) return std::nullopt;
+      // No flatter tets than the column had (or 170 degrees).
+      if (mesh::tetMaxDihedralAngle(target(v[0]), target(v[1]), target(v[2]), target(v[3])) >
+          worstAllowed(c))
+        return std::nullopt;
       if (sign == 0) sign = o;
       if ((o > 0) != (sign > 0)) return std::nullopt;
       if (o < 0) std::swap(v[0], v[1]);
@@ -771,6 +784,16 @@ class Refiner {
       }
     }
     return plan;
+  }
+
+  double worstAllowed(const Column& c) const {
+    double worst = 170.0;
+    for (Entity t : c.tets) {
+      mesh::EntityList v = mesh_.vertices(t);
+      worst = std::max(worst, mesh::tetMaxDihedralAngle(mesh_.point(v[0]), mesh_.point(v[1]),
+                                                        mesh_.point(v[2]), mesh_.point(v[3])));
+    }
+    return worst;
   }
 
   Vec3 target(Entity v) const {

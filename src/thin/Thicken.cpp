@@ -144,9 +144,25 @@ ThickenReport thicken(mesh::Mesh& mesh, const model::Model& model, const Thicken
   }
   log.info("thin bodies done at " + since());
   if (remeshed) search = findOppositeVertices(mesh, model, searchOptions(options));
+  // The column method changes the mesh in place; it must not leave it worse than it was
+  // (more deficient paths, or flatter tets where it could not finish): then it is undone.
+  ThicknessStats beforeColumns = remeshed ? measureThickness(mesh, model, options) : report.before;
+  mesh::Mesh saved = mesh;
   const int matched = splitForOppositeEdges(mesh, model, search, options.through);
   report.refinement = refineThroughThickness(mesh, model, search, stack);
   report.refinement.matchingSplits = matched;
+  if (matched > 0 || report.refinement.splitEdges > 0) {
+    ThicknessStats now = measureThickness(mesh, model, options);
+    const double limit = std::max(170.0, beforeColumns.p999Dihedral);
+    if (now.deficient > beforeColumns.deficient || now.p999Dihedral > limit ||
+        now.maxDihedral > std::max(175.0, beforeColumns.maxDihedral)) {
+      mesh = std::move(saved);
+      report.refinement.undone = true;
+      log.info("thicken: the column method left " + std::to_string(now.deficient) +
+               " deficient paths and a largest dihedral of " + std::to_string(now.maxDihedral) +
+               " deg; undone");
+    }
+  }
   mesh::VerifyReport verified = mesh::verify(mesh);
   if (!verified.ok())
     throw Error(ErrorKind::Meshing, "thicken: the refined mesh is not valid: " + verified.summary());
@@ -160,6 +176,8 @@ ThickenReport thicken(mesh::Mesh& mesh, const model::Model& model, const Thicken
     r.face = ov.face;
     r.shortest = ov.shortest;
     r.reason = reasonFor(ov, mesh, report);
+    if (report.refinement.undone)
+      r.reason += " (the column method was undone here: it would have left the mesh worse)";
     report.remaining.push_back(r);
   }
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -189,6 +207,7 @@ std::string toJson(const ThickenReport& r) {
   j["refinement"] = {{"candidateColumns", s.candidateColumns}, {"rebuiltColumns", s.rebuiltColumns},
                      {"splitEdges", s.splitEdges},           {"refusedSplits", s.refusedSplits},
                      {"matchingSplits", s.matchingSplits},   {"waves", s.waves},
+                     {"undone", s.undone},
                      {"flippedQuads", s.flippedQuads},       {"constrainedColumns", s.constrainedColumns},
                      {"notWedgeColumns", s.notWedgeColumns}, {"cyclicColumns", s.cyclicColumns},
                      {"invalidColumns", s.invalidColumns}};
