@@ -349,11 +349,9 @@ class Refiner {
       }
       result_.waves = waves;
       if (failed.empty()) return;
-      for (int ci : failed) {
-        columns_[ci].keep = true;
-        columns_[ci].why = "next to tets that stay, with no path of columns to a free boundary side";
-        ++result_.constrainedColumns;
-      }
+      for (int ci : failed)
+        leave(ci, "next to tets that stay, with no path of columns to a free boundary side",
+              result_.constrainedColumns);
       reclassifyAll();
     }
   }
@@ -639,13 +637,18 @@ class Refiner {
       for (int w : resolved.unresolved) badSet.insert(columnOfWedge[w]);
       std::vector<int> bad(badSet.begin(), badSet.end());
       if (bad.empty()) return;
-      for (int ci : bad) {
-        columns_[ci].keep = true;
-        columns_[ci].why = "its wedges stay cyclic whatever the free quads (12.3, Rule 1)";
-        ++result_.cyclicColumns;
-      }
+      for (int ci : bad)
+        leave(ci, "its wedges stay cyclic whatever the free quads (12.3, Rule 1)",
+              result_.cyclicColumns);
       reclassifyAll();
     }
+  }
+
+  // Leaves column ci as it is, says why, and counts it.
+  void leave(int ci, const char* why, int& counter) {
+    columns_[ci].keep = true;
+    columns_[ci].why = why;
+    ++counter;
   }
 
   // Columns kept as split become the mesh around their neighbours.
@@ -827,9 +830,8 @@ class Refiner {
         if (columns_[ci].keep || columns_[ci].wave >= 0) continue;
         std::optional<Plan> plan = planColumn(columns_[ci]);
         if (!plan) {
-          columns_[ci].keep = true;
-          columns_[ci].why = "a rebuilt tet would be inverted";
-          ++result_.invalidColumns;
+          leave(int(ci), "a rebuilt tet would be inverted or flatter than the column's",
+                result_.invalidColumns);
           dropped = true;
           continue;
         }
@@ -860,11 +862,8 @@ class Refiner {
           wavePlans.emplace_back(at, std::move(*plan));
         }
         if (!ok) {
-          for (int at = int(ci); at >= 0; at = columns_[at].next) {
-            columns_[at].keep = true;
-            columns_[at].why = "its wave could not be swept with valid tets";
-            ++result_.invalidColumns;
-          }
+          for (int at = int(ci); at >= 0; at = columns_[at].next)
+            leave(at, "its wave could not be swept with valid tets", result_.invalidColumns);
           dropped = true;
           continue;
         }
@@ -885,9 +884,8 @@ class Refiner {
                 for (Entity u : tetsAround(mesh_, x))
                   if (auto c = columnOfTet_.find(u); c != columnOfTet_.end() &&
                                                      !columns_[c->second].keep) {
-                    columns_[c->second].keep = true;
-                    columns_[c->second].why = "moving its path nodes would invert a tet that stays";
-                    ++result_.invalidColumns;
+                    leave(c->second, "moving its path nodes would invert a tet that stays",
+                          result_.invalidColumns);
                     dropped = true;
                   }
               (void)it;
