@@ -106,6 +106,32 @@ std::string reasonFor(const OppositeVertex& ov, const mesh::Mesh& mesh, const Th
                "wall (the walls are meshed differently here)";
 }
 
+// The column method on what the thin bodies left. It changes the mesh in place and must
+// not leave it worse than it was (more deficient paths, or flatter tets where it could not
+// finish): then it is undone from a copy.
+void refineColumns(mesh::Mesh& mesh, const model::Model& model, const ThickenOptions& options,
+                   OppositeSearch& search, const StackOptions& stack, ThickenReport& report,
+                   const Logger& log) {
+  const bool remeshed = std::any_of(report.bodies.begin(), report.bodies.end(),
+                                    [](const BodyRemesh& b) { return b.remeshed; });
+  ThicknessStats before = remeshed ? measureThickness(mesh, model, options) : report.before;
+  mesh::Mesh saved = mesh;
+  const int matched = splitForOppositeEdges(mesh, model, search, options.through);
+  report.refinement = refineThroughThickness(mesh, model, search, stack);
+  report.refinement.matchingSplits = matched;
+  if (matched == 0 && report.refinement.splitEdges == 0) return;
+  ThicknessStats now = measureThickness(mesh, model, options);
+  const double limit = std::max(170.0, before.p999Dihedral);
+  if (now.deficient > before.deficient || now.p999Dihedral > limit ||
+      now.maxDihedral > std::max(175.0, before.maxDihedral)) {
+    mesh = std::move(saved);
+    report.refinement.undone = true;
+    log.info("thicken: the column method left " + std::to_string(now.deficient) +
+             " deficient paths and a largest dihedral of " + std::to_string(now.maxDihedral) +
+             " deg; undone");
+  }
+}
+
 }  // namespace
 
 ThickenReport thicken(mesh::Mesh& mesh, const model::Model& model, const ThickenOptions& options,
@@ -144,25 +170,7 @@ ThickenReport thicken(mesh::Mesh& mesh, const model::Model& model, const Thicken
   }
   log.info("thin bodies done at " + since());
   if (remeshed) search = findOppositeVertices(mesh, model, searchOptions(options));
-  // The column method changes the mesh in place; it must not leave it worse than it was
-  // (more deficient paths, or flatter tets where it could not finish): then it is undone.
-  ThicknessStats beforeColumns = remeshed ? measureThickness(mesh, model, options) : report.before;
-  mesh::Mesh saved = mesh;
-  const int matched = splitForOppositeEdges(mesh, model, search, options.through);
-  report.refinement = refineThroughThickness(mesh, model, search, stack);
-  report.refinement.matchingSplits = matched;
-  if (matched > 0 || report.refinement.splitEdges > 0) {
-    ThicknessStats now = measureThickness(mesh, model, options);
-    const double limit = std::max(170.0, beforeColumns.p999Dihedral);
-    if (now.deficient > beforeColumns.deficient || now.p999Dihedral > limit ||
-        now.maxDihedral > std::max(175.0, beforeColumns.maxDihedral)) {
-      mesh = std::move(saved);
-      report.refinement.undone = true;
-      log.info("thicken: the column method left " + std::to_string(now.deficient) +
-               " deficient paths and a largest dihedral of " + std::to_string(now.maxDihedral) +
-               " deg; undone");
-    }
-  }
+  if (search.deficient > 0) refineColumns(mesh, model, options, search, stack, report, log);
   mesh::VerifyReport verified = mesh::verify(mesh);
   if (!verified.ok())
     throw Error(ErrorKind::Meshing, "thicken: the refined mesh is not valid: " + verified.summary());

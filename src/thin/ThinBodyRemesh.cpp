@@ -43,12 +43,10 @@ class BodyRemesher {
   BodyRemesh run(int region) {
     BodyRemesh out;
     out.region = region;
-    // The plan may split reference edges (imprintOppositeCorners); a plan that fails
-    // leaves the mesh as it was.
-    std::optional<Mesh> saved;
-    saved.emplace(mesh_);
+    // The plan may split reference edges (imprintOppositeCorners, which keeps a copy of
+    // the mesh first); a plan that fails leaves the mesh as it was.
     out.reason = plan(region, out);
-    if (!out.reason.empty() && splits_ > 0) mesh_ = std::move(*saved);
+    if (!out.reason.empty() && saved_) mesh_ = std::move(*saved_);
     if (out.reason.empty()) {
       commit(region);
       out.remeshed = true;
@@ -335,7 +333,8 @@ class BodyRemesher {
       const Vec3 a = mesh_.point(mesh_.down(nearest, 0)), b = mesh_.point(mesh_.down(nearest, 1));
       double len = (b - a).norm();
       if ((bestC.point - a).norm() < 0.3 * len || (bestC.point - b).norm() < 0.3 * len) continue;
-      if (mesh::splitEdge(mesh_, nearest, bestC.point, bestC.param)) ++splits_;
+      if (!saved_) saved_.emplace(mesh_);
+      mesh::splitEdge(mesh_, nearest, bestC.point, bestC.param);
     }
   }
 
@@ -600,7 +599,7 @@ class BodyRemesher {
   std::set<int> faces_, thin_, sides_, ref_, opp_;
   std::map<int, std::set<int>> oppositesOfRef_;
   double tmax_ = 0;
-  int splits_ = 0;
+  std::optional<Mesh> saved_;  // the mesh before the first imprint split
   mutable double lastImageDistance_ = 0;
   std::map<Entity, PathPlan> paths_;
   std::map<Entity, Entity> oppositeOf_;
