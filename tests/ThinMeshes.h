@@ -85,6 +85,13 @@ inline mesh::Mesh extrudedMesh(const model::Model& model, const std::vector<Vec3
   for (const auto& t : tris) {
     std::array<Entity, 3> lo{v[lowerOf[t[0]]], v[lowerOf[t[1]]], v[lowerOf[t[2]]]},
         hi{v[n + t[0]], v[n + t[1]], v[n + t[2]]};
+    if (lo[0] == lo[1] && lo[1] == lo[2]) {  // the prism is a tet (the master tetrahedron)
+      std::array<Entity, 4> tv{hi[0], hi[1], hi[2], lo[0]};
+      if (orient3d(m.point(tv[0]), m.point(tv[1]), m.point(tv[2]), m.point(tv[3])) < 0)
+        std::swap(tv[0], tv[1]);
+      m.buildEntity(Topo::Tet, {3, 0}, tv);
+      continue;
+    }
     SideOrder side[3];
     for (int s = 0; s < 3; ++s) {
       int x = s, y = (s + 1) % 3;

@@ -643,3 +643,49 @@ TEST(Columns, VConfigurationIsMatchedByASplitAbove) {
 
 }  // namespace
 }  // namespace galm::thin
+
+namespace galm::thin {
+namespace {
+
+// 12.2.2's master tetrahedron: the three vertices of one top triangle share one opposite
+// vertex (and the triangles around it, two). Every column is rebuilt.
+TEST(Columns, TetrahedralConfigurationWhereThreeVerticesShareTheirOpposite) {
+  const double t = 0.25, size = 4.0;
+  const int cells = 4;
+  Plate p{model::makeBox(Vec3(0, 0, 0), Vec3(size, size, t)), {}};
+  std::vector<Vec3> lo, hi;
+  std::vector<int> lowerOf;
+  for (int j = 0; j <= cells; ++j)
+    for (int i = 0; i <= cells; ++i) {
+      Vec3 x(size * i / cells, size * j / cells, 0);
+      hi.push_back(x + Vec3(0, 0, t));
+      lo.push_back(x);
+      lowerOf.push_back(int(lowerOf.size()));
+    }
+  // The triangle (1,1) (2,1) (2,2) of the grid (its square has the diagonal a-c).
+  const int a = 1 + 5 * 1, b = 2 + 5 * 1, c = 2 + 5 * 2;
+  lo[a] = Vec3(5.0 / 3, 4.0 / 3, 0);
+  lowerOf[b] = a;
+  lowerOf[c] = a;
+  auto tris = test::gridTriangles(cells, cells);
+  ASSERT_NE(std::find(tris.begin(), tris.end(), std::array<int, 3>{a, b, c}), tris.end());
+  p.mesh = test::extrudedMesh(p.model, lo, hi, tris, t / 10, lowerOf);
+  ASSERT_TRUE(mesh::verify(p.mesh).ok()) << mesh::verify(p.mesh).summary();
+  OppositeSearch s = searchFor(p, 4);
+  StackOptions o;
+  o.through = 4;
+  StackResult r = refineThroughThickness(p.mesh, p.model, s, o);
+  ASSERT_TRUE(mesh::verify(p.mesh).ok()) << mesh::verify(p.mesh).summary();
+  EXPECT_EQ(r.rebuiltColumns, 32);
+  OppositeSearch after = searchFor(p, 4);
+  for (const OppositeVertex& ov : after.vertices)
+    if (ov.deficient(4) && (ov.face == faceAtZ(p.model, t) || ov.face == faceAtZ(p.model, 0)))
+      ADD_FAILURE() << "deficient at " << p.mesh.point(ov.vertex).transpose();
+  for (Entity tet : p.mesh.entities(3)) {
+    mesh::EntityList v = p.mesh.vertices(tet);
+    EXPECT_GT(tetVolume(p.mesh.point(v[0]), p.mesh.point(v[1]), p.mesh.point(v[2]), p.mesh.point(v[3])), 0);
+  }
+}
+
+}  // namespace
+}  // namespace galm::thin
