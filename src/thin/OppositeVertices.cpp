@@ -8,7 +8,6 @@
 #include <map>
 #include <numbers>
 #include <set>
-#include <unordered_map>
 
 #include "thin/ThinTopology.h"
 
@@ -273,13 +272,6 @@ class Searcher {
 };
 
 }  // namespace
-
-std::optional<int> shortestEdgePath(const Mesh& mesh, Entity a, Entity b, EntityId on,
-                                    int maxEdges) {
-  std::vector<Entity> p = shortestPath(mesh, a, b, on, maxEdges);
-  if (p.empty()) return std::nullopt;
-  return int(p.size()) - 1;
-}
 
 OppositeSearch findOppositeVertices(const Mesh& mesh, const model::Model& model,
                                     const OppositeOptions& options) {

@@ -53,9 +53,4 @@ struct OppositeSearch {
 OppositeSearch findOppositeVertices(const mesh::Mesh& mesh, const model::Model& model,
                                     const OppositeOptions& options);
 
-/// Number of edges of the shortest edge path between `a` and `b` along edges classified on
-/// `on` (a region: dimension-3 edges), if it has at most `maxEdges` edges.
-std::optional<int> shortestEdgePath(const mesh::Mesh& mesh, mesh::Entity a, mesh::Entity b,
-                                    EntityId on, int maxEdges);
-
 }  // namespace galm::thin

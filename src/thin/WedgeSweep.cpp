@@ -29,8 +29,6 @@ SideKind kindOf(const SideOrder& side) {
   return SideKind::General;
 }
 
-int directionOf(const SideOrder& side) { return side.empty() || side[0] == 0 ? +1 : -1; }
-
 std::optional<std::vector<int>> sweepOrder(const SideOrder& ab, const SideOrder& bc,
                                            const SideOrder& ca, const std::array<int, 3>& n) {
   if (int(ab.size()) != n[0] + n[1] || int(bc.size()) != n[1] + n[2] ||

@@ -38,8 +38,6 @@ SideOrder zigzagSide(const std::vector<bool>& xFirst);
 SideOrder diagonalSide(int n, bool xFirst);
 /// The kind of a side with n edges on each path.
 SideKind kindOf(const SideOrder& side);
-/// Direction of a side in the thesis' sense: +1 if path x takes the first step, -1 if y.
-int directionOf(const SideOrder& side);
 
 /// The sweep of a column: the sequence of path indices (0 = a, 1 = b, 2 = c) that moves
 /// the base triangle to the top, given the sides ab (0 = a), bc (0 = b) and ca (0 = c) and
