@@ -197,7 +197,9 @@ TEST(OppositeVertices, PlateVerticesFindTheVertexBelowThemAcrossOneEdge) {
   EXPECT_EQ(s.minThrough, 1);
   // A side wall's vertices look across the whole plate, 4 edges wide: not deficient.
   for (const OppositeVertex& ov : s.vertices)
-    if (ov.face != top && ov.face != bottom && ov.opposite.valid()) EXPECT_GE(ov.shortest, 4);
+    if (ov.face != top && ov.face != bottom && ov.opposite.valid()) {
+      EXPECT_GE(ov.shortest, 4);
+    }
 }
 
 // Every vertex of the two big faces has >= n edges to the opposite face.
