@@ -8,6 +8,9 @@
 
 #include <BRepAlgoAPI_BuilderAlgo.hxx>
 #include <BRepAlgoAPI_Cut.hxx>
+#include <BRepAlgoAPI_Splitter.hxx>
+#include <BRepBuilderAPI_MakeEdge.hxx>
+#include <TopTools_ListOfShape.hxx>
 #include <BRepBuilderAPI_MakeFace.hxx>
 #include <BRepBuilderAPI_MakePolygon.hxx>
 #include <BRepPrimAPI_MakeBox.hxx>
@@ -126,6 +129,32 @@ Model makeRing(double rInner, double rOuter, double h) {
     rethrowOcc(failure, "ring", "making the ring failed");
   }
   return wrapShape(ring, "ring");
+}
+
+Model makeSplitWallSlab(const Vec3& lo, const Vec3& hi, const std::vector<double>& topCuts,
+                        const std::vector<double>& bottomCuts) {
+  TopoDS_Shape slab;
+  try {
+    TopoDS_Shape box = BRepPrimAPI_MakeBox(occ::toPnt(lo), occ::toPnt(hi)).Shape();
+    // Lines x = c across the top or bottom face, imprinted by the general fuse splitter.
+    TopTools_ListOfShape arguments, tools;
+    arguments.Append(box);
+    auto cut = [&](double x, double z) {
+      if (!(x > lo.x() && x < hi.x())) throwInput("split slab: cuts must lie inside the slab");
+      tools.Append(BRepBuilderAPI_MakeEdge(gp_Pnt(x, lo.y(), z), gp_Pnt(x, hi.y(), z)).Edge());
+    };
+    for (double x : topCuts) cut(x, hi.z());
+    for (double x : bottomCuts) cut(x, lo.z());
+    BRepAlgoAPI_Splitter splitter;
+    splitter.SetArguments(arguments);
+    splitter.SetTools(tools);
+    splitter.Build();
+    if (!splitter.IsDone()) throwInput("split slab: the splitter failed");
+    slab = splitter.Shape();
+  } catch (const Standard_Failure& failure) {
+    rethrowOcc(failure, "split slab", "making the slab failed");
+  }
+  return wrapShape(slab, "split slab");
 }
 
 namespace {

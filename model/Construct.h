@@ -3,6 +3,7 @@
 /// Small models built in code (OCCT primitives), for tests, samples and examples.
 
 #include <string>
+#include <vector>
 
 #include "model/Model.h"
 
@@ -25,6 +26,12 @@ Model makeCylinder(double r, double h);
 /// A ring (a tube): the cylinder of radius rOuter minus the one of radius rInner, height h,
 /// axis z from the origin.
 Model makeRing(double rInner, double rOuter, double h);
+
+/// The box [lo, hi] with its top face (z = hi.z) split into faces along the lines x = c for
+/// c in topCuts, and its bottom face along x = c for c in bottomCuts: a slab whose two walls
+/// are split into CAD faces differently.
+Model makeSplitWallSlab(const Vec3& lo, const Vec3& hi, const std::vector<double>& topCuts,
+                        const std::vector<double>& bottomCuts);
 
 /// The box [-h, h]^3 minus the ball of radius r at the origin (r < h): 1 region (the fluid
 /// between them), the 6 box faces and the sphere's face(s). The first model with a closed,
@@ -51,6 +58,12 @@ Model makeTwoBoxesInBox(double gap, double halfWidth);
 /// faces). Seen from the fluid the recess's walls face each other across `width`.
 Model makeRecessedCubeInBox(double innerHalfWidth, double width, double length, double depth,
                             double halfWidth);
+
+/// The box [lo, hi] with its top face (z = hi.z) split into faces along the lines x = c for
+/// c in topCuts, and its bottom face along x = c for c in bottomCuts: a slab whose two walls
+/// are split into CAD faces differently.
+Model makeSplitWallSlab(const Vec3& lo, const Vec3& hi, const std::vector<double>& topCuts,
+                        const std::vector<double>& bottomCuts);
 
 /// The box [-h, h]^3 minus the ball of radius r centred at (0, 0, -h + gap + r): the sphere
 /// is `gap` from the bottom face z = -h. 1 region, the 6 box faces and the sphere's.

@@ -58,6 +58,47 @@ TEST(ThinPipeline, PlateMeshedWithAThicknessRequestGetsFourThrough) {
   EXPECT_LT(rep.after.tets, isotropicLowerBound(10 * 8 * t, t, 4) / 5);
 }
 
+// The walls are split into CAD faces differently (top: two faces, bottom: three, along
+// other lines), as CAD systems do with formed parts: the opposite wall's edge is imprinted
+// on the reference wall before the body is rebuilt, and every model edge stays meshed.
+TEST(ThinPipeline, WallsSplitDifferentlyAreImprinted) {
+  const double t = 0.5;
+  model::Model m = model::makeSplitWallSlab(Vec3(0, 0, 0), Vec3(6, 5, t), {2.7}, {1.3, 4.1});
+  ASSERT_EQ(m.count(2), 9);
+  driver::PipelineOptions opt;
+  opt.surface.size = 0.8;
+  driver::PipelineResult r = driver::runPipeline(m, opt);
+  thin::ThickenOptions o;
+  o.through = 4;
+  thin::ThickenReport rep = thin::thicken(r.mesh, m, o);
+  ASSERT_EQ(rep.bodies.size(), 1u);
+  const thin::BodyRemesh& body = rep.bodies[0];
+  ASSERT_TRUE(body.remeshed) << body.reason;
+  EXPECT_EQ(body.reference.size(), 3u);  // the wall with more faces
+  EXPECT_EQ(body.opposite.size(), 2u);
+  EXPECT_GT(body.imprintSplits, 0);
+  EXPECT_EQ(rep.after.deficient, 0);
+  EXPECT_EQ(rep.after.minThrough, 4);
+  EXPECT_LT(rep.after.maxDihedral, 160.0);
+  EXPECT_TRUE(mesh::verify(r.mesh).ok());
+  auto problems = driver::checkAgainstModel(r.mesh, m);
+  EXPECT_TRUE(problems.empty()) << problems[0];
+  // The opposite wall's split line is a chain of mesh edges from one side to the other.
+  int onCut = 0;
+  double length = 0;
+  for (mesh::Entity e : r.mesh.entities(1)) {
+    EntityId on = r.mesh.classification(e);
+    if (on.dim != 1) continue;
+    const Vec3 a = r.mesh.point(r.mesh.down(e, 0)), b = r.mesh.point(r.mesh.down(e, 1));
+    if (std::abs(a.x() - 2.7) < 1e-9 && std::abs(b.x() - 2.7) < 1e-9 && std::abs(a.z() - t) < 1e-9) {
+      ++onCut;
+      length += (b - a).norm();
+    }
+  }
+  EXPECT_GT(onCut, 3);
+  EXPECT_NEAR(length, 5.0, 1e-9);
+}
+
 TEST(ThinPipeline, ThickBoxIsLeftAlone) {
   model::Model m = model::makeBox(Vec3(0, 0, 0), Vec3(2, 2, 2));
   driver::PipelineOptions opt;

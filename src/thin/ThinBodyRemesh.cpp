@@ -10,6 +10,7 @@
 #include "common/Predicates.h"
 #include "mesh/Modify.h"
 #include "thin/ThinTopology.h"
+#include "thin/WallImprint.h"
 #include "thin/WedgeSweep.h"
 
 namespace galm::thin {
@@ -18,12 +19,6 @@ namespace {
 using mesh::Entity;
 using mesh::Mesh;
 using mesh::Topo;
-
-struct Located {
-  Vec3 point;
-  Vec2 param = Vec2::Zero();
-  EntityId on;
-};
 
 std::string where(const Vec3& x) {
   std::ostringstream o;
@@ -34,8 +29,10 @@ std::string where(const Vec3& x) {
 class BodyRemesher {
  public:
   BodyRemesher(Mesh& mesh, const model::Model& model, const OppositeSearch& search, int n,
-               const std::vector<double>& levels)
-      : mesh_(mesh), model_(model), search_(search), n_(n), levels_(levels), closure_(model) {
+               const std::vector<double>& levels, bool otherSide)
+      : mesh_(mesh), model_(model), search_(search), n_(n), levels_(levels), closure_(model),
+        otherSide_(otherSide) {
+    walls_.closure = &closure_;
     for (size_t i = 0; i < search.vertices.size(); ++i)
       entriesOf_[search.vertices[i].face].push_back(int(i));
   }
@@ -43,14 +40,15 @@ class BodyRemesher {
   BodyRemesh run(int region) {
     BodyRemesh out;
     out.region = region;
-    // The plan may split reference edges (imprintOppositeCorners, which keeps a copy of
-    // the mesh first); a plan that fails leaves the mesh as it was.
+    // The plan may split reference edges and triangles (WallImprint, after a copy of the
+    // mesh); a plan that fails leaves the mesh as it was.
     out.reason = plan(region, out);
     if (!out.reason.empty() && saved_) mesh_ = std::move(*saved_);
     if (out.reason.empty()) {
       commit(region);
       out.remeshed = true;
       out.columns = int(columns_.size());
+      out.imprintSplits = imprinted_;
     }
     return out;
   }
@@ -67,11 +65,11 @@ class BodyRemesher {
         if (r && *r != region)
           return "face " + std::to_string(f) + " is shared with region " + std::to_string(*r);
       }
-      faces_.insert(f);
+      walls_.faces.insert(f);
     }
     std::vector<double> thickness;
     std::map<int, std::set<int>> opposites;
-    for (int f : faces_) {
+    for (int f : walls_.faces) {
       const auto& entries = entriesOf_[f];
       int with = 0;
       for (int i : entries) {
@@ -92,8 +90,8 @@ class BodyRemesher {
     // searches end far away).
     std::sort(thickness.begin(), thickness.end());
     const double tmax = thickness[size_t(0.9 * double(thickness.size() - 1))];
-    tmax_ = tmax;
-    for (int f : faces_) {
+    walls_.thickness = tmax;
+    for (int f : walls_.faces) {
       if (thin_.count(f)) continue;
       double perimeter = 0;
       for (int e : model_.boundary({2, f})) perimeter += model_.measure({1, e});
@@ -106,7 +104,7 @@ class BodyRemesher {
           << model_.measure({2, f}) << ", perimeter " << perimeter << ", thickness up to " << tmax << ")";
         return o.str();
       }
-      sides_.insert(f);
+      walls_.sides.insert(f);
     }
     // Two sides: opposite walls differ, walls that meet at a model edge agree.
     std::map<int, int> colour;
@@ -128,7 +126,7 @@ class BodyRemesher {
           return it->second == c;
         };
         for (int g : opposites[f])
-          if (g == f || !faces_.count(g) || !visit(g, 1 - colour[f]))
+          if (g == f || !walls_.faces.count(g) || !visit(g, 1 - colour[f]))
             return "walls " + std::to_string(f) + " and " + std::to_string(g) +
                    " do not fall on two sides";
         for (int e : model_.boundary({2, f}))
@@ -148,37 +146,40 @@ class BodyRemesher {
     }
     int refColour = faceCount[1] != faceCount[0] ? (faceCount[1] > faceCount[0] ? 1 : 0)
                                                  : (vertexCount[1] > vertexCount[0] ? 1 : 0);
-    for (auto [f, c] : colour) (c == refColour ? ref_ : opp_).insert(f);
-    if (opp_.empty()) return "no opposite wall";
-    out.reference.assign(ref_.begin(), ref_.end());
-    out.opposite.assign(opp_.begin(), opp_.end());
-    out.sides.assign(sides_.begin(), sides_.end());
-    for (int f : ref_) oppositesOfRef_[f] = opposites[f];
+    if (otherSide_) refColour = 1 - refColour;
+    for (auto [f, c] : colour) (c == refColour ? walls_.ref : walls_.opp).insert(f);
+    if (walls_.opp.empty()) return "no opposite wall";
+    out.reference.assign(walls_.ref.begin(), walls_.ref.end());
+    out.opposite.assign(walls_.opp.begin(), walls_.opp.end());
+    out.sides.assign(walls_.sides.begin(), walls_.sides.end());
+    for (int f : walls_.ref) walls_.oppositesOfRef[f] = opposites[f];
     return "";
   }
 
-  bool onRef(EntityId e) const {
-    for (int f : closure_.facesAt(e))
-      if (ref_.count(f)) return true;
-    return false;
-  }
-  bool onOpp(EntityId e) const {
-    for (int f : closure_.facesAt(e))
-      if (opp_.count(f)) return true;
-    return false;
-  }
-  std::set<int> sideFacesAt(EntityId e) const {
-    std::set<int> s;
-    for (int f : closure_.facesAt(e))
-      if (sides_.count(f)) s.insert(f);
-    return s;
-  }
+  bool onRef(EntityId e) const { return walls_.onRef(e); }
+  bool onOpp(EntityId e) const { return walls_.onOpp(e); }
+  std::set<int> sideFacesAt(EntityId e) const { return walls_.sideFacesAt(e); }
 
   // ---- the image of a reference vertex on the opposite wall -------------------------
   // The closest point on the opposite entities of the same kind (a wall face, a model edge
   // between the same kinds of faces, a model vertex); where the two walls' topology differs
   // (a corner on one wall only), the closest point on the next higher kind.
   std::optional<Located> image(Entity v) const {
+    auto f = forced_.find(v);
+    const EntityId forced = f == forced_.end() ? EntityId{} : f->second;
+    auto it = images_.find(v);
+    if (it != images_.end() && it->second.first == forced) return it->second.second;
+    std::optional<Located> img = forced.valid() ? forcedImage(v, forced) : freeImage(v);
+    images_[v] = {forced, img};
+    return img;
+  }
+  // The image of an imprinted vertex: on the opposite vertex or edge it stands for.
+  std::optional<Located> forcedImage(Entity v, EntityId on) const {
+    if (on.dim == 0) return Located{model_.vertexPoint(on.tag), Vec2::Zero(), on};
+    model::ClosestPoint c = model_.closestPointOnEdge(on.tag, mesh_.point(v));
+    return Located{c.point, c.param, on};
+  }
+  std::optional<Located> freeImage(Entity v) const {
     const Vec3& x = mesh_.point(v);
     EntityId on = mesh_.classification(v);
     std::optional<Located> best;
@@ -190,7 +191,7 @@ class BodyRemesher {
         best = l;
       }
     };
-    auto good = [&] { return best && bestD <= 1.5 * tmax_ && bestD > 0; };
+    auto good = [&] { return best && bestD <= 1.5 * walls_.thickness && bestD > 0; };
     if (on.dim == 0) {
       for (int w = 0; w < model_.count(0); ++w) {
         EntityId W{0, w};
@@ -218,15 +219,15 @@ class BodyRemesher {
     best.reset();
     bestD = 1e300;
     std::set<int> candidates;
-    if (on.dim == 2) candidates = oppositesOfRef_.at(on.tag);
-    if (candidates.empty()) candidates = opp_;
+    if (on.dim == 2) candidates = walls_.oppositesOfRef.at(on.tag);
+    if (candidates.empty()) candidates = walls_.opp;
     for (int g : candidates) {
-      if (!opp_.count(g)) continue;
+      if (!walls_.opp.count(g)) continue;
       model::ClosestPoint c = model_.closestPointOnFace(g, x, guessOn(v, g));
       offer({c.point, c.param, {2, g}});
     }
     lastImageDistance_ = bestD;
-    if (best && bestD <= 2.5 * tmax_ && bestD > 0) return best;
+    if (best && bestD <= 2.5 * walls_.thickness && bestD > 0) return best;
     return std::nullopt;
   }
 
@@ -272,70 +273,8 @@ class BodyRemesher {
     return {3, region};
   }
 
-  // The opposite-side entity of dimension `dim` whose closure holds both a and b.
   std::optional<EntityId> common(EntityId a, EntityId b, int dim) const {
-    if (a.dim == dim && (a == b || onClosureOf(b, a))) return a;
-    if (b.dim == dim && onClosureOf(a, b)) return b;
-    if (dim == 2) {
-      for (int g : opp_)
-        if (closure_.onClosure(a, g) && closure_.onClosure(b, g)) return EntityId{2, g};
-    } else if (dim == 1) {
-      for (int e = 0; e < model_.count(1); ++e) {
-        EntityId E{1, e};
-        if (onOpp(E) && onClosureOf(a, E) && onClosureOf(b, E)) return E;
-      }
-    }
-    return std::nullopt;
-  }
-  bool onClosureOf(EntityId x, EntityId of) const {
-    if (x == of) return true;
-    if (of.dim == 2) return closure_.onClosure(x, of.tag);
-    if (of.dim == 1 && x.dim == 0) {
-      const auto& ends = model_.boundary(of);
-      return std::find(ends.begin(), ends.end(), x.tag) != ends.end();
-    }
-    return false;
-  }
-
-  // An opposite model vertex on a model edge of the reference side's counterpart (a seam
-  // split in two on one wall only) needs a reference vertex to map onto it: the reference
-  // mesh edge nearest to its pre-image is split there (A.1; the mesh stays valid).
-  void imprintOppositeCorners() {
-    for (int w = 0; w < model_.count(0); ++w) {
-      if (!onOpp({0, w}) || onRef({0, w})) continue;
-      const Vec3 corner = model_.vertexPoint(w);
-      int bestEdge = -1;
-      model::ClosestPoint bestC;
-      bestC.distance = 1e300;
-      for (int e = 0; e < model_.count(1); ++e) {
-        if (!onRef({1, e}) || !sideFacesAt({1, e}).empty() != !sideFacesAt({0, w}).empty()) continue;
-        model::ClosestPoint c = model_.closestPointOnEdge(e, corner);
-        if (c.distance < bestC.distance) {
-          bestC = c;
-          bestEdge = e;
-        }
-      }
-      if (bestEdge < 0 || bestC.distance > 1.5 * tmax_) continue;
-      // The mesh edge on that model edge nearest to the pre-image, unless a vertex is close.
-      Entity nearest;
-      double nearestD = 1e300;
-      for (Entity e : mesh_.entities(1)) {
-        if (mesh_.classification(e) != EntityId{1, bestEdge}) continue;
-        const Vec3 a = mesh_.point(mesh_.down(e, 0)), b = mesh_.point(mesh_.down(e, 1));
-        double t = std::clamp((bestC.point - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
-        double d = (a + t * (b - a) - bestC.point).norm();
-        if (d < nearestD) {
-          nearestD = d;
-          nearest = e;
-        }
-      }
-      if (!nearest.valid()) continue;
-      const Vec3 a = mesh_.point(mesh_.down(nearest, 0)), b = mesh_.point(mesh_.down(nearest, 1));
-      double len = (b - a).norm();
-      if ((bestC.point - a).norm() < 0.3 * len || (bestC.point - b).norm() < 0.3 * len) continue;
-      if (!saved_) saved_.emplace(mesh_);
-      mesh::splitEdge(mesh_, nearest, bestC.point, bestC.param);
-    }
+    return commonOpposite(model_, walls_, a, b, dim);
   }
 
   // ---- the plan ----------------------------------------------------------------------
@@ -355,16 +294,29 @@ class BodyRemesher {
 
   std::string plan(int region, BodyRemesh& out) {
     if (std::string why = classifyFaces(region, out); !why.empty()) return why;
-    imprintOppositeCorners();
+    for (const OppositeVertex& ov : search_.vertices)
+      if (ov.opposite.valid() && walls_.ref.count(ov.face)) oppositeOf_.emplace(ov.vertex, ov.opposite);
+    // The opposite wall's vertices and edges that the reference wall lacks are imprinted
+    // on it (splits keep a copy of the mesh first, to restore if the plan fails).
+    auto save = [&] {
+      if (!saved_) saved_.emplace(mesh_);
+    };
+    std::map<int, Entity> taken;
+    for (Entity v : mesh_.entities(0)) {
+      EntityId on = mesh_.classification(v);
+      if (on.dim != 0 || !onRef(on)) continue;
+      if (std::optional<Located> img = image(v); img && img->on.dim == 0) taken[img->on.tag] = v;
+    }
+    if (std::string why = imprintOppositeVertices(mesh_, model_, walls_, taken, forced_, save); !why.empty())
+      return why;
+    imprinted_ = imprintOppositeEdges(mesh_, model_, walls_, [&](Entity v) { return image(v); }, forced_, save);
     // Reference vertices, their images and paths.
     std::set<Entity> refVerts;
     for (Entity f : mesh_.entities(2)) {
       EntityId on = mesh_.classification(f);
-      if (on.dim != 2 || !ref_.count(on.tag)) continue;
+      if (on.dim != 2 || !walls_.ref.count(on.tag)) continue;
       for (Entity v : mesh_.vertices(f)) refVerts.insert(v);
     }
-    for (const OppositeVertex& ov : search_.vertices)
-      if (ov.opposite.valid() && ref_.count(ov.face)) oppositeOf_.emplace(ov.vertex, ov.opposite);
     std::map<int, Entity> oppVertexHit;
     for (Entity v : refVerts) {
       EntityId on = mesh_.classification(v);
@@ -374,7 +326,7 @@ class BodyRemesher {
         std::ostringstream o;
         o << "no opposite point for the vertex at " << where(mesh_.point(v)) << " on "
           << "VEFR"[on.dim] << on.tag << " (nearest " << lastImageDistance_ << ", thickness "
-          << tmax_ << ")";
+          << walls_.thickness << ")";
         return o.str();
       }
       if (img->on.dim == 0) {
@@ -440,10 +392,13 @@ class BodyRemesher {
     int straddling = 0;
     for (Entity e : mesh_.entities(1)) {
       EntityId on = mesh_.classification(e);
-      if (on.dim > 2 || !onRef(on) || (on.dim == 2 && !ref_.count(on.tag))) continue;
+      if (on.dim > 2 || !onRef(on) || (on.dim == 2 && !walls_.ref.count(on.tag))) continue;
       Entity a = mesh_.down(e, 0), b = mesh_.down(e, 1);
       EntityId ia = paths_.at(a).points.back().on, ib = paths_.at(b).points.back().on;
-      std::optional<EntityId> to = on.dim == 1 ? common(ia, ib, 1) : std::nullopt;
+      // An edge of an imprinted chain (both ends on opposite edges or corners) is on the
+      // opposite edge they share.
+      std::optional<EntityId> to =
+          on.dim == 1 || (ia.dim <= 1 && ib.dim <= 1) ? common(ia, ib, 1) : std::nullopt;
       if (!to) to = common(ia, ib, 2);
       if (!to) {
         // The walls' CAD faces are split differently here: the image runs across a
@@ -462,7 +417,7 @@ class BodyRemesher {
       o << "the two walls' CAD faces are split differently: " << straddling
         << " reference edges project across the boundaries of opposite faces";
       for (int f : straddled) o << " " << f;
-      o << " (imprinting one wall's model edges on the other is not implemented)";
+      o << " (near corners of CAD sliver faces the imprint does not resolve)";
       return o.str();
     }
     for (int e = 0; e < model_.count(1); ++e)
@@ -473,12 +428,14 @@ class BodyRemesher {
       bool deleted = !onRef({1, e}) && (onOpp({1, e}) || !sideFacesAt({1, e}).empty());
       if (!deleted) continue;
       for (int f : model_.upward({1, e}))
-        if (!faces_.count(f)) return "model edge " + std::to_string(e) + " is shared with face " + std::to_string(f);
+        if (!walls_.faces.count(f)) return "model edge " + std::to_string(e) + " is shared with face " + std::to_string(f);
     }
     // Columns.
+    int inverted = 0;
+    Vec3 invertedAt = Vec3::Zero();
     for (Entity f : mesh_.entities(2)) {
       EntityId on = mesh_.classification(f);
-      if (on.dim != 2 || !ref_.count(on.tag)) continue;
+      if (on.dim != 2 || !walls_.ref.count(on.tag)) continue;
       if (mesh_.up(f).size() != 1) return "a reference triangle has no single tet";
       mesh::EntityList fv = mesh_.vertices(f);
       std::array<Entity, 3> b{fv[0], fv[1], fv[2]};
@@ -501,18 +458,33 @@ class BodyRemesher {
       for (auto t : sweepTets(*sweep)) {
         Vec3 p[4];
         for (int i = 0; i < 4; ++i) p[i] = pointAt(b[t[i][0]], t[i][1]);
-        if (orient3d(p[0], p[1], p[2], p[3]) >= 0)
-          return "a new tet would be inverted near " + where(p[0]) +
-                 " (the walls are too curved or too far from parallel for this mesh)";
+        if (orient3d(p[0], p[1], p[2], p[3]) >= 0) {
+          if (inverted++ == 0) invertedAt = p[0];
+          continue;
+        }
         std::swap(t[1], t[2]);
         c.tets.push_back(t);
       }
-      std::optional<EntityId> top = common(paths_[b[0]].points.back().on,
-                                           paths_[b[1]].points.back().on, 2);
-      if (top) top = common(*top, paths_[b[2]].points.back().on, 2);
-      if (!top) return "the image of the triangle at " + where(mesh_.point(b[0])) + " spans opposite faces";
+      // The opposite face holding all three images (two on one model edge have two faces
+      // in common: the third image decides).
+      std::optional<EntityId> top;
+      for (int g : walls_.opp)
+        if (std::all_of(b.begin(), b.end(), [&](Entity x) {
+              return closure_.onClosure(paths_[x].points.back().on, g);
+            })) {
+          top = EntityId{2, g};
+          break;
+        }
+      if (!top)
+        return "the image of the triangle at " + where(mesh_.point(b[0])) + " spans opposite faces";
       c.top = *top;
       columns_.push_back(c);
+    }
+    if (inverted > 0) {
+      std::ostringstream o;
+      o << inverted << " new tets would be inverted, the first near " << where(invertedAt)
+        << " (the walls are too curved or too far from parallel for this mesh)";
+      return o.str();
     }
     return "";
   }
@@ -524,16 +496,16 @@ class BodyRemesher {
       if (mesh_.classification(t) == EntityId{3, region}) mesh_.destroy(t);
     auto keep = [&](Entity e) {
       EntityId on = mesh_.classification(e);
-      return on.dim < 3 && onRef(on) && !(on.dim == 2 && !ref_.count(on.tag));
+      return on.dim < 3 && onRef(on) && !(on.dim == 2 && !walls_.ref.count(on.tag));
     };
     for (int d = 2; d >= 0; --d)
       for (Entity e : mesh_.entities(d)) {
         if (keep(e) || !mesh_.up(e).empty()) continue;
         EntityId on = mesh_.classification(e);
-        bool mine = on == EntityId{3, region} || (on.dim == 2 && faces_.count(on.tag)) ||
+        bool mine = on == EntityId{3, region} || (on.dim == 2 && walls_.faces.count(on.tag)) ||
                     (on.dim < 2 && !closure_.facesAt(on).empty() &&
                      std::all_of(closure_.facesAt(on).begin(), closure_.facesAt(on).end(),
-                                 [&](int f) { return faces_.count(f) > 0; }));
+                                 [&](int f) { return walls_.faces.count(f) > 0; }));
         if (mine) mesh_.destroy(e);
       }
     // New vertices.
@@ -554,7 +526,7 @@ class BodyRemesher {
     // Image edges of reference edges: on the opposite model edge or face.
     for (Entity e : mesh_.entities(1)) {
       EntityId on = mesh_.classification(e);
-      if (on.dim > 2 || !onRef(on) || (on.dim == 2 && !ref_.count(on.tag))) continue;
+      if (on.dim > 2 || !onRef(on) || (on.dim == 2 && !walls_.ref.count(on.tag))) continue;
       Entity a = mesh_.down(e, 0), b = mesh_.down(e, 1);
       if (!chain.count(a) || !chain.count(b)) continue;
       Entity ia = chain[a].back(), ib = chain[b].back();
@@ -595,10 +567,13 @@ class BodyRemesher {
   int n_;
   const std::vector<double>& levels_;
   ModelClosure closure_;
+  bool otherSide_;  // the reference side is the one with fewer faces
   std::map<int, std::vector<int>> entriesOf_;
-  std::set<int> faces_, thin_, sides_, ref_, opp_;
-  std::map<int, std::set<int>> oppositesOfRef_;
-  double tmax_ = 0;
+  std::set<int> thin_;
+  BodyWalls walls_;
+  ForcedImages forced_;
+  int imprinted_ = 0;  // imprinted reference vertices -> their opposite entity
+  mutable std::map<Entity, std::pair<EntityId, std::optional<Located>>> images_;
   std::optional<Mesh> saved_;  // the mesh before the first imprint split
   mutable double lastImageDistance_ = 0;
   std::map<Entity, PathPlan> paths_;
@@ -613,7 +588,20 @@ std::vector<BodyRemesh> remeshThinBodies(Mesh& mesh, const model::Model& model,
                                          const OppositeSearch& search, int through,
                                          const std::vector<double>& levels) {
   std::vector<BodyRemesh> out;
-  for (int r = 0; r < model.count(3); ++r) out.push_back(BodyRemesher(mesh, model, search, through, levels).run(r));
+  for (int r = 0; r < model.count(3); ++r) {
+    BodyRemesh first = BodyRemesher(mesh, model, search, through, levels, false).run(r);
+    // Where the walls' CAD faces differ too much for one side's imprint, the other side
+    // may serve as the reference.
+    if (!first.remeshed && !first.opposite.empty()) {
+      BodyRemesh second = BodyRemesher(mesh, model, search, through, levels, true).run(r);
+      if (second.remeshed) {
+        out.push_back(second);
+        continue;
+      }
+      first.reason += "; with the other wall as reference: " + second.reason;
+    }
+    out.push_back(first);
+  }
   return out;
 }
 

@@ -28,6 +28,7 @@ struct BodyRemesh {
   std::vector<int> opposite;    ///< opposite-side model faces
   std::vector<int> sides;       ///< side strips
   int columns = 0;              ///< reference triangles, each a column of N wedges
+  int imprintSplits = 0;        ///< reference edges split where opposite model edges cross
   std::string reason;           ///< why it was not remeshed (empty if it was)
 };
 
