@@ -20,6 +20,7 @@ struct ThickenArgs {
   std::string report;
   int through = 4;
   double wallRatio = 1.0;
+  double swapAbove = 150.0;
   bool quiet = false;
 };
 
@@ -69,6 +70,7 @@ int runThicken(const ThickenArgs& a) {
   thin::ThickenOptions options;
   options.through = a.through;
   options.wallRatio = a.wallRatio;
+  options.swapAboveDeg = a.swapAbove;
   StageTimer thickenTimer(log, "thicken");
   thin::ThickenReport report = thin::thicken(contents.mesh, model, options, log);
   thickenTimer.done(std::to_string(report.after.tets) + " tets");
@@ -102,6 +104,10 @@ Command addThickenCommand(CLI::App& app) {
                   "Middle to wall element height along each path (1: equal heights; 2: nodes "
                   "clustered towards both walls)")
       ->check(CLI::Range(0.1, 100.0));
+  sub->add_option("--swap-above", args->swapAbove,
+                  "Quality swaps (13.2) around tets whose largest dihedral angle exceeds this "
+                  "many degrees (default 150; 180 turns them off)")
+      ->check(CLI::Range(90.0, 180.0));
   sub->add_flag("-q,--quiet", args->quiet, "No progress lines");
   return [args] { return runThicken(*args); };
 }

@@ -9,8 +9,10 @@
 #include "attrib/AttributeSet.h"
 #include "common/Predicates.h"
 #include "driver/Pipeline.h"
+#include "mesh/Quality.h"
 #include "mesh/Verify.h"
 #include "model/Construct.h"
+#include "thin/QualitySwaps.h"
 #include "thin/Thicken.h"
 
 namespace galm {
@@ -97,6 +99,38 @@ TEST(ThinPipeline, WallsSplitDifferentlyAreImprinted) {
   }
   EXPECT_GT(onCut, 3);
   EXPECT_NEAR(length, 5.0, 1e-9);
+}
+
+int tetsOver(const mesh::Mesh& m, double deg) {
+  int n = 0;
+  for (mesh::Entity t : m.entities(3)) {
+    auto v = m.vertices(t);
+    n += mesh::tetMaxDihedralAngle(m.point(v[0]), m.point(v[1]), m.point(v[2]), m.point(v[3])) > deg;
+  }
+  return n;
+}
+
+// 13.2: swaps around the flattest tets of an isotropic mesh of a plate leave fewer tets over
+// the threshold and a valid mesh of the same volume.
+TEST(ThinPipeline, QualitySwapsReduceLargeDihedrals) {
+  model::Model m = model::makeBox(Vec3(0, 0, 0), Vec3(10, 8, 0.5));
+  driver::PipelineOptions opt;
+  opt.surface.size = 1.0;
+  driver::PipelineResult r = driver::runPipeline(m, opt);
+  const int before = tetsOver(r.mesh, 150.0);
+  ASSERT_GT(before, 0);
+  thin::QualityResult q = thin::swapLargeDihedrals(r.mesh, 150.0);
+  EXPECT_EQ(q.candidates, before);
+  EXPECT_GT(q.swaps, 0);
+  EXPECT_LT(tetsOver(r.mesh, 150.0), before);
+  EXPECT_TRUE(mesh::verify(r.mesh).ok());
+  EXPECT_TRUE(driver::checkAgainstModel(r.mesh, m).empty());
+  double vol = 0;
+  for (mesh::Entity e : r.mesh.entities(3)) {
+    auto v = r.mesh.vertices(e);
+    vol += tetVolume(r.mesh.point(v[0]), r.mesh.point(v[1]), r.mesh.point(v[2]), r.mesh.point(v[3]));
+  }
+  EXPECT_NEAR(vol, 10 * 8 * 0.5, 1e-9);
 }
 
 TEST(ThinPipeline, ThickBoxIsLeftAlone) {

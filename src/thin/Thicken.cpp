@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -171,11 +172,39 @@ ThickenReport thicken(mesh::Mesh& mesh, const model::Model& model, const Thicken
   log.info("thin bodies done at " + since());
   if (remeshed) search = findOppositeVertices(mesh, model, searchOptions(options));
   if (search.deficient > 0) refineColumns(mesh, model, options, search, stack, report, log);
+  // 13.2: swaps around the flattest tets; undone if they cut across the thickness.
+  std::optional<mesh::Mesh> unswapped;
+  // (Only on a mesh that was refined: a mesh with nothing to refine is left as it was.)
+  const bool refined = remeshed || (report.refinement.rebuiltColumns > 0 && !report.refinement.undone);
+  if (options.swapAboveDeg < 180.0 && refined) {
+    unswapped.emplace(mesh);
+    report.quality = swapLargeDihedrals(mesh, options.swapAboveDeg);
+    log.info("thin sections: " + std::to_string(report.quality.swaps) + " quality swaps around " +
+             std::to_string(report.quality.candidates) + " tets over " +
+             std::to_string(options.swapAboveDeg) + " deg, done at " + since());
+  }
   mesh::VerifyReport verified = mesh::verify(mesh);
   if (!verified.ok())
     throw Error(ErrorKind::Meshing, "thicken: the refined mesh is not valid: " + verified.summary());
   OppositeSearch after;
   report.after = measureThickness(mesh, model, options, &after);
+  if (report.quality.swaps > 0) {
+    ThicknessStats without = measureThickness(*unswapped, model, options, nullptr);
+    // Kept if no path got shorter than N, the 99.9th percentile is no worse and no tet
+    // passes 170 deg that did not before (the swaps improve the worst shape measure
+    // around each edge, which may trade a degree at the maximum for the tail).
+    if (report.after.deficient > without.deficient ||
+        report.after.p999Dihedral > without.p999Dihedral ||
+        report.after.maxDihedral > std::max(without.maxDihedral, 170.0)) {
+      mesh = std::move(*unswapped);
+      report.quality.undone = true;
+      const int swappedDeficient = report.after.deficient;
+      report.after = measureThickness(mesh, model, options, &after);
+      log.info("thin sections: the quality swaps left " + std::to_string(swappedDeficient) +
+               " deficient paths (against " + std::to_string(without.deficient) +
+               "), or worse angles; undone");
+    }
+  }
   for (const OppositeVertex& ov : after.vertices) {
     if (!ov.deficient(options.through)) continue;
     RemainingPath r;
@@ -223,8 +252,10 @@ std::string toJson(const ThickenReport& r) {
   for (const BodyRemesh& b : r.bodies)
     bodies.push_back({{"region", b.region}, {"remeshed", b.remeshed}, {"reference", b.reference},
                       {"opposite", b.opposite}, {"sides", b.sides}, {"columns", b.columns},
-                      {"reason", b.reason}});
+                      {"imprintSplits", b.imprintSplits}, {"reason", b.reason}});
   j["bodies"] = bodies;
+  j["quality"] = {{"candidates", r.quality.candidates}, {"swaps", r.quality.swaps},
+                  {"undone", r.quality.undone}};
   nlohmann::json rem = nlohmann::json::array();
   for (const RemainingPath& p : r.remaining)
     rem.push_back({{"vertex", p.vertex}, {"point", {p.point.x(), p.point.y(), p.point.z()}},
@@ -247,7 +278,8 @@ std::string toText(const ThickenReport& r) {
   for (const BodyRemesh& b : r.bodies)
     o << "region " << b.region << ": "
       << (b.remeshed ? "thin everywhere, rebuilt as " + std::to_string(b.columns) +
-                           " columns of stacked wedges"
+                           " columns of stacked wedges (" + std::to_string(b.imprintSplits) +
+                           " imprint splits)"
                      : "not thin everywhere (" + b.reason + ")")
       << "\n";
   const StackResult& s = r.refinement;
@@ -256,6 +288,8 @@ std::string toText(const ThickenReport& r) {
     << s.refusedSplits << " refused), " << s.flippedQuads << " quads flipped; left as split: "
     << s.constrainedColumns << " constrained, " << s.notWedgeColumns << " not wedges, "
     << s.cyclicColumns << " cyclic, " << s.invalidColumns << " invalid\n";
+  o << "quality swaps: " << r.quality.swaps << " around " << r.quality.candidates
+    << " tets over the threshold" << (r.quality.undone ? " (undone: more deficient paths or worse angles)" : "") << "\n";
   for (size_t i = 0; i < r.remaining.size() && i < 10; ++i) {
     const RemainingPath& p = r.remaining[i];
     o << "  deficient: vertex " << p.vertex << " at (" << p.point.x() << ", " << p.point.y()

@@ -11,6 +11,7 @@
 #include "mesh/Mesh.h"
 #include "model/Model.h"
 #include "thin/OppositeVertices.h"
+#include "thin/QualitySwaps.h"
 #include "thin/StackedWedges.h"
 #include "thin/ThinBodyRemesh.h"
 
@@ -22,6 +23,8 @@ struct ThickenOptions {
   double wallRatio = 1.0;  ///< node clustering towards the walls (1: equidistributed)
   double alphaDeg = 15.0;  ///< opposite-face angle tolerance of the forward search
   std::vector<int> faces;  ///< reference model faces (empty: every face)
+  /// 13.2 quality swaps around tets whose largest dihedral exceeds this (degrees; 180: off).
+  double swapAboveDeg = 150.0;
 };
 
 /// Thickness and quality measures of a mesh.
@@ -51,6 +54,7 @@ struct ThickenReport {
   ThicknessStats before, after;          ///< measures of the input and of the result
   std::vector<BodyRemesh> bodies;        ///< regions thin everywhere, rebuilt whole
   StackResult refinement;                ///< what the column refinement did elsewhere
+  QualityResult quality;                 ///< the 13.2 quality swaps
   std::vector<RemainingPath> remaining;  ///< deficient paths left
   double seconds = 0;                    ///< wall time
 };
