@@ -200,27 +200,23 @@ class BodyRemesher {
       }
       if (good()) return best;
     }
-    if (on.dim <= 1) {
-      std::set<int> sides = sideFacesAt(on);
-      best.reset();
-      bestD = 1e300;
-      for (int e = 0; e < model_.count(1); ++e) {
-        EntityId E{1, e};
-        if (!onOpp(E) || onRef(E)) continue;
-        // A corner or an edge next to a side strip maps onto an edge next to one.
-        std::set<int> s = sideFacesAt(E);
-        bool ok = on.dim == 1 ? s == sides : std::includes(sides.begin(), sides.end(), s.begin(), s.end());
-        if (!ok) continue;
-        model::ClosestPoint c = model_.closestPointOnEdge(e, x);
-        offer({c.point, c.param, E});
-      }
-      if (good()) return best;
+    // A ref model edge inside the walls maps onto an opposite edge only if all of it does
+    // (a crease on both walls); one that runs beside a narrow opposite face, or across
+    // faces, maps onto the faces, and the opposite edges it passes are imprinted.
+    // A corner with no opposite corner: onto an opposite edge next to the same side strip,
+    // or onto the edge that a ref edge at the corner maps onto.
+    if (!sideFacesAt(on).empty() || (on.dim == 1 && matchedEdge(on.tag) >= 0)) {
+      if (std::optional<Located> l = nearestOppositeEdge(x, on)) return l;
+    } else if (on.dim == 0) {
+      for (int e : model_.upward(on))
+        if (int m = onRef({1, e}) ? matchedEdge(e) : -1; m >= 0) {
+          model::ClosestPoint c = model_.closestPointOnEdge(m, x);
+          return Located{c.point, c.param, {1, m}};
+        }
     }
     best.reset();
     bestD = 1e300;
-    std::set<int> candidates;
-    if (on.dim == 2) candidates = walls_.oppositesOfRef.at(on.tag);
-    if (candidates.empty()) candidates = walls_.opp;
+    const std::set<int> candidates = walls_.candidatesFor(on);
     for (int g : candidates) {
       if (!walls_.opp.count(g)) continue;
       model::ClosestPoint c = model_.closestPointOnFace(g, x, guessOn(v, g));
@@ -229,6 +225,48 @@ class BodyRemesher {
     lastImageDistance_ = bestD;
     if (best && bestD <= 2.5 * walls_.thickness && bestD > 0) return best;
     return std::nullopt;
+  }
+
+  // The closest opposite model edge to x (within 1.5 thicknesses) for a point of ref
+  // entity `on`: a corner or an edge next to a side strip maps onto an edge next to one.
+  std::optional<Located> nearestOppositeEdge(const Vec3& x, EntityId on) const {
+    std::set<int> sides = sideFacesAt(on);
+    std::optional<Located> best;
+    double bestD = 1e300;
+    for (int e = 0; e < model_.count(1); ++e) {
+      EntityId E{1, e};
+      if (!onOpp(E) || onRef(E)) continue;
+      std::set<int> s = sideFacesAt(E);
+      bool ok = on.dim == 1 ? s == sides : std::includes(sides.begin(), sides.end(), s.begin(), s.end());
+      if (!ok) continue;
+      model::ClosestPoint c = model_.closestPointOnEdge(e, x);
+      if (c.distance < bestD) {
+        bestD = c.distance;
+        best = Located{c.point, c.param, E};
+      }
+    }
+    if (best && bestD <= 1.5 * walls_.thickness && bestD > 0) return best;
+    return std::nullopt;
+  }
+
+  // The opposite model edge that every mesh vertex of ref model edge e maps onto, or -1.
+  int matchedEdge(int e) const {
+    auto it = matched_.find(e);
+    if (it != matched_.end()) return it->second;
+    int match = -2;
+    for (Entity v : mesh_.entities(0)) {
+      if (mesh_.classification(v) != EntityId{1, e}) continue;
+      std::optional<Located> l = nearestOppositeEdge(mesh_.point(v), {1, e});
+      int m = l ? l->on.tag : -1;
+      if (match == -2) match = m;
+      if (m != match) match = -1;
+      if (match == -1) break;
+    }
+    // (A seam is matched only with a seam: either one is an artefact of its face's
+    // parametrisation.)
+    auto seam = [&](int edge) { return model_.upward({1, edge}).size() == 1; };
+    if (match >= 0 && seam(match) != seam(e)) match = -1;
+    return matched_[e] = std::max(match, -1);
   }
 
   // A point moved onto its model entity (a path vertex on a side strip or a model edge).
@@ -292,6 +330,59 @@ class BodyRemesher {
     return level == 0 ? mesh_.point(v) : paths_.at(v).points[level - 1].point;
   }
 
+  // The path from reference vertex v to its image: levels 1..n-1 on the entity between.
+  PathPlan makePath(Entity v, const Located& img, int region) const {
+    PathPlan p;
+    p.on = pathEntity(mesh_.classification(v), img.on, region);
+    const Vec3 a = mesh_.point(v);
+    std::optional<Vec2> guess;
+    if (p.on.dim == 2) guess = paramGuess(mesh_, v, p.on.tag);
+    for (int k = 1; k < n_; ++k) {
+      Vec3 x = a + levels_[k] * (img.point - a);
+      Located l{x, Vec2::Zero(), p.on};
+      if (p.on.dim == 2) {
+        model::ClosestPoint c = model_.closestPointOnFace(p.on.tag, x, guess);
+        guess = c.param;
+        l = {c.point, c.param, p.on};
+      } else if (p.on.dim == 1) {
+        model::ClosestPoint c = model_.closestPointOnEdge(p.on.tag, x);
+        l = {c.point, c.param, p.on};
+      }
+      p.points.push_back(l);
+    }
+    p.points.push_back(img);
+    return p;
+  }
+
+  // Untangling (where the images of a few triangles fold over, near CAD sliver faces):
+  // each image of a vertex in `tangled` that is not an opposite corner moves to the
+  // closest point on its entity to the mean of its wall neighbours' images.
+  void smoothImages(const std::set<Entity>& tangled, int region) {
+    std::map<Entity, Located> moved;
+    for (Entity v : tangled) {
+      const Located& img = paths_.at(v).points.back();
+      if (img.on.dim == 0) continue;
+      Vec3 mean = Vec3::Zero();
+      int count = 0;
+      for (Entity e : mesh_.up(v)) {
+        Entity w = otherVertex(mesh_, e, v);
+        auto it = paths_.find(w);
+        if (it == paths_.end() || !mesh_.findEdge(v, w).valid()) continue;
+        EntityId on = mesh_.classification(e);
+        if (on.dim == 3) continue;
+        mean += it->second.points.back().point;
+        ++count;
+      }
+      if (count == 0) continue;
+      mean /= count;
+      const Vec3 target = 0.5 * (img.point + mean);
+      model::ClosestPoint c = img.on.dim == 1 ? model_.closestPointOnEdge(img.on.tag, target)
+                                              : model_.closestPointOnFace(img.on.tag, target, img.param);
+      moved[v] = Located{c.point, c.param, img.on};
+    }
+    for (auto& [v, l] : moved) paths_[v] = makePath(v, l, region);
+  }
+
   std::string plan(int region, BodyRemesh& out) {
     if (std::string why = classifyFaces(region, out); !why.empty()) return why;
     for (const OppositeVertex& ov : search_.vertices)
@@ -334,26 +425,7 @@ class BodyRemesher {
           return "two reference corners map to model vertex " + std::to_string(img->on.tag);
         oppVertexHit[img->on.tag] = v;
       }
-      PathPlan p;
-      p.on = pathEntity(on, img->on, region);
-      const Vec3 a = mesh_.point(v);
-      std::optional<Vec2> guess;
-      if (p.on.dim == 2) guess = paramGuess(mesh_, v, p.on.tag);
-      for (int k = 1; k < n_; ++k) {
-        Vec3 x = a + levels_[k] * (img->point - a);
-        Located l{x, Vec2::Zero(), p.on};
-        if (p.on.dim == 2) {
-          model::ClosestPoint c = model_.closestPointOnFace(p.on.tag, x, guess);
-          guess = c.param;
-          l = {c.point, c.param, p.on};
-        } else if (p.on.dim == 1) {
-          model::ClosestPoint c = model_.closestPointOnEdge(p.on.tag, x);
-          l = {c.point, c.param, p.on};
-        }
-        p.points.push_back(l);
-      }
-      p.points.push_back(*img);
-      paths_[v] = std::move(p);
+      paths_[v] = makePath(v, *img, region);
     }
     // An opposite corner with no reference corner (the walls' topology differs there):
     // the reference vertex whose image is closest takes it, if it is close.
@@ -430,9 +502,26 @@ class BodyRemesher {
       for (int f : model_.upward({1, e}))
         if (!walls_.faces.count(f)) return "model edge " + std::to_string(e) + " is shared with face " + std::to_string(f);
     }
-    // Columns.
-    int inverted = 0;
-    Vec3 invertedAt = Vec3::Zero();
+    // Columns; where a few fold over, their images are untangled and the columns made again.
+    for (int round = 0;; ++round) {
+      std::set<Entity> tangled;
+      std::string why = planColumns(tangled);
+      if (!why.empty() || tangled.empty()) return why;
+      if (round == 8) {
+        std::ostringstream o;
+        o << inverted_ << " new tets would be inverted, the first near " << where(invertedAt_)
+          << " (the walls are too curved or too far from parallel for this mesh)";
+        return o.str();
+      }
+      smoothImages(tangled, region);
+    }
+  }
+
+  // The columns of stacked wedges; the corners of columns with an inverted tet go into
+  // `tangled` (their count and first place into inverted_, invertedAt_).
+  std::string planColumns(std::set<Entity>& tangled) {
+    columns_.clear();
+    inverted_ = 0;
     for (Entity f : mesh_.entities(2)) {
       EntityId on = mesh_.classification(f);
       if (on.dim != 2 || !walls_.ref.count(on.tag)) continue;
@@ -459,7 +548,8 @@ class BodyRemesher {
         Vec3 p[4];
         for (int i = 0; i < 4; ++i) p[i] = pointAt(b[t[i][0]], t[i][1]);
         if (orient3d(p[0], p[1], p[2], p[3]) >= 0) {
-          if (inverted++ == 0) invertedAt = p[0];
+          if (inverted_++ == 0) invertedAt_ = p[0];
+          tangled.insert(b.begin(), b.end());
           continue;
         }
         std::swap(t[1], t[2]);
@@ -479,12 +569,6 @@ class BodyRemesher {
         return "the image of the triangle at " + where(mesh_.point(b[0])) + " spans opposite faces";
       c.top = *top;
       columns_.push_back(c);
-    }
-    if (inverted > 0) {
-      std::ostringstream o;
-      o << inverted << " new tets would be inverted, the first near " << where(invertedAt)
-        << " (the walls are too curved or too far from parallel for this mesh)";
-      return o.str();
     }
     return "";
   }
@@ -572,6 +656,7 @@ class BodyRemesher {
   std::set<int> thin_;
   BodyWalls walls_;
   ForcedImages forced_;
+  mutable std::map<int, int> matched_;  // ref model edge -> the opposite edge it maps onto
   int imprinted_ = 0;  // imprinted reference vertices -> their opposite entity
   mutable std::map<Entity, std::pair<EntityId, std::optional<Located>>> images_;
   std::optional<Mesh> saved_;  // the mesh before the first imprint split
@@ -580,6 +665,8 @@ class BodyRemesher {
   std::map<Entity, Entity> oppositeOf_;
   std::map<Entity, EntityId> imageEdgeOn_;  // reference edge -> model entity of its image  // reference vertex -> its opposite vertex
   std::vector<ColumnPlan> columns_;
+  int inverted_ = 0;               // tets of the last planColumns that would be inverted
+  Vec3 invertedAt_ = Vec3::Zero();  // where the first of them is
 };
 
 }  // namespace

@@ -218,8 +218,39 @@ std::optional<EntityId> commonOpposite(const model::Model& model, const BodyWall
   return std::nullopt;
 }
 
+namespace {
+
+// True if model edge e is a seam of face g (g on both its sides).
+bool isSeamOf(const model::Model& model, int e, int g) {
+  const auto& up = model.upward({1, e});
+  return up.size() == 1 && up[0] == g;
+}
+
+// The parameters on periodic face g of an image, or nullopt where they are ambiguous (on
+// the face's seam or a corner of it).
+std::optional<Vec2> paramOn(const model::Model& model, int g, const Located& l) {
+  if (l.on == EntityId{2, g}) return l.param;
+  if (l.on.dim == 1 && isSeamOf(model, l.on.tag, g)) return std::nullopt;
+  if (l.on.dim == 0)
+    for (int e : model.upward(l.on))
+      if (isSeamOf(model, e, g)) return std::nullopt;
+  return model.closestPointOnFace(g, l.point).param;
+}
+
+}  // namespace
+
 bool joinable(const model::Model& model, const BodyWalls& walls, const Located& a, const Located& b) {
-  return commonOpposite(model, walls, a.on, b.on, 2).has_value() && !acrossSeam(model, a, b);
+  std::optional<EntityId> g = commonOpposite(model, walls, a.on, b.on, 2);
+  if (!g) return false;
+  if (a.on.dim == 2 && b.on.dim == 2) return !acrossSeam(model, a, b);
+  // Images on an edge or corner of a periodic face may still lie on two sides of its seam
+  // (unless both are on one opposite edge).
+  const Vec2 period = model.paramRange(*g).period;
+  if (period.x() <= 0 && period.y() <= 0) return true;
+  if (commonOpposite(model, walls, a.on, b.on, 1)) return true;
+  std::optional<Vec2> pa = paramOn(model, g->tag, a), pb = paramOn(model, g->tag, b);
+  if (!pa || !pb) return true;
+  return !acrossSeam(model, {a.point, *pa, *g}, {b.point, *pb, *g});
 }
 
 std::string imprintOppositeVertices(Mesh& mesh, const model::Model& model, const BodyWalls& walls,
@@ -433,6 +464,45 @@ int imprintOppositeEdges(Mesh& mesh, const model::Model& model, const BodyWalls&
     ++splits;
     for (Entity f : mesh.up(*nv))
       if (onWall(f)) edges.push_back(f);
+  }
+  // A triangle whose three images fall on one opposite edge would give a flat column: the
+  // middle of the three along the edge (else another imprinted one) takes its own image on
+  // the faces instead, where that joins its neighbours.
+  for (Entity f : mesh.entities(2)) {
+    EntityId on = mesh.classification(f);
+    if (on.dim != 2 || !walls.ref.count(on.tag)) continue;
+    mesh::EntityList v = mesh.vertices(f);
+    std::optional<Located> im[3] = {image(v[0]), image(v[1]), image(v[2])};
+    if (!im[0] || !im[1] || !im[2]) continue;
+    if (im[0]->on.dim > 1 || im[1]->on.dim > 1 || im[2]->on.dim > 1) continue;
+    std::optional<EntityId> along = commonOpposite(model, walls, im[0]->on, im[1]->on, 1);
+    if (!along || !commonOpposite(model, walls, *along, im[2]->on, 1)) continue;
+    double u[3];
+    for (int i = 0; i < 3; ++i) u[i] = model.closestPointOnEdge(along->tag, im[i]->point).param.x();
+    // The middle one first, then any other imprinted one.
+    std::vector<int> order;
+    for (int i = 0; i < 3; ++i) {
+      double lo = std::min(u[(i + 1) % 3], u[(i + 2) % 3]), hi = std::max(u[(i + 1) % 3], u[(i + 2) % 3]);
+      if (u[i] >= lo && u[i] <= hi) order.insert(order.begin(), i);
+      else order.push_back(i);
+    }
+    for (int i : order) {
+      auto it = forced.find(v[i]);
+      if (it == forced.end() || it->second.dim != 1) continue;
+      // (Only where its own image joins all its neighbours'.)
+      const EntityId was = it->second;
+      forced.erase(it);
+      std::optional<Located> own = image(v[i]);
+      bool joins = own.has_value();
+      for (Entity e : mesh.up(v[i])) {
+        if (!joins) break;
+        if (!onWall(e)) continue;
+        std::optional<Located> other = image(otherVertex(mesh, e, v[i]));
+        joins = other && joinable(model, walls, *own, *other);
+      }
+      if (joins) break;
+      forced[v[i]] = was;
+    }
   }
   return splits;
 }
