@@ -508,6 +508,7 @@ class BodyRemesher {
       std::string why = planColumns(tangled);
       if (!why.empty() || tangled.empty()) return why;
       if (round == 8) {
+        out.folded = true;
         std::ostringstream o;
         o << inverted_ << " new tets would be inverted, the first near " << where(invertedAt_)
           << " (the walls are too curved or too far from parallel for this mesh)";
@@ -678,8 +679,10 @@ std::vector<BodyRemesh> remeshThinBodies(Mesh& mesh, const model::Model& model,
   for (int r = 0; r < model.count(3); ++r) {
     BodyRemesh first = BodyRemesher(mesh, model, search, through, levels, false).run(r);
     // Where the walls' CAD faces differ too much for one side's imprint, the other side
-    // may serve as the reference.
-    if (!first.remeshed && !first.opposite.empty()) {
+    // may serve as the reference. (Not where the topology was made to match and only the
+    // geometry failed: projecting the other way rarely unfolds what folds one way, and the
+    // imprint costs as much again.)
+    if (!first.remeshed && !first.opposite.empty() && !first.folded) {
       BodyRemesh second = BodyRemesher(mesh, model, search, through, levels, true).run(r);
       if (second.remeshed) {
         out.push_back(second);

@@ -30,6 +30,7 @@ struct BodyRemesh {
   int columns = 0;              ///< reference triangles, each a column of N wedges
   int imprintSplits = 0;        ///< reference edges split where opposite model edges cross
   std::string reason;           ///< why it was not remeshed (empty if it was)
+  bool folded = false;          ///< the topology matched, but some columns stayed inverted
 };
 
 /// Finds the regions of `mesh` that are thin everywhere (from `search`, made on this mesh

@@ -64,12 +64,17 @@ model::ClosestPoint onEntity(const Mesh& mesh, const model::Model& model, Entity
   return model.closestPointOnFace(on.tag, x, paramGuess(mesh, near, on.tag));
 }
 
-// The image of x on the candidate opposite faces (the closest of them).
-Located faceImage(const model::Model& model, const std::set<int>& candidates, const Vec3& x) {
+// The image of x on the candidate opposite faces (the closest of them); `hints` holds
+// parameter guesses per face (a fast local projection instead of a global search).
+Located faceImage(const model::Model& model, const std::set<int>& candidates, const Vec3& x,
+                  const std::map<int, Vec2>* hints = nullptr) {
   Located best{x, Vec2::Zero(), {}};
   double bestD = 1e300;
   for (int g : candidates) {
-    model::ClosestPoint c = model.closestPointOnFace(g, x);
+    std::optional<Vec2> guess;
+    if (hints)
+      if (auto it = hints->find(g); it != hints->end()) guess = it->second;
+    model::ClosestPoint c = model.closestPointOnFace(g, x, guess);
     if (c.distance < bestD) {
       bestD = c.distance;
       best = {c.point, c.param, {2, g}};
@@ -406,17 +411,20 @@ int imprintOppositeEdges(Mesh& mesh, const model::Model& model, const BodyWalls&
       int edge;
     };
     std::vector<Change> changes;
+    // Guesses for the bisection's projections: the parameters of the edge's first end.
+    std::map<int, Vec2> hints;
+    for (int g : candidates) hints[g] = model.closestPointOnFace(g, pa).param;
     std::function<void(double, const Located&, double, const Located&)> bisect =
         [&](double t0, const Located& g0, double t1, const Located& g1) {
           if (g0.on == g1.on && !acrossSeam(model, g0, g1)) return;
-          if (t1 - t0 < 1e-6) {
+          if (t1 - t0 < 1e-4) {
             const double tc = 0.5 * (t0 + t1);
             for (int E : crossedEdges(model, walls, g0.on.tag, g1.on.tag, pa + tc * (pb - pa)))
               changes.push_back({tc, E});
             return;
           }
           const double tm = 0.5 * (t0 + t1);
-          Located gm = faceImage(model, candidates, pa + tm * (pb - pa));
+          Located gm = faceImage(model, candidates, pa + tm * (pb - pa), &hints);
           bisect(t0, g0, tm, gm);
           bisect(tm, gm, t1, g1);
         };
