@@ -3,6 +3,7 @@
 // leaves no partial output.
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -115,13 +116,16 @@ Model makeCylinder(double r, double h) {
   }
 }
 
-Model makeRing(double rInner, double rOuter, double h) {
+Model makeRing(double rInner, double rOuter, double h, double innerSeamDeg) {
   if (!(rInner > 0) || !(rOuter > rInner) || !(h > 0))
     throwInput("ring: need 0 < inner radius < outer radius and a positive height");
   TopoDS_Shape ring;
   try {
     TopoDS_Shape outer = BRepPrimAPI_MakeCylinder(rOuter, h).Shape();
-    TopoDS_Shape inner = BRepPrimAPI_MakeCylinder(rInner, h).Shape();
+    // The inner cylinder's seam (its x axis) turned by innerSeamDeg about z.
+    const double a = innerSeamDeg * M_PI / 180.0;
+    const gp_Ax2 axes(gp_Pnt(0, 0, 0), gp_Dir(0, 0, 1), gp_Dir(std::cos(a), std::sin(a), 0));
+    TopoDS_Shape inner = BRepPrimAPI_MakeCylinder(axes, rInner, h).Shape();
     BRepAlgoAPI_Cut cut(outer, inner);
     if (!cut.IsDone()) throwInput("ring: the boolean cut failed");
     ring = cut.Shape();

@@ -24,8 +24,9 @@ Model makeBoxWithEmbeddedFace();
 Model makeCylinder(double r, double h);
 
 /// A ring (a tube): the cylinder of radius rOuter minus the one of radius rInner, height h,
-/// axis z from the origin.
-Model makeRing(double rInner, double rOuter, double h);
+/// axis z from the origin. Both cylinders' seams lie in the half-plane y = 0, x > 0, unless
+/// the inner one is turned by innerSeamDeg degrees about z (walls whose seams differ).
+Model makeRing(double rInner, double rOuter, double h, double innerSeamDeg = 0.0);
 
 /// The box [lo, hi] with its top face (z = hi.z) split into faces along the lines x = c for
 /// c in topCuts, and its bottom face along x = c for c in bottomCuts: a slab whose two walls

@@ -101,6 +101,35 @@ TEST(ThinPipeline, WallsSplitDifferentlyAreImprinted) {
   EXPECT_NEAR(length, 5.0, 1e-9);
 }
 
+// A tube whose inner cylinder has its seam 100 degrees from the outer one's: each wall's
+// seam is imprinted on the other's image (the crossing is a jump in the face parameter).
+TEST(ThinPipeline, WallSeamsInDifferentPlacesAreImprinted) {
+  model::Model m = model::makeRing(1.0, 1.2, 1.0, 100.0);
+  driver::PipelineOptions opt;
+  opt.surface.size = 0.3;
+  driver::PipelineResult r = driver::runPipeline(m, opt);
+  thin::ThickenOptions o;
+  o.through = 3;
+  thin::ThickenReport rep = thin::thicken(r.mesh, m, o);
+  ASSERT_EQ(rep.bodies.size(), 1u);
+  ASSERT_TRUE(rep.bodies[0].remeshed) << rep.bodies[0].reason;
+  EXPECT_GT(rep.bodies[0].imprintSplits, 0);
+  EXPECT_EQ(rep.after.deficient, 0);
+  EXPECT_EQ(rep.after.minThrough, 3);
+  EXPECT_TRUE(mesh::verify(r.mesh).ok());
+  auto problems = driver::checkAgainstModel(r.mesh, m);
+  EXPECT_TRUE(problems.empty()) << problems[0];
+  // Every seam (a model edge with one face) is a chain of mesh edges as long as the tube.
+  for (int e = 0; e < m.count(1); ++e) {
+    if (m.upward({1, e}).size() != 1) continue;
+    double length = 0;
+    for (mesh::Entity x : r.mesh.entities(1))
+      if (r.mesh.classification(x) == EntityId{1, e})
+        length += (r.mesh.point(r.mesh.down(x, 0)) - r.mesh.point(r.mesh.down(x, 1))).norm();
+    EXPECT_NEAR(length, 1.0, 1e-9) << "seam edge " << e;
+  }
+}
+
 int tetsOver(const mesh::Mesh& m, double deg) {
   int n = 0;
   for (mesh::Entity t : m.entities(3)) {

@@ -456,6 +456,16 @@ int imprintOppositeEdges(Mesh& mesh, const model::Model& model, const BodyWalls&
     // is an imprinted or real corner.
     auto snap = [&](Entity v) {
       if (mesh.classification(v).dim == 0 || forced.count(v)) return false;
+      // Not where a triangle would get all three images on the edge (a flat column).
+      for (Entity f : facesAround(mesh, v)) {
+        EntityId fon = mesh.classification(f);
+        if (fon.dim != 2 || !walls.ref.count(fon.tag)) continue;
+        int onE = 0;
+        for (Entity x : mesh.vertices(f))
+          if (x != v)
+            if (std::optional<Located> l = image(x); l && standsFor(*l, E.tag)) ++onE;
+        if (onE == 2) return false;
+      }
       forced[v] = E;
       // Its edges are looked at again (e itself may cross a second opposite edge).
       for (Entity f : mesh.up(v))
