@@ -60,6 +60,17 @@ TEST(ThinPipeline, PlateMeshedWithAThicknessRequestGetsFourThrough) {
   EXPECT_LT(rep.after.tets, isotropicLowerBound(10 * 8 * t, t, 4) / 5);
 }
 
+// Meshes m isotropically at `size` (into r) and thickens it to `through` elements.
+thin::ThickenReport meshAndThicken(const model::Model& m, double size, int through,
+                                   driver::PipelineResult& r) {
+  driver::PipelineOptions opt;
+  opt.surface.size = size;
+  r = driver::runPipeline(m, opt);
+  thin::ThickenOptions o;
+  o.through = through;
+  return thin::thicken(r.mesh, m, o);
+}
+
 // The walls are split into CAD faces differently (top: two faces, bottom: three, along
 // other lines), as CAD systems do with formed parts: the opposite wall's edge is imprinted
 // on the reference wall before the body is rebuilt, and every model edge stays meshed.
@@ -67,12 +78,8 @@ TEST(ThinPipeline, WallsSplitDifferentlyAreImprinted) {
   const double t = 0.5;
   model::Model m = model::makeSplitWallSlab(Vec3(0, 0, 0), Vec3(6, 5, t), {2.7}, {1.3, 4.1});
   ASSERT_EQ(m.count(2), 9);
-  driver::PipelineOptions opt;
-  opt.surface.size = 0.8;
-  driver::PipelineResult r = driver::runPipeline(m, opt);
-  thin::ThickenOptions o;
-  o.through = 4;
-  thin::ThickenReport rep = thin::thicken(r.mesh, m, o);
+  driver::PipelineResult r;
+  thin::ThickenReport rep = meshAndThicken(m, 0.8, 4, r);
   ASSERT_EQ(rep.bodies.size(), 1u);
   const thin::BodyRemesh& body = rep.bodies[0];
   ASSERT_TRUE(body.remeshed) << body.reason;
@@ -105,12 +112,8 @@ TEST(ThinPipeline, WallsSplitDifferentlyAreImprinted) {
 // seam is imprinted on the other's image (the crossing is a jump in the face parameter).
 TEST(ThinPipeline, WallSeamsInDifferentPlacesAreImprinted) {
   model::Model m = model::makeRing(1.0, 1.2, 1.0, 100.0);
-  driver::PipelineOptions opt;
-  opt.surface.size = 0.3;
-  driver::PipelineResult r = driver::runPipeline(m, opt);
-  thin::ThickenOptions o;
-  o.through = 3;
-  thin::ThickenReport rep = thin::thicken(r.mesh, m, o);
+  driver::PipelineResult r;
+  thin::ThickenReport rep = meshAndThicken(m, 0.3, 3, r);
   ASSERT_EQ(rep.bodies.size(), 1u);
   ASSERT_TRUE(rep.bodies[0].remeshed) << rep.bodies[0].reason;
   EXPECT_GT(rep.bodies[0].imprintSplits, 0);
