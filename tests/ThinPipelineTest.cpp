@@ -27,6 +27,16 @@ double isotropicLowerBound(double volume, double t, int through) {
   return volume / (h * h * h / (6.0 * std::sqrt(2.0)));
 }
 
+// The volume of the tets of m.
+double meshVolume(const mesh::Mesh& m) {
+  double vol = 0;
+  for (mesh::Entity e : m.entities(3)) {
+    auto v = m.vertices(e);
+    vol += tetVolume(m.point(v[0]), m.point(v[1]), m.point(v[2]), m.point(v[3]));
+  }
+  return vol;
+}
+
 TEST(ThinPipeline, PlateMeshedWithAThicknessRequestGetsFourThrough) {
   const double t = 0.5;
   model::Model m = model::makeBox(Vec3(0, 0, 0), Vec3(10, 8, t));
@@ -51,12 +61,7 @@ TEST(ThinPipeline, PlateMeshedWithAThicknessRequestGetsFourThrough) {
   EXPECT_EQ(rep.after.tets % 12, 0);  // 3 tets per wedge, 4 wedges per column
   EXPECT_LT(rep.after.maxDihedral, 150.0);
   // The volume is the plate's, and the mesh is far smaller than an isotropic one.
-  double vol = 0;
-  for (mesh::Entity e : r.mesh.entities(3)) {
-    auto v = r.mesh.vertices(e);
-    vol += tetVolume(r.mesh.point(v[0]), r.mesh.point(v[1]), r.mesh.point(v[2]), r.mesh.point(v[3]));
-  }
-  EXPECT_NEAR(vol, 10 * 8 * t, 1e-9);
+  EXPECT_NEAR(meshVolume(r.mesh), 10 * 8 * t, 1e-9);
   EXPECT_LT(rep.after.tets, isotropicLowerBound(10 * 8 * t, t, 4) / 5);
 }
 
@@ -157,12 +162,7 @@ TEST(ThinPipeline, QualitySwapsReduceLargeDihedrals) {
   EXPECT_LT(tetsOver(r.mesh, 150.0), before);
   EXPECT_TRUE(mesh::verify(r.mesh).ok());
   EXPECT_TRUE(driver::checkAgainstModel(r.mesh, m).empty());
-  double vol = 0;
-  for (mesh::Entity e : r.mesh.entities(3)) {
-    auto v = r.mesh.vertices(e);
-    vol += tetVolume(r.mesh.point(v[0]), r.mesh.point(v[1]), r.mesh.point(v[2]), r.mesh.point(v[3]));
-  }
-  EXPECT_NEAR(vol, 10 * 8 * 0.5, 1e-9);
+  EXPECT_NEAR(meshVolume(r.mesh), 10 * 8 * 0.5, 1e-9);
 }
 
 TEST(ThinPipeline, ThickBoxIsLeftAlone) {

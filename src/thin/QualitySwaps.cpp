@@ -24,20 +24,21 @@ QualityResult swapLargeDihedrals(mesh::Mesh& mesh, double thresholdDeg, int pass
     int swapped = 0;
     for (auto& [angle, t] : bad) {
       if (!mesh.alive(t) || t.topo != mesh::Topo::Tet) continue;
-      // The tet's edges, as vertex pairs (a swap destroys the tet and its edges).
+      // The tet's edges, as vertex pairs (a swap destroys the tet and its edges): the first
+      // that swaps ends the tet's turn.
       mesh::EntityList v = mesh.vertices(t);
-      for (int i = 0; i < 4; ++i)
-        for (int j = i + 1; j < 4; ++j) {
-          mesh::Entity e = mesh.findEdge(v[i], v[j]);
-          if (!e.valid() || mesh.classification(e).dim < 2) continue;
-          mesh::ModifyOptions o;
-          o.swapRequiresImprovement = true;
-          if (mesh::swapEdge(mesh, e, o)) {
-            ++swapped;
-            goto next;  // the tet is gone
+      auto swapOne = [&] {
+        for (int i = 0; i < 4; ++i)
+          for (int j = i + 1; j < 4; ++j) {
+            mesh::Entity e = mesh.findEdge(v[i], v[j]);
+            if (!e.valid() || mesh.classification(e).dim < 2) continue;
+            mesh::ModifyOptions o;
+            o.swapRequiresImprovement = true;
+            if (mesh::swapEdge(mesh, e, o)) return true;
           }
-        }
-    next:;
+        return false;
+      };
+      swapped += swapOne();
     }
     out.swaps += swapped;
     if (swapped == 0) break;
