@@ -100,7 +100,7 @@ std::string reasonFor(const OppositeVertex& ov, const mesh::Mesh& mesh, const Th
   for (Entity t : tetsAround(mesh, ov.vertex)) regions.insert(mesh.classification(t).tag);
   for (const BodyRemesh& b : report.bodies)
     if (regions.count(b.region) && !b.remeshed)
-      out = "region " + std::to_string(b.region) + " is not thin everywhere (" + b.reason + "); ";
+      out = "region " + std::to_string(b.region) + " was not rebuilt whole (" + b.reason + "); ";
   auto it = report.refinement.columnReason.find(ov.vertex.index);
   if (it != report.refinement.columnReason.end()) return out + "its column: " + it->second;
   return out + "no column: the opposite vertices of its triangles make no face of the opposite "
@@ -280,7 +280,7 @@ std::string toText(const ThickenReport& r) {
       << (b.remeshed ? "thin everywhere, rebuilt as " + std::to_string(b.columns) +
                            " columns of stacked wedges (" + std::to_string(b.imprintSplits) +
                            " imprint splits)"
-                     : "not thin everywhere (" + b.reason + ")")
+                     : "not rebuilt whole (" + b.reason + ")")
       << "\n";
   const StackResult& s = r.refinement;
   o << "refinement: " << s.rebuiltColumns << " of " << s.candidateColumns
