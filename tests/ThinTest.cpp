@@ -16,6 +16,7 @@
 #include "thin/ModelGeometry.h"
 #include "thin/OppositeMatching.h"
 #include "thin/OppositeVertices.h"
+#include "thin/StarVertices.h"
 #include "thin/Thicken.h"
 #include "thin/WedgeSweep.h"
 
@@ -687,6 +688,61 @@ TEST(Columns, TetrahedralConfigurationWhereThreeVerticesShareTheirOpposite) {
     mesh::EntityList v = p.mesh.vertices(tet);
     EXPECT_GT(tetVolume(p.mesh.point(v[0]), p.mesh.point(v[1]), p.mesh.point(v[2]), p.mesh.point(v[3])), 0);
   }
+}
+
+}  // namespace
+}  // namespace galm::thin
+
+namespace galm::thin {
+namespace {
+
+// 12.2.5, the star configuration: the diagonal of an inner lateral quad is split at its
+// middle, so that a vertex between the walls is joined to the quad's four corners and the
+// two columns on the quad are no stacks of wedges. Its centre is collapsed back onto a
+// corner; then every column is rebuilt and nothing is left deficient.
+TEST(Columns, StarConfigurationIsCollapsedBackToARegularQuad) {
+  Plate p = makePlate(4, 4.0, 0.25);
+  const double t = 0.25;
+  auto at = [&](const Vec3& x) {
+    for (Entity v : p.mesh.entities(0))
+      if ((p.mesh.point(v) - x).norm() < 1e-12) return v;
+    return Entity();
+  };
+  Entity a0 = at({1, 2, 0}), b0 = at({2, 2, 0}), a1 = at({1, 2, t}), b1 = at({2, 2, t});
+  Entity diagonal = p.mesh.findEdge(a0, b1);
+  if (!diagonal.valid()) diagonal = p.mesh.findEdge(b0, a1);
+  ASSERT_TRUE(diagonal.valid());
+  ASSERT_EQ(p.mesh.classification(diagonal).dim, 3);
+  std::optional<Entity> m =
+      mesh::splitEdge(p.mesh, diagonal, Vec3(1.5, 2, t / 2), Vec2::Zero());
+  ASSERT_TRUE(m);
+  for (Entity corner : {a0, b0, a1, b1}) ASSERT_TRUE(p.mesh.findEdge(*m, corner).valid());
+  ASSERT_TRUE(mesh::verify(p.mesh).ok()) << mesh::verify(p.mesh).summary();
+  OppositeSearch s = searchFor(p, 4);
+  // Without the collapse, the two columns on the quad are not stacks of wedges.
+  {
+    mesh::Mesh copy = p.mesh;
+    StackOptions o;
+    o.through = 4;
+    StackResult r = refineThroughThickness(copy, p.model, s, o);
+    EXPECT_GE(r.notWedgeColumns, 2);
+    EXPECT_LT(r.rebuiltColumns, 32);
+  }
+  EXPECT_EQ(collapseStarVertices(p.mesh, s, 4), 1);
+  EXPECT_FALSE(p.mesh.alive(*m));
+  ASSERT_TRUE(mesh::verify(p.mesh).ok()) << mesh::verify(p.mesh).summary();
+  s = searchFor(p, 4);
+  StackOptions o;
+  o.through = 4;
+  StackResult r = refineThroughThickness(p.mesh, p.model, s, o);
+  ASSERT_TRUE(mesh::verify(p.mesh).ok()) << mesh::verify(p.mesh).summary();
+  EXPECT_EQ(r.rebuiltColumns, 32);
+  EXPECT_EQ(r.notWedgeColumns, 0);
+  OppositeSearch after = searchFor(p, 4);
+  for (const OppositeVertex& ov : after.vertices)
+    if (ov.deficient(4) && (ov.face == faceAtZ(p.model, t) || ov.face == faceAtZ(p.model, 0)))
+      ADD_FAILURE() << "deficient at " << p.mesh.point(ov.vertex).transpose();
+  EXPECT_LE(maxDihedral(p.mesh), 120.0);
 }
 
 }  // namespace

@@ -38,6 +38,7 @@ struct StackResult {
   int flippedQuads = 0;       ///< quad directions flipped to make wedges valid (12.3.2)
   int waves = 0;              ///< fixed sides passed on through columns to a free boundary
   int matchingSplits = 0;     ///< wall edges split to match the opposite wall (V configuration)
+  int starVertices = 0;       ///< star centres collapsed onto their quads (12.2.5; thicken)
   bool undone = false;        ///< the changes made the mesh worse and were undone (thicken)
   /// Columns left as split, by reason (constrained by the mesh around them, not a stack of
   /// wedges, unresolvable directions, invalid geometry).

@@ -11,6 +11,7 @@
 #include "mesh/Quality.h"
 #include "mesh/Verify.h"
 #include "thin/OppositeMatching.h"
+#include "thin/StarVertices.h"
 #include "thin/ThinTopology.h"
 
 namespace galm::thin {
@@ -117,10 +118,14 @@ void refineColumns(mesh::Mesh& mesh, const model::Model& model, const ThickenOpt
                                     [](const BodyRemesh& b) { return b.remeshed; });
   ThicknessStats before = remeshed ? measureThickness(mesh, model, options) : report.before;
   mesh::Mesh saved = mesh;
+  // 12.2.5: star centres go first (they change the paths around them), then 12.2.4's V.
+  const int stars = collapseStarVertices(mesh, search, options.through);
+  if (stars > 0) search = findOppositeVertices(mesh, model, searchOptions(options));
   const int matched = splitForOppositeEdges(mesh, model, search, options.through);
   report.refinement = refineThroughThickness(mesh, model, search, stack);
   report.refinement.matchingSplits = matched;
-  if (matched == 0 && report.refinement.splitEdges == 0) return;
+  report.refinement.starVertices = stars;
+  if (stars == 0 && matched == 0 && report.refinement.splitEdges == 0) return;
   ThicknessStats now = measureThickness(mesh, model, options);
   const double limit = std::max(170.0, before.p999Dihedral);
   if (now.deficient > before.deficient || now.p999Dihedral > limit ||
@@ -244,6 +249,7 @@ std::string toJson(const ThickenReport& r) {
   j["refinement"] = {{"candidateColumns", s.candidateColumns}, {"rebuiltColumns", s.rebuiltColumns},
                      {"splitEdges", s.splitEdges},           {"refusedSplits", s.refusedSplits},
                      {"matchingSplits", s.matchingSplits},   {"waves", s.waves},
+                     {"starVertices", s.starVertices},
                      {"undone", s.undone},
                      {"flippedQuads", s.flippedQuads},       {"constrainedColumns", s.constrainedColumns},
                      {"notWedgeColumns", s.notWedgeColumns}, {"cyclicColumns", s.cyclicColumns},
@@ -285,7 +291,9 @@ std::string toText(const ThickenReport& r) {
   const StackResult& s = r.refinement;
   o << "refinement: " << s.rebuiltColumns << " of " << s.candidateColumns
     << " columns rebuilt as stacked wedges; " << s.splitEdges << " edge splits ("
-    << s.refusedSplits << " refused), " << s.flippedQuads << " quads flipped; left as split: "
+    << s.refusedSplits << " refused), " << s.matchingSplits << " V matching splits, "
+    << s.starVertices << " star centres collapsed, " << s.flippedQuads
+    << " quads flipped; left as split: "
     << s.constrainedColumns << " constrained, " << s.notWedgeColumns << " not wedges, "
     << s.cyclicColumns << " cyclic, " << s.invalidColumns << " invalid\n";
   o << "quality swaps: " << r.quality.swaps << " around " << r.quality.candidates
