@@ -50,6 +50,22 @@ double volumeOf(const mesh::Mesh& m) {
   return v;
 }
 
+// The isotropic mesh a thickened part is compared with: galm mesh at size t / 4 on a
+// 5 x 5 x t slab of the part's thickness t, measured in this run, scaled by the part's
+// volume. (Even that mesh is still deficient in places: size t / 4 gives shortest paths of
+// 2 or 3 edges where the tets cut across, so the real isotropic count is higher still.)
+double isotropicTets(const ThinRun& run, double t, const char* name) {
+  model::Model slab = model::makeBox(Vec3(0, 0, 0), Vec3(5, 5, t));
+  driver::PipelineOptions iso;
+  iso.surface.size = t / 4;
+  const int slabTets = driver::runPipeline(slab, iso).mesh.count(mesh::Topo::Tet);
+  const double isotropic = slabTets / (25.0 * t) * volumeOf(run.mesh.mesh);
+  std::printf("%s: %d tets; isotropic at size t/4: %d tets in the 25 mm^3 slab, "
+              "%.0f for the part's volume (ratio %.5f)\n",
+              name, run.report.after.tets, slabTets, isotropic, run.report.after.tets / isotropic);
+  return isotropic;
+}
+
 TEST(ThinExternal, ShellSectorHasFourElementsThroughEverywhere) {
   ThinRun run = thicken("thin_shell_sector.stp");
   expectValid(run);
@@ -59,28 +75,25 @@ TEST(ThinExternal, ShellSectorHasFourElementsThroughEverywhere) {
   EXPECT_EQ(r.after.minThrough, 4);
   EXPECT_GE(r.after.fractionUnder170, 0.999);
   EXPECT_LT(r.after.maxDihedral, 120.0);
-  // The isotropic mesh it is compared with: galm mesh at size t / 4 on a 5 x 5 x t slab of
-  // the same thickness, measured in this run, scaled by volume. (Even that mesh is still
-  // deficient in places: size t / 4 gives shortest paths of 2 or 3 edges where the tets
-  // cut across, so the real isotropic count is higher still.)
-  const double t = 1.0;
-  model::Model slab = model::makeBox(Vec3(0, 0, 0), Vec3(5, 5, t));
-  driver::PipelineOptions iso;
-  iso.surface.size = t / 4;
-  const int slabTets = driver::runPipeline(slab, iso).mesh.count(mesh::Topo::Tet);
-  const double isotropic = slabTets / (25.0 * t) * volumeOf(run.mesh.mesh);
-  std::printf("shell sector: %d tets; isotropic at size t/4: %d tets in the 25 mm^3 slab, "
-              "%.0f for the shell's volume (ratio %.5f)\n",
-              r.after.tets, slabTets, isotropic, r.after.tets / isotropic);
-  EXPECT_LT(r.after.tets, isotropic / 5);
+  EXPECT_LT(r.after.tets, isotropicTets(run, 1.0, "shell sector") / 5);
 }
 
-TEST(ThinExternal, FormedPlateStaysValidAndListsWhatIsLeft) {
+// The formed plate's two walls are split into CAD faces differently (fillet faces 0.01 to
+// 0.03 mm wide on one wall only): the imprint gives the reference wall their topology, and
+// the whole plate is rebuilt. The tets beside those sliver faces are flat (a few over 170
+// deg); everywhere else the plate is a stack of four wedges.
+TEST(ThinExternal, FormedPlateHasFourElementsThroughEverywhere) {
   ThinRun run = thicken("thin_plate_part.step");
   expectValid(run);
-  EXPECT_GT(run.report.before.deficient, 50000);
-  EXPECT_LE(run.report.after.deficient, run.report.before.deficient);
-  EXPECT_LE(run.report.after.p999Dihedral, std::max(170.0, run.report.before.p999Dihedral));
+  const thin::ThickenReport& r = run.report;
+  EXPECT_GT(r.before.deficient, 50000);
+  ASSERT_EQ(r.bodies.size(), 1u);
+  EXPECT_TRUE(r.bodies[0].remeshed) << r.bodies[0].reason;
+  EXPECT_EQ(r.after.deficient, 0);
+  EXPECT_EQ(r.after.minThrough, 4);
+  EXPECT_GE(r.after.fractionUnder170, 0.999);
+  EXPECT_LT(r.after.p999Dihedral, 170.0);
+  EXPECT_LT(r.after.tets, isotropicTets(run, 1.0, "formed plate") / 5);
 }
 
 TEST(ThinExternal, ExhaustManifoldStaysValidAndListsWhatIsLeft) {

@@ -3,10 +3,12 @@
 #include "thin/ThinBodyRemesh.h"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <set>
 #include <sstream>
 
+#include "common/Check.h"
 #include "common/Predicates.h"
 #include "mesh/Modify.h"
 #include "thin/ThinTopology.h"
@@ -354,13 +356,22 @@ class BodyRemesher {
     return p;
   }
 
-  // Untangling (where the images of a few triangles fold over, near CAD sliver faces):
-  // each image of a vertex in `tangled` that is not an opposite corner moves to the
-  // closest point on its entity to the mean of its wall neighbours' images.
-  void smoothImages(const std::set<Entity>& tangled, int region) {
+  // Untangling (where the images of a few triangles fold over, near CAD sliver faces).
+  // An imprinted vertex stands for an opposite model vertex or edge, but the imprint may
+  // have reused a vertex up to a fifth of an edge away from where that entity projects: its
+  // column leans, and beside a sliver triangle it folds. Such a vertex moves on its
+  // reference entity under its image (halving the move until the reference triangles
+  // around it keep their orientation). Every other image in `tangled` that is not an
+  // opposite corner moves to the closest point on its entity to the mean of its wall
+  // neighbours' images.
+  void untangle(const std::set<Entity>& tangled, int region) {
     std::map<Entity, Located> moved;
     for (Entity v : tangled) {
       const Located& img = paths_.at(v).points.back();
+      if (forced_.count(v)) {
+        straighten(v, img.point, region);
+        continue;
+      }
       if (img.on.dim == 0) continue;
       Vec3 mean = Vec3::Zero();
       int count = 0;
@@ -381,6 +392,53 @@ class BodyRemesher {
       moved[v] = Located{c.point, c.param, img.on};
     }
     for (auto& [v, l] : moved) paths_[v] = makePath(v, l, region);
+  }
+
+  // Moves reference vertex v (on a reference face or model edge) towards the point of its
+  // entity closest to `under`, to the first of the whole, half, ... of the way that leaves
+  // fewer inverted tets in its columns and the reference triangles around it unflipped;
+  // else it stays. The old tets are not kept valid: they are deleted by the commit, and a
+  // plan that fails restores the saved mesh.
+  void straighten(Entity v, const Vec3& under, int region) {
+    EntityId on = mesh_.classification(v);
+    if (on.dim != 1 && on.dim != 2) return;
+    model::ClosestPoint c = on.dim == 1 ? model_.closestPointOnEdge(on.tag, under)
+                                        : model_.closestPointOnFace(on.tag, under, mesh_.param(v));
+    const std::vector<Entity> around = refTrianglesAround(v);
+    auto normals = [&] {
+      std::vector<Vec3> n;
+      for (Entity f : around) {
+        mesh::EntityList fv = mesh_.vertices(f);
+        n.push_back((mesh_.point(fv[1]) - mesh_.point(fv[0])).cross(mesh_.point(fv[2]) - mesh_.point(fv[0])));
+      }
+      return n;
+    };
+    const std::vector<Vec3> before = normals();
+    const int invertedBefore = invertedAround(v);
+    const Vec3 x0 = mesh_.point(v);
+    const Vec2 p0 = mesh_.param(v);
+    const PathPlan path0 = paths_.at(v);
+    if (!saved_) saved_.emplace(mesh_);
+    for (int halvings = 0; halvings < 4; ++halvings) {
+      const double s = std::ldexp(1.0, -halvings);
+      Vec3 x = x0 + s * (c.point - x0);
+      Vec2 p = p0 + s * (c.param - p0);
+      if (halvings > 0) {  // back on the entity
+        model::ClosestPoint d = on.dim == 1 ? model_.closestPointOnEdge(on.tag, x)
+                                            : model_.closestPointOnFace(on.tag, x, p);
+        x = d.point;
+        p = d.param;
+      }
+      mesh_.setPoint(v, x, p);
+      paths_[v] = makePath(v, path0.points.back(), region);
+      const std::vector<Vec3> after = normals();
+      bool ok = true;
+      for (size_t i = 0; i < after.size() && ok; ++i)
+        ok = after[i].dot(before[i]) > 0.1 * before[i].squaredNorm();
+      if (ok && invertedAround(v) <= invertedBefore) return;
+    }
+    mesh_.setPoint(v, x0, p0);
+    paths_[v] = path0;
   }
 
   std::string plan(int region, BodyRemesh& out) {
@@ -514,7 +572,7 @@ class BodyRemesher {
           << " (the walls are too curved or too far from parallel for this mesh)";
         return o.str();
       }
-      smoothImages(tangled, region);
+      untangle(tangled, region);
     }
   }
 
@@ -527,51 +585,83 @@ class BodyRemesher {
       EntityId on = mesh_.classification(f);
       if (on.dim != 2 || !walls_.ref.count(on.tag)) continue;
       if (mesh_.up(f).size() != 1) return "a reference triangle has no single tet";
-      mesh::EntityList fv = mesh_.vertices(f);
-      std::array<Entity, 3> b{fv[0], fv[1], fv[2]};
-      Vec3 nrm = (mesh_.point(b[1]) - mesh_.point(b[0])).cross(mesh_.point(b[2]) - mesh_.point(b[0]));
-      Entity tet = mesh_.up(f)[0];
-      for (Entity x : mesh_.vertices(tet))
-        if (x != b[0] && x != b[1] && x != b[2] && nrm.dot(mesh_.point(x) - mesh_.point(b[0])) > 0)
-          std::swap(b[1], b[2]);
-      ColumnPlan c;
-      c.base = b;
-      SideOrder side[3];
-      for (int s = 0; s < 3; ++s) {
-        Entity x = b[s], y = b[(s + 1) % 3];
-        // The diagonal through the smallest (vertex, level) corner: the bottom of the path
-        // with the smaller vertex id, so the other path steps first at every level.
-        side[s] = zigzagSide(std::vector<bool>(n_, y < x));
-      }
-      std::optional<std::vector<int>> sweep = sweepOrder(side[0], side[1], side[2], {n_, n_, n_});
-      if (!sweep) return "internal: a cyclic wedge from the vertex order";
-      for (auto t : sweepTets(*sweep)) {
-        Vec3 p[4];
-        for (int i = 0; i < 4; ++i) p[i] = pointAt(b[t[i][0]], t[i][1]);
-        if (orient3d(p[0], p[1], p[2], p[3]) >= 0) {
-          if (inverted_++ == 0) invertedAt_ = p[0];
-          tangled.insert(b.begin(), b.end());
-          continue;
-        }
-        std::swap(t[1], t[2]);
-        c.tets.push_back(t);
-      }
+      const int before = inverted_;
+      ColumnPlan c = columnOn(f, inverted_);
+      if (inverted_ > before) tangled.insert(c.base.begin(), c.base.end());
       // The opposite face holding all three images (two on one model edge have two faces
       // in common: the third image decides).
       std::optional<EntityId> top;
       for (int g : walls_.opp)
-        if (std::all_of(b.begin(), b.end(), [&](Entity x) {
+        if (std::all_of(c.base.begin(), c.base.end(), [&](Entity x) {
               return closure_.onClosure(paths_[x].points.back().on, g);
             })) {
           top = EntityId{2, g};
           break;
         }
       if (!top)
-        return "the image of the triangle at " + where(mesh_.point(b[0])) + " spans opposite faces";
+        return "the image of the triangle at " + where(mesh_.point(c.base[0])) + " spans opposite faces";
       c.top = *top;
       columns_.push_back(c);
     }
     return "";
+  }
+
+  // The column on reference triangle f: its base (ordered so that its normal points out of
+  // the body, decided once, from the old tet on it) and the tets of its sweep; tets that
+  // would be inverted are left out and counted in `inverted` (the first one's place goes
+  // to invertedAt_).
+  ColumnPlan columnOn(Entity f, int& inverted) {
+    auto known = baseOf_.find(f);
+    if (known == baseOf_.end()) {
+      mesh::EntityList fv = mesh_.vertices(f);
+      std::array<Entity, 3> b{fv[0], fv[1], fv[2]};
+      Vec3 nrm = (mesh_.point(b[1]) - mesh_.point(b[0])).cross(mesh_.point(b[2]) - mesh_.point(b[0]));
+      for (Entity x : mesh_.vertices(mesh_.up(f)[0]))
+        if (x != b[0] && x != b[1] && x != b[2] && nrm.dot(mesh_.point(x) - mesh_.point(b[0])) > 0)
+          std::swap(b[1], b[2]);
+      known = baseOf_.emplace(f, b).first;
+    }
+    ColumnPlan c;
+    c.base = known->second;
+    const std::array<Entity, 3>& b = c.base;
+    SideOrder side[3];
+    for (int s = 0; s < 3; ++s) {
+      Entity x = b[s], y = b[(s + 1) % 3];
+      // The diagonal through the smallest (vertex, level) corner: the bottom of the path
+      // with the smaller vertex id, so the other path steps first at every level.
+      side[s] = zigzagSide(std::vector<bool>(n_, y < x));
+    }
+    std::optional<std::vector<int>> sweep = sweepOrder(side[0], side[1], side[2], {n_, n_, n_});
+    GALM_CHECK(sweep.has_value(), "thin body: a cyclic wedge from the vertex order");
+    for (auto t : sweepTets(*sweep)) {
+      Vec3 p[4];
+      for (int i = 0; i < 4; ++i) p[i] = pointAt(b[t[i][0]], t[i][1]);
+      if (orient3d(p[0], p[1], p[2], p[3]) >= 0) {
+        if (inverted++ == 0) invertedAt_ = p[0];
+        continue;
+      }
+      std::swap(t[1], t[2]);
+      c.tets.push_back(t);
+    }
+    return c;
+  }
+
+  // Tets that would be inverted in the columns on the reference triangles around v.
+  int invertedAround(Entity v) {
+    int inverted = 0;
+    const Vec3 keep = invertedAt_;
+    for (Entity f : refTrianglesAround(v)) columnOn(f, inverted);
+    invertedAt_ = keep;
+    return inverted;
+  }
+  std::vector<Entity> refTrianglesAround(Entity v) const {
+    std::set<Entity> around;
+    for (Entity e : mesh_.up(v))
+      for (Entity f : mesh_.up(e)) {
+        EntityId fo = mesh_.classification(f);
+        if (fo.dim == 2 && walls_.ref.count(fo.tag)) around.insert(f);
+      }
+    return {around.begin(), around.end()};
   }
 
   // ---- the change --------------------------------------------------------------------
@@ -666,6 +756,7 @@ class BodyRemesher {
   std::map<Entity, Entity> oppositeOf_;
   std::map<Entity, EntityId> imageEdgeOn_;  // reference edge -> model entity of its image  // reference vertex -> its opposite vertex
   std::vector<ColumnPlan> columns_;
+  std::map<Entity, std::array<Entity, 3>> baseOf_;  // reference triangle -> its ordered base
   int inverted_ = 0;               // tets of the last planColumns that would be inverted
   Vec3 invertedAt_ = Vec3::Zero();  // where the first of them is
 };

@@ -288,7 +288,7 @@ std::string imprintOppositeVertices(Mesh& mesh, const model::Model& model, const
         beforeChange();
         const Vec3 q = mesh.point(otherVertex(mesh, bestEdge, p));
         const double len = (q - mesh.point(p)).norm();
-        const double u = std::clamp((corner - model.vertexPoint(w2)).norm() / len, 0.1, 0.5);
+        const double u = std::clamp((corner - model.vertexPoint(w2)).norm() / len, 0.02, 0.5);
         model::ClosestPoint c = onEntity(mesh, model, mesh.classification(bestEdge),
                                          mesh.point(p) + u * (q - mesh.point(p)), p);
         if (std::optional<Entity> nv = mesh::splitEdge(mesh, bestEdge, c.point, c.param)) {
@@ -449,11 +449,13 @@ int imprintOppositeEdges(Mesh& mesh, const model::Model& model, const BodyWalls&
     while (!changes.empty() && standsFor(*ib, changes.back().edge)) changes.pop_back();
     if (changes.empty()) continue;  // unresolved: the plan reports it
     const double t = changes.front().t;
-    // (A split is kept a tenth of the edge away from its ends: no slivers.)
-    const Vec3 x = pa + std::clamp(t, 0.1, 0.9) * (pb - pa);
+    // (A split is kept a fiftieth of the edge away from its ends. Not more: beside CAD
+    // sliver faces 0.01 mm wide, crossings moved by a tenth of a 0.3 mm edge landed on the
+    // wrong side of their neighbours and the columns folded.)
+    const Vec3 x = pa + std::clamp(t, 0.02, 0.98) * (pb - pa);
     const EntityId E{1, changes.front().edge};
-    // An end near the crossing takes the edge as its image instead (no sliver), unless it
-    // is an imprinted or real corner.
+    // An end within a twentieth of the edge of the crossing takes the edge as its image
+    // instead (no needle triangle), unless it is an imprinted or real corner.
     auto snap = [&](Entity v) {
       if (mesh.classification(v).dim == 0 || forced.count(v)) return false;
       // Not where a triangle would get all three images on the edge (a flat column).
@@ -472,8 +474,8 @@ int imprintOppositeEdges(Mesh& mesh, const model::Model& model, const BodyWalls&
         if (onWall(f)) edges.push_back(f);
       return true;
     };
-    if (t < 0.2 && snap(a)) continue;
-    if (t > 0.8 && changes.size() == 1 && snap(b)) continue;
+    if (t < 0.05 && snap(a)) continue;
+    if (t > 0.95 && changes.size() == 1 && snap(b)) continue;
     beforeChange();
     model::ClosestPoint c = onEntity(mesh, model, mesh.classification(e), x, a);
     std::optional<Entity> nv = mesh::splitEdge(mesh, e, c.point, c.param);

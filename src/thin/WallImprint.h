@@ -64,8 +64,9 @@ std::string imprintOppositeVertices(mesh::Mesh& mesh, const model::Model& model,
 
 /// Splits every reference edge whose endpoints' images (from `image`) have no opposite
 /// face in common, or cross a seam, where its image crosses the opposite model edge; the
-/// new vertex (or an end within a fifth of the edge) gets that edge as its forced image.
-/// Returns the number of edges split.
+/// new vertex (or an end within a twentieth of the edge) gets that edge as its forced
+/// image. A triangle left with all three images on one opposite edge gives one of them back
+/// its own image. Returns the number of edges split.
 int imprintOppositeEdges(mesh::Mesh& mesh, const model::Model& model, const BodyWalls& walls,
                          const ImageOf& image, ForcedImages& forced,
                          const std::function<void()>& beforeChange);
