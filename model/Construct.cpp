@@ -136,7 +136,8 @@ Model makeRing(double rInner, double rOuter, double h, double innerSeamDeg) {
 }
 
 Model makeSplitWallSlab(const Vec3& lo, const Vec3& hi, const std::vector<double>& topCuts,
-                        const std::vector<double>& bottomCuts) {
+                        const std::vector<double>& bottomCuts,
+                        const std::vector<std::pair<double, double>>& sideCuts) {
   TopoDS_Shape slab;
   try {
     TopoDS_Shape box = BRepPrimAPI_MakeBox(occ::toPnt(lo), occ::toPnt(hi)).Shape();
@@ -149,6 +150,11 @@ Model makeSplitWallSlab(const Vec3& lo, const Vec3& hi, const std::vector<double
     };
     for (double x : topCuts) cut(x, hi.z());
     for (double x : bottomCuts) cut(x, lo.z());
+    for (auto [xb, xt] : sideCuts) {
+      if (!(xb > lo.x() && xb < hi.x() && xt > lo.x() && xt < hi.x()))
+        throwInput("split slab: side cuts must lie inside the slab");
+      tools.Append(BRepBuilderAPI_MakeEdge(gp_Pnt(xb, lo.y(), lo.z()), gp_Pnt(xt, lo.y(), hi.z())).Edge());
+    }
     BRepAlgoAPI_Splitter splitter;
     splitter.SetArguments(arguments);
     splitter.SetTools(tools);

@@ -3,6 +3,7 @@
 /// Small models built in code (OCCT primitives), for tests, samples and examples.
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "model/Model.h"
@@ -28,11 +29,6 @@ Model makeCylinder(double r, double h);
 /// the inner one is turned by innerSeamDeg degrees about z (walls whose seams differ).
 Model makeRing(double rInner, double rOuter, double h, double innerSeamDeg = 0.0);
 
-/// The box [lo, hi] with its top face (z = hi.z) split into faces along the lines x = c for
-/// c in topCuts, and its bottom face along x = c for c in bottomCuts: a slab whose two walls
-/// are split into CAD faces differently.
-Model makeSplitWallSlab(const Vec3& lo, const Vec3& hi, const std::vector<double>& topCuts,
-                        const std::vector<double>& bottomCuts);
 
 /// The box [-h, h]^3 minus the ball of radius r at the origin (r < h): 1 region (the fluid
 /// between them), the 6 box faces and the sphere's face(s). The first model with a closed,
@@ -62,9 +58,12 @@ Model makeRecessedCubeInBox(double innerHalfWidth, double width, double length, 
 
 /// The box [lo, hi] with its top face (z = hi.z) split into faces along the lines x = c for
 /// c in topCuts, and its bottom face along x = c for c in bottomCuts: a slab whose two walls
-/// are split into CAD faces differently.
+/// are split into CAD faces differently. Each (xb, xt) of sideCuts splits the side face
+/// y = lo.y along the slanted segment from (xb, lo.y, lo.z) to (xt, lo.y, hi.z): a model edge
+/// across the thickness that no mesh edge swap may remove (12.2.3's unswappable diagonal).
 Model makeSplitWallSlab(const Vec3& lo, const Vec3& hi, const std::vector<double>& topCuts,
-                        const std::vector<double>& bottomCuts);
+                        const std::vector<double>& bottomCuts,
+                        const std::vector<std::pair<double, double>>& sideCuts = {});
 
 /// The box [-h, h]^3 minus the ball of radius r centred at (0, 0, -h + gap + r): the sphere
 /// is `gap` from the bottom face z = -h. 1 region, the 6 box faces and the sphere's.

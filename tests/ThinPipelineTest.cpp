@@ -113,6 +113,48 @@ TEST(ThinPipeline, WallsSplitDifferentlyAreImprinted) {
   EXPECT_NEAR(length, 5.0, 1e-9);
 }
 
+// 12.2.3, the unswappable diagonal: a side face of the slab is split by a model edge that
+// runs slanted across the thickness, so a lateral quad has that edge as its diagonal and
+// no swap may remove it (A.4 refuses edges on model edges). The thesis splits such a
+// diagonal as many times as the quad's sides and makes zigzags of the two triangles; the
+// rebuild does that by making the model edge a path of N edges between the corner on one
+// wall and the corner on the other.
+TEST(ThinPipeline, UnswappableDiagonalBecomesAPathOfNEdges) {
+  const double t = 0.5;
+  model::Model m = model::makeSplitWallSlab(Vec3(0, 0, 0), Vec3(6, 5, t), {}, {}, {{2.0, 2.3}});
+  ASSERT_EQ(m.count(2), 7);
+  driver::PipelineResult r;
+  thin::ThickenReport rep = meshAndThicken(m, 0.8, 4, r);
+  ASSERT_EQ(rep.bodies.size(), 1u);
+  const thin::BodyRemesh& body = rep.bodies[0];
+  ASSERT_TRUE(body.remeshed) << body.reason;
+  EXPECT_EQ(body.sides.size(), 5u);
+  EXPECT_GT(rep.before.deficient, 0);
+  EXPECT_EQ(rep.after.deficient, 0);
+  EXPECT_EQ(rep.after.minThrough, 4);
+  EXPECT_TRUE(mesh::verify(r.mesh).ok());
+  auto problems = driver::checkAgainstModel(r.mesh, m);
+  EXPECT_TRUE(problems.empty()) << problems[0];
+  // The slanted model edge: 4 mesh edges from (2, 0, 0) to (2.3, 0, t).
+  int onDiagonal = 0;
+  double length = 0;
+  for (mesh::Entity e : r.mesh.entities(1)) {
+    EntityId on = r.mesh.classification(e);
+    if (on.dim != 1) continue;
+    const Vec3 a = r.mesh.point(r.mesh.down(e, 0)), b = r.mesh.point(r.mesh.down(e, 1));
+    auto onSlant = [&](const Vec3& x) {
+      return std::abs(x.y()) < 1e-9 && std::abs(x.x() - (2.0 + 0.3 * x.z() / t)) < 1e-9;
+    };
+    if (onSlant(a) && onSlant(b) && std::abs(a.z() - b.z()) > 1e-9) {
+      ++onDiagonal;
+      length += (b - a).norm();
+    }
+  }
+  EXPECT_EQ(onDiagonal, 4);
+  EXPECT_NEAR(length, std::hypot(0.3, t), 1e-9);
+  EXPECT_LT(rep.after.maxDihedral, 160.0);
+}
+
 // A tube whose inner cylinder has its seam 100 degrees from the outer one's: each wall's
 // seam is imprinted on the other's image (the crossing is a jump in the face parameter).
 TEST(ThinPipeline, WallSeamsInDifferentPlacesAreImprinted) {
