@@ -6,6 +6,7 @@
 /// robust orientation predicates. Each operation first checks, then changes: a refused
 /// operation (returns nullopt/false) leaves the mesh untouched.
 
+#include <functional>
 #include <optional>
 
 #include "mesh/Mesh.h"
@@ -32,6 +33,9 @@ struct ModifyOptions {
   bool swapRequiresImprovement = true;
   /// Vertex repositioning: number of bisections towards the current position (A.6).
   int maxBisections = 4;
+  /// Edge swap in a volume: whether a new edge between these two vertices may be made
+  /// (unset: any). Retriangulations with a refused edge are not considered.
+  std::function<bool(Entity, Entity)> allowNewEdge;
 };
 
 /// Edge split (A.1): a new vertex at x (parameters `param` on the edge's model entity)

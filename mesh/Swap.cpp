@@ -73,8 +73,9 @@ struct Polygon {
 // Best triangulation of a polygon: tets (qi, qj, ql, b) and (qj, qi, ql, a) for i < j < l.
 class PolygonTriangulator {
  public:
-  PolygonTriangulator(const Mesh& mesh, const Polygon& poly, Entity a, Entity b)
-      : mesh_(mesh), q_(poly.q), a_(a), b_(b), n_(int(poly.q.size())),
+  PolygonTriangulator(const Mesh& mesh, const Polygon& poly, Entity a, Entity b,
+                      const std::function<bool(Entity, Entity)>& allow)
+      : mesh_(mesh), q_(poly.q), a_(a), b_(b), n_(int(poly.q.size())), allow_(allow),
         best_(n_ * n_, -kInf), choice_(n_ * n_, -1) {}
 
   // Fills the tables; returns the worst tet quality of the best triangulation.
@@ -83,7 +84,9 @@ class PolygonTriangulator {
     for (int len = 2; len < n_; ++len) {
       for (int i = 0; i + len < n_; ++i) {
         const int l = i + len;
-        if (!(i == 0 && l == n_ - 1) && mesh_.findEdge(q_[i], q_[l]).valid()) continue;
+        if (!(i == 0 && l == n_ - 1) &&
+            (mesh_.findEdge(q_[i], q_[l]).valid() || (allow_ && !allow_(q_[i], q_[l]))))
+          continue;
         double& best = best_[i * n_ + l];
         for (int j = i + 1; j < l; ++j) {
           double q = std::min(best_[i * n_ + j], best_[j * n_ + l]);
@@ -124,6 +127,7 @@ class PolygonTriangulator {
   const std::vector<Entity>& q_;
   Entity a_, b_;
   int n_;
+  const std::function<bool(Entity, Entity)>& allow_;
   std::vector<double> best_;
   std::vector<int> choice_;
 };
@@ -257,6 +261,7 @@ bool swapVolumeEdge(Mesh& mesh, Entity edge, const ModifyOptions& options) {
     }
     if (polygons.empty() || covered != tets.size()) return false;
     if (mesh.findEdge(s, t).valid()) return false;
+    if (options.allowNewEdge && !options.allowNewEdge(s, t)) return false;
   }
 
   double oldWorst = kInf;
@@ -268,7 +273,7 @@ bool swapVolumeEdge(Mesh& mesh, Entity edge, const ModifyOptions& options) {
   double newWorst = kInf;
   std::vector<std::vector<std::array<int, 3>>> solutions;
   for (const Polygon& poly : polygons) {
-    PolygonTriangulator tri(mesh, poly, a, b);
+    PolygonTriangulator tri(mesh, poly, a, b, options.allowNewEdge);
     newWorst = std::min(newWorst, tri.solve());
     if (!(newWorst > 0.0)) return false;
     solutions.emplace_back();

@@ -252,6 +252,28 @@ TEST(Swap, RingOfTenIsAtLeastAsGoodAsAFan) {
   EXPECT_TRUE(verify(r.mesh).ok()) << verify(r.mesh).summary();
 }
 
+// A new edge the caller refuses is in no retriangulation: a ring of 4 has two (one
+// diagonal each); refusing one diagonal leaves the other; refusing both, no swap.
+TEST(Swap, RefusedNewEdgesAreNotMade) {
+  Ring r;
+  buildRing(r, 4, 1.5);
+  Snapshot before = snapshot(r.mesh);
+  ModifyOptions none;
+  none.swapRequiresImprovement = false;
+  none.allowNewEdge = [](Entity, Entity) { return false; };
+  EXPECT_FALSE(swapEdge(r.mesh, r.axis(), none));
+  EXPECT_EQ(snapshot(r.mesh), before);
+  ModifyOptions notFirst = none;
+  const Entity c0 = r.c(0), c2 = r.c(2);
+  notFirst.allowNewEdge = [&](Entity u, Entity w) {
+    return !((u == c0 && w == c2) || (u == c2 && w == c0));
+  };
+  ASSERT_TRUE(swapEdge(r.mesh, r.axis(), notFirst));
+  EXPECT_FALSE(r.mesh.findEdge(c0, c2).valid());
+  EXPECT_TRUE(r.mesh.findEdge(r.c(1), r.c(3)).valid());
+  EXPECT_TRUE(verify(r.mesh).ok()) << verify(r.mesh).summary();
+}
+
 TEST(Swap, InteriorEdgeNeedsImprovementAndValidity) {
   // A flat ring (short axis): every swap is valid but worse.
   Ring flat;

@@ -3,13 +3,16 @@
 #include "thin/QualitySwaps.h"
 
 #include <algorithm>
+#include <cstdlib>
+#include <deque>
 
 #include "mesh/Modify.h"
 #include "mesh/Quality.h"
 
 namespace galm::thin {
 
-QualityResult swapLargeDihedrals(mesh::Mesh& mesh, double thresholdDeg, int passes) {
+QualityResult swapLargeDihedrals(mesh::Mesh& mesh, double thresholdDeg, int passes,
+                                 const std::function<bool(mesh::Entity, mesh::Entity)>& allowNewEdge) {
   QualityResult out;
   for (int pass = 0; pass < passes; ++pass) {
     // The tets over the threshold, worst first (ties by index: deterministic).
@@ -34,6 +37,7 @@ QualityResult swapLargeDihedrals(mesh::Mesh& mesh, double thresholdDeg, int pass
             if (!e.valid() || mesh.classification(e).dim < 2) continue;
             mesh::ModifyOptions o;
             o.swapRequiresImprovement = true;
+            o.allowNewEdge = allowNewEdge;
             if (mesh::swapEdge(mesh, e, o)) return true;
           }
         return false;
@@ -44,6 +48,42 @@ QualityResult swapLargeDihedrals(mesh::Mesh& mesh, double thresholdDeg, int pass
     if (swapped == 0) break;
   }
   return out;
+}
+
+void WallDistances::addWall(const mesh::Mesh& mesh, const std::set<int>& faces) {
+  int size = 0;
+  for (mesh::Entity v : mesh.entities(0)) size = std::max(size, v.index + 1);
+  std::vector<int> d(size, -1);
+  std::deque<mesh::Entity> queue;
+  for (mesh::Entity f : mesh.entities(2)) {
+    EntityId on = mesh.classification(f);
+    if (on.dim != 2 || !faces.count(on.tag)) continue;
+    for (mesh::Entity v : mesh.vertices(f))
+      if (d[v.index] < 0) {
+        d[v.index] = 0;
+        queue.push_back(v);
+      }
+  }
+  while (!queue.empty()) {
+    mesh::Entity v = queue.front();
+    queue.pop_front();
+    for (mesh::Entity e : mesh.up(v)) {
+      mesh::Entity w = mesh.down(e, 0) == v ? mesh.down(e, 1) : mesh.down(e, 0);
+      if (d[w.index] >= 0) continue;
+      d[w.index] = d[v.index] + 1;
+      queue.push_back(w);
+    }
+  }
+  walls_.push_back(std::move(d));
+}
+
+bool WallDistances::keepsDistances(mesh::Entity u, mesh::Entity w) const {
+  for (const std::vector<int>& d : walls_) {
+    const int du = u.index < int(d.size()) ? d[u.index] : -1;
+    const int dw = w.index < int(d.size()) ? d[w.index] : -1;
+    if (du >= 0 && dw >= 0 && std::abs(du - dw) > 1) return false;
+  }
+  return true;
 }
 
 }  // namespace galm::thin

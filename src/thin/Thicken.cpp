@@ -183,7 +183,16 @@ ThickenReport thicken(mesh::Mesh& mesh, const model::Model& model, const Thicken
   const bool refined = remeshed || (report.refinement.rebuiltColumns > 0 && !report.refinement.undone);
   if (options.swapAboveDeg < 180.0 && refined) {
     unswapped.emplace(mesh);
-    report.quality = swapLargeDihedrals(mesh, options.swapAboveDeg);
+    // The rebuilt bodies' walls: no swap may shorten a path between them.
+    WallDistances walls;
+    for (const BodyRemesh& b : report.bodies)
+      if (b.remeshed) {
+        walls.addWall(mesh, {b.reference.begin(), b.reference.end()});
+        walls.addWall(mesh, {b.opposite.begin(), b.opposite.end()});
+      }
+    std::function<bool(Entity, Entity)> allow;
+    if (!walls.empty()) allow = [&](Entity u, Entity w) { return walls.keepsDistances(u, w); };
+    report.quality = swapLargeDihedrals(mesh, options.swapAboveDeg, 3, allow);
     log.info("thin sections: " + std::to_string(report.quality.swaps) + " quality swaps around " +
              std::to_string(report.quality.candidates) + " tets over " +
              std::to_string(options.swapAboveDeg) + " deg, done at " + since());
