@@ -104,7 +104,9 @@ int runMesh(const MeshArgs& a) {
     surface::PhysicalNames names;
     for (int f = 0; f < model.count(2); ++f) names.faces.push_back(model.name(EntityId{2, f}));
     for (int r = 0; r < model.count(3); ++r) names.regions.push_back(model.name(EntityId{3, r}));
-    surface::writeMsh(result.mesh, names, a.output, result.layerOfTet);
+    // The model's absolute path goes into the file, for galm thicken to find it.
+    surface::writeMsh(result.mesh, names, a.output, result.layerOfTet,
+                      std::filesystem::absolute(a.input).lexically_normal().string());
   } else {
     io::writeVtu(result.mesh, a.output, result.layerOfTet);
   }

@@ -1,3 +1,4 @@
+#include <filesystem>
 #include <iostream>
 
 #include "apps/Commands.h"
@@ -60,8 +61,19 @@ int runThicken(const ThickenArgs& a) {
   StageTimer total(log, "total");
   StageTimer readTimer(log, "read");
   surface::MshContents contents = surface::readMsh(a.input);
-  model::Model model = model::Model::load(a.model);
-  checkMatches(contents.mesh, model, a);
+  ThickenArgs args = a;
+  if (args.model.empty()) {
+    // The model the mesh records (galm mesh writes its path into the file).
+    if (contents.modelPath.empty())
+      throwInput(a.input + ": the file does not say which model it was made from (it was not "
+                 "written by galm mesh): pass --model CAD");
+    if (!std::filesystem::exists(contents.modelPath))
+      throwInput(a.input + ": it was made from " + contents.modelPath +
+                 ", which is not there any more: pass --model CAD");
+    args.model = contents.modelPath;
+  }
+  model::Model model = model::Model::load(args.model);
+  checkMatches(contents.mesh, model, args);
   if (!mesh::verify(contents.mesh).ok())
     throwInput(a.input + ": the mesh is not valid (galm check " + a.input + " tells why)");
   readTimer.done(std::to_string(contents.mesh.count(mesh::Topo::Tet)) + " tets, model " +
@@ -76,7 +88,8 @@ int runThicken(const ThickenArgs& a) {
   thickenTimer.done(std::to_string(report.after.tets) + " tets");
 
   StageTimer writeTimer(log, "write");
-  surface::writeMsh(contents.mesh, contents.names, a.output);
+  surface::writeMsh(contents.mesh, contents.names, a.output, {},
+                    std::filesystem::absolute(args.model).lexically_normal().string());
   if (!a.report.empty()) writeTextAtomically(a.report, thin::toJson(report));
   writeTimer.done(a.output + (a.report.empty() ? "" : ", " + a.report));
   total.done(std::to_string(report.after.tets) + " tets");
@@ -93,8 +106,8 @@ Command addThickenCommand(CLI::App& app) {
   sub->add_option("mesh", args->input, "Tet mesh written by galm mesh (.msh)")->required();
   sub->add_option("--model", args->model,
                   "The model the mesh was made from (.step/.iges/.brep): its faces give the "
-                  "thickness direction and hold the new boundary nodes")
-      ->required();
+                  "thickness direction and hold the new boundary nodes (default: the model "
+                  "that galm mesh recorded in the mesh file)");
   sub->add_option("--through", args->through, "Elements wanted through the thickness (default 4)")
       ->check(CLI::Range(2, 64));
   sub->add_option("-o,--output", args->output, "Refined mesh (.msh)")->required();

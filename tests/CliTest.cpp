@@ -192,8 +192,30 @@ TEST(Cli, ThickenRefusesAMeshOfAnotherModel) {
   EXPECT_EQ(t.code, 3) << t.output;
   EXPECT_NE(t.output.find("was the mesh made from this model"), std::string::npos) << t.output;
   EXPECT_FALSE(fs::exists(out));
-  CliRun u = run("thicken " + mesh + " --through 4 -o " + out);
-  EXPECT_EQ(u.code, 2) << u.output;  // --model is required
+}
+
+// Without --model, thicken uses the model that galm mesh recorded in the file; a model
+// that is gone, or a file that records none, is a clear error with no output.
+TEST(Cli, ThickenFindsTheModelTheMeshRecords) {
+  const std::string model = tmp("moved_washer.step"), mesh = tmp("moved_washer.msh"),
+                    out = tmp("moved_washer4.msh");
+  fs::copy_file(washer(), model, fs::copy_options::overwrite_existing);
+  fs::remove(out);
+  ASSERT_EQ(run("mesh " + model + " --size 3 -o " + mesh + " -q").code, 0);
+  CliRun t = run("thicken " + mesh + " --through 4 -o " + out + " -q");
+  ASSERT_EQ(t.code, 0) << t.output;
+  EXPECT_TRUE(fs::exists(out));
+  // The refined mesh records the model too, and Gmsh's own reader takes the file.
+  CliRun again = run("thicken " + out + " --through 4 -o " + tmp("moved_washer4b.msh") + " -q");
+  EXPECT_EQ(again.code, 0) << again.output;
+  EXPECT_EQ(run("check " + out).code, 0);
+  fs::remove(out);
+  fs::remove(model);
+  CliRun gone = run("thicken " + mesh + " --through 4 -o " + out);
+  EXPECT_EQ(gone.code, 3) << gone.output;
+  EXPECT_NE(gone.output.find("which is not there any more: pass --model"), std::string::npos)
+      << gone.output;
+  EXPECT_FALSE(fs::exists(out));
 }
 
 TEST(Cli, MeshWithAThicknessRequestRefinesAfterTheFill) {

@@ -85,6 +85,25 @@ TEST(MshFile, GmshWorksAgainAfterAFailedRead) {
 }
 
 // The layer index of each tet survives the file as $ElementData "layer" (-1: no layer).
+// The CAD file a mesh was made from is recorded at the end, after the layer data, and read
+// back; a file that records none reads back with an empty path.
+TEST(MshFile, ModelPathRoundTrips) {
+  model::Model two = model::makeTwoBoxes();
+  driver::PipelineOptions opt;
+  opt.surface.size = 0.5;
+  auto r = driver::runPipeline(two, opt);
+  std::vector<int> layerOfTet(r.mesh.capacity(mesh::Topo::Tet), 1);
+  const std::string path = std::string(GALM_BINARY_DIR) + "/roundtrip_model.msh";
+  surface::writeMsh(r.mesh, {}, path, layerOfTet, "/data/cad files/two boxes.step");
+  surface::MshContents back = surface::readMsh(path);
+  EXPECT_EQ(back.modelPath, "/data/cad files/two boxes.step");
+  EXPECT_EQ(back.mesh.count(mesh::Topo::Tet), r.mesh.count(mesh::Topo::Tet));
+  EXPECT_FALSE(back.layerOfTet.empty());
+  surface::writeMsh(r.mesh, {}, path);
+  EXPECT_EQ(surface::readMsh(path).modelPath, "");
+  EXPECT_THROW(surface::writeMsh(r.mesh, {}, path, {}, "two\nlines"), Error);
+}
+
 TEST(MshFile, LayerDataRoundTrips) {
   model::Model two = model::makeTwoBoxes();
   driver::PipelineOptions opt;

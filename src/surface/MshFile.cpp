@@ -2,8 +2,10 @@
 
 #include <gmsh.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <set>
 
@@ -15,6 +17,10 @@
 namespace galm::surface {
 
 namespace {
+
+// The section that records the CAD file (MSH readers skip sections they do not know).
+constexpr const char* kModelSection = "$GalmModel";
+constexpr const char* kModelSectionEnd = "$EndGalmModel";
 
 // Gmsh element type numbers (MSH format): line 1, triangle 2, tet 4, prism 6, pyramid 7, point 15.
 int gmshType(mesh::Topo t) {
@@ -38,7 +44,7 @@ std::string nameOr(const std::vector<std::string>& names, int tag, const char* p
 }  // namespace
 
 void writeMsh(const mesh::Mesh& m, const PhysicalNames& names, const std::string& path,
-              const std::vector<int>& layerOfTet) {
+              const std::vector<int>& layerOfTet, const std::string& modelPath) {
   using mesh::Entity;
   AtomicFile file(path);
   GmshSession session;
@@ -145,8 +151,35 @@ void writeMsh(const mesh::Mesh& m, const PhysicalNames& names, const std::string
     gmsh::option::setNumber("PostProcessing.SaveInterpolationMatrices", saveMatrices);
     session.throwIfGmshFailed(path + ": writing the layer data");
   }
+  if (!modelPath.empty()) {
+    if (modelPath.find('\n') != std::string::npos) throwInput(path + ": the model path has a line break");
+    std::ofstream tail(file.tempPath(), std::ios::app);
+    tail << kModelSection << "\n" << modelPath << "\n" << kModelSectionEnd << "\n";
+    if (!tail.flush()) throwInput(path + ": writing the model path failed");
+  }
   file.commit();
 }
+
+namespace {
+
+// The $GalmModel section, which writeMsh appends last: found in the file's last bytes.
+std::string recordedModel(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  const std::streamoff tail = std::min<std::streamoff>(size, 8192);
+  in.seekg(size - tail);
+  std::string text(size_t(tail), '\0');
+  in.read(text.data(), tail);
+  const size_t begin = text.rfind(std::string(kModelSection) + "\n");
+  if (begin == std::string::npos) return {};
+  const size_t start = begin + std::string(kModelSection).size() + 1;
+  const size_t end = text.find("\n" + std::string(kModelSectionEnd), start);
+  if (end == std::string::npos) return {};
+  return text.substr(start, end - start);
+}
+
+}  // namespace
 
 MshContents readMsh(const std::string& path) {
   std::error_code ec;
@@ -169,6 +202,7 @@ MshContents readMsh(const std::string& path) {
   }
 
   MshContents out;
+  out.modelPath = recordedModel(path);
   mesh::Mesh& m = out.mesh;
   std::vector<mesh::Entity> vertexOfNode;
   std::map<size_t, mesh::Entity> tetOfElement;  // element tag -> tet (for element data)

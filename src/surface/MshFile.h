@@ -23,9 +23,11 @@ struct PhysicalNames {
 /// pyramids) in model regions, with physical groups. With a non-empty `layerOfTet` (the
 /// boundary layer index of each tet, by tet index, -1 for others) the file also has an
 /// $ElementData block named "layer" with one value per volume element (-1 where there is
-/// no layer). Throws Error on failure.
+/// no layer). A non-empty `modelPath` (the CAD file the mesh was made from) is recorded in
+/// a $GalmModel section at the end, which other MSH readers skip as the format allows for
+/// unknown sections. Throws Error on failure.
 void writeMsh(const mesh::Mesh& mesh, const PhysicalNames& names, const std::string& path,
-              const std::vector<int>& layerOfTet = {});
+              const std::vector<int>& layerOfTet = {}, const std::string& modelPath = {});
 
 /// A mesh read back from an MSH file, with its physical group names.
 struct MshContents {
@@ -34,6 +36,8 @@ struct MshContents {
   /// The file's "layer" element data by tet index of `mesh` (-1 for tets without a value);
   /// empty if the file has no such data.
   std::vector<int> layerOfTet;
+  /// The CAD file recorded by writeMsh (empty if the file records none).
+  std::string modelPath;
 };
 
 /// Reads an MSH file (any version Gmsh reads) into a mesh: vertices, triangles, tets, prisms,
