@@ -65,8 +65,8 @@ int runThicken(const ThickenArgs& a) {
   if (args.model.empty()) {
     // The model the mesh records (galm mesh writes its path into the file).
     if (contents.modelPath.empty())
-      throwInput(a.input + ": the file does not say which model it was made from (it was not "
-                 "written by galm mesh): pass --model CAD");
+      throwInput(a.input + ": the file records no model (galm mesh records the one it meshed; older "
+                 "files and other writers do not): pass --model CAD");
     if (!std::filesystem::exists(contents.modelPath))
       throwInput(a.input + ": it was made from " + contents.modelPath +
                  ", which is not there any more: pass --model CAD");

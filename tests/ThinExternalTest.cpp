@@ -81,7 +81,7 @@ TEST(ThinExternal, ShellSectorHasFourElementsThroughEverywhere) {
 // The formed plate's two walls are split into CAD faces differently (fillet faces 0.01 to
 // 0.03 mm wide on one wall only): the imprint gives the reference wall their topology, and
 // the whole plate is rebuilt. The tets beside those sliver faces are flat (a few over 170
-// deg); everywhere else the plate is a stack of four wedges.
+// deg after smoothing); everywhere else the plate is a stack of four wedges.
 TEST(ThinExternal, FormedPlateHasFourElementsThroughEverywhere) {
   ThinRun run = thicken("thin_plate_part.step");
   expectValid(run);
@@ -93,6 +93,10 @@ TEST(ThinExternal, FormedPlateHasFourElementsThroughEverywhere) {
   EXPECT_EQ(r.after.minThrough, 4);
   EXPECT_GE(r.after.fractionUnder170, 0.999);
   EXPECT_LT(r.after.p999Dihedral, 170.0);
+  // 13.2's smoothing takes most tets over 170 degrees away (65 -> 11 when measured).
+  EXPECT_GT(r.quality.over170, 0);
+  EXPECT_LT(r.quality.over170Left, r.quality.over170 / 3);
+  EXPECT_LT(r.after.maxDihedral, 176.0);
   EXPECT_LT(r.after.tets, isotropicTets(run, 1.0, "formed plate") / 5);
 }
 

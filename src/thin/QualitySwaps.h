@@ -21,6 +21,9 @@ struct QualityResult {
   int candidates = 0;  ///< tets whose largest dihedral angle exceeded the threshold
   int swaps = 0;       ///< edge swaps made
   bool undone = false; ///< the pass was undone (it left more deficient paths)
+  int smoothed = 0;    ///< interior vertices moved by the smoothing after the swaps
+  int over170 = 0;     ///< tets over 170 degrees before the smoothing
+  int over170Left = 0; ///< tets over 170 degrees after it
 };
 
 /// Swaps edges of the tets whose largest dihedral angle exceeds `thresholdDeg`, worst tets

@@ -13,6 +13,7 @@
 #include "thin/OppositeMatching.h"
 #include "thin/StarVertices.h"
 #include "thin/ThinTopology.h"
+#include "volume/VertexImprovement.h"
 
 namespace galm::thin {
 
@@ -219,6 +220,22 @@ ThickenReport thicken(mesh::Mesh& mesh, const model::Model& model, const Thicken
                "), or worse angles; undone");
     }
   }
+  // 13.2's smoothing: interior vertices of tets over 170 degrees move to the best place for
+  // their star. It changes no edge, so no path through the thickness gets shorter.
+  if (refined) {
+    volume::VertexImprovementOptions smooth;
+    smooth.minLargeDihedralToFixDeg = 170.0;
+    smooth.insertVertices = false;
+    volume::VertexImprovementStats s = volume::improveByVertices(mesh, smooth);
+    report.quality.smoothed = s.moved;
+    report.quality.over170 = s.bad;
+    report.quality.over170Left = s.left;
+    if (s.moved > 0) {
+      report.after = measureThickness(mesh, model, options, &after);
+      log.info("thin sections: " + std::to_string(s.moved) + " vertices smoothed around " +
+               std::to_string(s.bad) + " tets over 170 deg (" + std::to_string(s.left) + " left)");
+    }
+  }
   for (const OppositeVertex& ov : after.vertices) {
     if (!ov.deficient(options.through)) continue;
     RemainingPath r;
@@ -270,7 +287,8 @@ std::string toJson(const ThickenReport& r) {
                       {"imprintSplits", b.imprintSplits}, {"reason", b.reason}});
   j["bodies"] = bodies;
   j["quality"] = {{"candidates", r.quality.candidates}, {"swaps", r.quality.swaps},
-                  {"undone", r.quality.undone}};
+                  {"undone", r.quality.undone}, {"smoothed", r.quality.smoothed},
+                  {"over170", r.quality.over170}, {"over170Left", r.quality.over170Left}};
   nlohmann::json rem = nlohmann::json::array();
   for (const RemainingPath& p : r.remaining)
     rem.push_back({{"vertex", p.vertex}, {"point", {p.point.x(), p.point.y(), p.point.z()}},
@@ -306,7 +324,9 @@ std::string toText(const ThickenReport& r) {
     << s.constrainedColumns << " constrained, " << s.notWedgeColumns << " not wedges, "
     << s.cyclicColumns << " cyclic, " << s.invalidColumns << " invalid\n";
   o << "quality swaps: " << r.quality.swaps << " around " << r.quality.candidates
-    << " tets over the threshold" << (r.quality.undone ? " (undone: more deficient paths or worse angles)" : "") << "\n";
+    << " tets over the threshold" << (r.quality.undone ? " (undone: more deficient paths or worse angles)" : "")
+    << "; smoothing moved " << r.quality.smoothed << " vertices, tets over 170 deg "
+    << r.quality.over170 << " -> " << r.quality.over170Left << "\n";
   for (size_t i = 0; i < r.remaining.size() && i < 10; ++i) {
     const RemainingPath& p = r.remaining[i];
     o << "  deficient: vertex " << p.vertex << " at (" << p.point.x() << ", " << p.point.y()

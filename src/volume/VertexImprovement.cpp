@@ -376,7 +376,7 @@ class Improver {
       if (!m_.alive(t)) break;
       if (smooth(v)) ++stats.moved, ++changes;
     }
-    if (m_.alive(t) && bad(t) && insertAt(t)) ++stats.inserted, ++changes;
+    if (o_.insertVertices && m_.alive(t) && bad(t) && insertAt(t)) ++stats.inserted, ++changes;
     return changes;
   }
 

@@ -23,6 +23,9 @@ struct VertexImprovementOptions {
   /// Tets whose largest dihedral angle is above this are improved; 0: none.
   double minLargeDihedralToFixDeg = 170.0;
   int passes = 12;  ///< sweeps over the bad tets (each in index order); stops when one changes nothing
+  /// Also insert vertices where smoothing is not enough (false: smoothing only, which keeps
+  /// the mesh's edges, so no edge path changes).
+  bool insertVertices = true;
   /// Tets that must stay as they are (boundary-layer tets): never changed, and their
   /// vertices never move.
   std::function<bool(mesh::Entity tet)> isFixed;
