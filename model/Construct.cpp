@@ -91,6 +91,21 @@ Model makeTwoBoxes() {
   return wrapShape(compound, "two boxes");
 }
 
+Model makeStackedBoxes(const Vec3& lo, const Vec3& hi, double zSplit) {
+  if (!(zSplit > lo.z() && zSplit < hi.z())) throwInput("stacked boxes: the split must lie inside the box");
+  TopoDS_Compound compound;
+  try {
+    BRep_Builder builder;
+    builder.MakeCompound(compound);
+    builder.Add(compound, BRepPrimAPI_MakeBox(occ::toPnt(lo), gp_Pnt(hi.x(), hi.y(), zSplit)).Shape());
+    builder.Add(compound, BRepPrimAPI_MakeBox(gp_Pnt(lo.x(), lo.y(), zSplit), occ::toPnt(hi)).Shape());
+  } catch (const Standard_Failure& failure) {
+    rethrowOcc(failure, "stacked boxes", "making the boxes failed");
+  }
+  // Model construction runs the general fuse, which merges the two faces at z = zSplit.
+  return wrapShape(compound, "stacked boxes");
+}
+
 Model makeBoxWithEmbeddedFace() {
   TopoDS_Compound compound;
   try {

@@ -21,6 +21,10 @@ Model makeTwoBoxes();
 /// uses of the square bound the box's region and its four edges are free edges.
 Model makeBoxWithEmbeddedFace();
 
+/// The box [lo, hi] cut at z = zSplit into two boxes made conformal: 2 regions, 11 faces,
+/// the face z = zSplit between them (a plate on a block, when one of them is thin).
+Model makeStackedBoxes(const Vec3& lo, const Vec3& hi, double zSplit);
+
 /// A cylinder of radius r and height h along +z from the origin (a periodic face).
 Model makeCylinder(double r, double h);
 

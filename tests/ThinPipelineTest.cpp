@@ -155,6 +155,53 @@ TEST(ThinPipeline, UnswappableDiagonalBecomesAPathOfNEdges) {
   EXPECT_LT(rep.after.maxDihedral, 160.0);
 }
 
+// A thin plate on a thick block (two solids sharing the face between them): the plate is
+// searched from its side of the shared face and rebuilt with that face as its reference
+// wall, whose triangles the block's tets keep standing on; the block is left as it was.
+TEST(ThinPipeline, PlateOnABlockIsRebuiltOnTheSharedFace) {
+  const double t = 0.5, zSplit = 5.0;  // the block: 5 mm, 10 edges at size 0.5
+  model::Model m = model::makeStackedBoxes(Vec3(0, 0, 0), Vec3(6, 5, zSplit + t), zSplit);
+  ASSERT_EQ(m.count(3), 2);
+  ASSERT_EQ(m.count(2), 11);
+  driver::PipelineResult r;
+  thin::ThickenReport rep = meshAndThicken(m, 0.5, 4, r);
+  // Which region is the plate: the one above the split.
+  int plate = -1;
+  for (int g = 0; g < 2; ++g)
+    if (m.centroid({3, g}).z() > zSplit) plate = g;
+  ASSERT_GE(plate, 0);
+  ASSERT_EQ(rep.bodies.size(), 2u);
+  for (const thin::BodyRemesh& b : rep.bodies) {
+    if (b.region == plate) {
+      EXPECT_TRUE(b.remeshed) << b.reason;
+      // The reference wall is the shared face z = zSplit.
+      ASSERT_EQ(b.reference.size(), 1u);
+      EXPECT_NEAR(m.centroid({2, b.reference[0]}).z(), zSplit, 1e-9);
+    } else {
+      EXPECT_FALSE(b.remeshed);
+    }
+  }
+  EXPECT_GT(rep.before.deficient, 0);
+  EXPECT_EQ(rep.after.deficient, 0);
+  EXPECT_EQ(rep.after.minThrough, 4);
+  EXPECT_TRUE(mesh::verify(r.mesh).ok()) << mesh::verify(r.mesh).summary();
+  auto problems = driver::checkAgainstModel(r.mesh, m);
+  EXPECT_TRUE(problems.empty()) << problems[0];
+  // Both solids keep their volumes; the plate is 4 wedges (12 tets) per column.
+  double volume[2] = {0, 0};
+  int tets[2] = {0, 0};
+  for (mesh::Entity e : r.mesh.entities(3)) {
+    auto v = r.mesh.vertices(e);
+    const int g = r.mesh.classification(e).tag;
+    volume[g] += tetVolume(r.mesh.point(v[0]), r.mesh.point(v[1]), r.mesh.point(v[2]), r.mesh.point(v[3]));
+    ++tets[g];
+  }
+  EXPECT_NEAR(volume[plate], 6 * 5 * t, 1e-9);
+  EXPECT_NEAR(volume[1 - plate], 6 * 5 * zSplit, 1e-9);
+  EXPECT_EQ(tets[plate] % 12, 0);
+  EXPECT_LT(rep.after.maxDihedral, 160.0);
+}
+
 // A tube whose inner cylinder has its seam 100 degrees from the outer one's: each wall's
 // seam is imprinted on the other's image (the crossing is a jump in the face parameter).
 TEST(ThinPipeline, WallSeamsInDifferentPlacesAreImprinted) {

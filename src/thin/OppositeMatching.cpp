@@ -15,10 +15,11 @@ using mesh::Mesh;
 int splitForOppositeEdges(Mesh& mesh, const model::Model& model, OppositeSearch& search,
                           int through) {
   ModelClosure closure(model);
-  std::map<std::pair<int, int>, size_t> entry;  // (vertex index, face) -> search entry
+  // (vertex index, face) -> search entry (faces between two regions: see StackedWedges).
+  std::map<std::pair<int, int>, size_t> entry;
   for (size_t i = 0; i < search.vertices.size(); ++i) {
     const OppositeVertex& ov = search.vertices[i];
-    if (ov.opposite.valid()) entry[{ov.vertex.index, ov.face}] = i;
+    if (ov.opposite.valid() && ov.region < 0) entry[{ov.vertex.index, ov.face}] = i;
   }
   int splits = 0;
   std::set<Entity> touched;  // vertices of a V matched in this pass (their entries changed)

@@ -54,7 +54,7 @@ class Searcher {
         cosTol_(std::cos(options.alphaDeg * std::numbers::pi / 180.0)) {}
 
   // Forward search (11.2.1) from v along -n (n: the outward model normal of `face`).
-  std::optional<Candidate> forward(Entity v, int face, const Vec3& n,
+  std::optional<Candidate> forward(Entity v, int face, int region, const Vec3& n,
                                    const std::set<Entity>& excluded) const {
     std::vector<Entity> path{v};
     Vec3 dir = -n;
@@ -71,7 +71,7 @@ class Searcher {
         int best = -1;
         double bestDot = 0;
         for (int g : topo_.facesAt(mesh_.classification(j))) {
-          Vec3 ng = outwardNormal(mesh_, j, g);
+          Vec3 ng = outwardNormal(mesh_, j, g, interfaceRegion(g, region));
           if (ng.squaredNorm() == 0) continue;
           double d = ng.dot(n);
           if (d <= -cosTol_ && (best < 0 || d < bestDot)) {
@@ -170,11 +170,13 @@ class Searcher {
 
   // The model entities a path from v to p may run on (Def. 11.3): those of the edges at v
   // that are not on the closure of the reference or the opposite face.
-  std::vector<EntityId> pathEntities(Entity v, int face, int oppositeFace) const {
+  // From a face between two regions, only the region searched.
+  std::vector<EntityId> pathEntities(Entity v, int face, int oppositeFace, int region) const {
     std::set<EntityId> out;
     for (Entity e : mesh_.up(v)) {
       EntityId c = mesh_.classification(e);
       if (c.dim < 3 && (topo_.onClosure(c, face) || topo_.onClosure(c, oppositeFace))) continue;
+      if (c.dim == 3 && region >= 0 && c.tag != region) continue;
       out.insert(c);
     }
     return {out.begin(), out.end()};
@@ -192,13 +194,14 @@ class Searcher {
       for (size_t i = 1; i + 1 < found.size() && uniform; ++i)
         uniform = mesh_.classification(mesh_.findEdge(found[i], found[i + 1])) == on;
       if (uniform && !(on.dim < 3 && (topo_.onClosure(on, ov.face) ||
-                                      topo_.onClosure(on, ov.oppositeFace)))) {
+                                      topo_.onClosure(on, ov.oppositeFace))) &&
+          !(on.dim == 3 && ov.region >= 0 && on.tag != ov.region)) {
         bestLen = int(found.size()) - 1;
         bestOn = on;
         bestPath = found;
       }
     }
-    for (EntityId on : pathEntities(ov.vertex, ov.face, ov.oppositeFace)) {
+    for (EntityId on : pathEntities(ov.vertex, ov.face, ov.oppositeFace, ov.region)) {
       std::vector<Entity> p = shortestPath(mesh_, ov.vertex, ov.opposite, on, bestLen - 1);
       if (!p.empty()) {
         bestLen = int(p.size()) - 1;
@@ -213,15 +216,16 @@ class Searcher {
     return true;
   }
 
-  OppositeVertex search(Entity v, int face) const {
+  OppositeVertex search(Entity v, int face, int region) const {
     OppositeVertex ov;
     ov.vertex = v;
     ov.face = face;
-    Vec3 n = modelNormal(v, face);
+    ov.region = region;
+    Vec3 n = modelNormal(v, face, region);
     if (n.squaredNorm() == 0) return ov;
     std::set<Entity> excluded;
     for (int attempt = 0; attempt <= options_.maxRetries; ++attempt) {
-      std::optional<Candidate> c = forward(v, face, n, excluded);
+      std::optional<Candidate> c = forward(v, face, region, n, excluded);
       if (!c) return ov;
       Entity p = boundary(c->vertex, c->face, mesh_.point(v));
       bool spurious = p == v || (c->face != face && topo_.onClosure(mesh_.classification(p), face)) ||
@@ -241,8 +245,8 @@ class Searcher {
 
   // Outward model normal of `face` at v (sign from the mesh, so that it points out of the
   // meshed region whatever the face's orientation in the CAD).
-  Vec3 modelNormal(Entity v, int face) const {
-    Vec3 discrete = outwardNormal(mesh_, v, face);
+  Vec3 modelNormal(Entity v, int face, int region) const {
+    Vec3 discrete = outwardNormal(mesh_, v, face, region);
     if (discrete.squaredNorm() == 0) return Vec3::Zero();
     // The vertex's own parameters where they give its location (a mesh read from a file
     // may carry none), else the closest point's.
@@ -257,6 +261,20 @@ class Searcher {
   }
 
   const ModelClosure& topo() const { return topo_; }
+
+  // The regions on the two sides of model face f, if they differ (an interface); else
+  // none (one region, or an embedded face).
+  std::vector<int> interfaceRegions(int f) const {
+    std::optional<int> a = model_.regionOf({f, -1}), b = model_.regionOf({f, +1});
+    if (a && b && *a != *b) return {std::min(*a, *b), std::max(*a, *b)};
+    return {};
+  }
+  // `region` where face g is an interface it bounds (the side to look from), else -1.
+  int interfaceRegion(int g, int region) const {
+    if (region < 0) return -1;
+    std::vector<int> r = interfaceRegions(g);
+    return std::find(r.begin(), r.end(), region) != r.end() ? region : -1;
+  }
 
  private:
   static std::vector<Entity> reversed(std::vector<Entity> p) {
@@ -285,8 +303,13 @@ OppositeSearch findOppositeVertices(const Mesh& mesh, const model::Model& model,
     if (!mesh.alive(v) || mesh.classification(v).dim == 3) continue;
     for (int face : topo.facesAt(mesh.classification(v))) {
       if (!wanted.empty() && !wanted.count(face)) continue;
-      at[{i, face}] = out.vertices.size();
-      out.vertices.push_back(searcher.search(v, face));
+      // A face between two regions is searched from each side.
+      std::vector<int> regions = searcher.interfaceRegions(face);
+      if (regions.empty()) regions.push_back(-1);
+      for (int region : regions) {
+        if (region < 0) at[{i, face}] = out.vertices.size();
+        out.vertices.push_back(searcher.search(v, face, region));
+      }
     }
   }
   // Neighbour completion: a vertex without an opposite vertex whose edge neighbours on the

@@ -28,6 +28,9 @@ struct OppositeOptions {
 struct OppositeVertex {
   mesh::Entity vertex;            ///< M_v, the start vertex on the closure of `face`
   int face = -1;                  ///< G_f, the reference model face
+  /// The model region searched (a face between two regions has an entry for each; -1 for a
+  /// face that bounds one region or none).
+  int region = -1;
   mesh::Entity opposite;          ///< M_p (invalid: no opposite vertex)
   int oppositeFace = -1;          ///< G_p, the opposite model face
   std::vector<mesh::Entity> path; ///< vertices from M_v to M_p along mesh edges
@@ -38,7 +41,7 @@ struct OppositeVertex {
   bool deficient(int through) const { return opposite.valid() && shortest < through; }
 };
 
-/// What the search found, in deterministic order (by vertex index, then face).
+/// What the search found, in deterministic order (by vertex index, face, then region).
 struct OppositeSearch {
   std::vector<OppositeVertex> vertices;  ///< one entry per (boundary vertex, face) pair searched
   int withOpposite = 0;                  ///< entries with an opposite vertex

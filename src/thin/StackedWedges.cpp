@@ -131,10 +131,12 @@ class Refiner {
  private:
   // ---- candidates (the opposite face exists) --------------------------------------
   void findCandidates() {
-    std::map<std::pair<int, int>, int> entry;  // (vertex, face) -> search entry
+    // (vertex, face) -> search entry. Faces between two regions are left to the thin
+    // bodies: a column there would have to know its side.
+    std::map<std::pair<int, int>, int> entry;
     for (size_t i = 0; i < search_.vertices.size(); ++i) {
       const OppositeVertex& ov = search_.vertices[i];
-      if (ov.opposite.valid()) entry[{ov.vertex.index, ov.face}] = int(i);
+      if (ov.opposite.valid() && ov.region < 0) entry[{ov.vertex.index, ov.face}] = int(i);
     }
     std::set<std::array<Entity, 6>> seen;
     for (Entity f : mesh_.entities(2)) {

@@ -35,13 +35,17 @@ class BodyRemesher {
       : mesh_(mesh), model_(model), search_(search), n_(n), levels_(levels), closure_(model),
         otherSide_(otherSide) {
     walls_.closure = &closure_;
-    for (size_t i = 0; i < search.vertices.size(); ++i)
-      entriesOf_[search.vertices[i].face].push_back(int(i));
   }
 
   BodyRemesh run(int region) {
     BodyRemesh out;
     out.region = region;
+    region_ = region;
+    // The entries that look into this region (a face between two regions has one per side).
+    for (size_t i = 0; i < search_.vertices.size(); ++i) {
+      const OppositeVertex& ov = search_.vertices[i];
+      if (ov.region < 0 || ov.region == region) entriesOf_[ov.face].push_back(int(i));
+    }
     // The plan may split reference edges and triangles (WallImprint, after a copy of the
     // mesh); a plan that fails leaves the mesh as it was.
     out.reason = plan(region, out);
@@ -60,12 +64,12 @@ class BodyRemesher {
   std::string classifyFaces(int region, BodyRemesh& out) {
     std::map<int, int> uses;
     for (FaceUse u : model_.usesOfRegion(region)) ++uses[u.face];
+    std::map<int, int> shared;  // face -> the other region it bounds
     for (auto [f, count] : uses) {
       if (count > 1) return "face " + std::to_string(f) + " lies inside the region";
       for (int side : {-1, +1}) {
         auto r = model_.regionOf({f, side});
-        if (r && *r != region)
-          return "face " + std::to_string(f) + " is shared with region " + std::to_string(*r);
+        if (r && *r != region) shared[f] = *r;
       }
       walls_.faces.insert(f);
     }
@@ -149,6 +153,24 @@ class BodyRemesher {
     int refColour = faceCount[1] != faceCount[0] ? (faceCount[1] > faceCount[0] ? 1 : 0)
                                                  : (vertexCount[1] > vertexCount[0] ? 1 : 0);
     if (otherSide_) refColour = 1 - refColour;
+    // A face shared with another region keeps its triangles (the other region's tets stand
+    // on them): it must be on the reference wall, which the rebuild keeps; a side strip or
+    // an opposite wall there would be re-made under the neighbour.
+    std::set<int> sharedColours;
+    for (auto [f, other] : shared) {
+      auto c = colour.find(f);
+      if (c == colour.end())
+        return "face " + std::to_string(f) + " is shared with region " + std::to_string(other) +
+               " and is not a thin wall of this region (its triangles would be re-made under "
+               "the other region's tets)";
+      sharedColours.insert(c->second);
+    }
+    if (sharedColours.size() > 1)
+      return "both walls have faces shared with other regions (the opposite wall is re-made)";
+    if (!sharedColours.empty()) {
+      if (otherSide_) return "the wall shared with another region must be the reference";
+      refColour = *sharedColours.begin();
+    }
     for (auto [f, c] : colour) (c == refColour ? walls_.ref : walls_.opp).insert(f);
     if (walls_.opp.empty()) return "no opposite wall";
     out.reference.assign(walls_.ref.begin(), walls_.ref.end());
@@ -402,6 +424,9 @@ class BodyRemesher {
   void straighten(Entity v, const Vec3& under, int region) {
     EntityId on = mesh_.classification(v);
     if (on.dim != 1 && on.dim != 2) return;
+    // (Not a vertex that tets of another region stand on: those stay and must stay valid.)
+    for (Entity t : tetsAround(mesh_, v))
+      if (mesh_.classification(t) != EntityId{3, region}) return;
     model::ClosestPoint c = on.dim == 1 ? model_.closestPointOnEdge(on.tag, under)
                                         : model_.closestPointOnFace(on.tag, under, mesh_.param(v));
     const std::vector<Entity> around = refTrianglesAround(v);
@@ -444,7 +469,7 @@ class BodyRemesher {
   std::string plan(int region, BodyRemesh& out) {
     if (std::string why = classifyFaces(region, out); !why.empty()) return why;
     for (const OppositeVertex& ov : search_.vertices)
-      if (ov.opposite.valid() && walls_.ref.count(ov.face)) oppositeOf_.emplace(ov.vertex, ov.opposite);
+      if (ov.opposite.valid() && walls_.ref.count(ov.face) && (ov.region < 0 || ov.region == region)) oppositeOf_.emplace(ov.vertex, ov.opposite);
     // The opposite wall's vertices and edges that the reference wall lacks are imprinted
     // on it (splits keep a copy of the mesh first, to restore if the plan fails).
     auto save = [&] {
@@ -584,7 +609,7 @@ class BodyRemesher {
     for (Entity f : mesh_.entities(2)) {
       EntityId on = mesh_.classification(f);
       if (on.dim != 2 || !walls_.ref.count(on.tag)) continue;
-      if (mesh_.up(f).size() != 1) return "a reference triangle has no single tet";
+      if (!tetOn(f).valid()) return "a reference triangle has no single tet in the region";
       const int before = inverted_;
       ColumnPlan c = columnOn(f, inverted_);
       if (inverted_ > before) tangled.insert(c.base.begin(), c.base.end());
@@ -616,7 +641,7 @@ class BodyRemesher {
       mesh::EntityList fv = mesh_.vertices(f);
       std::array<Entity, 3> b{fv[0], fv[1], fv[2]};
       Vec3 nrm = (mesh_.point(b[1]) - mesh_.point(b[0])).cross(mesh_.point(b[2]) - mesh_.point(b[0]));
-      for (Entity x : mesh_.vertices(mesh_.up(f)[0]))
+      for (Entity x : mesh_.vertices(tetOn(f)))
         if (x != b[0] && x != b[1] && x != b[2] && nrm.dot(mesh_.point(x) - mesh_.point(b[0])) > 0)
           std::swap(b[1], b[2]);
       known = baseOf_.emplace(f, b).first;
@@ -644,6 +669,16 @@ class BodyRemesher {
       c.tets.push_back(t);
     }
     return c;
+  }
+
+  // The one tet of the region on reference triangle f (a face shared with another region
+  // has one on each side), or an invalid handle.
+  Entity tetOn(Entity f) const {
+    Entity found;
+    int count = 0;
+    for (Entity t : mesh_.up(f))
+      if (mesh_.classification(t) == EntityId{3, region_}) found = t, ++count;
+    return count == 1 ? found : Entity();
   }
 
   // Tets that would be inverted in the columns on the reference triangles around v.
@@ -743,6 +778,7 @@ class BodyRemesher {
   const std::vector<double>& levels_;
   ModelClosure closure_;
   bool otherSide_;  // the reference side is the one with fewer faces
+  int region_ = -1;  // the region being rebuilt
   std::map<int, std::vector<int>> entriesOf_;
   std::set<int> thin_;
   BodyWalls walls_;

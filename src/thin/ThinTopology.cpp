@@ -85,15 +85,21 @@ std::vector<Entity> tetsAround(const Mesh& mesh, Entity v) {
   return out;
 }
 
-Vec3 outwardNormal(const Mesh& mesh, Entity v, int face) {
+Vec3 outwardNormal(const Mesh& mesh, Entity v, int face, int region) {
   Vec3 sum = Vec3::Zero();
   for (Entity f : facesAround(mesh, v)) {
     if (mesh.classification(f) != EntityId{2, face} || mesh.up(f).empty()) continue;
     mesh::EntityList fv = mesh.vertices(f);
     const Vec3 &a = mesh.point(fv[0]), &b = mesh.point(fv[1]), &c = mesh.point(fv[2]);
     Vec3 n = (b - a).cross(c - a);
-    // Point it away from the first tet's fourth vertex.
+    // Point it away from the fourth vertex of the (region's) first tet.
     Entity tet = mesh.up(f)[0];
+    if (region >= 0) {
+      tet = Entity();
+      for (Entity t : mesh.up(f))
+        if (mesh.classification(t) == EntityId{3, region}) tet = t;
+      if (!tet.valid()) continue;
+    }
     for (Entity x : mesh.vertices(tet))
       if (x != fv[0] && x != fv[1] && x != fv[2]) {
         if (n.dot(mesh.point(x) - a) > 0) n = -n;

@@ -34,8 +34,9 @@ mesh::Entity otherVertex(const mesh::Mesh& mesh, mesh::Entity edge, mesh::Entity
 mesh::Entity thirdVertex(const mesh::Mesh& mesh, mesh::Entity face, mesh::Entity a,
                          mesh::Entity b);
 /// Area-weighted unit normal, pointing out of the mesh, of the triangles classified on
-/// model face `face` around vertex v (zero if there are none).
-Vec3 outwardNormal(const mesh::Mesh& mesh, mesh::Entity v, int face);
+/// model face `face` around vertex v (zero if there are none). With `region` (a face
+/// between two regions), out of that region's tets.
+Vec3 outwardNormal(const mesh::Mesh& mesh, mesh::Entity v, int face, int region = -1);
 /// A parameter guess on model face `face` near vertex v (for fast closest-point queries):
 /// v's own parameters if it is classified on the face, else those of a neighbour that is.
 std::optional<Vec2> paramGuess(const mesh::Mesh& mesh, mesh::Entity v, int face);
