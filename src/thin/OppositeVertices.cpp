@@ -4,6 +4,7 @@
 #include "thin/OppositeVertices.h"
 
 #include <algorithm>
+#include <functional>
 #include <cmath>
 #include <map>
 #include <numbers>
@@ -21,11 +22,14 @@ using mesh::Topo;
 // Direction-guided walk along mesh edges (the forward search's step rule, also the reverse
 // search's first attempt): from `cur`, the edge best aligned with `dir` (smallest
 // 1 - e.dir) to a vertex not yet on the path.
+// Only edges `allowed` says may be walked.
 Entity bestAligned(const Mesh& mesh, Entity cur, const Vec3& dir,
-                   const std::vector<Entity>& path, Entity* viaEdge) {
+                   const std::vector<Entity>& path, Entity* viaEdge,
+                   const std::function<bool(Entity)>& allowed) {
   Entity best;
   double bestScore = 1e300;
   for (Entity e : mesh.up(cur)) {
+    if (!allowed(e)) continue;
     Entity j = otherVertex(mesh, e, cur);
     if (std::find(path.begin(), path.end(), j) != path.end()) continue;
     Vec3 u = mesh.point(j) - mesh.point(cur);
@@ -61,7 +65,7 @@ class Searcher {
     Entity cur = v;
     for (int step = 0; step < options_.through + 1; ++step) {
       Entity via;
-      Entity j = bestAligned(mesh_, cur, dir, path, &via);
+      Entity j = bestAligned(mesh_, cur, dir, path, &via, walk(face, region));
       if (!j.valid()) return std::nullopt;
       path.push_back(j);
       int jd = mesh_.classification(j).dim, ed = mesh_.classification(via).dim;
@@ -71,6 +75,7 @@ class Searcher {
         int best = -1;
         double bestDot = 0;
         for (int g : topo_.facesAt(mesh_.classification(j))) {
+          if (!facesRegion(g, face, region)) continue;
           Vec3 ng = outwardNormal(mesh_, j, g, interfaceRegion(g, region));
           if (ng.squaredNorm() == 0) continue;
           double d = ng.dot(n);
@@ -127,14 +132,15 @@ class Searcher {
 
   // Reverse search (11.2.3): directional from p to v, then greedy both ways. Returns the
   // vertices from v to p, or an empty path.
-  std::vector<Entity> reverse(Entity v, Entity p) const {
+  std::vector<Entity> reverse(Entity v, Entity p, int face, int region) const {
     const int limit = options_.through + 1;
+    const std::function<bool(Entity)> allowed = walk(face, region);
     {
       std::vector<Entity> path{p};
       Vec3 dir = (mesh_.point(v) - mesh_.point(p)).normalized();
       Entity cur = p;
       for (int step = 0; step < limit && cur != v; ++step) {
-        cur = bestAligned(mesh_, cur, dir, path, nullptr);
+        cur = bestAligned(mesh_, cur, dir, path, nullptr, allowed);
         if (!cur.valid()) break;
         path.push_back(cur);
       }
@@ -148,6 +154,7 @@ class Searcher {
         Entity best;
         double bestD = d;
         for (Entity e : mesh_.up(cur)) {
+          if (!allowed(e)) continue;
           Entity j = otherVertex(mesh_, e, cur);
           double dj = (mesh_.point(j) - mesh_.point(to)).squaredNorm();
           if (dj < bestD) {
@@ -236,7 +243,7 @@ class Searcher {
       }
       ov.opposite = p;
       ov.oppositeFace = c->face;
-      std::vector<Entity> found = p == c->vertex ? c->path : reverse(v, p);
+      std::vector<Entity> found = p == c->vertex ? c->path : reverse(v, p, face, region);
       if (!complete(ov, found, options_.through + 1)) ov.opposite = Entity();
       return ov;
     }
@@ -269,6 +276,35 @@ class Searcher {
     if (a && b && *a != *b) return {std::min(*a, *b), std::max(*a, *b)};
     return {};
   }
+  // The edges a search from `face` (from the side of `region` if it is an interface) may
+  // walk: those in the region the face bounds, or on its boundary. (A vertex on the rim of
+  // a face also has edges into a neighbouring solid; a walk there would find that solid's
+  // walls.) Faces that bound no region, or one region twice, walk anywhere.
+  std::function<bool(Entity)> walk(int face, int region) const {
+    const int r = walkRegion(face, region);
+    if (r < 0) return [](Entity) { return true; };
+    return [this, r](Entity e) {
+      EntityId c = mesh_.classification(e);
+      if (c.dim == 3) return c.tag == r;
+      if (c.dim == 2) return model_.regionOf({c.tag, -1}) == r || model_.regionOf({c.tag, +1}) == r;
+      return true;
+    };
+  }
+
+  // True if face g bounds the region a search from `face` (side `region`) walks in, or
+  // that region is not one.
+  bool facesRegion(int g, int face, int region) const {
+    int r = walkRegion(face, region);
+    return r < 0 || model_.regionOf({g, -1}) == r || model_.regionOf({g, +1}) == r;
+  }
+  // The region a search from `face` (side `region`) walks in, or -1 for anywhere.
+  int walkRegion(int face, int region) const {
+    if (region >= 0) return region;
+    std::optional<int> a = model_.regionOf({face, -1}), b = model_.regionOf({face, +1});
+    if (a && b) return -1;  // embedded (an interface has its region)
+    return a ? *a : b ? *b : -1;
+  }
+
   // `region` where face g is an interface it bounds (the side to look from), else -1.
   int interfaceRegion(int g, int region) const {
     if (region < 0) return -1;
