@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <functional>
 
 #include "attrib/AttributeSet.h"
 #include "common/Predicates.h"
@@ -65,6 +66,22 @@ TEST(ThinPipeline, PlateMeshedWithAThicknessRequestGetsFourThrough) {
   EXPECT_LT(rep.after.tets, isotropicLowerBound(10 * 8 * t, t, 4) / 5);
 }
 
+// The mesh edges on model edges whose ends (a, b) pass `on`: how many, and their length.
+std::pair<int, double> chainWhere(const mesh::Mesh& m,
+                                  const std::function<bool(const Vec3&, const Vec3&)>& on) {
+  int count = 0;
+  double length = 0;
+  for (mesh::Entity e : m.entities(1)) {
+    if (m.classification(e).dim != 1) continue;
+    const Vec3 a = m.point(m.down(e, 0)), b = m.point(m.down(e, 1));
+    if (on(a, b)) {
+      ++count;
+      length += (b - a).norm();
+    }
+  }
+  return {count, length};
+}
+
 // Meshes m isotropically at `size` (into r) and thickens it to `through` elements.
 thin::ThickenReport meshAndThicken(const model::Model& m, double size, int through,
                                    driver::PipelineResult& r) {
@@ -98,17 +115,9 @@ TEST(ThinPipeline, WallsSplitDifferentlyAreImprinted) {
   auto problems = driver::checkAgainstModel(r.mesh, m);
   EXPECT_TRUE(problems.empty()) << problems[0];
   // The opposite wall's split line is a chain of mesh edges from one side to the other.
-  int onCut = 0;
-  double length = 0;
-  for (mesh::Entity e : r.mesh.entities(1)) {
-    EntityId on = r.mesh.classification(e);
-    if (on.dim != 1) continue;
-    const Vec3 a = r.mesh.point(r.mesh.down(e, 0)), b = r.mesh.point(r.mesh.down(e, 1));
-    if (std::abs(a.x() - 2.7) < 1e-9 && std::abs(b.x() - 2.7) < 1e-9 && std::abs(a.z() - t) < 1e-9) {
-      ++onCut;
-      length += (b - a).norm();
-    }
-  }
+  auto [onCut, length] = chainWhere(r.mesh, [&](const Vec3& a, const Vec3& b) {
+    return std::abs(a.x() - 2.7) < 1e-9 && std::abs(b.x() - 2.7) < 1e-9 && std::abs(a.z() - t) < 1e-9;
+  });
   EXPECT_GT(onCut, 3);
   EXPECT_NEAR(length, 5.0, 1e-9);
 }
@@ -136,20 +145,12 @@ TEST(ThinPipeline, UnswappableDiagonalBecomesAPathOfNEdges) {
   auto problems = driver::checkAgainstModel(r.mesh, m);
   EXPECT_TRUE(problems.empty()) << problems[0];
   // The slanted model edge: 4 mesh edges from (2, 0, 0) to (2.3, 0, t).
-  int onDiagonal = 0;
-  double length = 0;
-  for (mesh::Entity e : r.mesh.entities(1)) {
-    EntityId on = r.mesh.classification(e);
-    if (on.dim != 1) continue;
-    const Vec3 a = r.mesh.point(r.mesh.down(e, 0)), b = r.mesh.point(r.mesh.down(e, 1));
-    auto onSlant = [&](const Vec3& x) {
-      return std::abs(x.y()) < 1e-9 && std::abs(x.x() - (2.0 + 0.3 * x.z() / t)) < 1e-9;
-    };
-    if (onSlant(a) && onSlant(b) && std::abs(a.z() - b.z()) > 1e-9) {
-      ++onDiagonal;
-      length += (b - a).norm();
-    }
-  }
+  auto onSlant = [&](const Vec3& x) {
+    return std::abs(x.y()) < 1e-9 && std::abs(x.x() - (2.0 + 0.3 * x.z() / t)) < 1e-9;
+  };
+  auto [onDiagonal, length] = chainWhere(r.mesh, [&](const Vec3& a, const Vec3& b) {
+    return onSlant(a) && onSlant(b) && std::abs(a.z() - b.z()) > 1e-9;
+  });
   EXPECT_EQ(onDiagonal, 4);
   EXPECT_NEAR(length, std::hypot(0.3, t), 1e-9);
   EXPECT_LT(rep.after.maxDihedral, 160.0);

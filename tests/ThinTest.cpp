@@ -425,6 +425,24 @@ OppositeSearch searchFor(const Plate& p, int n) {
   return findOppositeVertices(p.mesh, p.model, o);
 }
 
+// Fails for every vertex of the plate's two big faces (z = 0 and z = t) with a deficient
+// path (fewer than n edges) left.
+void expectNoDeficientOnWalls(const Plate& p, int n, double t) {
+  const int top = faceAtZ(p.model, t), bottom = faceAtZ(p.model, 0);
+  for (const OppositeVertex& ov : searchFor(p, n).vertices)
+    if (ov.deficient(n) && (ov.face == top || ov.face == bottom))
+      ADD_FAILURE() << "deficient at " << p.mesh.point(ov.vertex).transpose() << " face "
+                    << ov.face << " -> " << p.mesh.point(ov.opposite).transpose() << " in "
+                    << ov.shortest;
+}
+
+// The plate's vertex at x (invalid if none).
+Entity vertexAt(const Plate& p, const Vec3& x) {
+  for (Entity v : p.mesh.entities(0))
+    if ((p.mesh.point(v) - x).norm() < 1e-12) return v;
+  return Entity();
+}
+
 TEST(Columns, PlateColumnsAreSplitAndRebuiltAsStackedWedges) {
   Plate p = makePlate(4, 4.0, 0.25);
   StackOptions o;
@@ -565,11 +583,7 @@ TEST(Columns, TriangleConfigurationWhereTwoVerticesShareTheirOpposite) {
   EXPECT_EQ(p.mesh.count(Topo::Tet), 384 - 2);  // one flat tet left out per such column
   // Nothing deficient between the walls. (The side walls see each other across the plate,
   // one bottom vertex fewer on the row y = 2: 3 edges, which the request does not cover.)
-  OppositeSearch after = searchFor(p, 4);
-  for (const OppositeVertex& ov : after.vertices)
-    if (ov.deficient(4) && (ov.face == faceAtZ(p.model, t) || ov.face == faceAtZ(p.model, 0)))
-      ADD_FAILURE() << "deficient at " << p.mesh.point(ov.vertex).transpose() << " face " << ov.face
-                    << " -> " << p.mesh.point(ov.opposite).transpose() << " in " << ov.shortest;
+  expectNoDeficientOnWalls(p, 4, t);
   for (Entity tet : p.mesh.entities(3)) {
     mesh::EntityList v = p.mesh.vertices(tet);
     EXPECT_GT(tetVolume(p.mesh.point(v[0]), p.mesh.point(v[1]), p.mesh.point(v[2]), p.mesh.point(v[3])), 0);
@@ -611,11 +625,7 @@ namespace {
 TEST(Columns, VConfigurationIsMatchedByASplitAbove) {
   Plate p = makePlate(4, 4.0, 0.25);
   const double t = 0.25;
-  auto at = [&](const Vec3& x) {
-    for (Entity v : p.mesh.entities(0))
-      if ((p.mesh.point(v) - x).norm() < 1e-12) return v;
-    return Entity();
-  };
+  auto at = [&](const Vec3& x) { return vertexAt(p, x); };
   Entity a0 = at({1, 2, 0}), b0 = at({2, 2, 0});
   Entity bottomEdge = p.mesh.findEdge(a0, b0);
   ASSERT_TRUE(bottomEdge.valid());
@@ -637,10 +647,7 @@ TEST(Columns, VConfigurationIsMatchedByASplitAbove) {
   StackResult r = refineThroughThickness(p.mesh, p.model, s, o);
   ASSERT_TRUE(mesh::verify(p.mesh).ok()) << mesh::verify(p.mesh).summary();
   EXPECT_EQ(r.rebuiltColumns, 34);  // 32, and the two halves of the split ones
-  OppositeSearch after = searchFor(p, 4);
-  for (const OppositeVertex& ov : after.vertices)
-    if (ov.deficient(4) && (ov.face == faceAtZ(p.model, t) || ov.face == faceAtZ(p.model, 0)))
-      ADD_FAILURE() << "deficient at " << p.mesh.point(ov.vertex).transpose();
+  expectNoDeficientOnWalls(p, 4, t);
   EXPECT_LE(maxDihedral(p.mesh), 120.0);
 }
 
@@ -680,10 +687,7 @@ TEST(Columns, TetrahedralConfigurationWhereThreeVerticesShareTheirOpposite) {
   StackResult r = refineThroughThickness(p.mesh, p.model, s, o);
   ASSERT_TRUE(mesh::verify(p.mesh).ok()) << mesh::verify(p.mesh).summary();
   EXPECT_EQ(r.rebuiltColumns, 32);
-  OppositeSearch after = searchFor(p, 4);
-  for (const OppositeVertex& ov : after.vertices)
-    if (ov.deficient(4) && (ov.face == faceAtZ(p.model, t) || ov.face == faceAtZ(p.model, 0)))
-      ADD_FAILURE() << "deficient at " << p.mesh.point(ov.vertex).transpose();
+  expectNoDeficientOnWalls(p, 4, t);
   for (Entity tet : p.mesh.entities(3)) {
     mesh::EntityList v = p.mesh.vertices(tet);
     EXPECT_GT(tetVolume(p.mesh.point(v[0]), p.mesh.point(v[1]), p.mesh.point(v[2]), p.mesh.point(v[3])), 0);
@@ -703,11 +707,7 @@ namespace {
 TEST(Columns, StarConfigurationIsCollapsedBackToARegularQuad) {
   Plate p = makePlate(4, 4.0, 0.25);
   const double t = 0.25;
-  auto at = [&](const Vec3& x) {
-    for (Entity v : p.mesh.entities(0))
-      if ((p.mesh.point(v) - x).norm() < 1e-12) return v;
-    return Entity();
-  };
+  auto at = [&](const Vec3& x) { return vertexAt(p, x); };
   Entity a0 = at({1, 2, 0}), b0 = at({2, 2, 0}), a1 = at({1, 2, t}), b1 = at({2, 2, t});
   Entity diagonal = p.mesh.findEdge(a0, b1);
   if (!diagonal.valid()) diagonal = p.mesh.findEdge(b0, a1);
@@ -738,10 +738,7 @@ TEST(Columns, StarConfigurationIsCollapsedBackToARegularQuad) {
   ASSERT_TRUE(mesh::verify(p.mesh).ok()) << mesh::verify(p.mesh).summary();
   EXPECT_EQ(r.rebuiltColumns, 32);
   EXPECT_EQ(r.notWedgeColumns, 0);
-  OppositeSearch after = searchFor(p, 4);
-  for (const OppositeVertex& ov : after.vertices)
-    if (ov.deficient(4) && (ov.face == faceAtZ(p.model, t) || ov.face == faceAtZ(p.model, 0)))
-      ADD_FAILURE() << "deficient at " << p.mesh.point(ov.vertex).transpose();
+  expectNoDeficientOnWalls(p, 4, t);
   EXPECT_LE(maxDihedral(p.mesh), 120.0);
 }
 
