@@ -51,9 +51,7 @@ QualityResult swapLargeDihedrals(mesh::Mesh& mesh, double thresholdDeg, int pass
 }
 
 void WallDistances::addWall(const mesh::Mesh& mesh, const std::set<int>& faces) {
-  int size = 0;
-  for (mesh::Entity v : mesh.entities(0)) size = std::max(size, v.index + 1);
-  std::vector<int> d(size, -1);
+  std::vector<int> d(mesh.capacity(mesh::Topo::Vertex), -1);
   std::deque<mesh::Entity> queue;
   for (mesh::Entity f : mesh.entities(2)) {
     EntityId on = mesh.classification(f);

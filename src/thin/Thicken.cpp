@@ -231,6 +231,9 @@ ThickenReport thicken(mesh::Mesh& mesh, const model::Model& model, const Thicken
     report.quality.over170 = s.bad;
     report.quality.over170Left = s.left;
     if (s.moved > 0) {
+      mesh::VerifyReport smoothed = mesh::verify(mesh);
+      if (!smoothed.ok())
+        throw Error(ErrorKind::Meshing, "thicken: the smoothed mesh is not valid: " + smoothed.summary());
       report.after = measureThickness(mesh, model, options, &after);
       log.info("thin sections: " + std::to_string(s.moved) + " vertices smoothed around " +
                std::to_string(s.bad) + " tets over 170 deg (" + std::to_string(s.left) + " left)");
