@@ -106,6 +106,26 @@ Model makeStackedBoxes(const Vec3& lo, const Vec3& hi, double zSplit) {
   return wrapShape(compound, "stacked boxes");
 }
 
+Model makeTubeOnBlock(double side, double wall, double tubeHeight, double blockHeight) {
+  if (!(wall > 0 && 2 * wall < side && tubeHeight > 0 && blockHeight > 0))
+    throwInput("tube on block: needs 0 < 2 wall < side and positive heights");
+  TopoDS_Compound compound;
+  try {
+    BRep_Builder builder;
+    builder.MakeCompound(compound);
+    TopoDS_Shape outer = BRepPrimAPI_MakeBox(gp_Pnt(0, 0, 0), gp_Pnt(side, side, tubeHeight)).Shape();
+    TopoDS_Shape inner = BRepPrimAPI_MakeBox(gp_Pnt(wall, wall, -1), gp_Pnt(side - wall, side - wall, tubeHeight + 1)).Shape();
+    BRepAlgoAPI_Cut tube(outer, inner);
+    if (!tube.IsDone()) throwInput("tube on block: the boolean cut failed");
+    builder.Add(compound, tube.Shape());
+    builder.Add(compound, BRepPrimAPI_MakeBox(gp_Pnt(0, 0, -blockHeight), gp_Pnt(side, side, 0)).Shape());
+  } catch (const Standard_Failure& failure) {
+    rethrowOcc(failure, "tube on block", "making the shapes failed");
+  }
+  // Model construction runs the general fuse, which splits the block's top at the foot.
+  return wrapShape(compound, "tube on block");
+}
+
 Model makeBoxWithEmbeddedFace() {
   TopoDS_Compound compound;
   try {

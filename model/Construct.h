@@ -25,6 +25,12 @@ Model makeBoxWithEmbeddedFace();
 /// the face z = zSplit between them (a plate on a block, when one of them is thin).
 Model makeStackedBoxes(const Vec3& lo, const Vec3& hi, double zSplit);
 
+/// A square tube (side `side`, wall `wall`, from z = 0 to `tubeHeight`) standing on a block
+/// [0, side]^2 x [-blockHeight, 0], made conformal: 2 regions; the tube's foot (a side strip
+/// of the thin tube) is the face between them, and the block's top inside the foot ends on
+/// the tube's inner edges (a duct leaving the body it is welded to).
+Model makeTubeOnBlock(double side, double wall, double tubeHeight, double blockHeight);
+
 /// A cylinder of radius r and height h along +z from the origin (a periodic face).
 Model makeCylinder(double r, double h);
 

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
 
 #include "driver/Pipeline.h"
 #include "mesh/Verify.h"
@@ -100,12 +101,32 @@ TEST(ThinExternal, FormedPlateHasFourElementsThroughEverywhere) {
   EXPECT_LT(r.after.tets, isotropicTets(run, 1.0, "formed plate") / 5);
 }
 
-TEST(ThinExternal, ExhaustManifoldStaysValidAndListsWhatIsLeft) {
+// Three solids share faces: the duct (walls 2 mm) stands on the hood with its end, a side
+// strip, and the hood stands on the flange. The duct is rebuilt, its seams with the hood
+// keep their vertices and the hood's tets under its end are filled again; no deficient path
+// is left on a face of the duct alone. The hood and the flange are listed with reasons.
+TEST(ThinExternal, ExhaustManifoldDuctIsRebuiltOnTheHood) {
   ThinRun run = thicken("exhaust_manifold.brep");
   expectValid(run);
-  EXPECT_GT(run.report.before.deficient, 1000);
-  EXPECT_LE(run.report.after.deficient, run.report.before.deficient);
-  EXPECT_LE(run.report.after.p999Dihedral, std::max(170.0, run.report.before.p999Dihedral));
+  const thin::ThickenReport& r = run.report;
+  EXPECT_GT(r.before.deficient, 1000);
+  std::set<int> rebuilt;
+  for (const thin::BodyRemesh& b : r.bodies)
+    if (b.remeshed) {
+      rebuilt.insert(b.region);
+      EXPECT_GT(b.refilledTets, 0);  // the hood under the duct's end
+    }
+  ASSERT_EQ(rebuilt.size(), 1u);
+  // Every path left starts on a face of a region that was not rebuilt.
+  for (const thin::RemainingPath& p : r.remaining) {
+    bool other = false;
+    for (int side : {-1, +1})
+      if (auto g = run.model.regionOf({p.face, side}); g && !rebuilt.count(*g)) other = true;
+    EXPECT_TRUE(other) << "face " << p.face << " at " << p.point.transpose();
+  }
+  EXPECT_LT(r.after.deficient, r.before.deficient * 2 / 3);
+  EXPECT_LT(r.after.p999Dihedral, 170.0);
+  EXPECT_LT(r.after.tets, isotropicTets(run, 2.0, "exhaust manifold") / 5);
 }
 
 }  // namespace

@@ -203,6 +203,40 @@ TEST(ThinPipeline, PlateOnABlockIsRebuiltOnTheSharedFace) {
   EXPECT_LT(rep.after.maxDihedral, 160.0);
 }
 
+// A thin square tube welded onto a thick block: the tube's foot is a side strip shared with
+// the block, and the block's top inside the foot ends on the tube's inner edges. The tube is
+// rebuilt; the seam edges keep their vertices (both walls' discretisations made to match),
+// and the block's tets on the re-made foot are filled again, so the mesh stays conforming.
+TEST(ThinPipeline, TubeOnABlockIsRebuiltAndTheBlockRefilledUnderItsFoot) {
+  const double side = 4, wall = 0.4, height = 3, block = 6;
+  model::Model m = model::makeTubeOnBlock(side, wall, height, block);
+  ASSERT_EQ(m.count(3), 2);
+  driver::PipelineResult r;
+  thin::ThickenReport rep = meshAndThicken(m, 0.5, 4, r);
+  int tube = m.centroid({3, 0}).z() > 0 ? 0 : 1;
+  ASSERT_EQ(rep.bodies.size(), 2u);
+  const thin::BodyRemesh& body = rep.bodies[tube];
+  ASSERT_TRUE(body.remeshed) << body.reason;
+  EXPECT_GT(body.refilledTets, 0);
+  EXPECT_FALSE(rep.bodies[1 - tube].remeshed);
+  EXPECT_GT(rep.before.deficient, 0);
+  EXPECT_EQ(rep.after.deficient, 0);
+  EXPECT_EQ(rep.after.minThrough, 4);
+  EXPECT_TRUE(mesh::verify(r.mesh).ok()) << mesh::verify(r.mesh).summary();
+  auto problems = driver::checkAgainstModel(r.mesh, m);
+  EXPECT_TRUE(problems.empty()) << problems[0];
+  double volume[2] = {0, 0};
+  for (mesh::Entity e : r.mesh.entities(3)) {
+    auto v = r.mesh.vertices(e);
+    volume[r.mesh.classification(e).tag] +=
+        tetVolume(r.mesh.point(v[0]), r.mesh.point(v[1]), r.mesh.point(v[2]), r.mesh.point(v[3]));
+  }
+  const double inner = side - 2 * wall;
+  EXPECT_NEAR(volume[tube], (side * side - inner * inner) * height, 1e-9);
+  EXPECT_NEAR(volume[1 - tube], side * side * block, 1e-9);
+  EXPECT_LT(rep.after.maxDihedral, 170.0);
+}
+
 // A tube whose inner cylinder has its seam 100 degrees from the outer one's: each wall's
 // seam is imprinted on the other's image (the crossing is a jump in the face parameter).
 TEST(ThinPipeline, WallSeamsInDifferentPlacesAreImprinted) {

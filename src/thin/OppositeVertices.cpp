@@ -177,13 +177,15 @@ class Searcher {
 
   // The model entities a path from v to p may run on (Def. 11.3): those of the edges at v
   // that are not on the closure of the reference or the opposite face.
-  // From a face between two regions, only the region searched.
+  // Only in the region the search walks (a vertex on the rim of a face may have edges into
+  // a neighbouring solid, and a path there is no path through this one).
   std::vector<EntityId> pathEntities(Entity v, int face, int oppositeFace, int region) const {
     std::set<EntityId> out;
+    const int r = walkRegion(face, region);
     for (Entity e : mesh_.up(v)) {
       EntityId c = mesh_.classification(e);
       if (c.dim < 3 && (topo_.onClosure(c, face) || topo_.onClosure(c, oppositeFace))) continue;
-      if (c.dim == 3 && region >= 0 && c.tag != region) continue;
+      if (c.dim == 3 && r >= 0 && c.tag != r) continue;
       out.insert(c);
     }
     return {out.begin(), out.end()};
@@ -202,7 +204,7 @@ class Searcher {
         uniform = mesh_.classification(mesh_.findEdge(found[i], found[i + 1])) == on;
       if (uniform && !(on.dim < 3 && (topo_.onClosure(on, ov.face) ||
                                       topo_.onClosure(on, ov.oppositeFace))) &&
-          !(on.dim == 3 && ov.region >= 0 && on.tag != ov.region)) {
+          !(on.dim == 3 && walkRegion(ov.face, ov.region) >= 0 && on.tag != walkRegion(ov.face, ov.region))) {
         bestLen = int(found.size()) - 1;
         bestOn = on;
         bestPath = found;

@@ -166,7 +166,8 @@ ThickenReport thicken(mesh::Mesh& mesh, const model::Model& model, const Thicken
   // Regions thin everywhere are rebuilt whole; the columns of the others are refined in
   // place (a fresh search: the mesh changed).
   report.bodies = remeshThinBodies(mesh, model, search, options.through,
-                                   pathLevels(options.through, options.wallRatio));
+                                   pathLevels(options.through, options.wallRatio),
+                                   [&] { return findOppositeVertices(mesh, model, searchOptions(options)); });
   bool remeshed = false;
   for (const BodyRemesh& b : report.bodies) {
     remeshed |= b.remeshed;
@@ -287,7 +288,8 @@ std::string toJson(const ThickenReport& r) {
   for (const BodyRemesh& b : r.bodies)
     bodies.push_back({{"region", b.region}, {"remeshed", b.remeshed}, {"reference", b.reference},
                       {"opposite", b.opposite}, {"sides", b.sides}, {"columns", b.columns},
-                      {"imprintSplits", b.imprintSplits}, {"reason", b.reason}});
+                      {"imprintSplits", b.imprintSplits}, {"refilledTets", b.refilledTets},
+                      {"reason", b.reason}});
   j["bodies"] = bodies;
   j["quality"] = {{"candidates", r.quality.candidates}, {"swaps", r.quality.swaps},
                   {"undone", r.quality.undone}, {"smoothed", r.quality.smoothed},
@@ -315,7 +317,11 @@ std::string toText(const ThickenReport& r) {
     o << "region " << b.region << ": "
       << (b.remeshed ? "thin everywhere, rebuilt as " + std::to_string(b.columns) +
                            " columns of stacked wedges (" + std::to_string(b.imprintSplits) +
-                           " imprint splits)"
+                           " imprint splits" +
+                           (b.refilledTets > 0 ? ", " + std::to_string(b.refilledTets) +
+                                                     " tets of neighbouring regions filled again"
+                                               : std::string()) +
+                           ")"
                      : "not rebuilt whole (" + b.reason + ")")
       << "\n";
   const StackResult& s = r.refinement;

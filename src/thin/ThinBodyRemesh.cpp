@@ -9,8 +9,10 @@
 #include <sstream>
 
 #include "common/Check.h"
+#include "common/Error.h"
 #include "common/Predicates.h"
 #include "mesh/Modify.h"
+#include "thin/NeighbourSeam.h"
 #include "thin/ThinTopology.h"
 #include "thin/WallImprint.h"
 #include "thin/WedgeSweep.h"
@@ -22,18 +24,14 @@ using mesh::Entity;
 using mesh::Mesh;
 using mesh::Topo;
 
-std::string where(const Vec3& x) {
-  std::ostringstream o;
-  o << "(" << x.x() << ", " << x.y() << ", " << x.z() << ")";
-  return o.str();
-}
+std::string where(const Vec3& x) { return pointText(x); }
 
 class BodyRemesher {
  public:
   BodyRemesher(Mesh& mesh, const model::Model& model, const OppositeSearch& search, int n,
-               const std::vector<double>& levels, bool otherSide)
+               const std::vector<double>& levels, bool otherSide, const std::set<int>& rebuilt)
       : mesh_(mesh), model_(model), search_(search), n_(n), levels_(levels), closure_(model),
-        otherSide_(otherSide) {
+        otherSide_(otherSide), rebuilt_(rebuilt) {
     walls_.closure = &closure_;
   }
 
@@ -51,7 +49,14 @@ class BodyRemesher {
     out.reason = plan(region, out);
     if (!out.reason.empty() && saved_) mesh_ = std::move(*saved_);
     if (out.reason.empty()) {
-      commit(region);
+      if (!refill_.empty() && !saved_) saved_.emplace(mesh_);
+      try {
+        out.refilledTets = commit(region);
+      } catch (const Error& e) {
+        mesh_ = std::move(*saved_);
+        out.reason = std::string("the neighbouring tets on the re-made side strips could not be filled again: ") + e.what();
+        return out;
+      }
       out.remeshed = true;
       out.columns = int(columns_.size());
       out.imprintSplits = imprinted_;
@@ -157,12 +162,17 @@ class BodyRemesher {
     // on them): it must be on the reference wall, which the rebuild keeps; a side strip or
     // an opposite wall there would be re-made under the neighbour.
     std::set<int> sharedColours;
+    // A shared side strip is re-made, and the neighbour's tets on it are filled again
+    // (not those of a region rebuilt before: its wedges would be lost).
     for (auto [f, other] : shared) {
       auto c = colour.find(f);
-      if (c == colour.end())
-        return "face " + std::to_string(f) + " is shared with region " + std::to_string(other) +
-               " and is not a thin wall of this region (its triangles would be re-made under "
-               "the other region's tets)";
+      if (c == colour.end()) {
+        if (rebuilt_.count(other))
+          return "face " + std::to_string(f) + " is shared with region " + std::to_string(other) +
+                 ", which is rebuilt already, and is not a thin wall of this region";
+        refill_.insert(f);
+        continue;
+      }
       sharedColours.insert(c->second);
     }
     if (sharedColours.size() > 1)
@@ -189,6 +199,8 @@ class BodyRemesher {
   // between the same kinds of faces, a model vertex); where the two walls' topology differs
   // (a corner on one wall only), the closest point on the next higher kind.
   std::optional<Located> image(Entity v) const {
+    if (auto r = reused_.find(v); r != reused_.end())
+      return Located{mesh_.point(r->second), mesh_.param(r->second), mesh_.classification(r->second)};
     auto f = forced_.find(v);
     const EntityId forced = f == forced_.end() ? EntityId{} : f->second;
     auto it = images_.find(v);
@@ -238,17 +250,27 @@ class BodyRemesher {
           return Located{c.point, c.param, {1, m}};
         }
     }
-    best.reset();
-    bestD = 1e300;
-    const std::set<int> candidates = walls_.candidatesFor(on);
-    for (int g : candidates) {
-      if (!walls_.opp.count(g)) continue;
-      model::ClosestPoint c = model_.closestPointOnFace(g, x, guessOn(v, g));
-      offer({c.point, c.param, {2, g}});
-    }
+    best = faceImage(v);
+    bestD = best ? (best->point - x).norm() : 1e300;
     lastImageDistance_ = bestD;
     if (best && bestD <= 2.5 * walls_.thickness && bestD > 0) return best;
     return std::nullopt;
+  }
+
+  // The closest point to v on the opposite faces that its entity may see.
+  std::optional<Located> faceImage(Entity v) const {
+    const Vec3& x = mesh_.point(v);
+    std::optional<Located> best;
+    double bestD = 1e300;
+    for (int g : walls_.candidatesFor(mesh_.classification(v))) {
+      if (!walls_.opp.count(g)) continue;
+      model::ClosestPoint c = model_.closestPointOnFace(g, x, guessOn(v, g));
+      if (double d = (c.point - x).norm(); d < bestD) {
+        bestD = d;
+        best = Located{c.point, c.param, {2, g}};
+      }
+    }
+    return best;
   }
 
   // The closest opposite model edge to x (within 1.5 thicknesses) for a point of ref
@@ -282,6 +304,13 @@ class BodyRemesher {
       if (mesh_.classification(v) != EntityId{1, e}) continue;
       std::optional<Located> l = nearestOppositeEdge(mesh_.point(v), {1, e});
       int m = l ? l->on.tag : -1;
+      // (Only where the walls are offsets of each other there: the closest point on the
+      // opposite faces is on that edge too. Two tangent edges of walls that are not
+      // offsets, such as fillets of equal radius, do not face each other.)
+      if (m >= 0 && sideFacesAt({1, e}).empty()) {
+        std::optional<Located> f = faceImage(v);
+        if (!f || (f->point - l->point).norm() > 0.25 * walls_.thickness) m = -1;
+      }
       if (match == -2) match = m;
       if (m != match) match = -1;
       if (match == -1) break;
@@ -390,7 +419,7 @@ class BodyRemesher {
     std::map<Entity, Located> moved;
     for (Entity v : tangled) {
       const Located& img = paths_.at(v).points.back();
-      if (forced_.count(v)) {
+      if (forced_.count(v) || reused_.count(v)) {  // (a seam's image stays where it is)
         straighten(v, img.point, region);
         continue;
       }
@@ -484,6 +513,10 @@ class BodyRemesher {
     if (std::string why = imprintOppositeVertices(mesh_, model_, walls_, taken, forced_, save); !why.empty())
       return why;
     imprinted_ = imprintOppositeEdges(mesh_, model_, walls_, [&](Entity v) { return image(v); }, forced_, save);
+    // Seams with other regions keep their vertices: both walls' discretisations there match.
+    if (std::string why = matchSeams(mesh_, model_, walls_, [&](Entity v) { return image(v); }, reused_, save);
+        !why.empty())
+      return why;
     // Reference vertices, their images and paths.
     std::set<Entity> refVerts;
     for (Entity f : mesh_.entities(2)) {
@@ -532,6 +565,9 @@ class BodyRemesher {
       if (!best.valid() || bestD > 0.5 * shortest)
         return "opposite model vertex " + std::to_string(w) + " at " + where(corner) +
                " has no reference corner near it";
+      if (foreignFaceAt(walls_, {0, w}) >= 0)
+        return "opposite model vertex " + std::to_string(w) + " at " + where(corner) +
+               ", which another region's face ends on, has no reference corner";
       PathPlan& p = paths_[best];
       p.points.back() = Located{corner, Vec2::Zero(), {0, w}};
       p.on = pathEntity(mesh_.classification(best), {0, w}, region);
@@ -578,12 +614,15 @@ class BodyRemesher {
     for (int e = 0; e < model_.count(1); ++e)
       if (onOpp({1, e}) && !onRef({1, e}) && !covered.count(e) && model_.measure({1, e}) > 0)
         return "opposite model edge " + std::to_string(e) + " gets no image of a reference edge";
-    // Everything deleted must belong to this body alone.
+    // Everything deleted must belong to this body alone, but for the seams (opposite model
+    // edges that keep their vertices) and the refilled side strips.
     for (int e = 0; e < model_.count(1); ++e) {
       bool deleted = !onRef({1, e}) && (onOpp({1, e}) || !sideFacesAt({1, e}).empty());
-      if (!deleted) continue;
+      if (!deleted || onOpp({1, e})) continue;
       for (int f : model_.upward({1, e}))
-        if (!walls_.faces.count(f)) return "model edge " + std::to_string(e) + " is shared with face " + std::to_string(f);
+        if (!walls_.faces.count(f))
+          return "model edge " + std::to_string(e) + " across the thickness is shared with face " +
+                 std::to_string(f) + " of another region";
     }
     // Columns; where a few fold over, their images are untangled and the columns made again.
     for (int round = 0;; ++round) {
@@ -700,7 +739,11 @@ class BodyRemesher {
   }
 
   // ---- the change --------------------------------------------------------------------
-  void commit(int region) {
+  // Returns the number of the neighbours' tets made again.
+  int commit(int region) {
+    // The neighbours' tets on re-made side strips go first (they are filled again last).
+    std::optional<NeighbourCavity> hole;
+    if (!refill_.empty()) hole = openNeighbours(mesh_, closure_, refill_, region);
     // Delete the region's tets and everything not on the reference walls' closure.
     for (Entity t : mesh_.entities(3))
       if (mesh_.classification(t) == EntityId{3, region}) mesh_.destroy(t);
@@ -723,6 +766,11 @@ class BodyRemesher {
     for (auto& [v, p] : paths_) {
       std::vector<Entity> c{v};
       for (const Located& l : p.points) c.push_back(mesh_.createVertex(l.point, l.on, l.param));
+      // (A seam's image is the vertex that is there.)
+      if (auto r = reused_.find(v); r != reused_.end()) {
+        mesh_.destroy(c.back());
+        c.back() = r->second;
+      }
       chain[v] = std::move(c);
     }
     // Path edges on their entity.
@@ -769,6 +817,10 @@ class BodyRemesher {
         mesh_.buildEntity(Topo::Tet, {3, region}, v);
       }
     }
+    if (!hole) return 0;
+    const int before = mesh_.count(Topo::Tet);
+    refillNeighbours(mesh_, *hole, region);
+    return mesh_.count(Topo::Tet) - before;
   }
 
   Mesh& mesh_;
@@ -778,6 +830,9 @@ class BodyRemesher {
   const std::vector<double>& levels_;
   ModelClosure closure_;
   bool otherSide_;  // the reference side is the one with fewer faces
+  const std::set<int>& rebuilt_;  // regions rebuilt before this one
+  std::set<int> refill_;          // side strips shared with a neighbour, whose tets are made again
+  ReusedImages reused_;           // reference vertex -> the existing seam vertex that is its image
   int region_ = -1;  // the region being rebuilt
   std::map<int, std::vector<int>> entriesOf_;
   std::set<int> thin_;
@@ -801,21 +856,30 @@ class BodyRemesher {
 
 std::vector<BodyRemesh> remeshThinBodies(Mesh& mesh, const model::Model& model,
                                          const OppositeSearch& search, int through,
-                                         const std::vector<double>& levels) {
+                                         const std::vector<double>& levels,
+                                         const std::function<OppositeSearch()>& searchAgain) {
   std::vector<BodyRemesh> out;
+  std::set<int> rebuilt;
+  std::optional<OppositeSearch> fresh;  // after a neighbour's tets were made again
   for (int r = 0; r < model.count(3); ++r) {
-    BodyRemesh first = BodyRemesher(mesh, model, search, through, levels, false).run(r);
+    const OppositeSearch& current = fresh ? *fresh : search;
+    BodyRemesh first = BodyRemesher(mesh, model, current, through, levels, false, rebuilt).run(r);
     // Where the walls' CAD faces differ too much for one side's imprint, the other side
     // may serve as the reference. (Not where the topology was made to match and only the
     // geometry failed: projecting the other way rarely unfolds what folds one way, and the
     // imprint costs as much again.)
     if (!first.remeshed && !first.opposite.empty() && !first.folded) {
-      BodyRemesh second = BodyRemesher(mesh, model, search, through, levels, true).run(r);
-      if (second.remeshed) {
-        out.push_back(second);
-        continue;
-      }
-      first.reason += "; with the other wall as reference: " + second.reason;
+      BodyRemesh second = BodyRemesher(mesh, model, current, through, levels, true, rebuilt).run(r);
+      if (second.remeshed)
+        first = second;
+      else
+        first.reason += "; with the other wall as reference: " + second.reason;
+    }
+    if (first.remeshed) rebuilt.insert(r);
+    // (A refill replaced vertices that the other regions' entries may name.)
+    if (first.refilledTets > 0 && r + 1 < model.count(3)) {
+      GALM_CHECK(bool(searchAgain), "thin bodies: a refill needs a new search");
+      fresh = searchAgain();
     }
     out.push_back(first);
   }

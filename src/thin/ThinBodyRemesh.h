@@ -11,6 +11,7 @@
 /// rows of triangles on their model faces. The plan is checked (every new tet positive)
 /// before the mesh is touched.
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -31,13 +32,17 @@ struct BodyRemesh {
   int imprintSplits = 0;        ///< reference edges split where opposite model edges cross
   std::string reason;           ///< why it was not remeshed (empty if it was)
   bool folded = false;          ///< the topology matched, but some columns stayed inverted
+  int refilledTets = 0;         ///< tets of neighbouring regions made again on shared side strips
 };
 
 /// Finds the regions of `mesh` that are thin everywhere (from `search`, made on this mesh
 /// with the same N) and rebuilds them with `through` elements through the thickness and
-/// node levels `levels` (0 to 1 along each path). Other regions are untouched.
+/// node levels `levels` (0 to 1 along each path). Other regions keep their tets, but for
+/// those on a rebuilt body's side strips, which are made again (NeighbourSeam.h);
+/// `searchAgain` then gives the search on the changed mesh, for the regions after it.
 std::vector<BodyRemesh> remeshThinBodies(mesh::Mesh& mesh, const model::Model& model,
                                          const OppositeSearch& search, int through,
-                                         const std::vector<double>& levels);
+                                         const std::vector<double>& levels,
+                                         const std::function<OppositeSearch()>& searchAgain = {});
 
 }  // namespace galm::thin

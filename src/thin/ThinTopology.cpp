@@ -2,8 +2,15 @@
 
 #include <algorithm>
 #include <map>
+#include <sstream>
 
 namespace galm::thin {
+
+std::string pointText(const Vec3& x) {
+  std::ostringstream o;
+  o << "(" << x.x() << ", " << x.y() << ", " << x.z() << ")";
+  return o.str();
+}
 
 using mesh::Entity;
 using mesh::Mesh;

@@ -5,6 +5,7 @@
 /// shortest edge path (Def. 11.1) by a meet-in-the-middle breadth-first search.
 
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "mesh/Mesh.h"
@@ -49,5 +50,8 @@ std::vector<mesh::Entity> tetsAround(const mesh::Mesh& mesh, mesh::Entity v);
 /// Deterministic: ties go to the smaller vertex index.
 std::vector<mesh::Entity> shortestPath(const mesh::Mesh& mesh, mesh::Entity a, mesh::Entity b,
                                        EntityId on, int maxEdges);
+
+/// A point as text for messages: "(x, y, z)".
+std::string pointText(const Vec3& x);
 
 }  // namespace galm::thin

@@ -335,7 +335,7 @@ std::string imprintOppositeVertices(Mesh& mesh, const model::Model& model, const
       }
     }
     if (!bestFace.valid() || bestD > 1.5 * t)
-      return "opposite model vertex " + std::to_string(w) + " has no reference wall within " +
+      return "opposite model vertex " + std::to_string(w) + " at " + pointText(corner) + " has no reference wall within " +
              std::to_string(1.5 * t);
     mesh::EntityList v = mesh.vertices(bestFace);
     int corner3 = 0;
