@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <functional>
@@ -156,6 +157,30 @@ TEST(ThinPipeline, UnswappableDiagonalBecomesAPathOfNEdges) {
   EXPECT_LT(rep.after.maxDihedral, 160.0);
 }
 
+// A refined mesh of a model of two regions: every path refined, valid, conforming to m.
+void expectRefinedAndConforming(const thin::ThickenReport& rep, const driver::PipelineResult& r,
+                                const model::Model& m) {
+  EXPECT_GT(rep.before.deficient, 0);
+  EXPECT_EQ(rep.after.deficient, 0);
+  EXPECT_EQ(rep.after.minThrough, 4);
+  EXPECT_TRUE(mesh::verify(r.mesh).ok()) << mesh::verify(r.mesh).summary();
+  auto problems = driver::checkAgainstModel(r.mesh, m);
+  EXPECT_TRUE(problems.empty()) << problems[0];
+}
+
+// The volume and the tet count of each of the two regions of m.
+std::pair<std::array<double, 2>, std::array<int, 2>> regionVolumes(const mesh::Mesh& m) {
+  std::array<double, 2> volume{0, 0};
+  std::array<int, 2> tets{0, 0};
+  for (mesh::Entity e : m.entities(3)) {
+    auto v = m.vertices(e);
+    const int g = m.classification(e).tag;
+    volume[g] += tetVolume(m.point(v[0]), m.point(v[1]), m.point(v[2]), m.point(v[3]));
+    ++tets[g];
+  }
+  return {volume, tets};
+}
+
 // A thin plate on a thick block (two solids sharing the face between them): the plate is
 // searched from its side of the shared face and rebuilt with that face as its reference
 // wall, whose triangles the block's tets keep standing on; the block is left as it was.
@@ -182,21 +207,9 @@ TEST(ThinPipeline, PlateOnABlockIsRebuiltOnTheSharedFace) {
       EXPECT_FALSE(b.remeshed);
     }
   }
-  EXPECT_GT(rep.before.deficient, 0);
-  EXPECT_EQ(rep.after.deficient, 0);
-  EXPECT_EQ(rep.after.minThrough, 4);
-  EXPECT_TRUE(mesh::verify(r.mesh).ok()) << mesh::verify(r.mesh).summary();
-  auto problems = driver::checkAgainstModel(r.mesh, m);
-  EXPECT_TRUE(problems.empty()) << problems[0];
+  expectRefinedAndConforming(rep, r, m);
   // Both solids keep their volumes; the plate is 4 wedges (12 tets) per column.
-  double volume[2] = {0, 0};
-  int tets[2] = {0, 0};
-  for (mesh::Entity e : r.mesh.entities(3)) {
-    auto v = r.mesh.vertices(e);
-    const int g = r.mesh.classification(e).tag;
-    volume[g] += tetVolume(r.mesh.point(v[0]), r.mesh.point(v[1]), r.mesh.point(v[2]), r.mesh.point(v[3]));
-    ++tets[g];
-  }
+  auto [volume, tets] = regionVolumes(r.mesh);
   EXPECT_NEAR(volume[plate], 6 * 5 * t, 1e-9);
   EXPECT_NEAR(volume[1 - plate], 6 * 5 * zSplit, 1e-9);
   EXPECT_EQ(tets[plate] % 12, 0);
@@ -219,18 +232,8 @@ TEST(ThinPipeline, TubeOnABlockIsRebuiltAndTheBlockRefilledUnderItsFoot) {
   ASSERT_TRUE(body.remeshed) << body.reason;
   EXPECT_GT(body.refilledTets, 0);
   EXPECT_FALSE(rep.bodies[1 - tube].remeshed);
-  EXPECT_GT(rep.before.deficient, 0);
-  EXPECT_EQ(rep.after.deficient, 0);
-  EXPECT_EQ(rep.after.minThrough, 4);
-  EXPECT_TRUE(mesh::verify(r.mesh).ok()) << mesh::verify(r.mesh).summary();
-  auto problems = driver::checkAgainstModel(r.mesh, m);
-  EXPECT_TRUE(problems.empty()) << problems[0];
-  double volume[2] = {0, 0};
-  for (mesh::Entity e : r.mesh.entities(3)) {
-    auto v = r.mesh.vertices(e);
-    volume[r.mesh.classification(e).tag] +=
-        tetVolume(r.mesh.point(v[0]), r.mesh.point(v[1]), r.mesh.point(v[2]), r.mesh.point(v[3]));
-  }
+  expectRefinedAndConforming(rep, r, m);
+  const std::array<double, 2> volume = regionVolumes(r.mesh).first;
   const double inner = side - 2 * wall;
   EXPECT_NEAR(volume[tube], (side * side - inner * inner) * height, 1e-9);
   EXPECT_NEAR(volume[1 - tube], side * side * block, 1e-9);

@@ -111,15 +111,18 @@ class SeamEdge {
   std::string splitOpposite(Entity r) {
     const Vec3 x = imageAt_[r];
     Entity best;
-    double bestD = 1e300;
+    double bestD = 1e300, bestS = 0;
     for (Entity e : mesh_.entities(1)) {
       if (mesh_.classification(e) != EntityId{1, edge_}) continue;
       auto [s, d] = alongSegment(mesh_.point(mesh_.down(e, 0)), mesh_.point(mesh_.down(e, 1)), x);
-      if (d < bestD) bestD = d, best = e;
+      if (d < bestD) bestD = d, best = e, bestS = s;
     }
     if (!best.valid()) return "the seam on model edge " + std::to_string(edge_) + " has no mesh edge";
     change();
-    model::ClosestPoint c = model_.closestPointOnEdge(edge_, x);
+    // (Not at the edge's ends: an image next to a vertex paired already, or clamped to a
+    // corner, goes a quarter of the edge in; its column leans that much.)
+    const Vec3 a = mesh_.point(mesh_.down(best, 0)), b = mesh_.point(mesh_.down(best, 1));
+    model::ClosestPoint c = model_.closestPointOnEdge(edge_, a + std::clamp(bestS, 0.25, 0.75) * (b - a));
     std::optional<Entity> q = mesh::splitEdge(mesh_, best, c.point, c.param);
     if (!q)
       return "model edge " + std::to_string(edge_) + " (shared with face " +
@@ -148,7 +151,7 @@ class SeamEdge {
       return "the opposite vertex at " + at(x) + " on model edge " + std::to_string(edge_) +
              " has no reference edge under it";
     const Vec3 a = mesh_.point(mesh_.down(best, 0)), b = mesh_.point(mesh_.down(best, 1));
-    const Vec3 y = a + bestS * (b - a);
+    const Vec3 y = a + std::clamp(bestS, 0.25, 0.75) * (b - a);  // (not at its ends)
     const EntityId on = mesh_.classification(best);
     model::ClosestPoint c = on.dim == 1 ? model_.closestPointOnEdge(on.tag, y)
                                         : model_.closestPointOnFace(on.tag, y, mesh_.param(mesh_.down(best, 0)));

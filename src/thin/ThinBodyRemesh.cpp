@@ -538,7 +538,8 @@ class BodyRemesher {
       }
       if (img->on.dim == 0) {
         if (oppVertexHit.count(img->on.tag))
-          return "two reference corners map to model vertex " + std::to_string(img->on.tag);
+          return "two reference corners, at " + where(mesh_.point(oppVertexHit[img->on.tag])) + " and " +
+                 where(mesh_.point(v)) + ", map to model vertex " + std::to_string(img->on.tag);
         oppVertexHit[img->on.tag] = v;
       }
       paths_[v] = makePath(v, *img, region);
