@@ -53,6 +53,7 @@ class BodyRemesher {
       try {
         out.refilledTets = commit(region);
       } catch (const Error& e) {
+        if (!saved_) throw;
         mesh_ = std::move(*saved_);
         out.reason = std::string("the neighbouring tets on the re-made side strips could not be filled again: ") + e.what();
         return out;
@@ -158,12 +159,11 @@ class BodyRemesher {
     int refColour = faceCount[1] != faceCount[0] ? (faceCount[1] > faceCount[0] ? 1 : 0)
                                                  : (vertexCount[1] > vertexCount[0] ? 1 : 0);
     if (otherSide_) refColour = 1 - refColour;
-    // A face shared with another region keeps its triangles (the other region's tets stand
-    // on them): it must be on the reference wall, which the rebuild keeps; a side strip or
-    // an opposite wall there would be re-made under the neighbour.
+    // A shared wall keeps its triangles (the other region's tets stand on them): it must be
+    // on the reference wall, which the rebuild keeps. A shared side strip is re-made, and
+    // the neighbour's tets on it are filled again (not those of a region rebuilt before:
+    // its wedges would be lost).
     std::set<int> sharedColours;
-    // A shared side strip is re-made, and the neighbour's tets on it are filled again
-    // (not those of a region rebuilt before: its wedges would be lost).
     for (auto [f, other] : shared) {
       auto c = colour.find(f);
       if (c == colour.end()) {
