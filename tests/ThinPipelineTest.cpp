@@ -16,6 +16,7 @@
 #include "model/Construct.h"
 #include "thin/QualitySwaps.h"
 #include "thin/Thicken.h"
+#include "thin/ThinTopology.h"
 
 namespace galm {
 namespace {
@@ -238,6 +239,58 @@ TEST(ThinPipeline, TubeOnABlockIsRebuiltAndTheBlockRefilledUnderItsFoot) {
   EXPECT_NEAR(volume[tube], (side * side - inner * inner) * height, 1e-9);
   EXPECT_NEAR(volume[1 - tube], side * side * block, 1e-9);
   EXPECT_LT(rep.after.maxDihedral, 170.0);
+}
+
+// Conjugate heat transfer: a fluid block with boundary layers grown from the face it shares
+// with a thin solid plate, and a thickness request on every region. The plate is rebuilt on
+// that face as its reference wall, so the layers keep standing on its triangles; the fluid
+// (with layers) is left as it is, with the reason; every layer tet is still there.
+TEST(ThinPipeline, ThinPlateBesideALayeredFluidIsRebuiltAndTheLayersStay) {
+  const double t = 0.5, zSplit = 5.0;
+  model::Model m = model::makeStackedBoxes(Vec3(0, 0, 0), Vec3(6, 5, zSplit + t), zSplit);
+  const int plate = m.centroid({3, 0}).z() > zSplit ? 0 : 1, fluid = 1 - plate;
+  const std::string layers = "faces:\n  - select: {inside: [-0.01, -0.01, 4.99, 6.01, 5.01, 5.01]}\n"
+                             "    layers: {first: 0.02, ratio: 1.2, count: 4, into: " +
+                             std::to_string(fluid) + "}\n";
+  auto run = [&](const std::string& yaml) {
+    driver::PipelineOptions opt;
+    opt.surface.size = 0.5;
+    opt.attributes = std::make_shared<attrib::AttributeSet>(attrib::parseAttributes(yaml, "cht.yaml", m));
+    return driver::runPipeline(m, opt);
+  };
+  auto layerTetsOf = [&](const driver::PipelineResult& p) {
+    int n = 0;
+    for (mesh::Entity e : p.mesh.entities(3))
+      if (e.index < int(p.layerOfTet.size()) && p.layerOfTet[e.index] >= 0) {
+        ++n;
+        EXPECT_EQ(p.mesh.classification(e).tag, fluid);
+      }
+    return n;
+  };
+  const int layerTets = layerTetsOf(run(layers));  // the same run without the request
+  ASSERT_GT(layerTets, 0);
+  driver::PipelineResult r = run(layers + "thickness:\n  - select: all\n    elements: 4\n");
+  ASSERT_EQ(r.thickness.size(), 1u);
+  const thin::ThickenReport& rep = r.thickness[0];
+  ASSERT_EQ(rep.bodies.size(), 2u);
+  EXPECT_TRUE(rep.bodies[plate].remeshed) << rep.bodies[plate].reason;
+  EXPECT_FALSE(rep.bodies[fluid].remeshed);
+  EXPECT_NE(rep.bodies[fluid].reason.find("boundary layers"), std::string::npos) << rep.bodies[fluid].reason;
+  EXPECT_GT(rep.before.deficient, 0);
+  EXPECT_LT(rep.after.deficient, rep.before.deficient);
+  // Every layer tet is still there, with its layer index.
+  EXPECT_EQ(layerTetsOf(r), layerTets);
+  // No path is left on the plate's faces (but for the shared one, seen from the fluid).
+  for (const thin::RemainingPath& p : rep.remaining) {
+    const bool plateOnly = m.regionOf({p.face, -1}) != fluid && m.regionOf({p.face, +1}) != fluid;
+    EXPECT_FALSE(plateOnly) << "face " << p.face << ": " << p.reason;
+  }
+  EXPECT_TRUE(mesh::verify(r.mesh).ok()) << mesh::verify(r.mesh).summary();
+  auto problems = driver::checkAgainstModel(r.mesh, m);
+  EXPECT_TRUE(problems.empty()) << problems[0];
+  const std::array<double, 2> volume = regionVolumes(r.mesh).first;
+  EXPECT_NEAR(volume[plate], 6 * 5 * t, 1e-9);
+  EXPECT_NEAR(volume[fluid], 6 * 5 * zSplit, 1e-9);
 }
 
 // A tube whose inner cylinder has its seam 100 degrees from the outer one's: each wall's

@@ -1,6 +1,7 @@
 #include "driver/Pipeline.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -8,6 +9,7 @@
 #include <optional>
 #include <set>
 
+#include "common/Check.h"
 #include "common/Error.h"
 #include "common/Predicates.h"
 #include "driver/SurfaceCheck.h"
@@ -25,10 +27,18 @@ namespace {
 void applyThicknessRequests(const model::Model& model, const PipelineOptions& options,
                             PipelineResult& result, const Logger& log) {
   if (!options.attributes || options.attributes->thickness().empty() || !options.fillVolume) return;
-  if (!result.layerOfTet.empty()) {
-    log.warn("thickness requests are not applied in a run with boundary layers (not combined yet)");
-    return;
-  }
+  // Boundary-layer tets stay as they are (thicken leaves their regions alone); afterwards
+  // the layer index of every tet is found again by its vertices, as tets are renumbered.
+  std::map<std::array<int, 4>, int> layerOfKey;
+  auto key = [&](mesh::Entity t) {
+    mesh::EntityList v = result.mesh.vertices(t);
+    std::array<int, 4> k{v[0].index, v[1].index, v[2].index, v[3].index};
+    std::sort(k.begin(), k.end());
+    return k;
+  };
+  for (mesh::Entity t : result.mesh.entities(3))
+    if (t.index < int(result.layerOfTet.size()) && result.layerOfTet[t.index] >= 0)
+      layerOfKey[key(t)] = result.layerOfTet[t.index];
   std::map<int, std::set<int>> facesFor;  // elements -> faces
   for (const attrib::ThicknessRequest& r : options.attributes->thickness()) {
     if (r.entity.dim == 2) facesFor[r.elements].insert(r.entity.tag);
@@ -41,12 +51,23 @@ void applyThicknessRequests(const model::Model& model, const PipelineOptions& op
     thin::ThickenOptions o;
     o.through = elements;
     o.faces.assign(faces.begin(), faces.end());
+    if (!layerOfKey.empty())
+      o.isFixed = [&](mesh::Entity t) { return layerOfKey.count(key(t)) > 0; };
     thin::ThickenReport report = thin::thicken(result.mesh, model, o, log);
     timer.done(std::to_string(report.after.deficient) + " deficient paths left (" +
                std::to_string(report.before.deficient) + " before), " +
                std::to_string(report.after.tets) + " tets");
     result.thickness.push_back(std::move(report));
   }
+  if (layerOfKey.empty()) return;
+  result.layerOfTet.assign(result.mesh.capacity(mesh::Topo::Tet), -1);
+  int kept = 0;
+  for (mesh::Entity t : result.mesh.entities(3))
+    if (auto it = layerOfKey.find(key(t)); it != layerOfKey.end()) {
+      result.layerOfTet[t.index] = it->second;
+      ++kept;
+    }
+  GALM_CHECK(kept == int(layerOfKey.size()), "thickness requests changed boundary-layer tets");
 }
 
 }  // namespace

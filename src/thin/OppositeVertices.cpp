@@ -76,7 +76,8 @@ class Searcher {
         double bestDot = 0;
         for (int g : topo_.facesAt(mesh_.classification(j))) {
           if (!facesRegion(g, face, region)) continue;
-          Vec3 ng = outwardNormal(mesh_, j, g, interfaceRegion(g, region));
+          // (Seen from the region walked: an interface has a tet on either side.)
+          Vec3 ng = outwardNormal(mesh_, j, g, interfaceRegion(g, walkRegion(face, region)));
           if (ng.squaredNorm() == 0) continue;
           double d = ng.dot(n);
           if (d <= -cosTol_ && (best < 0 || d < bestDot)) {

@@ -103,6 +103,8 @@ std::string reasonFor(const OppositeVertex& ov, const mesh::Mesh& mesh, const Th
   for (const BodyRemesh& b : report.bodies)
     if (regions.count(b.region) && !b.remeshed)
       out = "region " + std::to_string(b.region) + " was not rebuilt whole (" + b.reason + "); ";
+  if (report.columnsBesideLayers)
+    return out + "the column method is not run in a mesh with boundary layers (it would change their tets)";
   auto it = report.refinement.columnReason.find(ov.vertex.index);
   if (it != report.refinement.columnReason.end()) return out + "its column: " + it->second;
   return out + "no column: the opposite vertices of its triangles make no face of the opposite "
@@ -165,9 +167,15 @@ ThickenReport thicken(mesh::Mesh& mesh, const model::Model& model, const Thicken
   stack.wallRatio = options.wallRatio;
   // Regions thin everywhere are rebuilt whole; the columns of the others are refined in
   // place (a fresh search: the mesh changed).
+  // Regions with boundary-layer tets keep all of them.
+  std::set<int> layered;
+  if (options.isFixed)
+    for (Entity t : mesh.entities(3))
+      if (options.isFixed(t)) layered.insert(mesh.classification(t).tag);
   report.bodies = remeshThinBodies(mesh, model, search, options.through,
                                    pathLevels(options.through, options.wallRatio),
-                                   [&] { return findOppositeVertices(mesh, model, searchOptions(options)); });
+                                   [&] { return findOppositeVertices(mesh, model, searchOptions(options)); },
+                                   layered);
   bool remeshed = false;
   for (const BodyRemesh& b : report.bodies) {
     remeshed |= b.remeshed;
@@ -178,12 +186,18 @@ ThickenReport thicken(mesh::Mesh& mesh, const model::Model& model, const Thicken
   }
   log.info("thin bodies done at " + since());
   if (remeshed) search = findOppositeVertices(mesh, model, searchOptions(options));
-  if (search.deficient > 0) refineColumns(mesh, model, options, search, stack, report, log);
+  // (The column method and the swaps change tets anywhere: not beside boundary layers.)
+  if (search.deficient > 0 && layered.empty())
+    refineColumns(mesh, model, options, search, stack, report, log);
+  else if (search.deficient > 0) {
+    report.columnsBesideLayers = true;
+    log.info("thin sections: the column method is not run in a mesh with boundary layers");
+  }
   // 13.2: swaps around the flattest tets; undone if they cut across the thickness.
   std::optional<mesh::Mesh> unswapped;
   // (Only on a mesh that was refined: a mesh with nothing to refine is left as it was.)
   const bool refined = remeshed || (report.refinement.rebuiltColumns > 0 && !report.refinement.undone);
-  if (options.swapAboveDeg < 180.0 && refined) {
+  if (options.swapAboveDeg < 180.0 && refined && layered.empty()) {
     unswapped.emplace(mesh);
     // The rebuilt bodies' walls: no swap may shorten a path between them.
     WallDistances walls;
@@ -227,6 +241,7 @@ ThickenReport thicken(mesh::Mesh& mesh, const model::Model& model, const Thicken
     volume::VertexImprovementOptions smooth;
     smooth.minLargeDihedralToFixDeg = 170.0;
     smooth.insertVertices = false;
+    smooth.isFixed = options.isFixed;
     volume::VertexImprovementStats s = volume::improveByVertices(mesh, smooth);
     report.quality.smoothed = s.moved;
     report.quality.over170 = s.bad;

@@ -4,6 +4,7 @@
 /// refinement through the thickness, and the measures before and after that `galm
 /// thicken` and `galm mesh` report.
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,11 @@ struct ThickenOptions {
   std::vector<int> faces;  ///< reference model faces (empty: every face)
   /// 13.2 quality swaps around tets whose largest dihedral exceeds this (degrees; 180: off).
   double swapAboveDeg = 150.0;
+  /// Tets that must stay as they are (boundary-layer tets). Regions that hold any are not
+  /// rebuilt, nor bodies whose rebuild would change their faces; where there are any, the
+  /// column method and the quality swaps (which change tets anywhere) are not run, and the
+  /// smoothing never moves their vertices.
+  std::function<bool(mesh::Entity tet)> isFixed;
 };
 
 /// Thickness and quality measures of a mesh.
@@ -54,6 +60,7 @@ struct ThickenReport {
   ThicknessStats before, after;          ///< measures of the input and of the result
   std::vector<BodyRemesh> bodies;        ///< regions thin everywhere, rebuilt whole
   StackResult refinement;                ///< what the column refinement did elsewhere
+  bool columnsBesideLayers = false;      ///< the column method was not run (boundary layers)
   QualityResult quality;                 ///< the 13.2 quality swaps
   std::vector<RemainingPath> remaining;  ///< deficient paths left
   double seconds = 0;                    ///< wall time

@@ -29,9 +29,10 @@ std::string where(const Vec3& x) { return pointText(x); }
 class BodyRemesher {
  public:
   BodyRemesher(Mesh& mesh, const model::Model& model, const OppositeSearch& search, int n,
-               const std::vector<double>& levels, bool otherSide, const std::set<int>& rebuilt)
+               const std::vector<double>& levels, bool otherSide, const std::set<int>& rebuilt,
+               const std::set<int>& layered)
       : mesh_(mesh), model_(model), search_(search), n_(n), levels_(levels), closure_(model),
-        otherSide_(otherSide), rebuilt_(rebuilt) {
+        otherSide_(otherSide), rebuilt_(rebuilt), layered_(layered) {
     walls_.closure = &closure_;
   }
 
@@ -68,6 +69,7 @@ class BodyRemesher {
  private:
   // ---- which faces are walls, which are side strips ---------------------------------
   std::string classifyFaces(int region, BodyRemesh& out) {
+    if (layered_.count(region)) return "the region has boundary layers, which stay as they are";
     std::map<int, int> uses;
     for (FaceUse u : model_.usesOfRegion(region)) ++uses[u.face];
     std::map<int, int> shared;  // face -> the other region it bounds
@@ -167,6 +169,9 @@ class BodyRemesher {
     for (auto [f, other] : shared) {
       auto c = colour.find(f);
       if (c == colour.end()) {
+        if (layered_.count(other))
+          return "face " + std::to_string(f) + " is shared with region " + std::to_string(other) +
+                 ", which has boundary layers, and is not a thin wall of this region";
         if (rebuilt_.count(other))
           return "face " + std::to_string(f) + " is shared with region " + std::to_string(other) +
                  ", which is rebuilt already, and is not a thin wall of this region";
@@ -231,7 +236,7 @@ class BodyRemesher {
     if (on.dim == 0) {
       for (int w = 0; w < model_.count(0); ++w) {
         EntityId W{0, w};
-        if (!onOpp(W) || onRef(W)) continue;
+        if (!onOpp(W) || onRef(W) || cornerOwner(w) != on.tag) continue;
         offer({model_.vertexPoint(w), Vec2::Zero(), W});
       }
       if (good()) return best;
@@ -257,6 +262,36 @@ class BodyRemesher {
     return std::nullopt;
   }
 
+  // True if every opposite wall at model vertex `opp` is seen from a reference wall at model
+  // vertex `ref`: the corners face each other. (A corner where the reference wall's CAD
+  // faces are merely split, beside an opposite corner of three walls, does not.)
+  bool facesCorner(EntityId ref, EntityId opp) const {
+    std::set<int> seen;
+    for (int f : closure_.facesAt(ref))
+      if (auto it = walls_.oppositesOfRef.find(f); it != walls_.oppositesOfRef.end())
+        seen.insert(it->second.begin(), it->second.end());
+    for (int g : closure_.facesAt(opp))
+      if (walls_.opp.count(g) && !seen.count(g)) return false;
+    return true;
+  }
+
+  // The reference corner that opposite model vertex w is the image of: the nearest of the
+  // corners that face it (two CAD corners a millimetre apart may face one opposite corner;
+  // the other then maps onto an edge or a face), or -1.
+  int cornerOwner(int w) const {
+    if (auto it = owner_.find(w); it != owner_.end()) return it->second;
+    int best = -1;
+    double bestD = 1e300;
+    for (int r = 0; r < model_.count(0); ++r) {
+      if (!onRef({0, r}) || onOpp({0, r}) || !facesCorner({0, r}, {0, w})) continue;
+      if (double d = (model_.vertexPoint(r) - model_.vertexPoint(w)).norm(); d < bestD) {
+        bestD = d;
+        best = r;
+      }
+    }
+    return owner_[w] = best;
+  }
+
   // The closest point to v on the opposite faces that its entity may see.
   std::optional<Located> faceImage(Entity v) const {
     const Vec3& x = mesh_.point(v);
@@ -273,7 +308,7 @@ class BodyRemesher {
     return best;
   }
 
-  // The closest opposite model edge to x (within 1.5 thicknesses) for a point of ref
+  // The closest opposite model edge to x (within reach) for a point of ref
   // entity `on`: a corner or an edge next to a side strip maps onto an edge next to one.
   std::optional<Located> nearestOppositeEdge(const Vec3& x, EntityId on) const {
     std::set<int> sides = sideFacesAt(on);
@@ -291,7 +326,7 @@ class BodyRemesher {
         best = Located{c.point, c.param, E};
       }
     }
-    if (best && bestD <= 1.5 * walls_.thickness && bestD > 0) return best;
+    if (best && bestD <= walls_.reach(!sides.empty()) && bestD > 0) return best;
     return std::nullopt;
   }
 
@@ -495,8 +530,17 @@ class BodyRemesher {
     paths_[v] = path0;
   }
 
+  // Tets in the regions with boundary layers.
+  int layeredTets() const {
+    int n = 0;
+    if (!layered_.empty())
+      for (Entity t : mesh_.entities(3)) n += layered_.count(mesh_.classification(t).tag) > 0;
+    return n;
+  }
+
   std::string plan(int region, BodyRemesh& out) {
     if (std::string why = classifyFaces(region, out); !why.empty()) return why;
+    const int layeredBefore = layeredTets();
     for (const OppositeVertex& ov : search_.vertices)
       if (ov.opposite.valid() && walls_.ref.count(ov.face) && (ov.region < 0 || ov.region == region)) oppositeOf_.emplace(ov.vertex, ov.opposite);
     // The opposite wall's vertices and edges that the reference wall lacks are imprinted
@@ -517,6 +561,8 @@ class BodyRemesher {
     if (std::string why = matchSeams(mesh_, model_, walls_, [&](Entity v) { return image(v); }, reused_, save);
         !why.empty())
       return why;
+    if (layeredTets() != layeredBefore)
+      return "the imprint of the opposite wall would split boundary-layer tets next to the reference wall";
     // Reference vertices, their images and paths.
     std::set<Entity> refVerts;
     for (Entity f : mesh_.entities(2)) {
@@ -619,7 +665,14 @@ class BodyRemesher {
     // edges that keep their vertices) and the refilled side strips.
     for (int e = 0; e < model_.count(1); ++e) {
       bool deleted = !onRef({1, e}) && (onOpp({1, e}) || !sideFacesAt({1, e}).empty());
-      if (!deleted || onOpp({1, e})) continue;
+      if (!deleted) continue;
+      // (A seam would split the neighbour's tets along it: not boundary-layer tets.)
+      for (int f : model_.upward({1, e}))
+        for (int side : {-1, +1})
+          if (auto r = model_.regionOf({f, side}); r && *r != region && layered_.count(*r))
+            return "model edge " + std::to_string(e) + " is shared with face " + std::to_string(f) +
+                   " of region " + std::to_string(*r) + ", which has boundary layers";
+      if (onOpp({1, e})) continue;
       for (int f : model_.upward({1, e}))
         if (!walls_.faces.count(f))
           return "model edge " + std::to_string(e) + " across the thickness is shared with face " +
@@ -832,6 +885,7 @@ class BodyRemesher {
   ModelClosure closure_;
   bool otherSide_;  // the reference side is the one with fewer faces
   const std::set<int>& rebuilt_;  // regions rebuilt before this one
+  const std::set<int>& layered_;  // regions with boundary layers (every tet stays)
   std::set<int> refill_;          // side strips shared with a neighbour, whose tets are made again
   ReusedImages reused_;           // reference vertex -> the existing seam vertex that is its image
   int region_ = -1;  // the region being rebuilt
@@ -840,6 +894,7 @@ class BodyRemesher {
   BodyWalls walls_;
   ForcedImages forced_;
   mutable std::map<int, int> matched_;  // ref model edge -> the opposite edge it maps onto
+  mutable std::map<int, int> owner_;    // opposite model vertex -> its reference corner
   int imprinted_ = 0;  // imprinted reference vertices -> their opposite entity
   mutable std::map<Entity, std::pair<EntityId, std::optional<Located>>> images_;
   std::optional<Mesh> saved_;  // the mesh before the first imprint split
@@ -858,19 +913,20 @@ class BodyRemesher {
 std::vector<BodyRemesh> remeshThinBodies(Mesh& mesh, const model::Model& model,
                                          const OppositeSearch& search, int through,
                                          const std::vector<double>& levels,
-                                         const std::function<OppositeSearch()>& searchAgain) {
+                                         const std::function<OppositeSearch()>& searchAgain,
+                                         const std::set<int>& layered) {
   std::vector<BodyRemesh> out;
   std::set<int> rebuilt;
   std::optional<OppositeSearch> fresh;  // after a neighbour's tets were made again
   for (int r = 0; r < model.count(3); ++r) {
     const OppositeSearch& current = fresh ? *fresh : search;
-    BodyRemesh first = BodyRemesher(mesh, model, current, through, levels, false, rebuilt).run(r);
+    BodyRemesh first = BodyRemesher(mesh, model, current, through, levels, false, rebuilt, layered).run(r);
     // Where the walls' CAD faces differ too much for one side's imprint, the other side
     // may serve as the reference. (Not where the topology was made to match and only the
     // geometry failed: projecting the other way rarely unfolds what folds one way, and the
     // imprint costs as much again.)
     if (!first.remeshed && !first.opposite.empty() && !first.folded) {
-      BodyRemesh second = BodyRemesher(mesh, model, current, through, levels, true, rebuilt).run(r);
+      BodyRemesh second = BodyRemesher(mesh, model, current, through, levels, true, rebuilt, layered).run(r);
       if (second.remeshed)
         first = second;
       else

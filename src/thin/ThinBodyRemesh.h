@@ -12,6 +12,7 @@
 /// before the mesh is touched.
 
 #include <functional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -40,9 +41,12 @@ struct BodyRemesh {
 /// node levels `levels` (0 to 1 along each path). Other regions keep their tets, but for
 /// those on a rebuilt body's side strips, which are made again (NeighbourSeam.h);
 /// `searchAgain` then gives the search on the changed mesh, for the regions after it.
+/// Regions in `layered` (with boundary-layer tets) keep every tet: they are not rebuilt,
+/// refilled or split along seams, so a body that would change them is left as it was.
 std::vector<BodyRemesh> remeshThinBodies(mesh::Mesh& mesh, const model::Model& model,
                                          const OppositeSearch& search, int through,
                                          const std::vector<double>& levels,
-                                         const std::function<OppositeSearch()>& searchAgain = {});
+                                         const std::function<OppositeSearch()>& searchAgain = {},
+                                         const std::set<int>& layered = {});
 
 }  // namespace galm::thin

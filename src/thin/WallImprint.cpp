@@ -261,7 +261,6 @@ bool joinable(const model::Model& model, const BodyWalls& walls, const Located& 
 std::string imprintOppositeVertices(Mesh& mesh, const model::Model& model, const BodyWalls& walls,
                                     const std::map<int, Entity>& taken, ForcedImages& forced,
                                     const std::function<void()>& beforeChange) {
-  const double t = walls.thickness;
   for (int w = 0; w < model.count(0); ++w) {
     if (!walls.onOpp({0, w}) || walls.onRef({0, w}) || taken.count(w)) continue;
     const Vec3 corner = model.vertexPoint(w);
@@ -334,9 +333,9 @@ std::string imprintOppositeVertices(Mesh& mesh, const model::Model& model, const
         bestBary = l;
       }
     }
-    if (!bestFace.valid() || bestD > 1.5 * t)
-      return "opposite model vertex " + std::to_string(w) + " at " + pointText(corner) + " has no reference wall within " +
-             std::to_string(1.5 * t);
+    if (!bestFace.valid() || bestD > walls.reach(atSide))
+      return "opposite model vertex " + std::to_string(w) + " at " + pointText(corner) +
+             " has no reference wall within " + std::to_string(walls.reach(atSide));
     mesh::EntityList v = mesh.vertices(bestFace);
     int corner3 = 0;
     for (int i = 1; i < 3; ++i)

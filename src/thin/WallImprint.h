@@ -47,6 +47,9 @@ struct BodyWalls {
   std::set<int> sideFacesAt(EntityId e) const;
   /// Opposite faces to look for the image of a point of reference entity e on.
   std::set<int> candidatesFor(EntityId e) const;
+  /// How far an image may lie from its reference point: 1.5 thicknesses, 3 along a side
+  /// strip (walls that slope into the strip make it wider than they are apart).
+  double reach(bool alongSideStrip) const { return (alongSideStrip ? 3.0 : 1.5) * thickness; }
 };
 
 /// The image each imprinted reference vertex must have: an opposite model vertex or edge.
