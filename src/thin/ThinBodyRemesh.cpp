@@ -819,11 +819,12 @@ class BodyRemesher {
     std::map<Entity, std::vector<Entity>> chain;  // reference vertex -> levels 0..n
     for (auto& [v, p] : paths_) {
       std::vector<Entity> c{v};
-      for (const Located& l : p.points) c.push_back(mesh_.createVertex(l.point, l.on, l.param));
-      // (A seam's image is the vertex that is there.)
-      if (auto r = reused_.find(v); r != reused_.end()) {
-        mesh_.destroy(c.back());
-        c.back() = r->second;
+      const auto reused = reused_.find(v);  // (a seam's image is the vertex that is there)
+      for (size_t k = 0; k < p.points.size(); ++k) {
+        const Located& l = p.points[k];
+        c.push_back(k + 1 == p.points.size() && reused != reused_.end()
+                        ? reused->second
+                        : mesh_.createVertex(l.point, l.on, l.param));
       }
       chain[v] = std::move(c);
     }
