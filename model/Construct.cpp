@@ -151,23 +151,51 @@ Model makeCylinder(double r, double h) {
   }
 }
 
-Model makeRing(double rInner, double rOuter, double h, double innerSeamDeg) {
-  if (!(rInner > 0) || !(rOuter > rInner) || !(h > 0))
-    throwInput("ring: need 0 < inner radius < outer radius and a positive height");
+namespace {
+
+// A tube between cylinders of radii rInner < rOuter along +z from the origin, height h; the
+// inner cylinder's seam (its x axis) turned by innerSeamDeg about z.
+TopoDS_Shape ringShape(double rInner, double rOuter, double h, double innerSeamDeg, const char* what) {
   TopoDS_Shape ring;
   try {
     TopoDS_Shape outer = BRepPrimAPI_MakeCylinder(rOuter, h).Shape();
-    // The inner cylinder's seam (its x axis) turned by innerSeamDeg about z.
     const double a = innerSeamDeg * M_PI / 180.0;
     const gp_Ax2 axes(gp_Pnt(0, 0, 0), gp_Dir(0, 0, 1), gp_Dir(std::cos(a), std::sin(a), 0));
     TopoDS_Shape inner = BRepPrimAPI_MakeCylinder(axes, rInner, h).Shape();
     BRepAlgoAPI_Cut cut(outer, inner);
-    if (!cut.IsDone()) throwInput("ring: the boolean cut failed");
+    if (!cut.IsDone()) throwInput(std::string(what) + ": the boolean cut failed");
     ring = cut.Shape();
   } catch (const Standard_Failure& failure) {
-    rethrowOcc(failure, "ring", "making the ring failed");
+    rethrowOcc(failure, what, "making the ring failed");
   }
-  return wrapShape(ring, "ring");
+  return ring;
+}
+
+}  // namespace
+
+Model makeRing(double rInner, double rOuter, double h, double innerSeamDeg) {
+  if (!(rInner > 0) || !(rOuter > rInner) || !(h > 0))
+    throwInput("ring: need 0 < inner radius < outer radius and a positive height");
+  return wrapShape(ringShape(rInner, rOuter, h, innerSeamDeg, "ring"), "ring");
+}
+
+Model makePipeOnBlock(double rInner, double rOuter, double height, double blockHalfWidth,
+                      double blockHeight) {
+  if (!(rInner > 0) || !(rOuter > rInner) || !(height > 0) || !(blockHalfWidth > rOuter) ||
+      !(blockHeight > 0))
+    throwInput("pipe on block: need 0 < inner radius < outer radius < block half width and positive heights");
+  TopoDS_Compound compound;
+  try {
+    BRep_Builder builder;
+    builder.MakeCompound(compound);
+    builder.Add(compound, ringShape(rInner, rOuter, height, 0.0, "pipe on block"));
+    builder.Add(compound, BRepPrimAPI_MakeBox(gp_Pnt(-blockHalfWidth, -blockHalfWidth, -blockHeight),
+                                              gp_Pnt(blockHalfWidth, blockHalfWidth, 0)).Shape());
+  } catch (const Standard_Failure& failure) {
+    rethrowOcc(failure, "pipe on block", "making the shapes failed");
+  }
+  // Model construction runs the general fuse, which splits the block's top at the foot.
+  return wrapShape(compound, "pipe on block");
 }
 
 Model makeSplitWallSlab(const Vec3& lo, const Vec3& hi, const std::vector<double>& topCuts,

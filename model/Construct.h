@@ -31,6 +31,12 @@ Model makeStackedBoxes(const Vec3& lo, const Vec3& hi, double zSplit);
 /// the tube's inner edges (a duct leaving the body it is welded to).
 Model makeTubeOnBlock(double side, double wall, double tubeHeight, double blockHeight);
 
+/// A round pipe (radii rInner < rOuter, from z = 0 to `height`) standing on the block
+/// [-w, w]^2 x [-blockHeight, 0] (w = blockHalfWidth > rOuter), made conformal: the pipe's
+/// foot is an annulus shared with the block, and its seam edges are circles.
+Model makePipeOnBlock(double rInner, double rOuter, double height, double blockHalfWidth,
+                      double blockHeight);
+
 /// A cylinder of radius r and height h along +z from the origin (a periodic face).
 Model makeCylinder(double r, double h);
 

@@ -217,17 +217,15 @@ TEST(ThinPipeline, PlateOnABlockIsRebuiltOnTheSharedFace) {
   EXPECT_LT(rep.after.maxDihedral, 160.0);
 }
 
-// A thin square tube welded onto a thick block: the tube's foot is a side strip shared with
-// the block, and the block's top inside the foot ends on the tube's inner edges. The tube is
-// rebuilt; the seam edges keep their vertices (both walls' discretisations made to match),
-// and the block's tets on the re-made foot are filled again, so the mesh stays conforming.
-TEST(ThinPipeline, TubeOnABlockIsRebuiltAndTheBlockRefilledUnderItsFoot) {
-  const double side = 4, wall = 0.4, height = 3, block = 6;
-  model::Model m = model::makeTubeOnBlock(side, wall, height, block);
+// A thin tube welded onto a thick block (the upper region): the tube is rebuilt, the block
+// refilled under its foot; both keep their volumes (the tube's within the relative
+// `tubeTolerance` its facets allow) and the mesh conforms to the model.
+void expectTubeRebuiltOnItsBlock(const model::Model& m, double size, double tubeVolume,
+                                 double tubeTolerance, double blockVolume) {
   ASSERT_EQ(m.count(3), 2);
   driver::PipelineResult r;
-  thin::ThickenReport rep = meshAndThicken(m, 0.5, 4, r);
-  int tube = m.centroid({3, 0}).z() > 0 ? 0 : 1;
+  thin::ThickenReport rep = meshAndThicken(m, size, 4, r);
+  const int tube = m.centroid({3, 0}).z() > 0 ? 0 : 1;
   ASSERT_EQ(rep.bodies.size(), 2u);
   const thin::BodyRemesh& body = rep.bodies[tube];
   ASSERT_TRUE(body.remeshed) << body.reason;
@@ -235,10 +233,29 @@ TEST(ThinPipeline, TubeOnABlockIsRebuiltAndTheBlockRefilledUnderItsFoot) {
   EXPECT_FALSE(rep.bodies[1 - tube].remeshed);
   expectRefinedAndConforming(rep, r, m);
   const std::array<double, 2> volume = regionVolumes(r.mesh).first;
-  const double inner = side - 2 * wall;
-  EXPECT_NEAR(volume[tube], (side * side - inner * inner) * height, 1e-9);
-  EXPECT_NEAR(volume[1 - tube], side * side * block, 1e-9);
+  EXPECT_NEAR(volume[tube], tubeVolume, tubeTolerance * tubeVolume);
+  EXPECT_NEAR(volume[1 - tube], blockVolume, 1e-9 * blockVolume);
   EXPECT_LT(rep.after.maxDihedral, 170.0);
+}
+
+// A thin square tube welded onto a thick block: the tube's foot is a side strip shared with
+// the block, and the block's top inside the foot ends on the tube's inner edges. The seam
+// edges keep their vertices (both walls' discretisations made to match), and the block's
+// tets on the re-made foot are filled again, so the mesh stays conforming.
+TEST(ThinPipeline, TubeOnABlockIsRebuiltAndTheBlockRefilledUnderItsFoot) {
+  const double side = 4, wall = 0.4, height = 3, block = 6, inner = side - 2 * wall;
+  expectTubeRebuiltOnItsBlock(model::makeTubeOnBlock(side, wall, height, block), 0.5,
+                              (side * side - inner * inner) * height, 1e-9, side * side * block);
+}
+
+// The same with a round pipe: the seams are circles, so the splits that match the two
+// walls' discretisations put vertices off the straight mesh edges, on the curve.
+TEST(ThinPipeline, RoundPipeOnABlockKeepsItsCircularSeams) {
+  const double ri = 1.0, ro = 1.2, height = 2, w = 2, block = 4;
+  // (The pipe's facets lose about (2 pi / n)^2 / 6 of each circle for n chords: 1% at
+  // size 0.3. The block's faces are planes: its volume is exact.)
+  expectTubeRebuiltOnItsBlock(model::makePipeOnBlock(ri, ro, height, w, block), 0.3,
+                              M_PI * (ro * ro - ri * ri) * height, 0.02, 4 * w * w * block);
 }
 
 // Conjugate heat transfer: a fluid block with boundary layers grown from the face it shares
