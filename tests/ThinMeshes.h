@@ -50,6 +50,29 @@ inline EntityId locate(const model::Model& model, const ModelClosure& closure, c
   return {3, 0};
 }
 
+/// Classifies every edge and boundary face of m on the model entity its middle lies on
+/// (within eps), given its vertices' classification; the rest stays in region 0.
+inline void classifyEdgesAndFaces(mesh::Mesh& m, const model::Model& model,
+                                  const ModelClosure& closure, double eps) {
+  using mesh::Entity;
+  for (Entity e : m.entities(1)) {
+    Entity a = m.down(e, 0), b = m.down(e, 1);
+    EntityId on = locate(model, closure, 0.5 * (m.point(a) + m.point(b)),
+                         {m.classification(a), m.classification(b)}, eps);
+    m.reclassify(e, on.dim == 0 ? EntityId{3, 0} : on);
+  }
+  for (Entity f : m.entities(2)) {
+    if (m.up(f).size() != 1) continue;
+    mesh::EntityList fv = m.vertices(f);
+    Vec3 c = (m.point(fv[0]) + m.point(fv[1]) + m.point(fv[2])) / 3.0;
+    EntityId on = locate(model, closure, c,
+                         {m.classification(fv[0]), m.classification(fv[1]), m.classification(fv[2])},
+                         eps);
+    if (on.dim == 1) on = {3, 0};
+    m.reclassify(f, on);
+  }
+}
+
 /// A one-element-thick mesh between two walls: vertex i of the base triangulation `tris`
 /// sits at lower[i] and upper[i]; each prism is split by the diagonal through the smallest
 /// vertex id of every lateral quad (a valid choice for every prism).
@@ -113,22 +136,49 @@ inline mesh::Mesh extrudedMesh(const model::Model& model, const std::vector<Vec3
       m.buildEntity(Topo::Tet, {3, 0}, tv);
     }
   }
-  for (Entity e : m.entities(1)) {
-    Entity a = m.down(e, 0), b = m.down(e, 1);
-    EntityId on = locate(model, closure, 0.5 * (m.point(a) + m.point(b)),
-                         {m.classification(a), m.classification(b)}, eps);
-    m.reclassify(e, on.dim == 0 ? EntityId{3, 0} : on);
+  classifyEdgesAndFaces(m, model, closure, eps);
+  return m;
+}
+
+/// A mesh between two walls whose vertical edge paths have `levels[i]` edges each (vertex i
+/// of the base triangulation: points from lower[i] to upper[i], evenly). In each prism the
+/// steps of its three paths are taken in the order of their middles (step k of a path of n
+/// edges at (k + 1/2) / n), ties by base vertex id: a sweep (WedgeSweep.h) whose order on
+/// every side depends only on that side's two paths, so the prisms conform. Paths with
+/// equal counts make zigzag sides.
+inline mesh::Mesh steppedMesh(const model::Model& model, const std::vector<Vec3>& lower,
+                              const std::vector<Vec3>& upper, const std::vector<int>& levels,
+                              const std::vector<std::array<int, 3>>& tris, double eps) {
+  using mesh::Entity;
+  using mesh::Topo;
+  mesh::Mesh m;
+  ModelClosure closure(model);
+  std::vector<std::vector<Entity>> path(lower.size());
+  for (size_t i = 0; i < lower.size(); ++i)
+    for (int k = 0; k <= levels[i]; ++k) {
+      Vec3 p = lower[i] + (upper[i] - lower[i]) * (double(k) / levels[i]);
+      Vec2 uv = Vec2::Zero();
+      EntityId on = locate(model, closure, p, {}, eps, &uv);
+      path[i].push_back(m.createVertex(p, on, uv));
+    }
+  for (const auto& t : tris) {
+    std::vector<std::pair<double, int>> steps;  // (middle, corner), ties by base id
+    for (int c = 0; c < 3; ++c)
+      for (int k = 0; k < levels[t[c]]; ++k) steps.push_back({(k + 0.5) / levels[t[c]], c});
+    std::sort(steps.begin(), steps.end(), [&](const auto& x, const auto& y) {
+      return x.first != y.first ? x.first < y.first : t[x.second] < t[y.second];
+    });
+    std::vector<int> sweep;
+    for (const auto& st : steps) sweep.push_back(st.second);
+    for (const auto& tet : sweepTets(sweep)) {
+      std::array<Entity, 4> tv;
+      for (int i = 0; i < 4; ++i) tv[i] = path[t[tet[i][0]]][tet[i][1]];
+      if (orient3d(m.point(tv[0]), m.point(tv[1]), m.point(tv[2]), m.point(tv[3])) < 0)
+        std::swap(tv[0], tv[1]);
+      m.buildEntity(Topo::Tet, {3, 0}, tv);
+    }
   }
-  for (Entity f : m.entities(2)) {
-    if (m.up(f).size() != 1) continue;
-    mesh::EntityList fv = m.vertices(f);
-    Vec3 c = (m.point(fv[0]) + m.point(fv[1]) + m.point(fv[2])) / 3.0;
-    EntityId on = locate(model, closure, c,
-                         {m.classification(fv[0]), m.classification(fv[1]), m.classification(fv[2])},
-                         eps);
-    if (on.dim == 1) on = {3, 0};
-    m.reclassify(f, on);
-  }
+  classifyEdgesAndFaces(m, model, closure, eps);
   return m;
 }
 

@@ -12,6 +12,7 @@
 #include "mesh/Verify.h"
 #include "model/Construct.h"
 #include "mesh/Modify.h"
+#include "thin/CentroidSplit.h"
 #include "thin/DiagonalDirections.h"
 #include "thin/ModelGeometry.h"
 #include "thin/OppositeMatching.h"
@@ -136,6 +137,44 @@ TEST(WedgeSweep, EverySweepTilesAPrismStack) {
   EXPECT_GT(checked, 10);
 }
 
+// Fig. 12.12b on the lattice: whatever the three old sides (zigzag or diagonal, either
+// direction, cyclic or not), the centroid path's new sides let all three columns sweep,
+// keep the old sides, and put Z's step k within level k where the old sides are zigzags.
+TEST(CentroidSplit, EveryWedgeSplitAtItsCentroidSweeps) {
+  for (int n = 1; n <= 4; ++n) {
+    int cyclic = 0;
+    for (const auto& w : everyWedge()) {
+      std::array<SideOrder, 3> outer{make(w[0], n), make(w[1], n), make(w[2], n)};
+      if (!sweepOrder(outer[0], outer[1], outer[2], {n, n, n})) ++cyclic;
+      std::optional<CentroidSplitSides> split = centroidSplitSides(outer, n);
+      ASSERT_TRUE(split.has_value());
+      for (int i = 0; i < 3; ++i) {
+        const auto& sd = split->sides[i];
+        EXPECT_EQ(sd[0], outer[i]);
+        auto sweep = sweepOrder(sd[0], sd[1], sd[2], {n, n, n});
+        ASSERT_TRUE(sweep.has_value()) << "n " << n << " column " << i;
+        EXPECT_EQ(sideOf(*sweep, 0, 1), outer[i]);
+      }
+      // The new sides agree where two columns share them: (P_i+1, Z) of column i is
+      // (Z, P_i+1) of column i + 1 read the other way.
+      for (int i = 0; i < 3; ++i) {
+        SideOrder mine = split->sides[i][1], theirs = split->sides[(i + 1) % 3][2];
+        for (uint8_t& x : theirs) x = 1 - x;
+        EXPECT_EQ(mine, theirs);
+      }
+      bool allZigzag = !w[0].diagonal && !w[1].diagonal && !w[2].diagonal;
+      if (allZigzag)
+        for (int j = 0; j < 3; ++j)
+          for (int k = 0; k < n; ++k) {
+            EXPECT_GE(split->before[j][k], k);
+            EXPECT_LE(split->before[j][k], k + 1);
+          }
+    }
+    EXPECT_GT(cyclic, 0);  // the split is needed for some of them
+  }
+  EXPECT_FALSE(centroidSplitSides({SideOrder{0, 1}, SideOrder{0}, SideOrder{0, 1}}, 1));
+}
+
 TEST(PathLevels, UniformAndClustered) {
   auto u = pathLevels(4, 1.0);
   ASSERT_EQ(u.size(), 5u);
@@ -226,6 +265,15 @@ double maxDihedral(const mesh::Mesh& m) {
                                                       m.point(v[2]), m.point(v[3])));
   }
   return worst;
+}
+
+double totalVolume(const mesh::Mesh& m) {
+  double sum = 0;
+  for (Entity t : m.entities(3)) {
+    mesh::EntityList v = m.vertices(t);
+    sum += tetVolume(m.point(v[0]), m.point(v[1]), m.point(v[2]), m.point(v[3]));
+  }
+  return sum;
 }
 
 TEST(Thicken, PlateOneElementThickGetsFourThroughTheThickness) {
@@ -588,6 +636,46 @@ TEST(Columns, TriangleConfigurationWhereTwoVerticesShareTheirOpposite) {
     mesh::EntityList v = p.mesh.vertices(tet);
     EXPECT_GT(tetVolume(p.mesh.point(v[0]), p.mesh.point(v[1]), p.mesh.point(v[2]), p.mesh.point(v[3])), 0);
   }
+}
+
+// Fig. 12.12, every bounding side fixed. A plate already has 4 edges through everywhere
+// but at the vertices inside a patch in its middle, which have 1. The columns round the
+// patch's vertices are refined; those on the border face the tets around, which are not
+// deficient and stay, and no wave from them reaches a free boundary side. They are split
+// at the centroids of their base and top and rebuilt as three columns each; then no
+// vertex of either wall has fewer than 4 edges through.
+TEST(Columns, ColumnsWithEveryBoundingSideFixedAreSplitAtTheirCentroids) {
+  const double t = 0.25, size = 8.0;
+  const int cells = 8;
+  Plate p{model::makeBox(Vec3(0, 0, 0), Vec3(size, size, t)), {}};
+  std::vector<Vec3> lo, hi;
+  std::vector<int> levels;
+  for (int j = 0; j <= cells; ++j)
+    for (int i = 0; i <= cells; ++i) {
+      Vec3 x(size * i / cells, size * j / cells, 0);
+      lo.push_back(x);
+      hi.push_back(x + Vec3(0, 0, t));
+      levels.push_back(i > 2 && i < 6 && j > 2 && j < 6 ? 1 : 4);  // 3 x 3 vertices inside
+    }
+  p.mesh = test::steppedMesh(p.model, lo, hi, levels, test::gridTriangles(cells, cells), t / 10);
+  ASSERT_TRUE(mesh::verify(p.mesh).ok()) << mesh::verify(p.mesh).summary();
+  const double volume = totalVolume(p.mesh);
+  StackOptions o;
+  o.through = 4;
+  StackResult r = refineThroughThickness(p.mesh, p.model, searchFor(p, 4), o);
+  ASSERT_TRUE(mesh::verify(p.mesh).ok()) << mesh::verify(p.mesh).summary();
+  std::cerr << r.candidateColumns << " " << r.rebuiltColumns << " " << r.centroidSplits << " c " << r.constrainedColumns << " inv " << r.invalidColumns << " nw " << r.notWedgeColumns << " w " << r.waves << " max " << maxDihedral(p.mesh) << "\n";
+  EXPECT_EQ(r.waves, 0);
+  EXPECT_GT(r.centroidSplits, 0);
+  EXPECT_EQ(r.rebuiltColumns, r.candidateColumns);
+  EXPECT_EQ(r.constrainedColumns + r.cyclicColumns + r.invalidColumns + r.notWedgeColumns, 0);
+  EXPECT_NEAR(totalVolume(p.mesh), volume, 1e-9 * volume);
+  expectNoDeficientOnWalls(p, 4, t);
+  for (Entity tet : p.mesh.entities(3)) {
+    mesh::EntityList v = p.mesh.vertices(tet);
+    EXPECT_GT(tetVolume(p.mesh.point(v[0]), p.mesh.point(v[1]), p.mesh.point(v[2]), p.mesh.point(v[3])), 0);
+  }
+  EXPECT_LT(maxDihedral(p.mesh), 150.0);
 }
 
 // A column next to tets that stay (here: a wall the column method does not own) passes its

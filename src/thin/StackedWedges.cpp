@@ -13,6 +13,7 @@
 #include "common/Predicates.h"
 #include "mesh/Modify.h"
 #include "mesh/Quality.h"
+#include "thin/CentroidSplit.h"
 #include "thin/DiagonalDirections.h"
 #include "thin/ModelGeometry.h"
 #include "thin/ThinTopology.h"
@@ -94,6 +95,10 @@ struct Column {
   // A column on a wave (see routeWaves): its entry side is fixed (by the mesh around, or
   // by the previous column of the wave), its exit side takes what the sweep gives.
   int wave = -1, entry = -1, exit = -1, next = -1;
+  // Split at the centroids of its base and top (Fig. 12.12b): its sides are taken as they
+  // come (fixed, or from the plan); `z` is the new path, made when the column is planned.
+  bool split = false;
+  Path z;
 };
 
 // One sub-quad (a level of a lateral side), shared by up to two wedges, with its diagonal.
@@ -341,7 +346,7 @@ class Refiner {
       for (Column& c : columns_) c.wave = c.entry = c.exit = c.next = -1;
       for (size_t ci = 0; ci < columns_.size(); ++ci) {
         Column& c = columns_[ci];
-        if (c.keep || c.wave >= 0) continue;
+        if (c.keep || c.wave >= 0 || c.split) continue;
         std::vector<int> fixed;
         for (int s = 0; s < 3; ++s)
           if (c.type[s] == SideType::Constrained) fixed.push_back(s);
@@ -350,8 +355,14 @@ class Refiner {
         else ++waves;
       }
       result_.waves = waves;
-      if (failed.empty()) return;
+      // Every bounding side fixed (12.3.2): the column is split at its centroids instead,
+      // which takes any sides (Fig. 12.12b); only a column whose top is not a triangle is
+      // left. Splitting changes no side of another column, so the waves found stand.
+      std::vector<int> left;
       for (int ci : failed)
+        if (!markSplit(ci)) left.push_back(ci);
+      if (left.empty()) return;
+      for (int ci : left)
         leave(ci, "next to tets that stay, with no path of columns to a free boundary side",
               result_.constrainedColumns);
       reclassifyAll();
@@ -396,7 +407,7 @@ class Refiner {
   // column already on a wave except through `via`.
   bool joinable(int n, int via) const {
     const Column& c = columns_[n];
-    if (c.keep || c.wave >= 0) return false;
+    if (c.keep || c.wave >= 0 || c.split) return false;
     for (int s = 0; s < 3; ++s) {
       int o = across(n, s);
       if (o >= 0 && o != via && columns_[o].wave >= 0) return false;
@@ -550,7 +561,11 @@ class Refiner {
     return xFirstWanted == minOnXFirstDiag;
   }
 
-  int quadOf(const Column& c, int s, int k) const { return c.quad[s][k]; }
+  int quadOf(const Column& c, int s, int k) const {
+    GALM_CHECK(k < int(c.quad[s].size()) && c.quad[s][k] < int(quads_.size()),
+               "thin: a column's quads were not registered");
+    return c.quad[s][k];
+  }
 
   void registerQuads() {
     quads_.clear();
@@ -598,7 +613,7 @@ class Refiner {
       // Columns with a constrained side that is not a zigzag cannot be stacked here.
       bool changed = false;
       for (Column& c : columns_) {
-        if (c.keep || c.wave >= 0) continue;
+        if (c.keep || c.wave >= 0 || c.split) continue;
         for (int s = 0; s < 3; ++s)
           if (c.type[s] == SideType::Constrained && kindOf(c.order[s]) != SideKind::Zigzag) {
             c.keep = true;
@@ -616,9 +631,15 @@ class Refiner {
       // One direction problem over every wedge (column, level) and every sub-quad.
       DirectionProblem problem;
       for (const Quad& q : quads_) problem.quads.push_back({q.diagThroughMin, q.fixed, q.boundary});
+      // A split column takes whatever its sides get: for its neighbours, a free way out.
+      for (const Column& c : columns_)
+        if (!c.keep && c.split)
+          for (int s = 0; s < 3; ++s)
+            for (int q : c.quad[s]) problem.quads[q].boundary = true;
       std::vector<int> columnOfWedge;
       for (size_t ci = 0; ci < columns_.size(); ++ci) {
-        if (columns_[ci].keep || columns_[ci].wave >= 0) continue;  // waves sweep whole
+        // Waves sweep whole; split columns take any sides.
+        if (columns_[ci].keep || columns_[ci].wave >= 0 || columns_[ci].split) continue;
         for (int k = 0; k < n_; ++k) {
           DirectionProblem::Wedge w;
           for (int s = 0; s < 3; ++s) {
@@ -639,11 +660,25 @@ class Refiner {
       for (int w : resolved.unresolved) badSet.insert(columnOfWedge[w]);
       std::vector<int> bad(badSet.begin(), badSet.end());
       if (bad.empty()) return;
-      for (int ci : bad)
-        leave(ci, "its wedges stay cyclic whatever the free quads (12.3, Rule 1)",
-              result_.cyclicColumns);
-      reclassifyAll();
+      // Cyclic whatever the free quads: every quad that could help is fixed (Fig. 12.12).
+      bool splitAny = false;
+      for (int ci : bad) {
+        if (markSplit(ci)) splitAny = true;
+        else leave(ci, "its wedges stay cyclic whatever the free quads (12.3, Rule 1)",
+                   result_.cyclicColumns);
+      }
+      if (!splitAny) reclassifyAll();
     }
+  }
+
+  // Marks column ci to be split at its centroids (Fig. 12.12b); false if it cannot be (its
+  // top is an edge or a vertex: 12.2.2).
+  bool markSplit(int ci) {
+    Column& c = columns_[ci];
+    if (c.sharedTops != 0 || c.wave >= 0) return false;
+    if (!c.split) ++result_.centroidSplits;
+    c.split = true;
+    return true;
   }
 
   // Leaves column ci as it is, says why, and counts it.
@@ -668,6 +703,7 @@ class Refiner {
     std::set<std::array<Entity, 3>> exitStrip;  // a wave column's exit side (sorted triples)
     std::vector<std::array<Entity, 4>> tets;  // positively ordered
     std::vector<std::pair<int, std::array<Entity, 3>>> boundaryTris;  // model face, vertices
+    std::vector<Entity> replacedFaces;  // a split column's base and top triangles
   };
 
   // The zigzag a free side gets from its quads' diagonals.
@@ -791,6 +827,59 @@ class Refiner {
     return plan;
   }
 
+  // A split column (Fig. 12.12b): the centroid path z from the base's centroid to the
+  // top's, and three columns (P_i, P_i+1, z) whose new sides centroidSplitSides chooses.
+  std::optional<Plan> planSplit(int ci) {
+    Column& c = columns_[ci];
+    std::array<Entity, 3> base, top;
+    for (int k = 0; k < 3; ++k) {
+      base[k] = paths_[c.path[k]].front();
+      top[k] = paths_[c.path[k]].back();
+    }
+    Entity baseFace = mesh_.findEntity(Topo::Triangle, base);
+    Entity topFace = mesh_.findEntity(Topo::Triangle, top);
+    if (!baseFace.valid() || !topFace.valid() || mesh_.classification(baseFace).dim != 2 ||
+        mesh_.classification(topFace).dim != 2)
+      return std::nullopt;
+    if (c.z.empty()) {
+      auto centroid = [&](const std::array<Entity, 3>& v) {
+        return (target(v[0]) + target(v[1]) + target(v[2])) / 3.0;
+      };
+      EntityId onBase = mesh_.classification(baseFace), onTop = mesh_.classification(topFace);
+      auto [z0, uv0] = onEntity(model_, onBase, centroid(base));
+      auto [zn, uvn] = onEntity(model_, onTop, centroid(top));
+      c.z.push_back(mesh_.createVertex(z0, onBase, uv0));
+      for (int k = 1; k < n_; ++k) c.z.push_back(mesh_.createVertex(z0 + levels_[k] * (zn - z0), c.region));
+      c.z.push_back(mesh_.createVertex(zn, onTop, uvn));
+    }
+    std::array<SideOrder, 3> outer;
+    for (int s = 0; s < 3; ++s)
+      outer[s] = c.type[s] == SideType::Constrained ? c.order[s] : zigzagOf(c, s);
+    std::optional<CentroidSplitSides> sides = centroidSplitSides(outer, n_);
+    if (!sides) return std::nullopt;
+    if (zPath_.count(ci) == 0) zPath_[ci] = paths_.add(c.z);
+    Plan plan;
+    for (int i = 0; i < 3; ++i) {
+      Column sub;
+      sub.path = {c.path[i], c.path[(i + 1) % 3], zPath_[ci]};
+      sub.type = {c.type[i], SideType::Shared, SideType::Shared};
+      sub.boundaryFace = {c.boundaryFace[i], -1, -1};
+      sub.tets = c.tets;  // for worstAllowed
+      sub.region = c.region;
+      std::optional<Plan> part = planColumn(sub, sides->sides[i]);
+      if (!part) return std::nullopt;
+      plan.tets.insert(plan.tets.end(), part->tets.begin(), part->tets.end());
+      plan.boundaryTris.insert(plan.boundaryTris.end(), part->boundaryTris.begin(),
+                               part->boundaryTris.end());
+      plan.boundaryTris.push_back(
+          {mesh_.classification(baseFace).tag, {base[i], base[(i + 1) % 3], c.z.front()}});
+      plan.boundaryTris.push_back(
+          {mesh_.classification(topFace).tag, {top[i], top[(i + 1) % 3], c.z.back()}});
+    }
+    plan.replacedFaces = {baseFace, topFace};
+    return plan;
+  }
+
   double worstAllowed(const Column& c) const {
     double worst = 170.0;
     for (Entity t : c.tets) {
@@ -830,7 +919,8 @@ class Refiner {
       bool dropped = false;
       for (size_t ci = 0; ci < columns_.size(); ++ci) {
         if (columns_[ci].keep || columns_[ci].wave >= 0) continue;
-        std::optional<Plan> plan = planColumn(columns_[ci]);
+        std::optional<Plan> plan =
+            columns_[ci].split ? planSplit(int(ci)) : planColumn(columns_[ci]);
         if (!plan) {
           leave(int(ci), "a rebuilt tet would be inverted or flatter than the column's",
                 result_.invalidColumns);
@@ -851,6 +941,11 @@ class Refiner {
         bool ok = true;
         for (int at = int(ci); at >= 0 && ok; at = columns_[at].next) {
           const Column& c = columns_[at];
+          // A column of the wave left on an earlier round breaks the wave.
+          if (c.keep) {
+            ok = false;
+            break;
+          }
           std::optional<std::array<SideOrder, 3>> sides = entry ? waveSides(c, *entry) : std::nullopt;
           std::optional<Plan> plan = sides ? planColumn(c, sides) : std::nullopt;
           if (!plan) {
@@ -865,7 +960,8 @@ class Refiner {
         }
         if (!ok) {
           for (int at = int(ci); at >= 0; at = columns_[at].next)
-            leave(at, "its wave could not be swept with valid tets", result_.invalidColumns);
+            if (!columns_[at].keep)
+              leave(at, "its wave could not be swept with valid tets", result_.invalidColumns);
           dropped = true;
           continue;
         }
@@ -901,8 +997,13 @@ class Refiner {
         continue;
       }
       commit(plans);
-      return;
+      break;
     }
+    // The centroid paths of split columns that were left in the end go again.
+    for (Column& c : columns_)
+      if (c.split && c.keep)
+        for (Entity v : c.z)
+          if (mesh_.alive(v) && mesh_.up(v).empty()) mesh_.destroy(v);
   }
 
   void commit(const std::vector<std::pair<int, Plan>>& plans) {
@@ -926,6 +1027,9 @@ class Refiner {
     }
     for (Entity e : edges)
       if (mesh_.alive(e) && mesh_.up(e).empty() && !isPathEdge(e)) mesh_.destroy(e);
+    for (const auto& [ci, plan] : plans)
+      for (Entity f : plan.replacedFaces)
+        if (mesh_.alive(f) && mesh_.up(f).empty()) mesh_.destroy(f);
     for (const auto& [v, tp] : targets_) mesh_.setPoint(v, tp.first, tp.second);
     for (const auto& [ci, plan] : plans) {
       for (const auto& [face, tri] : plan.boundaryTris) {
@@ -977,6 +1081,7 @@ class Refiner {
   std::vector<Column> columns_;
   std::vector<Quad> quads_;
   std::map<Entity, int> columnOfTet_;
+  std::map<int, int> zPath_;  // split column -> its centroid path's id
   std::map<Entity, std::pair<Vec3, Vec2>> targets_;
   std::set<Entity> lateralFaces_, pathEdges_;
   StackResult result_;

@@ -7,7 +7,8 @@
 /// diagonal directions of the lateral quads are chosen level by level so that no wedge is
 /// cyclic (Rule 1): free quads start from the vertex-index order, and the invalid wedges
 /// that quads constrained by the surrounding mesh force are propagated to another invalid
-/// wedge or to a free boundary quad and flipped there (12.3.2, Fig. 12.11). Path vertices
+/// wedge or to a free boundary quad and flipped there (12.3.2, Fig. 12.11); a column with
+/// every bounding side fixed is split at its centroids (Fig. 12.12b). Path vertices
 /// are equidistributed along the line between the vertex and its opposite vertex, on
 /// their model entity (13.2).
 
@@ -39,6 +40,9 @@ struct StackResult {
   int waves = 0;              ///< fixed sides passed on through columns to a free boundary
   int matchingSplits = 0;     ///< wall edges split to match the opposite wall (V configuration)
   int starVertices = 0;       ///< star centres collapsed onto their quads (12.2.5; thicken)
+  /// Columns with every bounding side fixed, split at the centroids of their base and top
+  /// and rebuilt as three columns (Fig. 12.12b).
+  int centroidSplits = 0;
   bool undone = false;        ///< the changes made the mesh worse and were undone (thicken)
   /// Columns left as split, by reason (constrained by the mesh around them, not a stack of
   /// wedges, unresolvable directions, invalid geometry).

@@ -294,7 +294,7 @@ std::string toJson(const ThickenReport& r) {
   j["refinement"] = {{"candidateColumns", s.candidateColumns}, {"rebuiltColumns", s.rebuiltColumns},
                      {"splitEdges", s.splitEdges},           {"refusedSplits", s.refusedSplits},
                      {"matchingSplits", s.matchingSplits},   {"waves", s.waves},
-                     {"starVertices", s.starVertices},
+                     {"starVertices", s.starVertices},       {"centroidSplits", s.centroidSplits},
                      {"undone", s.undone},
                      {"flippedQuads", s.flippedQuads},       {"constrainedColumns", s.constrainedColumns},
                      {"notWedgeColumns", s.notWedgeColumns}, {"cyclicColumns", s.cyclicColumns},
@@ -344,7 +344,7 @@ std::string toText(const ThickenReport& r) {
     << " columns rebuilt as stacked wedges; " << s.splitEdges << " edge splits ("
     << s.refusedSplits << " refused), " << s.matchingSplits << " V matching splits, "
     << s.starVertices << " star centres collapsed, " << s.flippedQuads
-    << " quads flipped; left as split: "
+    << " quads flipped, " << s.centroidSplits << " columns split at their centroids; left as split: "
     << s.constrainedColumns << " constrained, " << s.notWedgeColumns << " not wedges, "
     << s.cyclicColumns << " cyclic, " << s.invalidColumns << " invalid\n";
   o << "quality swaps: " << r.quality.swaps << " around " << r.quality.candidates
