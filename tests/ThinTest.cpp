@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <numbers>
 
 #include "ThinMeshes.h"
@@ -19,6 +20,7 @@
 #include "thin/OppositeVertices.h"
 #include "thin/StarVertices.h"
 #include "thin/Thicken.h"
+#include "thin/Waves.h"
 #include "thin/WedgeSweep.h"
 
 namespace galm::thin {
@@ -173,6 +175,47 @@ TEST(CentroidSplit, EveryWedgeSplitAtItsCentroidSweeps) {
     EXPECT_GT(cyclic, 0);  // the split is needed for some of them
   }
   EXPECT_FALSE(centroidSplitSides({SideOrder{0, 1}, SideOrder{0}, SideOrder{0, 1}}, 1));
+}
+
+// Waves on a column graph: a row of three columns, a fixed side at one end and a free
+// boundary side at the other, makes one wave through all three; without the boundary side
+// the first column has no route.
+TEST(Waves, AFixedSideIsRoutedToTheNearestFreeBoundarySide) {
+  using T = SideType;
+  // Column 0's side 1 meets column 1's side 2; column 1's side 0 meets column 2's side 1.
+  std::map<std::pair<int, int>, std::pair<int, int>> link{
+      {{0, 1}, {1, 2}}, {{1, 2}, {0, 1}}, {{1, 0}, {2, 1}}, {{2, 1}, {1, 0}}};
+  WaveGraph g;
+  g.columns = {{{T::Constrained, T::Shared, T::Constrained}, true},
+               {{T::Shared, T::Constrained, T::Shared}, true},
+               {{T::Constrained, T::Shared, T::Boundary}, true}};
+  g.across = [&](int c, int s) {
+    auto it = link.find({c, s});
+    return it == link.end() ? std::pair{-1, -1} : it->second;
+  };
+  WaveRouting r = routeWaves(g);
+  EXPECT_EQ(r.waves, 1);
+  EXPECT_TRUE(r.failed.empty());
+  EXPECT_EQ(r.steps[0].next, 1);
+  EXPECT_EQ(r.steps[0].exit, 1);
+  EXPECT_EQ(r.steps[1].entry, 2);
+  EXPECT_EQ(r.steps[1].exit, 0);
+  EXPECT_EQ(r.steps[1].next, 2);
+  EXPECT_EQ(r.steps[2].entry, 1);
+  EXPECT_EQ(r.steps[2].exit, 2);
+  EXPECT_EQ(r.steps[2].next, -1);
+  g.columns[2].type[2] = T::Constrained;  // closed: no free boundary side anywhere
+  r = routeWaves(g);
+  EXPECT_EQ(r.waves, 0);
+  EXPECT_EQ(r.failed, (std::vector<int>{0, 1, 2}));
+  g.columns[2].type[2] = T::Boundary;
+  // Looking no farther than two columns, column 0 does not reach the boundary side, but
+  // column 1 (fixed on its side 1) does, through column 2.
+  r = routeWaves(g, /*maxColumns*/ 2);
+  EXPECT_EQ(r.failed, (std::vector<int>{0}));
+  EXPECT_EQ(r.waves, 1);
+  EXPECT_EQ(r.steps[1].entry, 1);
+  EXPECT_EQ(r.steps[1].next, 2);
 }
 
 TEST(PathLevels, UniformAndClustered) {

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <map>
 #include <set>
+#include <tuple>
 
 #include "common/Check.h"
 #include "common/Predicates.h"
@@ -16,7 +17,9 @@
 #include "thin/CentroidSplit.h"
 #include "thin/DiagonalDirections.h"
 #include "thin/ModelGeometry.h"
+#include "thin/PathSet.h"
 #include "thin/ThinTopology.h"
+#include "thin/Waves.h"
 #include "thin/WedgeSweep.h"
 
 namespace galm::thin {
@@ -25,45 +28,6 @@ namespace {
 using mesh::Entity;
 using mesh::Mesh;
 using mesh::Topo;
-
-using Path = std::vector<Entity>;
-
-// Paths that share edges, kept up to date while edges split.
-class PathSet {
- public:
-  int add(Path p) {
-    int id = int(paths_.size());
-    for (size_t i = 0; i + 1 < p.size(); ++i) users_[key(p[i], p[i + 1])].push_back(id);
-    paths_.push_back(std::move(p));
-    return id;
-  }
-  const Path& operator[](int id) const { return paths_[id]; }
-  int size() const { return int(paths_.size()); }
-  // Edge (u, w) was split by m: every path through it gets m.
-  void split(Entity u, Entity w, Entity m) {
-    auto it = users_.find(key(u, w));
-    if (it == users_.end()) return;
-    std::vector<int> ids = std::move(it->second);
-    users_.erase(it);
-    for (int id : ids) {
-      Path& p = paths_[id];
-      for (size_t i = 0; i + 1 < p.size(); ++i)
-        if (key(p[i], p[i + 1]) == key(u, w)) {
-          p.insert(p.begin() + i + 1, m);
-          break;
-        }
-      users_[key(u, m)].push_back(id);
-      users_[key(m, w)].push_back(id);
-    }
-  }
-
- private:
-  static std::pair<Entity, Entity> key(Entity a, Entity b) {
-    return a < b ? std::pair{a, b} : std::pair{b, a};
-  }
-  std::vector<Path> paths_;
-  std::map<std::pair<Entity, Entity>, std::vector<int>> users_;
-};
 
 // Point and parameters on the model entity `on` closest to x (x itself in a region).
 std::pair<Vec3, Vec2> onEntity(const model::Model& model, EntityId on, const Vec3& x) {
@@ -77,8 +41,6 @@ std::pair<Vec3, Vec2> onEntity(const model::Model& model, EntityId on, const Vec
   }
   return {x, Vec2::Zero()};
 }
-
-enum class SideType { Boundary, Shared, Constrained };
 
 struct Column {
   std::array<int, 3> path{};        // path ids for a, b, c (base first)
@@ -327,39 +289,28 @@ class Refiner {
       if (!columns_[ci].keep) classifySides(int(ci));
   }
 
-  // Columns next to tets that stay (a constrained side) cannot have zigzag quads on all
-  // their sides (the corollary of 12.3 once that side is split). Each such column starts
-  // a wave: its sweep follows the fixed side and passes the rest on through its exit side
-  // to the next column, and so on, breadth-first along free shared sides, to a column with
-  // a free boundary side, which absorbs it (12.3.2's propagation, for whole sides). A
-  // column with a third fixed side is fine too: two fixed sides always merge through their
-  // common path. Columns with no route, or three fixed sides, are left as they are (their
-  // neighbours then start waves of their own). Only then are paths split.
+  // Waves (Waves.h) from the columns next to tets that stay. Only then are paths split.
   void routeWaves() {
     // In passes: every column with a fixed side looks for its route; those without one are
-    // left as they are, all at once, which may fix sides of others (then the waves are
-    // routed again from scratch, since a wave may have run through a column that now
-    // borders kept tets).
+    // split at their centroids or left as they are, all at once; a left column may fix
+    // sides of others (then the waves are routed again from scratch, since a wave may have
+    // run through a column that now borders kept tets).
     for (int pass = 0; pass < 100; ++pass) {
-      int waves = 0;
-      std::vector<int> failed;
-      for (Column& c : columns_) c.wave = c.entry = c.exit = c.next = -1;
+      WaveGraph graph;
+      for (const Column& c : columns_) graph.columns.push_back({c.type, !c.keep && !c.split});
+      graph.across = [&](int ci, int s) { return across(ci, s); };
+      WaveRouting routing = thin::routeWaves(graph);
       for (size_t ci = 0; ci < columns_.size(); ++ci) {
+        const WaveStep& w = routing.steps[ci];
         Column& c = columns_[ci];
-        if (c.keep || c.wave >= 0 || c.split) continue;
-        std::vector<int> fixed;
-        for (int s = 0; s < 3; ++s)
-          if (c.type[s] == SideType::Constrained) fixed.push_back(s);
-        if (fixed.empty()) continue;
-        if (fixed.size() == 3 || !route(int(ci), fixed, waves)) failed.push_back(int(ci));
-        else ++waves;
+        std::tie(c.wave, c.entry, c.exit, c.next) = std::tie(w.wave, w.entry, w.exit, w.next);
       }
-      result_.waves = waves;
+      result_.waves = routing.waves;
       // Every bounding side fixed (12.3.2): the column is split at its centroids instead,
       // which takes any sides (Fig. 12.12b); only a column whose top is not a triangle is
       // left. Splitting changes no side of another column, so the waves found stand.
       std::vector<int> left;
-      for (int ci : failed)
+      for (int ci : routing.failed)
         if (!markSplit(ci)) left.push_back(ci);
       if (left.empty()) return;
       for (int ci : left)
@@ -369,13 +320,6 @@ class Refiner {
     }
   }
 
-  // The side of column b that it shares with column a (-1 if none).
-  int sharedSide(int a, int b) const {
-    for (int s = 0; s < 3; ++s)
-      for (int t = 0; t < 3; ++t)
-        if (sameSide(columns_[a], t, columns_[b], s)) return s;
-    return -1;
-  }
   // True if side t of column a and side s of column b join the same two paths.
   bool sameSide(const Column& a, int t, const Column& b, int s) const {
     const Path& a0 = paths_[a.path[t]];
@@ -388,73 +332,16 @@ class Refiner {
     };
     return (same(a0, b0) && same(a1, b1)) || (same(a0, b1) && same(a1, b0));
   }
-  // The other column on side s of column ci (shared sides only), or -1.
-  int across(int ci, int s) const {
-    if (columns_[ci].type[s] != SideType::Shared) return -1;
+  // The other column on (shared) side s of column ci and its side facing ci, or {-1, -1}.
+  std::pair<int, int> across(int ci, int s) const {
     const Column& c = columns_[ci];
-    std::set<Entity> verts;
-    for (int k : {s, (s + 1) % 3})
-      for (Entity v : paths_[c.path[k]]) verts.insert(v);
     for (Entity t0 : tetsAround(mesh_, paths_[c.path[s]].front()))
       if (auto it = columnOfTet_.find(t0); it != columnOfTet_.end() && it->second != ci) {
         const Column& o = columns_[it->second];
         for (int t = 0; t < 3; ++t)
-          if (sameSide(o, t, c, s)) return it->second;
+          if (sameSide(o, t, c, s)) return {it->second, t};
       }
-    return -1;
-  }
-  // True if column n may join a wave: not kept, on no wave, and no side of it borders a
-  // column already on a wave except through `via`.
-  bool joinable(int n, int via) const {
-    const Column& c = columns_[n];
-    if (c.keep || c.wave >= 0 || c.split) return false;
-    for (int s = 0; s < 3; ++s) {
-      int o = across(n, s);
-      if (o >= 0 && o != via && columns_[o].wave >= 0) return false;
-    }
-    return true;
-  }
-
-  bool route(int start, const std::vector<int>& fixed, int wave) {
-    // Breadth-first over (column, entry side); the first column's entry is a fixed side.
-    struct Step { int column, entry, from; };
-    std::vector<Step> steps{{start, fixed[0], -1}};
-    std::set<int> seen{start};
-    // A wave is local: a boundary side farther than this many columns is not looked for
-    // (the search would otherwise cover whole walls for every fixed side).
-    const size_t maxColumns = 64;
-    for (size_t i = 0; i < steps.size() && i < maxColumns; ++i) {
-      const Step st = steps[i];
-      const Column& c = columns_[st.column];
-      for (int e = 0; e < 3; ++e) {
-        if (e == st.entry) continue;
-        if (st.column == start && fixed.size() == 2 && e == fixed[1]) continue;
-        if (c.type[e] == SideType::Constrained) continue;
-        if (c.type[e] == SideType::Boundary) {
-          // Found: mark the chain back to the start.
-          int at = int(i), exitSide = e, nextColumn = -1;
-          while (at >= 0) {
-            Column& w = columns_[steps[at].column];
-            w.wave = wave;
-            w.entry = steps[at].entry;
-            w.exit = exitSide;
-            w.next = nextColumn;
-            nextColumn = steps[at].column;
-            int from = steps[at].from;
-            if (from >= 0) exitSide = sharedSide(steps[at].column, steps[from].column);
-            at = from;
-          }
-          return true;
-        }
-        int n = across(st.column, e);
-        if (n < 0 || seen.count(n) || !joinable(n, st.column)) continue;
-        int entryOfN = sharedSide(st.column, n);
-        if (entryOfN < 0) continue;
-        seen.insert(n);
-        steps.push_back({n, entryOfN, int(i)});
-      }
-    }
-    return false;
+    return {-1, -1};
   }
 
   // The column's tets fill a stack of wedges: 3N tets, every lateral face in a strip.
