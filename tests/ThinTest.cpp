@@ -721,6 +721,28 @@ TEST(Columns, ColumnsWithEveryBoundingSideFixedAreSplitAtTheirCentroids) {
   EXPECT_LT(maxDihedral(p.mesh), 150.0);
 }
 
+// The other case: only the vertices of a patch in the middle of a one-element plate are
+// refined. The tets round the patch stay, and their sides become fans once the paths are
+// split, with an edge straight across the plate; a split at the centroids would leave the
+// column as deficient as before with new vertices, so the columns are left as they are.
+TEST(Columns, ColumnsFixedByFansAreNotSplitAtTheirCentroids) {
+  Plate p = makePlate(8, 8.0, 0.25);
+  OppositeSearch s = searchFor(p, 4);
+  std::erase_if(s.vertices, [&](const OppositeVertex& ov) {
+    const Vec3& x = p.mesh.point(ov.vertex);
+    return x.x() < 2 - 1e-9 || x.x() > 6 + 1e-9 || x.y() < 2 - 1e-9 || x.y() > 6 + 1e-9;
+  });
+  const size_t tets = p.mesh.count(Topo::Tet);
+  StackOptions o;
+  o.through = 4;
+  StackResult r = refineThroughThickness(p.mesh, p.model, s, o);
+  ASSERT_TRUE(mesh::verify(p.mesh).ok()) << mesh::verify(p.mesh).summary();
+  EXPECT_EQ(r.centroidSplits, 0);
+  EXPECT_EQ(r.rebuiltColumns, 0);
+  EXPECT_GT(r.constrainedColumns, 0);
+  EXPECT_EQ(p.mesh.count(Topo::Tet), tets);  // nothing split: no column is rebuilt
+}
+
 // A column next to tets that stay (here: a wall the column method does not own) passes its
 // fixed side on through the columns to a free boundary side (a wave); the mesh stays valid.
 TEST(Columns, FixedSidesArePassedOnToTheBoundary) {

@@ -559,10 +559,16 @@ class Refiner {
   }
 
   // Marks column ci to be split at its centroids (Fig. 12.12b); false if it cannot be (its
-  // top is an edge or a vertex: 12.2.2).
+  // top is an edge or a vertex: 12.2.2) or if that would not help: a fixed side that is
+  // not already a zigzag of N levels is a fan once its paths are split, with an edge
+  // straight across the thickness, so the column would stay deficient with new vertices.
   bool markSplit(int ci) {
     Column& c = columns_[ci];
     if (c.sharedTops != 0 || c.wave >= 0) return false;
+    for (int s = 0; s < 3; ++s)
+      if (c.type[s] == SideType::Constrained &&
+          (int(c.order[s].size()) != 2 * n_ || kindOf(c.order[s]) != SideKind::Zigzag))
+        return false;
     if (!c.split) ++result_.centroidSplits;
     c.split = true;
     return true;
