@@ -23,9 +23,11 @@ AtomicFile::AtomicFile(std::string target) : target_(std::move(target)) {
     throwInput(target_ + ": output folder '" + dir.string() + "' is not writable");
   // Keep the extension last: some writers (Gmsh) choose the format by extension.
   fs::path t(target_);
-  temp_ = (dir / ("." + t.stem().string() + ".tmp-" + std::to_string(::getpid()) +
-                  t.extension().string()))
-              .string();
+  // Built by append: GCC 12 warns (-Wrestrict, a false positive) on "." + std::string.
+  std::string name(1, '.');
+  name.append(t.stem().string()).append(".tmp-").append(std::to_string(::getpid()));
+  name.append(t.extension().string());
+  temp_ = (dir / name).string();
 }
 
 AtomicFile::~AtomicFile() {
