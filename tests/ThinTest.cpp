@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 #include <numbers>
+#include <numeric>
 
 #include "ThinMeshes.h"
 #include "common/Predicates.h"
@@ -236,17 +237,46 @@ struct Plate {
   mesh::Mesh mesh;
 };
 
-Plate makePlate(int cells, double size, double t) {
-  Plate p{model::makeBox(Vec3(0, 0, 0), Vec3(size, size, t)), {}};
+// The walls of a plate over a grid of (cells + 1)^2 points on a square `size` wide, t
+// thick: point i + (cells + 1) j at z = 0 (lo) and z = t (hi).
+struct GridWalls {
   std::vector<Vec3> lo, hi;
+};
+GridWalls gridWalls(int cells, double size, double t) {
+  GridWalls w;
   for (int j = 0; j <= cells; ++j)
     for (int i = 0; i <= cells; ++i) {
       Vec3 x(size * i / cells, size * j / cells, 0);
-      lo.push_back(x);
-      hi.push_back(x + Vec3(0, 0, t));
+      w.lo.push_back(x);
+      w.hi.push_back(x + Vec3(0, 0, t));
     }
-  p.mesh = test::extrudedMesh(p.model, lo, hi, test::gridTriangles(cells, cells), t / 10);
+  return w;
+}
+
+Plate makePlate(int cells, double size, double t) {
+  Plate p{model::makeBox(Vec3(0, 0, 0), Vec3(size, size, t)), {}};
+  GridWalls w = gridWalls(cells, size, t);
+  p.mesh = test::extrudedMesh(p.model, w.lo, w.hi, test::gridTriangles(cells, cells), t / 10);
   return p;
+}
+
+// Refines p through the thickness to 4 edges along the deficient paths of s; fails if
+// the mesh is not valid after.
+StackResult refineToFour(Plate& p, const OppositeSearch& s) {
+  StackOptions o;
+  o.through = 4;
+  StackResult r = refineThroughThickness(p.mesh, p.model, s, o);
+  if (mesh::VerifyReport v = mesh::verify(p.mesh); !v.ok()) ADD_FAILURE() << v.summary();
+  return r;
+}
+
+// Fails for every tet of m whose volume is not positive.
+void expectPositiveTets(const mesh::Mesh& m) {
+  for (Entity tet : m.entities(3)) {
+    mesh::EntityList v = m.vertices(tet);
+    EXPECT_GT(tetVolume(m.point(v[0]), m.point(v[1]), m.point(v[2]), m.point(v[3])), 0)
+        << "tet " << tet.index;
+  }
 }
 
 // The model face of the box at z = z0.
@@ -335,11 +365,7 @@ TEST(Thicken, PlateOneElementThickGetsFourThroughTheThickness) {
   EXPECT_EQ(r.after.deficient, 0);
   EXPECT_EQ(r.after.minThrough, 4);
   expectThrough(p, 4, faceAtZ(p.model, 0.25), faceAtZ(p.model, 0.0));
-  for (Entity t : p.mesh.entities(3)) {
-    mesh::EntityList v = p.mesh.vertices(t);
-    EXPECT_GT(tetVolume(p.mesh.point(v[0]), p.mesh.point(v[1]), p.mesh.point(v[2]),
-                        p.mesh.point(v[3])), 0);
-  }
+  expectPositiveTets(p.mesh);
   double after = maxDihedral(p.mesh);
   std::printf("plate: largest dihedral %.1f deg before, %.1f deg after\n", before, after);
   EXPECT_LE(after, 96.0 + 1e-9);
@@ -591,14 +617,9 @@ TEST(Columns, OppositeVerticesMoveUnderTheirReferenceVertices) {
   const double t = 0.25, size = 4.0;
   const int cells = 4;
   Plate p{model::makeBox(Vec3(0, 0, 0), Vec3(size, size, t)), {}};
-  std::vector<Vec3> lo, hi;
-  for (int j = 0; j <= cells; ++j)
-    for (int i = 0; i <= cells; ++i) {
-      Vec3 x(size * i / cells, size * j / cells, 0);
-      hi.push_back(x + Vec3(0, 0, t));
-      bool inside = i > 0 && i < cells && j > 0 && j < cells;
-      lo.push_back(inside ? x + Vec3(0.12 * ((i + j) % 2 ? 1 : -1), 0.09, 0) : x);
-    }
+  auto [lo, hi] = gridWalls(cells, size, t);
+  for (int j = 1; j < cells; ++j)
+    for (int i = 1; i < cells; ++i) lo[i + (cells + 1) * j] += Vec3(0.12 * ((i + j) % 2 ? 1 : -1), 0.09, 0);
   p.mesh = test::extrudedMesh(p.model, lo, hi, test::gridTriangles(cells, cells), t / 10);
   ASSERT_TRUE(mesh::verify(p.mesh).ok());
   StackOptions o;
@@ -638,15 +659,9 @@ TEST(Columns, TriangleConfigurationWhereTwoVerticesShareTheirOpposite) {
   const double t = 0.25, size = 4.0;
   const int cells = 4;
   Plate p{model::makeBox(Vec3(0, 0, 0), Vec3(size, size, t)), {}};
-  std::vector<Vec3> lo, hi;
-  std::vector<int> lowerOf;
-  for (int j = 0; j <= cells; ++j)
-    for (int i = 0; i <= cells; ++i) {
-      Vec3 x(size * i / cells, size * j / cells, 0);
-      hi.push_back(x + Vec3(0, 0, t));
-      lo.push_back(x);
-      lowerOf.push_back(int(lowerOf.size()));
-    }
+  auto [lo, hi] = gridWalls(cells, size, t);
+  std::vector<int> lowerOf(lo.size());
+  std::iota(lowerOf.begin(), lowerOf.end(), 0);
   const int a = 1 + 5 * 2, b = 2 + 5 * 2;  // (1, 2) and (2, 2)
   lo[a] = Vec3(1.5, 2, 0);
   lowerOf[b] = a;
@@ -675,10 +690,7 @@ TEST(Columns, TriangleConfigurationWhereTwoVerticesShareTheirOpposite) {
   // Nothing deficient between the walls. (The side walls see each other across the plate,
   // one bottom vertex fewer on the row y = 2: 3 edges, which the request does not cover.)
   expectNoDeficientOnWalls(p, 4, t);
-  for (Entity tet : p.mesh.entities(3)) {
-    mesh::EntityList v = p.mesh.vertices(tet);
-    EXPECT_GT(tetVolume(p.mesh.point(v[0]), p.mesh.point(v[1]), p.mesh.point(v[2]), p.mesh.point(v[3])), 0);
-  }
+  expectPositiveTets(p.mesh);
 }
 
 // Fig. 12.12, every bounding side fixed. A plate already has 4 edges through everywhere
@@ -691,15 +703,11 @@ TEST(Columns, ColumnsWithEveryBoundingSideFixedAreSplitAtTheirCentroids) {
   const double t = 0.25, size = 8.0;
   const int cells = 8;
   Plate p{model::makeBox(Vec3(0, 0, 0), Vec3(size, size, t)), {}};
-  std::vector<Vec3> lo, hi;
+  auto [lo, hi] = gridWalls(cells, size, t);
   std::vector<int> levels;
   for (int j = 0; j <= cells; ++j)
-    for (int i = 0; i <= cells; ++i) {
-      Vec3 x(size * i / cells, size * j / cells, 0);
-      lo.push_back(x);
-      hi.push_back(x + Vec3(0, 0, t));
+    for (int i = 0; i <= cells; ++i)
       levels.push_back(i > 2 && i < 6 && j > 2 && j < 6 ? 1 : 4);  // 3 x 3 vertices inside
-    }
   p.mesh = test::steppedMesh(p.model, lo, hi, levels, test::gridTriangles(cells, cells), t / 10);
   ASSERT_TRUE(mesh::verify(p.mesh).ok()) << mesh::verify(p.mesh).summary();
   const double volume = totalVolume(p.mesh);
@@ -714,10 +722,7 @@ TEST(Columns, ColumnsWithEveryBoundingSideFixedAreSplitAtTheirCentroids) {
   EXPECT_EQ(r.constrainedColumns + r.cyclicColumns + r.invalidColumns + r.notWedgeColumns, 0);
   EXPECT_NEAR(totalVolume(p.mesh), volume, 1e-9 * volume);
   expectNoDeficientOnWalls(p, 4, t);
-  for (Entity tet : p.mesh.entities(3)) {
-    mesh::EntityList v = p.mesh.vertices(tet);
-    EXPECT_GT(tetVolume(p.mesh.point(v[0]), p.mesh.point(v[1]), p.mesh.point(v[2]), p.mesh.point(v[3])), 0);
-  }
+  expectPositiveTets(p.mesh);
   EXPECT_LT(maxDihedral(p.mesh), 150.0);
 }
 
@@ -733,10 +738,7 @@ TEST(Columns, ColumnsFixedByFansAreNotSplitAtTheirCentroids) {
     return x.x() < 2 - 1e-9 || x.x() > 6 + 1e-9 || x.y() < 2 - 1e-9 || x.y() > 6 + 1e-9;
   });
   const size_t tets = p.mesh.count(Topo::Tet);
-  StackOptions o;
-  o.through = 4;
-  StackResult r = refineThroughThickness(p.mesh, p.model, s, o);
-  ASSERT_TRUE(mesh::verify(p.mesh).ok()) << mesh::verify(p.mesh).summary();
+  StackResult r = refineToFour(p, s);
   EXPECT_EQ(r.centroidSplits, 0);
   EXPECT_EQ(r.rebuiltColumns, 0);
   EXPECT_GT(r.constrainedColumns, 0);
@@ -754,16 +756,10 @@ TEST(Columns, FixedSidesArePassedOnToTheBoundary) {
   left.vertices.clear();
   for (const OppositeVertex& ov : s.vertices)
     if (p.mesh.point(ov.vertex).x() < 2.0 + 1e-9) left.vertices.push_back(ov);
-  StackOptions o;
-  o.through = 4;
-  StackResult r = refineThroughThickness(p.mesh, p.model, left, o);
-  ASSERT_TRUE(mesh::verify(p.mesh).ok()) << mesh::verify(p.mesh).summary();
+  StackResult r = refineToFour(p, left);
   EXPECT_GT(r.waves, 0);
   EXPECT_EQ(r.rebuiltColumns, 16);
-  for (Entity tet : p.mesh.entities(3)) {
-    mesh::EntityList v = p.mesh.vertices(tet);
-    EXPECT_GT(tetVolume(p.mesh.point(v[0]), p.mesh.point(v[1]), p.mesh.point(v[2]), p.mesh.point(v[3])), 0);
-  }
+  expectPositiveTets(p.mesh);
 }
 
 }  // namespace
@@ -816,15 +812,9 @@ TEST(Columns, TetrahedralConfigurationWhereThreeVerticesShareTheirOpposite) {
   const double t = 0.25, size = 4.0;
   const int cells = 4;
   Plate p{model::makeBox(Vec3(0, 0, 0), Vec3(size, size, t)), {}};
-  std::vector<Vec3> lo, hi;
-  std::vector<int> lowerOf;
-  for (int j = 0; j <= cells; ++j)
-    for (int i = 0; i <= cells; ++i) {
-      Vec3 x(size * i / cells, size * j / cells, 0);
-      hi.push_back(x + Vec3(0, 0, t));
-      lo.push_back(x);
-      lowerOf.push_back(int(lowerOf.size()));
-    }
+  auto [lo, hi] = gridWalls(cells, size, t);
+  std::vector<int> lowerOf(lo.size());
+  std::iota(lowerOf.begin(), lowerOf.end(), 0);
   // The triangle (1,1) (2,1) (2,2) of the grid (its square has the diagonal a-c).
   const int a = 1 + 5 * 1, b = 2 + 5 * 1, c = 2 + 5 * 2;
   lo[a] = Vec3(5.0 / 3, 4.0 / 3, 0);
@@ -841,10 +831,7 @@ TEST(Columns, TetrahedralConfigurationWhereThreeVerticesShareTheirOpposite) {
   ASSERT_TRUE(mesh::verify(p.mesh).ok()) << mesh::verify(p.mesh).summary();
   EXPECT_EQ(r.rebuiltColumns, 32);
   expectNoDeficientOnWalls(p, 4, t);
-  for (Entity tet : p.mesh.entities(3)) {
-    mesh::EntityList v = p.mesh.vertices(tet);
-    EXPECT_GT(tetVolume(p.mesh.point(v[0]), p.mesh.point(v[1]), p.mesh.point(v[2]), p.mesh.point(v[3])), 0);
-  }
+  expectPositiveTets(p.mesh);
 }
 
 }  // namespace
