@@ -693,13 +693,17 @@ TEST(Columns, TriangleConfigurationWhereTwoVerticesShareTheirOpposite) {
   expectPositiveTets(p.mesh);
 }
 
-// Fig. 12.12, every bounding side fixed. A plate already has 4 edges through everywhere
-// but at the vertices inside a patch in its middle, which have 1. The columns round the
-// patch's vertices are refined; those on the border face the tets around, which are not
-// deficient and stay, and no wave from them reaches a free boundary side. They are split
-// at the centroids of their base and top and rebuilt as three columns each; then no
-// vertex of either wall has fewer than 4 edges through.
-TEST(Columns, ColumnsWithEveryBoundingSideFixedAreSplitAtTheirCentroids) {
+// Fig. 12.12, every bounding side fixed. A plate already has N edges through everywhere
+// but at the vertices inside a patch in its middle, which have fewer. The columns round
+// the patch's vertices are refined; those on the border face the tets around, which are
+// not deficient and stay, and no wave from them reaches a free boundary side. They are
+// split at the centroids of their base and top and rebuilt as three columns each; then no
+// vertex of either wall has fewer than N edges through. (Parameters: N, and the edges
+// through inside the patch.)
+class CentroidSplitPatch : public ::testing::TestWithParam<std::pair<int, int>> {};
+
+TEST_P(CentroidSplitPatch, ColumnsWithEveryBoundingSideFixedAreSplitAtTheirCentroids) {
+  const auto [n, inside] = GetParam();
   const double t = 0.25, size = 8.0;
   const int cells = 8;
   Plate p{model::makeBox(Vec3(0, 0, 0), Vec3(size, size, t)), {}};
@@ -707,24 +711,27 @@ TEST(Columns, ColumnsWithEveryBoundingSideFixedAreSplitAtTheirCentroids) {
   std::vector<int> levels;
   for (int j = 0; j <= cells; ++j)
     for (int i = 0; i <= cells; ++i)
-      levels.push_back(i > 2 && i < 6 && j > 2 && j < 6 ? 1 : 4);  // 3 x 3 vertices inside
+      levels.push_back(i > 2 && i < 6 && j > 2 && j < 6 ? inside : n);  // 3 x 3 vertices inside
   p.mesh = test::steppedMesh(p.model, lo, hi, levels, test::gridTriangles(cells, cells), t / 10);
   ASSERT_TRUE(mesh::verify(p.mesh).ok()) << mesh::verify(p.mesh).summary();
   const double volume = totalVolume(p.mesh);
   StackOptions o;
-  o.through = 4;
-  StackResult r = refineThroughThickness(p.mesh, p.model, searchFor(p, 4), o);
+  o.through = n;
+  StackResult r = refineThroughThickness(p.mesh, p.model, searchFor(p, n), o);
   ASSERT_TRUE(mesh::verify(p.mesh).ok()) << mesh::verify(p.mesh).summary();
-  std::cerr << r.candidateColumns << " " << r.rebuiltColumns << " " << r.centroidSplits << " c " << r.constrainedColumns << " inv " << r.invalidColumns << " nw " << r.notWedgeColumns << " w " << r.waves << " max " << maxDihedral(p.mesh) << "\n";
   EXPECT_EQ(r.waves, 0);
   EXPECT_GT(r.centroidSplits, 0);
   EXPECT_EQ(r.rebuiltColumns, r.candidateColumns);
   EXPECT_EQ(r.constrainedColumns + r.cyclicColumns + r.invalidColumns + r.notWedgeColumns, 0);
   EXPECT_NEAR(totalVolume(p.mesh), volume, 1e-9 * volume);
-  expectNoDeficientOnWalls(p, 4, t);
+  expectNoDeficientOnWalls(p, n, t);
   expectPositiveTets(p.mesh);
   EXPECT_LT(maxDihedral(p.mesh), 150.0);
 }
+
+INSTANTIATE_TEST_SUITE_P(Columns, CentroidSplitPatch,
+                         ::testing::Values(std::pair{4, 1}, std::pair{4, 2}, std::pair{4, 3},
+                                           std::pair{3, 1}, std::pair{5, 1}));
 
 // The other case: only the vertices of a patch in the middle of a one-element plate are
 // refined. The tets round the patch stay, and their sides become fans once the paths are
