@@ -548,13 +548,15 @@ class Refiner {
       std::vector<int> bad(badSet.begin(), badSet.end());
       if (bad.empty()) return;
       // Cyclic whatever the free quads: every quad that could help is fixed (Fig. 12.12).
-      bool splitAny = false;
-      for (int ci : bad) {
-        if (markSplit(ci)) splitAny = true;
-        else leave(ci, "its wedges stay cyclic whatever the free quads (12.3, Rule 1)",
-                   result_.cyclicColumns);
-      }
-      if (!splitAny) reclassifyAll();
+      // (A split column's neighbours keep their sides; a column left is tets that stay.)
+      bool leftAny = false;
+      for (int ci : bad)
+        if (!markSplit(ci)) {
+          leave(ci, "its wedges stay cyclic whatever the free quads (12.3, Rule 1)",
+                result_.cyclicColumns);
+          leftAny = true;
+        }
+      if (leftAny) reclassifyAll();
     }
   }
 
@@ -569,7 +571,6 @@ class Refiner {
       if (c.type[s] == SideType::Constrained &&
           (int(c.order[s].size()) != 2 * n_ || kindOf(c.order[s]) != SideKind::Zigzag))
         return false;
-    if (!c.split) ++result_.centroidSplits;
     c.split = true;
     return true;
   }
@@ -892,9 +893,9 @@ class Refiner {
       commit(plans);
       break;
     }
-    // The centroid paths of split columns that were left in the end go again.
+    // The centroid paths of split columns that were not rebuilt in the end go again.
     for (Column& c : columns_)
-      if (c.split && c.keep)
+      if (c.split)
         for (Entity v : c.z)
           if (mesh_.alive(v) && mesh_.up(v).empty()) mesh_.destroy(v);
   }
@@ -931,6 +932,7 @@ class Refiner {
       }
       for (const auto& tet : plan.tets) mesh_.buildEntity(Topo::Tet, columns_[ci].region, tet);
       ++result_.rebuiltColumns;
+      if (columns_[ci].split) ++result_.centroidSplits;
     }
   }
 
