@@ -26,7 +26,8 @@ struct MeshArgs {
   std::string format;
   std::string report;
   std::string attributes;
-  bool strictLayers = false;
+  bool strictLayers = false;   // accepted for old scripts: strict is the default
+  bool allowNoLayers = false;
   double size = 0.0;
   int elementsPerCircle = 32;
   double minSize = 0.0;
@@ -87,7 +88,7 @@ int runMesh(const MeshArgs& a) {
     for (const std::string& w : set->warnings()) log.info("warning: " + w);
     options.attributes = set;
   }
-  options.strictLayers = a.strictLayers;
+  options.strictLayers = !a.allowNoLayers;
   options.surface.size = a.size;
   options.surface.elementsPerCircle = a.elementsPerCircle;
   options.surface.minSize = a.minSize;
@@ -115,6 +116,7 @@ int runMesh(const MeshArgs& a) {
     for (int r = 0; r < model.count(3); ++r) report.regionCadVolume[r] = model.measure(EntityId{3, r});
     std::string json = io::toJson(report);
     if (result.layerReport) json = layers::addLayersToJson(json, *result.layerReport);
+    if (result.layerFailure) json = layers::addLayerFailureToJson(json, *result.layerFailure);
     json = addThicknessToJson(json, result.thickness);
     writeTextAtomically(a.report, json);
   }
@@ -177,8 +179,11 @@ Command addMeshCommand(CLI::App& app) {
       ->check(CLI::Range(0.0, 0.5))
       ->capture_default_str();
   sub->add_flag("--strict-layers", args->strictLayers,
-                "Stop (exit 4) where the attribute file's layers cannot be grown yet, instead of "
-                "meshing without layers");
+                "Stop (exit 4) where the attribute file's layers cannot be grown (the default)");
+  sub->add_flag("--allow-no-layers", args->allowNoLayers,
+                "Where the layers cannot be grown, warn and mesh without them (the report's "
+                "layers section says failed, with the reason) instead of stopping with exit 4")
+      ->excludes("--strict-layers");
   sub->add_flag("-q,--quiet", args->quiet, "No progress lines");
   return [args] { return runMesh(*args); };
 }

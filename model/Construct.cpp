@@ -274,6 +274,39 @@ Model makeCubeInBox(double innerHalfWidth, double halfWidth) {
   return cutFromBox(cube, halfWidth, "cube in box");
 }
 
+Model makeBoxOnFloor(double innerHalfWidth, double innerHeight, double halfWidth) {
+  if (!(innerHalfWidth > 0) || !(halfWidth > innerHalfWidth) || !(innerHeight > 0) ||
+      !(innerHeight < 2 * halfWidth))
+    throwInput("box on floor: need 0 < inner half-width < half-width, 0 < height < 2 half-width");
+  TopoDS_Shape cube;
+  try {
+    const double a = innerHalfWidth, h = halfWidth;
+    // From below the floor (so the cut leaves no sliver) up to the box's top.
+    cube = BRepPrimAPI_MakeBox(gp_Pnt(-a, -a, -2 * h), gp_Pnt(a, a, -h + innerHeight)).Shape();
+  } catch (const Standard_Failure& failure) {
+    rethrowOcc(failure, "box on floor", "making the box failed");
+  }
+  return cutFromBox(cube, halfWidth, "box on floor");
+}
+
+Model makeCylinderThroughBox(double radius, double tiltDeg, double halfWidth) {
+  const double tilt = tiltDeg * M_PI / 180.0;
+  if (!(radius > 0) || !(tiltDeg >= 0) || !(tiltDeg < 60) ||
+      !(halfWidth * std::tan(tilt) + radius / std::cos(tilt) < 0.9 * halfWidth))
+    throwInput("cylinder through box: the cylinder must leave through the floor and the top");
+  TopoDS_Shape cylinder;
+  try {
+    // Axis through the centre, tilted about y; long enough to pierce floor and top.
+    const gp_Dir axis(std::sin(tilt), 0, std::cos(tilt));
+    const double length = 4 * halfWidth / std::cos(tilt);
+    const gp_Pnt start(-0.5 * length * axis.X(), 0, -0.5 * length * axis.Z());
+    cylinder = BRepPrimAPI_MakeCylinder(gp_Ax2(start, axis), radius, length).Shape();
+  } catch (const Standard_Failure& failure) {
+    rethrowOcc(failure, "cylinder through box", "making the cylinder failed");
+  }
+  return cutFromBox(cylinder, halfWidth, "cylinder through box");
+}
+
 Model makeNotchedCubeInBox(double innerHalfWidth, double notch, double halfWidth) {
   if (!(innerHalfWidth > 0) || !(halfWidth > innerHalfWidth) || !(notch > 0) ||
       !(notch < 2 * innerHalfWidth))

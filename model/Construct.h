@@ -55,6 +55,16 @@ Model makeSphereInBox(double radius, double halfWidth);
 /// fluid every edge of the inner cube is convex (a wall that needs layer blends).
 Model makeCubeInBox(double innerHalfWidth, double halfWidth);
 
+/// The fluid of the box [-h, h]^3 around a box standing on its floor: the inner box spans
+/// [-a, a]^2 and z from the floor (-h) up to -h + innerHeight. The inner box's four sides
+/// and top meet the floor along a square (a junction with the floor, issue 17's case).
+Model makeBoxOnFloor(double innerHalfWidth, double innerHeight, double halfWidth);
+
+/// The fluid of the box [-h, h]^3 around a cylinder of `radius` through its centre whose
+/// axis is tilted by `tiltDeg` from z towards x: it pierces the floor and the top at
+/// 90 - tiltDeg degrees (two elliptic junction edges). Throws unless it leaves through them.
+Model makeCylinderThroughBox(double radius, double tiltDeg, double halfWidth);
+
 /// The box [-h, h]^3 minus the cube [-a, a]^3 with a square notch of side `notch` cut along
 /// y from its +x +z edge: 1 region, 14 faces. Seen from the fluid the notch's bottom edge
 /// is concave (growth curves from its two faces converge), the others convex.

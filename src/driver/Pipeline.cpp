@@ -213,6 +213,7 @@ void runMeshingPass(const model::Model& model, const PipelineOptions& options,
   result.layerOfTet.clear();
   result.prisms = 0;
   result.layerReport.reset();
+  result.layerFailure.reset();
   std::optional<layers::LayerResult> grownLayers;
   if (options.fillVolume && specs && layers::anyLayeredUse(model, specs)) {
     // Flat surface triangles are repaired now, while no layer rests on them yet: on a
@@ -227,6 +228,7 @@ void runMeshingPass(const model::Model& model, const PipelineOptions& options,
       // growLayers throws Meshing errors only before it changes the mesh (others are bugs),
       // so the surface mesh can still be filled as if there were no layers.
       if (options.strictLayers || e.kind() != ErrorKind::Meshing) throw;
+      result.layerFailure = e.what();
       log.warn(model.sourceName() + ": " + e.what() + "; meshing without layers");
     }
     if (grownLayers) {
@@ -247,10 +249,15 @@ void runMeshingPass(const model::Model& model, const PipelineOptions& options,
     // Model face uses with layers already have their tets: that side is not cavity.
     const std::set<FaceUse> layered(grown.layeredUses.begin(), grown.layeredUses.end());
     std::vector<volume::CavityFace> cavity;
+    // A face without layers that the layers run onto (7.6) has their tets on one side of
+    // its footprint triangles.
+    std::map<mesh::Entity, int> footprintSide(grown.footprint.begin(), grown.footprint.end());
     for (volume::CavityFace f : volume::modelCavityFaces(result.mesh, faceRegionsOf(model))) {
       const int tag = result.mesh.classification(f.face).tag;
       if (layered.count(FaceUse{tag, -1})) f.below = -1;
       if (layered.count(FaceUse{tag, +1})) f.above = -1;
+      if (auto it = footprintSide.find(f.face); it != footprintSide.end())
+        (it->second > 0 ? f.above : f.below) = -1;
       if (f.below >= 0 || f.above >= 0) cavity.push_back(f);
     }
     for (const layers::ExposedFace& e : grown.exposed)

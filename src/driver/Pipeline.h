@@ -36,12 +36,12 @@ struct PipelineOptions {
   /// the surface options by applyAttributeSizes (surface.size wins over the file's global
   /// size when set); its layer specifications wait here for the layer stage.
   std::shared_ptr<const attrib::AttributeSet> attributes;
-  /// What to do when the layer stage cannot grow the requested layers (convex edges,
-  /// transitions, layered next to unlayered faces, invalid prisms: not implemented yet).
-  /// false: warn and mesh without layers (the layer stage leaves the surface mesh
-  /// untouched when it fails), so `galm mesh` keeps working on every model with a layered
-  /// attribute file; true: throw the layer stage's Error(Meshing).
-  bool strictLayers = false;
+  /// What to do when the layer stage cannot grow the requested layers. true (the
+  /// default): throw the layer stage's Error(Meshing), which names the face and the
+  /// cause; false (`--allow-no-layers`): warn, mesh without layers (the layer stage leaves
+  /// the surface mesh untouched when it fails) and record the failure in
+  /// PipelineResult::layerFailure, so that the report says so.
+  bool strictLayers = true;
   /// Options of the layer stage (proximity rule, clearance, repair, blends).
   layers::LayerOptions layers;
 };
@@ -66,6 +66,9 @@ struct PipelineResult {
   int prisms = 0;  ///< boundary layer prisms of the final pass (3 tets each)
   /// The boundary layer report of the final pass (LayerReport.h); empty without layers.
   std::optional<layers::LayerReport> layerReport;
+  /// Why the layer stage failed, where it did and strictLayers was off (the mesh then has
+  /// no layers); empty otherwise.
+  std::optional<std::string> layerFailure;
   /// One report per thin-section pass asked for by the attribute file's `thickness:`.
   std::vector<thin::ThickenReport> thickness;
 };

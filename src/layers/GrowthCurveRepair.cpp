@@ -37,8 +37,24 @@ int countInvalid(const Curves& curves, const LayeredTriangles& topo,
   return int(invalidPrisms(curves, topo, prism).size());
 }
 
-// A curve the smoothing and shrinking may move: straight interior, with layers.
-bool movable(const GrowthCurve& c) { return c.isInterior() && c.layerCount() > 0; }
+// A straight curve whose nodes above the base all lie on one model face: a boundary
+// growth curve (5.6) grown along the face's tangent plane.
+bool onModelFace(const GrowthCurve& c) {
+  for (size_t k = 1; k < c.classification.size(); ++k)
+    if (c.classification[k].dim != 2 || c.classification[k] != c.classification[1]) return false;
+  return c.classification.size() > 1;
+}
+
+// A curve the shrinking may lower: straight, with layers, interior or on a model face
+// (6.4.2: a boundary curve is lowered along its straight line, which stays in the face's
+// tangent plane; its nodes are put onto the face at the end).
+bool movable(const GrowthCurve& c) {
+  return c.layerCount() > 0 && (c.isInterior() || onModelFace(c));
+}
+
+// A curve the smoothing may turn: interior only. A boundary curve would leave its face;
+// 6.3.2 would smooth it by its boundary neighbours alone, which is not done here.
+bool smoothable(const GrowthCurve& c) { return c.isInterior() && c.layerCount() > 0; }
 
 // Scales a straight curve's heights by s about its base (nodes and layer stack), so that
 // node k stays on the same ray at s times its distance.
@@ -215,7 +231,7 @@ SmoothingStats smoothGrowthCurves(Curves& curves, const LayeredTriangles& topo,
   }
   std::vector<int> region;
   for (size_t c = 0; c < curves.size(); ++c)
-    if (inRegion[c] && movable(curves[c])) region.push_back(int(c));
+    if (inRegion[c] && smoothable(curves[c])) region.push_back(int(c));
   if (region.empty() || (o.onlyNearInvalid && stats.invalidBefore == 0)) return stats;
 
   Snapshot snap;

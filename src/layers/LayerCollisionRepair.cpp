@@ -54,6 +54,9 @@ CheckedTriangle topOf(const std::vector<GrowthCurve>& curves, const CurveTriangl
     c.points[i] = nodePointOf(curves, t.curves[i], curves[t.curves[i]].layerCount());
     c.nodes[i] = nodeIdentity(top.keys[i]);
     raised = raised || curves[t.curves[i]].layerCount() > 0;
+    const GrowthCurve& curve = curves[t.curves[i]];
+    const EntityId on = curve.classification[size_t(curve.layerCount())];
+    if (curve.layerCount() > 0 && on.dim == 2) c.touchesFace = on.tag;
   }
   c.oriented = true;  // counter-clockwise seen from the layers: the normal is the cavity's
   if (raised && clearance > 0) c.clearance = clearance * longestEdge(c.points);
@@ -82,6 +85,7 @@ ExposedFaces exposedFaces(const mesh::Mesh& m, const model::Model& model,
     CheckedTriangle c;
     const auto vs = m.vertices(t);
     for (int i = 0; i < 3; ++i) c.points[i] = m.point(vs[i]), c.nodes[i] = vs[i].index;
+    c.onFace = on.tag;
     out.checked.push_back(c);
     out.active.push_back(1);
     out.faceOf.push_back(on.tag);

@@ -37,6 +37,12 @@ struct CheckedTriangle {
   /// True if the corner order's right-hand normal points into the cavity (layer tops);
   /// false if that side is not known (the model's faces).
   bool oriented = false;
+  /// A layer top with a node on a model face without layers (a boundary growth curve,
+  /// 5.6): the model face it meets along the junction, where that face is retriangulated
+  /// around the layers (7.6), so its current triangles are not checked against it.
+  int touchesFace = -1;
+  /// A triangle of the model: its model face (-1 for layer tops).
+  int onFace = -1;
 };
 
 /// Pairs (i, j), i < j, of triangles that intersect other than in shared nodes and the

@@ -156,178 +156,248 @@ LayerResult growLayers(mesh::Mesh& m, const model::Model& model, const LayerSpec
   std::map<int, std::vector<const FaceUseSubset*>> subsetsOfVertex;
   for (const FaceUseSubset& s : subsets) subsetsOfVertex[s.vertex.index].push_back(&s);
 
-  // Phase 1 (nothing is added to the mesh until every check has passed): one growth curve
-  // per face-use subset.
-  std::vector<GrowthCurve>& curves = result.curves;
-  std::vector<Vec3> direction;                 // unit growth direction per curve
-  std::vector<std::vector<Vec3>> seenFrom;     // face-use normals each curve must see
-  std::vector<char> endedHere;                 // curves given no layers (Fig. 7.15)
-  std::map<std::pair<int, MeshFaceUse>, int> curveAt;
-  for (const auto& [vi, list] : subsetsOfVertex) {
-    const Entity v{Topo::Vertex, vi};
-    const Vec3& x = m.point(v);
-    for (size_t j = 0; j < list.size(); ++j) {
-      const FaceUseSubset& subset = *list[j];
-      const int region = *model.regionOf(modelUseOf(m, subset.uses.front()));
-      for (MeshFaceUse u : subset.uses)
-        GALM_CHECK(*model.regionOf(modelUseOf(m, u)) == region,
-                   "a face-use subset spans two regions");
-      std::vector<Vec3> normals;
-      for (MeshFaceUse u : subset.uses) normals.push_back(normalOf(m, u));
-      const GrowthDirection dir = growthDirection(normals, options.direction);
-      const attrib::LayerStack stack = subsetStack(m, subset, specs, x);
-      // No direction every face use sees (a needle-like corner), or a face without layers
-      // next to it: this curve carries no layers, its neighbours transition down to it.
-      const bool ended = !dir.visible || touchesUnlayered(m, model, v, region, layered);
-      Vec3 d = dir.direction;
-      if (!(d.norm() > 0)) d = normals.front();
-      const int c = int(curves.size());
-      curves.push_back(makeInteriorGrowthCurve(v, x, m.classification(v), int(j), d,
-                                               ended ? attrib::LayerStack{} : stack,
-                                               EntityId{3, region}));
-      result.requested.push_back(stack);
-      direction.push_back(d.normalized());
-      seenFrom.push_back(normals);
-      endedHere.push_back(ended ? 1 : 0);
-      result.curvesAtBase.push_back(int(list.size()));
-      result.isBlendCurve.push_back(0);
-      for (MeshFaceUse u : subset.uses) curveAt[{vi, u}] = c;
-    }
-  }
-
-  // Proximity: no stack takes more of the gap to the opposite wall than the rule allows.
-  result.counts.thinnedCurves = limitByProximity(m, curves, direction, options.proximity);
-
-  // Columns: one per layered mesh face use, counter-clockwise seen from the layers.
-  std::vector<UseColumn> columns;
-  for (Entity t : m.entities(2)) {
-    const EntityId on = m.classification(t);
-    if (on.dim != 2) continue;
-    for (int side : {-1, +1}) {
-      const MeshFaceUse use{t, side};
-      const FaceUse mu = modelUseOf(m, use);
-      if (!layered.count(mu)) continue;
-      const auto vs = m.vertices(t);
-      UseColumn col;
-      col.use = use;
-      col.vertices = side > 0 ? std::array<Entity, 3>{vs[0], vs[1], vs[2]}
-                              : std::array<Entity, 3>{vs[0], vs[2], vs[1]};
-      col.region = *model.regionOf(mu);
-      col.face = on.tag;
-      for (int i = 0; i < 3; ++i) {
-        auto it = curveAt.find({col.vertices[i].index, use});
-        GALM_CHECK(it != curveAt.end(), "a vertex of a layered triangle has no growth curve");
-        col.curves[i] = it->second;
-      }
-      columns.push_back(col);
-      result.faceUses.push_back(LayeredFaceUse{mu, t, col.curves});
-    }
-  }
-  result.layeredTriangles = int(columns.size());
-
-  // Blends between the columns, with the extra curves of wide blends (7.9, eq. 7.2).
-  const MakeBlendCurve makeBlendCurve = [&](Entity v, const Vec3& d, int like) {
-    const int c = int(curves.size());
-    GrowthCurve curve = makeInteriorGrowthCurve(v, m.point(v), m.classification(v), -1, d,
-                                                curves[like].layers,
-                                                curves[like].classification.back());
-    curves.push_back(std::move(curve));
-    result.requested.push_back(result.requested[like]);
-    direction.push_back(d);
-    seenFrom.push_back({d});
-    endedHere.push_back(0);
-    result.curvesAtBase.push_back(0);
-    result.isBlendCurve.push_back(1);
-    return c;
-  };
-  const BlendResult blends =
-      buildBlends(m, columns, curves, direction, makeBlendCurve, options.blends);
-  if (!blends.untriangulated.empty())
-    throwMeshing("layers: the vertex blend at " + pointText(m.point(blends.untriangulated[0])) +
-                 " cannot be closed: its growth curves do not surround a convex cone");
+  // Phase 1 (nothing is added to the mesh until every check has passed). It runs again
+  // without a face whose retriangulation (7.6) is refused: that face is peeled, its
+  // junction curves end as if it had failed the checks of 5.6.
+  std::set<int> peeled;
+  std::vector<std::pair<int, std::string>> peeledFaces;
   std::vector<CurveTriangle> triangles;
-  for (const UseColumn& col : columns)
-    triangles.push_back(CurveTriangle{col.curves, ConstructKind::Prism, col.region, col.face});
-  triangles.insert(triangles.end(), blends.triangles.begin(), blends.triangles.end());
-  result.counts.blendCurves = blends.blendCurves;
-  result.counts.edgeBlends = blends.edgeBlends;
-  result.counts.vertexBlends = blends.vertexBlends;
-  result.counts.blendTriangles = int(blends.triangles.size());
-
-  std::vector<std::array<int, 3>> triples;
-  for (const CurveTriangle& t : triangles) triples.push_back(t.curves);
-  const LayeredTriangles topo = makeLayeredTriangles(int(curves.size()), triples, seenFrom);
-  // Converging neighbours (concave corners, pockets): limited before validity is checked.
-  result.counts.convergedCurves = limitByConvergence(curves, topo, direction, options.proximity);
-
-  // Layers end at faces without layers (Fig. 7.15), then validity (ch. 6).
-  result.counts.endedCurves =
-      int(std::count(endedHere.begin(), endedHere.end(), 1)) +
-      endLayers(curves, topo, endedHere, options.endSlope, result.endingLimit);
-  RepairOptions repair = options.repair;
-  repair.prism = options.prisms;
-  double thinnest = INFINITY;
-  for (const attrib::LayerStack& s : result.requested)
-    if (s.count > 0) thinnest = std::min(thinnest, s.first);
-  if (std::isfinite(thinnest))
-    repair.shrinking.minLayerThickness =
-        std::max(repair.shrinking.minLayerThickness, 1e-3 * thinnest);
-  const RepairStats repaired = repairGrowthCurves(curves, topo, repair);
-  result.counts.smoothedCurves = repaired.smoothedCurves;
-  result.counts.shrunkCurves = repaired.shrunkCurves;
-  result.counts.prunedCurves = repaired.prunedCurves;
-  // Collisions (8.3) and validity (ch. 6) alternate until neither changes anything:
-  // lowering curves can leave cells invalid, and the validity repair (smoothing moves tops
-  // sideways) can move tops into other faces.
-  constexpr int kMaxPasses = 8;
-  for (int pass = 0;; ++pass) {
-    const CollisionRepairStats c =
-        repairCollisions(m, model, curves, triangles, topo, layered, repair, options.clearance);
-    CollisionRepairStats& all = result.collisions;
-    if (pass == 0) {
-      all.firstPairs = c.firstPairs;
-      all.checkedFaces = c.checkedFaces;
-      all.flatTops = c.flatTops;
+  std::vector<UseColumn> columns;
+  RetriangulationPlans plans;
+  for (;;) {
+    result = LayerResult{};
+    result.layeredUses.assign(layered.begin(), layered.end());
+    triangles.clear();
+    columns.clear();
+    // One growth curve per face-use subset.
+    std::vector<GrowthCurve>& curves = result.curves;
+    std::vector<Vec3> direction;                 // unit growth direction per curve
+    std::vector<std::vector<Vec3>> seenFrom;     // face-use normals each curve must see
+    std::vector<char> endedHere;                 // curves given no layers (Fig. 7.15)
+    std::vector<int> curveRegion;                // model region each curve grows into
+    std::map<std::pair<int, MeshFaceUse>, int> curveAt;
+    for (const auto& [vi, list] : subsetsOfVertex) {
+      const Entity v{Topo::Vertex, vi};
+      const Vec3& x = m.point(v);
+      for (size_t j = 0; j < list.size(); ++j) {
+        const FaceUseSubset& subset = *list[j];
+        const int region = *model.regionOf(modelUseOf(m, subset.uses.front()));
+        for (MeshFaceUse u : subset.uses)
+          GALM_CHECK(*model.regionOf(modelUseOf(m, u)) == region,
+                     "a face-use subset spans two regions");
+        std::vector<Vec3> normals;
+        for (MeshFaceUse u : subset.uses) normals.push_back(normalOf(m, u));
+        const GrowthDirection dir = growthDirection(normals, options.direction);
+        const attrib::LayerStack stack = subsetStack(m, subset, specs, x);
+        Vec3 d = dir.direction;
+        if (!(d.norm() > 0)) d = normals.front();
+        // No direction every face use sees (a needle-like corner): no layers here, the
+        // neighbours transition down to it. A face without layers next to it: a boundary
+        // growth curve on that face (5.6), or, where the checks reject it, the same.
+        bool ended = !dir.visible;
+        int onFace = -1;
+        int junction = -1, junctionFace = -1;
+        if (touchesUnlayered(m, model, v, region, layered)) {
+          JunctionChoice choice = chooseBoundaryCurve(m, model, subset, region, layered, d,
+                                                      stack, options.boundaryCurves);
+          if (choice.check == JunctionCheck::Accepted && peeled.count(choice.face))
+            choice.check = JunctionCheck::Retriangulation;
+          junction = int(choice.check);
+          junctionFace = choice.face;
+          ++result.counts.junctionCurves[size_t(junction)];
+          if (choice.check == JunctionCheck::Accepted && dir.visible) {
+            d = choice.direction;
+            onFace = choice.face;
+          } else {
+            ended = true;
+          }
+        }
+        const int c = int(curves.size());
+        curves.push_back(makeInteriorGrowthCurve(v, x, m.classification(v), int(j), d,
+                                                 ended ? attrib::LayerStack{} : stack,
+                                                 EntityId{3, region}));
+        if (onFace >= 0)
+          for (size_t k = 1; k < curves.back().classification.size(); ++k)
+            curves.back().classification[k] = EntityId{2, onFace};
+        result.requested.push_back(stack);
+        curveRegion.push_back(region);
+        result.junction.push_back(junction);
+        result.junctionFace.push_back(junctionFace);
+        direction.push_back(d.normalized());
+        seenFrom.push_back(normals);
+        endedHere.push_back(ended ? 1 : 0);
+        result.curvesAtBase.push_back(int(list.size()));
+        result.isBlendCurve.push_back(0);
+        for (MeshFaceUse u : subset.uses) curveAt[{vi, u}] = c;
+      }
     }
-    all.changedCurves += c.changedCurves;
-    all.rounds += c.rounds;
-    all.recheckedFaces += c.recheckedFaces;
-    ++all.passes;
-    if (c.changedCurves == 0) break;  // nothing collides
-    const RepairStats again = repairGrowthCurves(curves, topo, repair);
-    result.counts.smoothedCurves += again.smoothedCurves;
-    result.counts.shrunkCurves += again.shrunkCurves;
-    result.counts.prunedCurves += again.prunedCurves;
-    if (again.invalidBefore == 0) break;  // nothing moved: no collision is new
-    if (pass + 1 == kMaxPasses) {
-      if (anyCollisions(m, model, curves, triangles, layered, options.clearance))
-        throwMeshing("layers: the boundary layers still run into each other after " +
-                     std::to_string(kMaxPasses) +
-                     " passes of the collision and the validity repair");
-      break;
+
+    // Proximity: no stack takes more of the gap to the opposite wall than the rule allows.
+    result.counts.thinnedCurves = limitByProximity(m, curves, direction, options.proximity);
+
+    // Columns: one per layered mesh face use, counter-clockwise seen from the layers.
+    for (Entity t : m.entities(2)) {
+      const EntityId on = m.classification(t);
+      if (on.dim != 2) continue;
+      for (int side : {-1, +1}) {
+        const MeshFaceUse use{t, side};
+        const FaceUse mu = modelUseOf(m, use);
+        if (!layered.count(mu)) continue;
+        const auto vs = m.vertices(t);
+        UseColumn col;
+        col.use = use;
+        col.vertices = side > 0 ? std::array<Entity, 3>{vs[0], vs[1], vs[2]}
+                                : std::array<Entity, 3>{vs[0], vs[2], vs[1]};
+        col.region = *model.regionOf(mu);
+        col.face = on.tag;
+        for (int i = 0; i < 3; ++i) {
+          auto it = curveAt.find({col.vertices[i].index, use});
+          GALM_CHECK(it != curveAt.end(), "a vertex of a layered triangle has no growth curve");
+          col.curves[i] = it->second;
+        }
+        columns.push_back(col);
+        result.faceUses.push_back(LayeredFaceUse{mu, t, col.curves});
+      }
+    }
+    result.layeredTriangles = int(columns.size());
+
+    // Blends between the columns, with the extra curves of wide blends (7.9, eq. 7.2). An
+    // extra curve between two curves on a face lies on that face too (its classification
+    // is taken from the curve it is like, and its direction turns in the face's plane).
+    const MakeBlendCurve makeBlendCurve = [&](Entity v, const Vec3& d, int like) {
+      const int c = int(curves.size());
+      GrowthCurve curve = makeInteriorGrowthCurve(v, m.point(v), m.classification(v), -1, d,
+                                                  curves[like].layers,
+                                                  EntityId{3, curveRegion[size_t(like)]});
+      curve.classification.assign(curve.nodes.size(), curves[like].classification.back());
+      curve.classification[0] = m.classification(v);
+      curves.push_back(std::move(curve));
+      result.requested.push_back(result.requested[like]);
+      curveRegion.push_back(curveRegion[size_t(like)]);
+      result.junction.push_back(-1);
+      result.junctionFace.push_back(-1);
+      direction.push_back(d);
+      seenFrom.push_back({d});
+      endedHere.push_back(0);
+      result.curvesAtBase.push_back(0);
+      result.isBlendCurve.push_back(1);
+      return c;
+    };
+    const BlendResult blends =
+        buildBlends(m, columns, curves, direction, makeBlendCurve, options.blends);
+    if (!blends.untriangulated.empty())
+      throwMeshing("layers: the vertex blend at " + pointText(m.point(blends.untriangulated[0])) +
+                   " cannot be closed: its growth curves do not surround a convex cone");
+    for (const UseColumn& col : columns)
+      triangles.push_back(CurveTriangle{col.curves, ConstructKind::Prism, col.region, col.face});
+    triangles.insert(triangles.end(), blends.triangles.begin(), blends.triangles.end());
+    result.counts.blendCurves = blends.blendCurves;
+    result.counts.edgeBlends = blends.edgeBlends;
+    result.counts.vertexBlends = blends.vertexBlends;
+    result.counts.blendTriangles = int(blends.triangles.size());
+
+    std::vector<std::array<int, 3>> triples;
+    for (const CurveTriangle& t : triangles) triples.push_back(t.curves);
+    const LayeredTriangles topo = makeLayeredTriangles(int(curves.size()), triples, seenFrom);
+    // Converging neighbours (concave corners, pockets): limited before validity is checked.
+    result.counts.convergedCurves =
+        limitByConvergence(curves, topo, direction, options.proximity);
+
+    // Layers end at faces without layers where no boundary curve could be grown (Fig.
+    // 7.15), then validity (ch. 6).
+    result.counts.endedCurves =
+        int(std::count(endedHere.begin(), endedHere.end(), 1)) +
+        endLayers(curves, topo, endedHere, options.endSlope, result.endingLimit);
+    RepairOptions repair = options.repair;
+    repair.prism = options.prisms;
+    double thinnest = INFINITY;
+    for (const attrib::LayerStack& s : result.requested)
+      if (s.count > 0) thinnest = std::min(thinnest, s.first);
+    if (std::isfinite(thinnest))
+      repair.shrinking.minLayerThickness =
+          std::max(repair.shrinking.minLayerThickness, 1e-3 * thinnest);
+    const RepairStats repaired = repairGrowthCurves(curves, topo, repair);
+    result.counts.smoothedCurves = repaired.smoothedCurves;
+    result.counts.shrunkCurves = repaired.shrunkCurves;
+    result.counts.prunedCurves = repaired.prunedCurves;
+    // Collisions (8.3) and validity (ch. 6) alternate until neither changes anything:
+    // lowering curves can leave cells invalid, and the validity repair (smoothing moves tops
+    // sideways) can move tops into other faces.
+    constexpr int kMaxPasses = 8;
+    for (int pass = 0;; ++pass) {
+      const CollisionRepairStats c =
+          repairCollisions(m, model, curves, triangles, topo, layered, repair, options.clearance);
+      CollisionRepairStats& all = result.collisions;
+      if (pass == 0) {
+        all.firstPairs = c.firstPairs;
+        all.checkedFaces = c.checkedFaces;
+        all.flatTops = c.flatTops;
+      }
+      all.changedCurves += c.changedCurves;
+      all.rounds += c.rounds;
+      all.recheckedFaces += c.recheckedFaces;
+      ++all.passes;
+      if (c.changedCurves == 0) break;  // nothing collides
+      const RepairStats again = repairGrowthCurves(curves, topo, repair);
+      result.counts.smoothedCurves += again.smoothedCurves;
+      result.counts.shrunkCurves += again.shrunkCurves;
+      result.counts.prunedCurves += again.prunedCurves;
+      if (again.invalidBefore == 0) break;  // nothing moved: no collision is new
+      if (pass + 1 == kMaxPasses) {
+        if (anyCollisions(m, model, curves, triangles, layered, options.clearance))
+          throwMeshing("layers: the boundary layers still run into each other after " +
+                       std::to_string(kMaxPasses) +
+                       " passes of the collision and the validity repair");
+        break;
+      }
+    }
+    result.counts.collisionCurves = result.collisions.changedCurves;
+    // Boundary growth curves were grown straight along the face's tangent plane: their
+    // nodes go onto the true face now (closest points; on a plane they are there already).
+    for (GrowthCurve& c : curves)
+      for (size_t k = 1; k < c.nodes.size(); ++k)
+        if (c.classification[k].dim == 2)
+          c.nodes[k] = model.closestPointOnFace(c.classification[k].tag, c.nodes[k]).point;
+    for (size_t t = 0; t < triangles.size(); ++t)
+      for (int l = 0; l < cellCount(curves, triangles[t].curves); ++l) {
+        const PrismCheck check = checkCell(curves, triangles[t].curves, l, options.prisms);
+        if (!check.valid)
+          throwMeshing("layers: " + cellText(curves, triangles[t], l, check) +
+                       " after the repair (smoothing, shrinking, pruning)");
+      }
+    result.counts.growthCurves = int(curves.size());
+
+    // Model face retriangulation (7.6): planned now, carried out with the tets below.
+    plans = planFaceRetriangulation(m, model, curves, findFootprint(m, model, curves, triangles),
+                                    options.retriangulation);
+    if (plans.refused.empty()) break;
+    for (const auto& [face, why] : plans.refused) {
+      peeled.insert(face);
+      peeledFaces.emplace_back(face, why);
     }
   }
-  result.counts.collisionCurves = result.collisions.changedCurves;
-  for (size_t t = 0; t < triangles.size(); ++t)
-    for (int l = 0; l < cellCount(curves, triangles[t].curves); ++l) {
-      const PrismCheck check = checkCell(curves, triangles[t].curves, l, options.prisms);
-      if (!check.valid)
-        throwMeshing("layers: " + cellText(curves, triangles[t], l, check) +
-                     " after the repair (smoothing, shrinking, pruning)");
-    }
-  result.counts.growthCurves = int(curves.size());
+  result.peeledFaces = peeledFaces;
+  std::vector<GrowthCurve>& curves = result.curves;
 
   // Phase 2: node vertices (node 0 is the base vertex) and the tets of every cell.
   result.nodeVertices.resize(curves.size());
   for (size_t c = 0; c < curves.size(); ++c) {
     auto& nodes = result.nodeVertices[c];
     nodes.push_back(curves[c].base);
-    for (size_t k = 1; k < curves[c].nodes.size(); ++k)
-      nodes.push_back(m.createVertex(curves[c].nodes[k], curves[c].classification[k]));
+    for (size_t k = 1; k < curves[c].nodes.size(); ++k) {
+      const EntityId on = curves[c].classification[k];
+      const Vec2 param = on.dim == 2 ? model.closestPointOnFace(on.tag, curves[c].nodes[k]).param
+                                     : Vec2::Zero();
+      nodes.push_back(m.createVertex(curves[c].nodes[k], on, param));
+    }
   }
   auto vertexOf = [&](const NodeKey& k) {
     return k.curve < 0 ? Entity{Topo::Vertex, k.level} : result.nodeVertices[k.curve][k.level];
   };
+  // The faces without layers take the layers' faces on them into their surface meshes.
+  result.footprint = applyFacePlans(m, plans.plans, vertexOf);
+  result.counts.retriangulatedFaces = int(plans.plans.size());
+  result.counts.footprintTriangles = int(result.footprint.size());
   std::vector<Entity> madeTets;
   for (const CurveTriangle& t : triangles) {
     const int n = cellCount(curves, t.curves);

@@ -8,10 +8,13 @@
 ///     law's heights (5.8). Several subsets at convex edges and corners.
 ///  2. Columns (LayerCells.h) on every layered mesh face use and blends between them
 ///     (LayerConstructs.h): edge blends with the extra curves of wide blends, vertex blends.
-///  3. Layers end where a layered face meets a face without layers in the same region
-///     (Fig. 7.15): the curves there get no layers and their neighbours at most as many as
-///     fit under a slope from them, so the layer is transitioned out (7.8) and no
-///     stretched face is left exposed.
+///  3. Where a layered face meets a face without layers in the same region, the curves
+///     there are boundary growth curves on that face (5.6, BoundaryCurves.h): the layers
+///     run on along it, and the face is retriangulated around their footprint (7.6,
+///     FaceRetriangulation.h). Only where the checks reject the face, or its
+///     retriangulation is refused (then the face is *peeled*: its curves are grown again
+///     without it), do the layers end (Fig. 7.15): the curves there get no layers and their
+///     neighbours at most as many as fit under a slope from them (7.8).
 ///  4. Validity (6.2): every cell checked tet by tet, repaired by smoothing, shrinking and
 ///     pruning (ch. 6) until all are valid.
 ///  5. The tets of every cell, and the faces left on top for the volume fill.
@@ -29,6 +32,8 @@
 #include "attrib/SpacingLaws.h"
 #include "common/EntityId.h"
 #include "common/Vec.h"
+#include "layers/BoundaryCurves.h"
+#include "layers/FaceRetriangulation.h"
 #include "layers/GrowthCurve.h"
 #include "layers/GrowthCurveRepair.h"
 #include "layers/LayerCollisionRepair.h"
@@ -65,6 +70,8 @@ struct LayerOptions {
   /// Where layers end at faces without layers (Fig. 7.15): a curve at distance d from the
   /// nearest curve without layers keeps only the layers below endSlope * d.
   double endSlope = 1.0;
+  BoundaryCurveOptions boundaryCurves;   ///< growth curves on faces without layers (5.6)
+  RetriangulationOptions retriangulation;  ///< of those faces around the layers (7.6)
 };
 
 /// A triangle left on top of the layers: one side is a layer tet, the other the cavity.
@@ -98,6 +105,11 @@ struct LayerCounts {
   int collisionCurves = 0;  ///< curves lowered or pruned because exposed faces crossed (8.1)
   int thinnedCurves = 0;    ///< curves thinned to fit the gap to the opposite wall
   int convergedCurves = 0;  ///< curves thinned below the height where neighbours converge
+  /// Curves at junctions with a face without layers, by the outcome of 5.6's checks
+  /// (index: JunctionCheck); [Accepted] are the boundary growth curves.
+  std::array<int, kJunctionChecks> junctionCurves{};
+  int retriangulatedFaces = 0;  ///< faces without layers retriangulated around layers (7.6)
+  int footprintTriangles = 0;   ///< layer faces taken into those faces' surface meshes
 };
 
 /// What the layer stage made.
@@ -129,6 +141,15 @@ struct LayerResult {
   std::vector<ExposedFace> exposed;  ///< faces left on top of the layers for the volume fill
   /// Model face uses that got layers (sorted): their triangles are not cavity faces.
   std::vector<FaceUse> layeredUses;
+  /// Per curve: -1 away from junctions; else the JunctionCheck outcome of its subset.
+  std::vector<int> junction;
+  /// Per curve: the face without layers it borders at a junction (-1 if none).
+  std::vector<int> junctionFace;
+  /// Triangles of faces without layers that are faces of layer tets (the footprint, 7.6),
+  /// with the side of the face their layer tet is on: that side is not cavity.
+  std::vector<std::pair<mesh::Entity, int>> footprint;
+  /// Faces whose retriangulation was refused, with why (their layers end there instead).
+  std::vector<std::pair<int, std::string>> peeledFaces;
 };
 
 /// True if some model face use gets layers from `specs` (evaluated at face centroids).

@@ -127,7 +127,8 @@ int limitByConvergence(std::vector<GrowthCurve>& curves, const LayeredTriangles&
   int thinned = 0;
   for (size_t i = 0; i < curves.size(); ++i) {
     GrowthCurve& curve = curves[i];
-    if (curve.layerCount() == 0 || !curve.isInterior() || curveHeight(curve) <= limit[i])
+    if (curve.layerCount() == 0 || !(curve.isInterior() || curve.isBoundary()) ||
+        curveHeight(curve) <= limit[i])
       continue;
     thinGrowthCurve(curve, limit[i]);
     ++thinned;

@@ -112,6 +112,7 @@ nlohmann::ordered_json toObject(const MeanRange& v) {
 
 nlohmann::ordered_json toObject(const LayerReport& r) {
   nlohmann::ordered_json j;
+  j["status"] = "grown";
   j["tolerance"] = r.tolerance;
   nlohmann::ordered_json faces = nlohmann::ordered_json::array();
   for (const FaceLayerReport& f : r.faces) {
@@ -160,6 +161,26 @@ nlohmann::ordered_json toObject(const LayerReport& r) {
                  {"collisionCurves", c.collisionCurves},
                  {"thinnedCurves", c.thinnedCurves},
                  {"convergedCurves", c.convergedCurves}};
+  nlohmann::ordered_json junctions = nlohmann::ordered_json::array();
+  for (const JunctionReport& row : r.junctions) {
+    nlohmann::ordered_json checks = nlohmann::ordered_json::object();
+    for (int i = 0; i < kJunctionChecks; ++i)
+      if (row.byCheck[size_t(i)]) checks[nameOf(JunctionCheck(i))] = row.byCheck[size_t(i)];
+    junctions.push_back({{"edge", row.edge},
+                         {"face", row.face},
+                         {"curves", row.curves},
+                         {"boundaryCurves", row.byCheck[size_t(JunctionCheck::Accepted)]},
+                         {"peeledCurves", row.byCheck[size_t(JunctionCheck::Retriangulation)]},
+                         {"byCheck", checks},
+                         {"wallNodes", row.wallNodes},
+                         {"wallNodesWithinTolerance", row.wallNodesWithinTolerance}});
+  }
+  j["junctions"] = std::move(junctions);
+  nlohmann::ordered_json peeled = nlohmann::ordered_json::array();
+  for (const auto& [face, why] : r.peeledFaces) peeled.push_back({{"face", face}, {"reason", why}});
+  j["peeledFaces"] = std::move(peeled);
+  j["retriangulatedFaces"] = c.retriangulatedFaces;
+  j["footprintTriangles"] = c.footprintTriangles;
   const CollisionRepairStats& k = r.collisions;
   j["collisions"] = {{"checkedFaces", k.checkedFaces},
                      {"firstPairs", k.firstPairs},
@@ -210,6 +231,33 @@ LayerReport makeLayerReport(const LayerResult& r, const mesh::Mesh& m, const mod
   out.layerTets = r.layerTets;
   out.counts = r.counts;
   out.collisions = r.collisions;
+  out.peeledFaces = r.peeledFaces;
+  // Junctions: the curves at the faces without layers, by model edge and face.
+  {
+    std::map<std::pair<int, int>, JunctionReport> rows;
+    std::map<std::pair<int, int>, std::map<int, bool>> nodes;  // base vertex -> all within
+    for (size_t c = 0; c < r.curves.size(); ++c) {
+      if (c >= r.junction.size() || r.junction[c] < 0) continue;
+      const GrowthCurve& curve = r.curves[c];
+      const EntityId on = m.classification(curve.base);
+      const std::pair<int, int> key{on.dim == 1 ? on.tag : -1, r.junctionFace[c]};
+      JunctionReport& row = rows[key];
+      row.edge = key.first, row.face = key.second;
+      ++row.curves;
+      ++row.byCheck[size_t(r.junction[c])];
+      const double want = r.requested[c].first;
+      const bool within = want > 0 && curve.layerCount() > 0 &&
+                          std::abs((curve.nodes[1] - curve.nodes[0]).norm() - want) <=
+                              tolerance * want;
+      auto [it, fresh] = nodes[key].emplace(curve.base.index, within);
+      if (!fresh) it->second = it->second && within;
+    }
+    for (auto& [key, row] : rows) {
+      row.wallNodes = int(nodes[key].size());
+      for (const auto& [v, ok] : nodes[key]) row.wallNodesWithinTolerance += ok ? 1 : 0;
+      out.junctions.push_back(row);
+    }
+  }
 
   std::map<FaceUse, std::vector<int>> usesOf;  // model face use -> its LayeredFaceUse indices
   for (int i = 0; i < int(r.faceUses.size()); ++i) usesOf[r.faceUses[i].use].push_back(i);
@@ -303,6 +351,18 @@ std::string addLayersToJson(const std::string& reportJson, const LayerReport& re
   return j.dump(2) + "\n";
 }
 
+std::string addLayerFailureToJson(const std::string& reportJson, const std::string& why) {
+  nlohmann::ordered_json j;
+  try {
+    j = nlohmann::ordered_json::parse(reportJson);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(std::string("the report is not JSON: ") + e.what());
+  }
+  if (!j.is_object()) throw std::invalid_argument("the report is not a JSON object");
+  j["layers"] = {{"status", "failed"}, {"reason", why}};
+  return j.dump(2) + "\n";
+}
+
 std::string toText(const LayerReport& r) {
   const std::string within = "first within " + percent(r.tolerance);
   std::vector<std::vector<std::string>> rows;
@@ -360,6 +420,21 @@ std::string toText(const LayerReport& r) {
          std::to_string(c.thinnedCurves) + " thinned to fit the gap to the opposite wall, " +
          std::to_string(c.convergedCurves) + " below converging neighbours, " +
          std::to_string(c.collisionCurves) + " lowered where exposed faces met or came close\n";
+  for (const JunctionReport& row : r.junctions) {
+    std::string where = row.edge >= 0 ? "edge " + std::to_string(row.edge) : "model vertices";
+    std::string line = "  junction " + where + " / face " + std::to_string(row.face) + ": " +
+                       std::to_string(row.byCheck[size_t(JunctionCheck::Accepted)]) + " of " +
+                       std::to_string(row.curves) + " curves on the face";
+    for (int i = 1; i < kJunctionChecks; ++i)
+      if (row.byCheck[size_t(i)])
+        line += ", " + std::to_string(row.byCheck[size_t(i)]) + " ended: " + nameOf(JunctionCheck(i));
+    line += "; first height within " + percent(r.tolerance) + " at " +
+            std::to_string(row.wallNodesWithinTolerance) + " of " + std::to_string(row.wallNodes) +
+            " wall nodes\n";
+    out += line;
+  }
+  for (const auto& [face, why] : r.peeledFaces)
+    out += "  peeled: face " + std::to_string(face) + " (" + why + "): its layers end there\n";
   if (!r.worst.empty()) {
     const ThinnedPlace& p = r.worst.front();
     char line[240];

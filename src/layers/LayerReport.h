@@ -76,6 +76,19 @@ struct ThinnedPlace {
   int count = 0;             ///< the achieved layer count
 };
 
+/// The growth curves at one junction: a model edge (or, for edge -1, the model vertices)
+/// between layered face uses and a model face without layers of the same region.
+struct JunctionReport {
+  int edge = -1;                 ///< model edge of the curves' bases (-1: model vertices)
+  int face = -1;                 ///< the face without layers
+  int curves = 0;                ///< curves at the junction
+  /// Curves by the outcome of 5.6's checks (index: JunctionCheck); [Accepted] are the
+  /// boundary curves on the face, [Retriangulation] the peeled ones.
+  std::array<int, kJunctionChecks> byCheck{};
+  int wallNodes = 0;             ///< their distinct base vertices
+  int wallNodesWithinTolerance = 0;  ///< of those, with the first height within tolerance
+};
+
 /// The whole layer report: per face use, then the totals of the layer stage.
 struct LayerReport {
   double tolerance = 0.2;              ///< relative first-height tolerance of the share
@@ -94,7 +107,15 @@ struct LayerReport {
   /// The thinned curves whose total is the smallest share of its target (up to
   /// kWorstPlaces, worst first; ties by curve order).
   std::vector<ThinnedPlace> worst;
+  /// One row per junction with a face without layers, by (edge, face).
+  std::vector<JunctionReport> junctions;
+  /// Faces without layers whose retriangulation was refused (their layers end), with why.
+  std::vector<std::pair<int, std::string>> peeledFaces;
 };
+
+/// Returns `reportJson` with {"status": "failed", "reason": why} under the key "layers":
+/// the layer stage failed and the mesh has none (`--allow-no-layers`).
+std::string addLayerFailureToJson(const std::string& reportJson, const std::string& why);
 
 /// Number of places the report lists in `worst`.
 inline constexpr int kWorstPlaces = 10;

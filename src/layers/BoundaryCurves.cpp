@@ -1,0 +1,160 @@
+#include "layers/BoundaryCurves.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "layers/GrowthDirection.h"
+#include "layers/MeshManifolds.h"
+
+namespace galm::layers {
+
+namespace {
+
+using mesh::Entity;
+using mesh::Topo;
+
+// The unlayered mesh face uses of `region` next to the subset in the traversal around its
+// vertex: a use w with w -> u or u -> w for some use u of the subset (nextUseOf, 5.4).
+std::vector<MeshFaceUse> borderingUses(const mesh::Mesh& m, const model::Model& model,
+                                       const FaceUseSubset& subset, int region,
+                                       const std::set<FaceUse>& layered) {
+  std::vector<MeshFaceUse> out;
+  auto isUnlayeredOfRegion = [&](MeshFaceUse w) {
+    if (!w.face.valid() || m.classification(w.face).dim != 2) return false;
+    const FaceUse mu = modelUseOf(m, w);
+    const auto r = model.regionOf(mu);
+    return r && *r == region && !layered.count(mu);
+  };
+  auto inSubset = [&](MeshFaceUse w) {
+    return std::find(subset.uses.begin(), subset.uses.end(), w) != subset.uses.end();
+  };
+  for (MeshFaceUse u : subset.uses) {
+    const MeshFaceUse after = nextUseOf(m, subset.vertex, u);
+    if (!inSubset(after) && isUnlayeredOfRegion(after)) out.push_back(after);
+  }
+  for (Entity t : m.computeAdjacent(subset.vertex, 2)) {
+    if (t.topo != Topo::Triangle || m.classification(t).dim != 2) continue;
+    for (int side : {-1, +1}) {
+      const MeshFaceUse w{t, side};
+      if (!isUnlayeredOfRegion(w)) continue;
+      if (inSubset(nextUseOf(m, subset.vertex, w))) out.push_back(w);
+    }
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+constexpr double kDeg = 180.0 / std::numbers::pi;
+
+}  // namespace
+
+const char* nameOf(JunctionCheck check) {
+  switch (check) {
+    case JunctionCheck::Accepted: return "accepted";
+    case JunctionCheck::Disabled: return "disabled";
+    case JunctionCheck::VertexOnly: return "touches the face only at a vertex";
+    case JunctionCheck::TwoFaces: return "borders two faces without layers (needs an edge curve)";
+    case JunctionCheck::AlongFace: return "(b) no direction along the face";
+    case JunctionCheck::Angle: return "(e) dihedral angle too wide or not visible";
+    case JunctionCheck::OffFace: return "(f) top node off the face";
+    case JunctionCheck::Retriangulation: return "face retriangulation failed (peeled)";
+  }
+  return "?";
+}
+
+bool inClosureOfFace(const model::Model& model, EntityId on, int face) {
+  if (on.dim == 2) return on.tag == face;
+  if (on.dim == 1) {
+    const std::vector<int>& faces = model.upward(on);
+    return std::binary_search(faces.begin(), faces.end(), face);
+  }
+  if (on.dim == 0) {
+    for (int e : model.upward(on)) {
+      const std::vector<int>& faces = model.upward(EntityId{1, e});
+      if (std::binary_search(faces.begin(), faces.end(), face)) return true;
+    }
+  }
+  return false;
+}
+
+std::vector<int> borderingUnlayeredFaces(const mesh::Mesh& m, const model::Model& model,
+                                         const FaceUseSubset& subset, int region,
+                                         const std::set<FaceUse>& layered) {
+  std::vector<int> faces;
+  for (MeshFaceUse w : borderingUses(m, model, subset, region, layered))
+    faces.push_back(m.classification(w.face).tag);
+  std::sort(faces.begin(), faces.end());
+  faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+  return faces;
+}
+
+JunctionChoice chooseBoundaryCurve(const mesh::Mesh& m, const model::Model& model,
+                                   const FaceUseSubset& subset, int region,
+                                   const std::set<FaceUse>& layered, const Vec3& growth,
+                                   const attrib::LayerStack& stack,
+                                   const BoundaryCurveOptions& options) {
+  JunctionChoice choice;
+  if (!options.enabled) {
+    choice.check = JunctionCheck::Disabled;
+    return choice;
+  }
+  const std::vector<MeshFaceUse> uses = borderingUses(m, model, subset, region, layered);
+  std::vector<int> faces;
+  for (MeshFaceUse w : uses) faces.push_back(m.classification(w.face).tag);
+  std::sort(faces.begin(), faces.end());
+  faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+  if (faces.empty()) return choice;  // VertexOnly
+  choice.face = faces.front();
+  if (faces.size() > 1) {
+    choice.check = JunctionCheck::TwoFaces;
+    return choice;
+  }
+  // (a) holds by construction: the bordering uses are uses without layers of this region.
+  // The face's normal at the base, of the use that bounds the region on the subset's side
+  // (an embedded face bounds it on both: the bordering use says which).
+  const FaceUse use = modelUseOf(m, uses.front());
+  const Vec3& x = m.point(subset.vertex);
+  const model::ClosestPoint foot = model.closestPointOnFace(use.face, x);
+  const Vec3 nF = model.normal(use, foot.param).normalized();
+  // (b) the growth direction projected onto the face's tangent plane.
+  Vec3 d = growth - growth.dot(nF) * nF;
+  if (!(d.norm() > 1e-3 * growth.norm())) {
+    choice.check = JunctionCheck::AlongFace;
+    return choice;
+  }
+  d.normalize();
+  choice.direction = d;
+  // (e) the dihedral angle inside the region between the subset's half-plane and the
+  // face's half tangent plane (Fig. 5.9), for every use of the subset that borders the
+  // face: in the section across the junction, with t = d along the face and n_L the use's
+  // normal, the angle is atan2(n_L . t, -n_L . n_F).
+  double worst = 0;
+  double seen = INFINITY;
+  for (MeshFaceUse u : subset.uses) {
+    const Vec3 nL = normalOf(m, u);
+    seen = std::min(seen, nL.dot(d));
+    if (!(nL.norm() > 0)) continue;
+    worst = std::max(worst, std::atan2(nL.dot(d), -nL.dot(nF)) * kDeg);
+  }
+  choice.dihedralDeg = worst;
+  if (worst > options.maxDihedralDeg || !(seen > options.minVisibility)) {
+    choice.check = JunctionCheck::Angle;
+    return choice;
+  }
+  // (f) the top node stays on the trimmed face.
+  const double top = stack.total > 0 ? stack.total : 0;
+  if (top > 0) {
+    const Vec3 p = x + top * d;
+    const model::ClosestPoint c = model.closestPointOnFace(use.face, p, foot.param);
+    if (!(c.distance <= options.offFaceFraction * top)) {
+      choice.check = JunctionCheck::OffFace;
+      return choice;
+    }
+  }
+  choice.check = JunctionCheck::Accepted;
+  return choice;
+}
+
+}  // namespace galm::layers

@@ -1,0 +1,489 @@
+#include "layers/FaceRetriangulation.h"
+
+#include <CGAL/Constrained_Delaunay_triangulation_2.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
+
+#include <algorithm>
+#include <boost/geometry.hpp>
+#include <boost/geometry/index/rtree.hpp>
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "common/Check.h"
+#include "common/Predicates.h"
+#include "layers/BoundaryCurves.h"
+
+namespace galm::layers {
+
+namespace {
+
+using mesh::Entity;
+using mesh::Topo;
+
+EntityId classificationOfKey(const mesh::Mesh& m, const std::vector<GrowthCurve>& curves,
+                             const NodeKey& k) {
+  if (k.curve < 0) return m.classification(Entity{Topo::Vertex, k.level});
+  return curves[size_t(k.curve)].classification[size_t(k.level)];
+}
+
+Vec3 pointOfKey(const mesh::Mesh& m, const std::vector<GrowthCurve>& curves, const NodeKey& k) {
+  if (k.curve < 0) return m.point(Entity{Topo::Vertex, k.level});
+  return curves[size_t(k.curve)].nodes[size_t(k.level)];
+}
+
+Vec3 faceNormalAt(const model::Model& model, int face, const Vec3& p) {
+  const model::ClosestPoint c = model.closestPointOnFace(face, p);
+  return model.normal(FaceUse{face, +1}, c.param);
+}
+
+// ---- 2D geometry in the chart -----------------------------------------------------------
+
+using P2 = Vec2;
+
+double cross2(const P2& a, const P2& b, const P2& c) {
+  return (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
+}
+
+// Inside or on triangle abc (counter-clockwise).
+bool inTriangle(const P2& p, const std::array<P2, 3>& t) {
+  return cross2(t[0], t[1], p) >= 0 && cross2(t[1], t[2], p) >= 0 && cross2(t[2], t[0], p) >= 0;
+}
+
+double pointSegmentDistance(const P2& p, const P2& a, const P2& b) {
+  const P2 ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (a + t * ab - p).norm();
+}
+
+bool segmentsCross(const P2& a, const P2& b, const P2& c, const P2& d) {
+  const double d1 = cross2(a, b, c), d2 = cross2(a, b, d);
+  const double d3 = cross2(c, d, a), d4 = cross2(c, d, b);
+  return ((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0)) && d1 != 0 && d2 != 0 && d3 != 0 &&
+         d4 != 0;
+}
+
+// Distance between two counter-clockwise triangles (0 where they overlap or touch).
+double triangleDistance(const std::array<P2, 3>& s, const std::array<P2, 3>& t) {
+  for (int i = 0; i < 3; ++i)
+    if (inTriangle(s[i], t) || inTriangle(t[i], s)) return 0;
+  double d = INFINITY;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      if (segmentsCross(s[i], s[(i + 1) % 3], t[j], t[(j + 1) % 3])) return 0;
+      d = std::min({d, pointSegmentDistance(s[i], t[j], t[(j + 1) % 3]),
+                    pointSegmentDistance(t[j], s[i], s[(i + 1) % 3])});
+    }
+  return d;
+}
+
+double area2(const std::array<P2, 3>& t) { return 0.5 * cross2(t[0], t[1], t[2]); }
+
+// An R-tree of 2D triangles by their boxes.
+namespace bg = boost::geometry;
+namespace bgi = boost::geometry::index;
+using RPoint = bg::model::point<double, 2, bg::cs::cartesian>;
+using RBox = bg::model::box<RPoint>;
+using RValue = std::pair<RBox, int>;
+using RTree = bgi::rtree<RValue, bgi::rstar<16>>;
+
+RBox boxOf(const std::array<P2, 3>& t, double grow) {
+  P2 lo = t[0], hi = t[0];
+  for (const P2& p : t) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  return RBox(RPoint(lo.x() - grow, lo.y() - grow), RPoint(hi.x() + grow, hi.y() + grow));
+}
+
+RTree treeOf(const std::vector<std::array<P2, 3>>& tris) {
+  std::vector<RValue> values;
+  for (size_t i = 0; i < tris.size(); ++i) values.emplace_back(boxOf(tris[i], 0), int(i));
+  return RTree(values.begin(), values.end());
+}
+
+// Smallest distance from triangle t to any triangle of `tris` (through the tree), stopping
+// at `enough`.
+double distanceToSet(const std::array<P2, 3>& t, double grow, const RTree& tree,
+                     const std::vector<std::array<P2, 3>>& tris) {
+  std::vector<RValue> hits;
+  tree.query(bgi::intersects(boxOf(t, grow)), std::back_inserter(hits));
+  double best = INFINITY;
+  for (const RValue& h : hits) best = std::min(best, triangleDistance(t, tris[size_t(h.second)]));
+  return best;
+}
+
+// Smallest distance from point p to the triangles of `tris` within `grow` of it.
+double pointDistanceToSet(const P2& p, double grow, const RTree& tree,
+                          const std::vector<std::array<P2, 3>>& tris) {
+  std::vector<RValue> hits;
+  tree.query(bgi::intersects(RBox(RPoint(p.x() - grow, p.y() - grow), RPoint(p.x() + grow, p.y() + grow))),
+             std::back_inserter(hits));
+  double best = INFINITY;
+  for (const RValue& h : hits) {
+    const auto& t = tris[size_t(h.second)];
+    if (inTriangle(p, t)) return 0;
+    for (int i = 0; i < 3; ++i) best = std::min(best, pointSegmentDistance(p, t[i], t[(i + 1) % 3]));
+  }
+  return best;
+}
+
+bool insideSet(const P2& p, const RTree& tree, const std::vector<std::array<P2, 3>>& tris) {
+  std::vector<RValue> hits;
+  tree.query(bgi::intersects(RPoint(p.x(), p.y())), std::back_inserter(hits));
+  for (const RValue& h : hits)
+    if (inTriangle(p, tris[size_t(h.second)])) return true;
+  return false;
+}
+
+// ---- the CDT ------------------------------------------------------------------------------
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Vb = CGAL::Triangulation_vertex_base_with_info_2<int, K>;
+using Fb = CGAL::Constrained_triangulation_face_base_2<K>;
+using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
+using CDT = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::No_constraint_intersection_tag>;
+
+// The plan of one face, or the reason it is refused (empty plan.face).
+struct Planned {
+  FacePlan plan;
+  std::string refused;
+};
+
+Planned planFace(const mesh::Mesh& m, const model::Model& model,
+                 const std::vector<GrowthCurve>& curves, int face,
+                 const std::vector<FootprintTriangle>& foot, const RetriangulationOptions& o) {
+  Planned out;
+  auto refuse = [&](std::string why) {
+    out.refused = std::move(why);
+    return out;
+  };
+  // The chart: the footprint's area-weighted mean normal.
+  Vec3 n0 = Vec3::Zero();
+  const Vec3 origin = pointOfKey(m, curves, foot.front().keys[0]);
+  for (const FootprintTriangle& f : foot) {
+    const Vec3 a = pointOfKey(m, curves, f.keys[0]), b = pointOfKey(m, curves, f.keys[1]),
+               c = pointOfKey(m, curves, f.keys[2]);
+    n0 += (b - a).cross(c - a);
+  }
+  if (!(n0.norm() > 0)) return refuse("its layer faces have no area");
+  n0.normalize();
+  const Vec3 e1 = (std::abs(n0.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY()).cross(n0).normalized();
+  const Vec3 e2 = n0.cross(e1);
+  auto chart = [&](const Vec3& p) { return P2((p - origin).dot(e1), (p - origin).dot(e2)); };
+
+  // The footprint in the chart; every triangle must keep its orientation there.
+  std::vector<std::array<P2, 3>> foot2;
+  std::map<NodeKey, P2> keyPoint;
+  double scale = 0;
+  for (const FootprintTriangle& f : foot) {
+    std::array<P2, 3> t;
+    for (int i = 0; i < 3; ++i) {
+      t[i] = chart(pointOfKey(m, curves, f.keys[i]));
+      keyPoint[f.keys[i]] = t[i];
+    }
+    scale = std::max({scale, (t[1] - t[0]).norm(), (t[2] - t[1]).norm(), (t[0] - t[2]).norm()});
+    foot2.push_back(t);
+  }
+  for (const auto& t : foot2)
+    if (!(area2(t) > 1e-12 * scale * scale))
+      return refuse("a layer face on it folds over in the face's tangent plane");
+  const RTree footTree = treeOf(foot2);
+
+  // 1. The cavity: triangles of the face at the footprint's wall vertices, grown across the
+  // face's own mesh edges while they overlap or come close to the footprint.
+  auto triangle2 = [&](Entity t) {
+    const auto v = m.vertices(t);
+    return std::array<P2, 3>{chart(m.point(v[0])), chart(m.point(v[1])), chart(m.point(v[2]))};
+  };
+  auto meanEdge = [](const std::array<P2, 3>& t) {
+    return ((t[1] - t[0]).norm() + (t[2] - t[1]).norm() + (t[0] - t[2]).norm()) / 3;
+  };
+  std::set<Entity> cavity;
+  std::vector<Entity> queue;
+  for (const FootprintTriangle& f : foot)
+    for (const NodeKey& k : f.keys) {
+      if (k.curve >= 0) continue;
+      for (Entity t : m.computeAdjacent(Entity{Topo::Vertex, k.level}, 2))
+        if (t.topo == Topo::Triangle && m.classification(t) == EntityId{2, face} &&
+            cavity.insert(t).second)
+          queue.push_back(t);
+    }
+  if (cavity.empty()) return refuse("no triangle of it meets the layers' wall vertices");
+  while (!queue.empty()) {
+    const Entity t = queue.back();
+    queue.pop_back();
+    for (Entity e : m.downs(t)) {
+      if (m.classification(e).dim != 2) continue;  // do not cross model edges
+      for (Entity n : m.up(e)) {
+        if (n == t || cavity.count(n) || m.classification(n) != EntityId{2, face}) continue;
+        const auto n2 = triangle2(n);
+        const double near = o.clearance * meanEdge(n2);
+        if (distanceToSet(n2, near, footTree, foot2) <= near && cavity.insert(n).second)
+          queue.push_back(n);
+      }
+    }
+  }
+  // 2. The cavity in the chart, with its orientation, and its border.
+  std::vector<std::array<P2, 3>> cavity2;
+  std::map<std::pair<int, int>, int> edgeUses;  // directed vertex pairs of the cavity
+  std::set<int> cavityVertices;
+  double cavityArea = 0;
+  for (Entity t : cavity) {
+    if (!m.up(t).empty()) return refuse("its triangles already have tets");
+    const auto v = m.vertices(t);
+    const auto t2 = triangle2(t);
+    // Triangles are stored along the face's +1 normal.
+    if (!(area2(t2) > 0)) return refuse("it is too curved around the junction for a chart");
+    cavity2.push_back(t2);
+    cavityArea += area2(t2);
+    for (int i = 0; i < 3; ++i) {
+      cavityVertices.insert(v[i].index);
+      ++edgeUses[{v[i].index, v[(i + 1) % 3].index}];
+    }
+  }
+  const RTree cavityTree = treeOf(cavity2);
+  std::vector<std::pair<int, int>> border;
+  std::set<int> borderVertices;
+  for (const auto& [e, n] : edgeUses)
+    if (!edgeUses.count({e.second, e.first})) {
+      border.push_back(e);
+      borderVertices.insert(e.first), borderVertices.insert(e.second);
+    }
+  // The footprint's outline: its edges used once.
+  std::map<std::pair<NodeKey, NodeKey>, int> footEdges;
+  for (const FootprintTriangle& f : foot)
+    for (int i = 0; i < 3; ++i) ++footEdges[{f.keys[i], f.keys[(i + 1) % 3]}];
+  std::vector<std::pair<NodeKey, NodeKey>> outline;
+  for (const auto& [e, n] : footEdges)
+    if (!footEdges.count({e.second, e.first})) outline.push_back(e);
+
+  // 3. The points: footprint corners, the border, and interior vertices clear of it.
+  out.plan.face = face;
+  out.plan.footprint = foot;
+  for (Entity t : cavity) out.plan.removedTriangles.push_back(t);
+  std::map<NodeKey, P2> points = keyPoint;
+  for (int v : borderVertices) points[NodeKey{-1, v}] = chart(m.point(Entity{Topo::Vertex, v}));
+  for (int v : cavityVertices) {
+    const NodeKey k{-1, v};
+    if (borderVertices.count(v) || keyPoint.count(k)) continue;
+    const Entity vertex{Topo::Vertex, v};
+    double len = 0;
+    int n = 0;
+    for (Entity e : m.up(vertex)) {
+      const auto ev = m.vertices(e);
+      len += (m.point(ev[0]) - m.point(ev[1])).norm(), ++n;
+    }
+    const P2 p = chart(m.point(vertex));
+    const double near = o.clearance * (n ? len / n : 0);
+    if (m.classification(vertex) == EntityId{2, face} &&
+        pointDistanceToSet(p, near, footTree, foot2) > near)
+      points[k] = p;
+    else
+      out.plan.removedVertices.push_back(vertex);
+  }
+  CDT cdt;
+  std::vector<NodeKey> keyOf;
+  std::map<NodeKey, CDT::Vertex_handle> handle;
+  for (const auto& [k, p] : points) {
+    CDT::Vertex_handle h = cdt.insert(CDT::Point(p.x(), p.y()));
+    if (int(cdt.number_of_vertices()) != int(keyOf.size()) + 1)
+      return refuse("two of its points coincide in the tangent plane");
+    h->info() = int(keyOf.size()) + 1;
+    keyOf.push_back(k);
+    handle[k] = h;
+  }
+  if (int(cdt.number_of_vertices()) != int(points.size()))
+    return refuse("two of its points coincide in the tangent plane");
+  try {
+    std::set<std::pair<NodeKey, NodeKey>> constraints;  // each once, either direction
+    auto add = [&](const NodeKey& a, const NodeKey& b) {
+      constraints.insert(a < b ? std::make_pair(a, b) : std::make_pair(b, a));
+    };
+    for (const auto& [a, b] : outline) add(a, b);
+    for (const auto& [a, b] : border) add(NodeKey{-1, a}, NodeKey{-1, b});
+    for (const auto& [a, b] : constraints) cdt.insert_constraint(handle.at(a), handle.at(b));
+  } catch (const std::exception& ex) {
+    if (getenv("GALM_DEBUG_RETRI")) {
+      fprintf(stderr, "%s\n", ex.what());
+      std::vector<std::pair<P2, P2>> segs;
+      for (const auto& [a, b] : outline) segs.emplace_back(points.at(a), points.at(b));
+      const size_t nOutline = segs.size();
+      for (const auto& [a, b] : border) segs.emplace_back(points.at(NodeKey{-1, a}), points.at(NodeKey{-1, b}));
+      for (size_t i = 0; i < segs.size(); ++i)
+        for (size_t j = i + 1; j < segs.size(); ++j)
+          if (segmentsCross(segs[i].first, segs[i].second, segs[j].first, segs[j].second))
+            fprintf(stderr, "cross %zu(%s) %zu(%s): (%g %g)-(%g %g) x (%g %g)-(%g %g)\n", i,
+                    i < nOutline ? "outline" : "border", j, j < nOutline ? "outline" : "border",
+                    segs[i].first.x(), segs[i].first.y(), segs[i].second.x(), segs[i].second.y(),
+                    segs[j].first.x(), segs[j].first.y(), segs[j].second.x(), segs[j].second.y());
+      fprintf(stderr, "outline %zu border %zu\n", nOutline, segs.size() - nOutline);
+    }
+    return refuse("the layers' outline crosses the face's mesh or itself");
+  }
+  if (int(cdt.number_of_vertices()) != int(points.size()))
+    return refuse("the layers' outline crosses the face's mesh or itself");
+  auto isEdge = [&](const NodeKey& a, const NodeKey& b) {
+    return cdt.is_edge(handle.at(a), handle.at(b));
+  };
+  for (const auto& [a, b] : outline)
+    if (!isEdge(a, b)) return refuse("a point of it lies on the layers' outline");
+  for (const auto& [a, b] : border)
+    if (!isEdge(NodeKey{-1, a}, NodeKey{-1, b}))
+      return refuse("a point of it lies on the border of the patch");
+
+  // Components between constraints; each is fill or not as one of its triangles is.
+  std::map<CDT::Face_handle, int> component;
+  std::vector<char> isFill;
+  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
+    if (component.count(f)) continue;
+    const int id = int(isFill.size());
+    const P2 c((f->vertex(0)->point().x() + f->vertex(1)->point().x() + f->vertex(2)->point().x()) / 3,
+               (f->vertex(0)->point().y() + f->vertex(1)->point().y() + f->vertex(2)->point().y()) / 3);
+    isFill.push_back(insideSet(c, cavityTree, cavity2) && !insideSet(c, footTree, foot2));
+    std::vector<CDT::Face_handle> stack{f};
+    component[f] = id;
+    while (!stack.empty()) {
+      const CDT::Face_handle g = stack.back();
+      stack.pop_back();
+      for (int i = 0; i < 3; ++i) {
+        if (g->is_constrained(i)) continue;
+        const CDT::Face_handle h = g->neighbor(i);
+        if (cdt.is_infinite(h) || component.count(h)) continue;
+        component[h] = id;
+        stack.push_back(h);
+      }
+    }
+  }
+  double fillArea = 0, footArea = 0;
+  for (const auto& t : foot2) footArea += area2(t);
+  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
+    if (!isFill[size_t(component.at(f))]) continue;
+    std::array<NodeKey, 3> tri;
+    std::array<P2, 3> t2;
+    for (int i = 0; i < 3; ++i) {
+      tri[i] = keyOf[size_t(f->vertex(i)->info() - 1)];
+      t2[i] = points.at(tri[i]);
+    }
+    fillArea += area2(t2);
+    // The new triangle must face like the face in real space too.
+    const Vec3 a = pointOfKey(m, curves, tri[0]), b = pointOfKey(m, curves, tri[1]),
+               c = pointOfKey(m, curves, tri[2]);
+    const Vec3 normal = (b - a).cross(c - a);
+    if (!(normal.dot(faceNormalAt(model, face, (a + b + c) / 3)) > 0))
+      return refuse("a new triangle would face against the model face");
+    out.plan.fill.push_back(tri);
+  }
+  // The fill and the footprint tile the cavity: no gap, no overlap.
+  if (!(std::abs(fillArea + footArea - cavityArea) <= 1e-6 * cavityArea))
+    return refuse("the layers' faces do not lie inside the face (areas differ by " +
+                  std::to_string(100 * std::abs(fillArea + footArea - cavityArea) / cavityArea) +
+                  "%)");
+  return out;
+}
+
+}  // namespace
+
+std::vector<FootprintTriangle> findFootprint(const mesh::Mesh& m, const model::Model& model,
+                                             const std::vector<GrowthCurve>& curves,
+                                             const std::vector<CurveTriangle>& triangles) {
+  struct FaceOfTets {
+    int count = 0;
+    std::array<NodeKey, 3> keys;
+    std::array<Vec3, 3> points;
+    Vec3 apex;
+  };
+  std::map<std::array<NodeKey, 3>, FaceOfTets> faces;
+  // Only columns with a curve on a face can have faces on it.
+  auto onFace = [&](int c) {
+    for (size_t k = 1; k < curves[size_t(c)].classification.size(); ++k)
+      if (curves[size_t(c)].classification[k].dim == 2) return true;
+    return false;
+  };
+  for (const CurveTriangle& t : triangles) {
+    if (!onFace(t.curves[0]) && !onFace(t.curves[1]) && !onFace(t.curves[2])) continue;
+    const int n = cellCount(curves, t.curves);
+    for (int l = 0; l < n; ++l)
+      for (const CellTet& tet : cellTets(curves, t.curves, l))
+        for (int skip = 0; skip < 4; ++skip) {
+          std::array<NodeKey, 3> keys;
+          std::array<Vec3, 3> pts;
+          for (int i = 0, j = 0; i < 4; ++i)
+            if (i != skip) keys[size_t(j)] = tet.keys[size_t(i)], pts[size_t(j++)] = tet.points[size_t(i)];
+          std::array<NodeKey, 3> sorted = keys;
+          std::sort(sorted.begin(), sorted.end());
+          FaceOfTets& f = faces[sorted];
+          if (f.count++ == 0) f.keys = keys, f.points = pts, f.apex = tet.points[size_t(skip)];
+        }
+  }
+  std::vector<FootprintTriangle> out;
+  for (const auto& [sorted, f] : faces) {
+    if (f.count != 1) continue;
+    int face = -1;
+    for (const NodeKey& k : f.keys)
+      if (k.curve >= 0 && classificationOfKey(m, curves, k).dim == 2)
+        face = classificationOfKey(m, curves, k).tag;
+    if (face < 0) continue;
+    bool all = true;
+    for (const NodeKey& k : f.keys) all = all && inClosureOfFace(model, classificationOfKey(m, curves, k), face);
+    if (!all) continue;
+    FootprintTriangle ft;
+    ft.face = face;
+    ft.keys = f.keys;
+    std::array<Vec3, 3> p = f.points;
+    const Vec3 normal = (p[1] - p[0]).cross(p[2] - p[0]);
+    if (normal.dot(faceNormalAt(model, face, (p[0] + p[1] + p[2]) / 3)) < 0) {
+      std::swap(ft.keys[1], ft.keys[2]);
+      std::swap(p[1], p[2]);
+    }
+    ft.side = orient3d(p[0], p[1], p[2], f.apex) > 0 ? +1 : -1;
+    out.push_back(ft);
+  }
+  std::sort(out.begin(), out.end(), [](const FootprintTriangle& a, const FootprintTriangle& b) {
+    return std::tie(a.face, a.keys) < std::tie(b.face, b.keys);
+  });
+  return out;
+}
+
+RetriangulationPlans planFaceRetriangulation(const mesh::Mesh& m, const model::Model& model,
+                                             const std::vector<GrowthCurve>& curves,
+                                             const std::vector<FootprintTriangle>& footprint,
+                                             const RetriangulationOptions& options) {
+  RetriangulationPlans out;
+  std::map<int, std::vector<FootprintTriangle>> byFace;
+  for (const FootprintTriangle& f : footprint) byFace[f.face].push_back(f);
+  for (const auto& [face, list] : byFace) {
+    Planned p = planFace(m, model, curves, face, list, options);
+    if (p.refused.empty()) out.plans.push_back(std::move(p.plan));
+    else out.refused.emplace_back(face, p.refused);
+  }
+  return out;
+}
+
+std::vector<std::pair<Entity, int>> applyFacePlans(mesh::Mesh& m, const std::vector<FacePlan>& plans,
+                                                   const VertexOfKey& vertexOf) {
+  std::vector<std::pair<Entity, int>> made;
+  for (const FacePlan& plan : plans) {
+    std::set<Entity> edges;
+    for (Entity t : plan.removedTriangles) {
+      GALM_CHECK(m.up(t).empty(), "face retriangulation: a cavity triangle has tets");
+      for (Entity e : m.downs(t)) edges.insert(e);
+      m.destroy(t);
+    }
+    for (Entity e : edges)
+      if (m.up(e).empty()) m.destroy(e);
+    for (Entity v : plan.removedVertices)
+      if (m.up(v).empty()) m.destroy(v);
+    const EntityId on{2, plan.face};
+    for (const FootprintTriangle& f : plan.footprint) {
+      const Entity vs[3] = {vertexOf(f.keys[0]), vertexOf(f.keys[1]), vertexOf(f.keys[2])};
+      made.emplace_back(m.buildEntity(Topo::Triangle, on, vs), f.side);
+    }
+    for (const auto& tri : plan.fill) {
+      const Entity vs[3] = {vertexOf(tri[0]), vertexOf(tri[1]), vertexOf(tri[2])};
+      m.buildEntity(Topo::Triangle, on, vs);
+    }
+  }
+  return made;
+}
+
+}  // namespace galm::layers

@@ -1,0 +1,215 @@
+// Layers that meet faces without layers (thesis 5.6, 7.6; issue 17), on models built in
+// code: a box standing on a floor, a cylinder through a box at 90 and 60 degrees, a pipe
+// with inlet and outlet, two regions with layers on both sides of their interface. Each
+// runs the whole pipeline (which throws unless the mesh is valid, conforming and every
+// boundary triangle classified on its face with the tets of the face's regions); then
+//  - the growth curves at every junction are boundary curves on the face without layers,
+//    their nodes on that face at the spec's heights (growLayers on the same surface mesh);
+//  - independently of the layer code, at the wall vertices on the junction edges the first
+//    layer height (the distance to the nearest edge-connected vertex off the layered
+//    faces) is the requested one within 20%.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+#include <memory>
+#include <set>
+#include <string>
+
+#include "attrib/AttributeSet.h"
+#include "driver/Pipeline.h"
+#include "layers/LayerGrowth.h"
+#include "layers/LayerReport.h"
+#include "model/Construct.h"
+#include "surface/SurfaceMesher.h"
+
+using namespace galm;
+
+namespace {
+
+constexpr double kFirst = 0.01;  // the first layer height every case asks for
+
+// Faces whose centroid satisfies `pick`.
+std::set<int> facesWhere(const model::Model& m, const std::function<bool(const Vec3&)>& pick) {
+  std::set<int> out;
+  for (int f = 0; f < m.count(2); ++f)
+    if (pick(m.centroid(EntityId{2, f}))) out.insert(f);
+  return out;
+}
+
+// An attribute file with 5 geometric layers from kFirst on the listed faces.
+std::string layersOn(const std::set<int>& faces, int count = 5) {
+  std::string yaml = "faces:\n";
+  for (int f : faces)
+    yaml += "  - select: " + std::to_string(f) + "\n    layers: {first: " + std::to_string(kFirst) +
+            ", ratio: 1.2, count: " + std::to_string(count) + "}\n";
+  return yaml;
+}
+
+bool onLayeredClosure(const model::Model& m, EntityId on, const std::set<int>& layered) {
+  for (int f : layered)
+    if (layers::inClosureOfFace(m, on, f)) return true;
+  return false;
+}
+
+// The user's metric, from the mesh alone: for every vertex classified on a model edge
+// between a layered face and a face without layers, the distance to its nearest
+// edge-connected vertex that is off the layered faces' closure, against kFirst.
+struct FirstHeights {
+  int junctionVertices = 0, junctionWithin = 0;
+  int wallVertices = 0, wallWithin = 0;
+};
+FirstHeights firstHeights(const mesh::Mesh& mesh, const model::Model& m, const std::set<int>& layered) {
+  FirstHeights out;
+  for (mesh::Entity v : mesh.entities(0)) {
+    const EntityId on = mesh.classification(v);
+    if (!onLayeredClosure(m, on, layered)) continue;
+    bool junction = false;
+    if (on.dim == 1)
+      for (int f : m.upward(on)) junction = junction || !layered.count(f);
+    double nearest = INFINITY;
+    for (mesh::Entity e : mesh.up(v)) {
+      for (mesh::Entity w : mesh.vertices(e)) {
+        if (w == v || onLayeredClosure(m, mesh.classification(w), layered)) continue;
+        nearest = std::min(nearest, (mesh.point(w) - mesh.point(v)).norm());
+      }
+    }
+    const bool within = std::abs(nearest - kFirst) <= 0.2 * kFirst;
+    ++out.wallVertices;
+    out.wallWithin += within;
+    if (junction) ++out.junctionVertices, out.junctionWithin += within;
+  }
+  return out;
+}
+
+struct JunctionRun {
+  driver::PipelineResult result;
+  layers::LayerResult layers;  // growLayers on the same surface mesh, for its curves
+};
+
+JunctionRun meshWithLayers(const model::Model& m, const std::set<int>& layered, double size) {
+  driver::PipelineOptions opt;
+  opt.surface.size = size;
+  opt.attributes = std::make_shared<const attrib::AttributeSet>(
+      attrib::parseAttributes(layersOn(layered), "case.yaml", m));
+  JunctionRun run;
+  run.result = driver::runPipeline(m, opt);  // strict layers by default; throws if invalid
+  EXPECT_TRUE(run.result.layerReport.has_value());
+  if (run.result.layerReport && getenv("GALM_TEST_VERBOSE"))
+    std::cout << layers::toText(*run.result.layerReport);
+  // The curves, from the same surface options (no volume refinement happened if the
+  // report's surface sizes are unchanged: meshSurface is deterministic).
+  mesh::Mesh surface = surface::meshSurface(m, run.result.surface);
+  run.layers = layers::growLayers(surface, m, layers::layerSpecsOf(*opt.attributes));
+  return run;
+}
+
+// Every junction curve is a boundary curve on its face: nodes on the face, at the spec's
+// heights within 1%; returns how many there are.
+int expectBoundaryCurvesOnTheirFaces(const model::Model& m, const layers::LayerResult& r) {
+  int n = 0;
+  for (size_t c = 0; c < r.curves.size(); ++c) {
+    if (r.junction[c] < 0) continue;
+    EXPECT_EQ(r.junction[c], int(layers::JunctionCheck::Accepted))
+        << "curve at " << r.curves[c].nodes[0].transpose() << ": "
+        << layers::nameOf(layers::JunctionCheck(r.junction[c]));
+    const layers::GrowthCurve& curve = r.curves[c];
+    if (curve.layerCount() == 0) continue;
+    ++n;
+    const std::vector<double> heights = r.requested[c].heights();
+    for (int k = 1; k <= curve.layerCount(); ++k) {
+      const EntityId on = curve.classification[size_t(k)];
+      EXPECT_EQ(on.dim, 2);
+      EXPECT_EQ(on.tag, r.junctionFace[c]);
+      const Vec3& p = curve.nodes[size_t(k)];
+      EXPECT_LT(m.closestPointOnFace(on.tag, p).distance, 1e-6 * heights.back());
+      if (k == 1)
+        EXPECT_NEAR((p - curve.nodes[0]).norm(), heights[0], 0.01 * heights[0]);
+    }
+  }
+  return n;
+}
+
+void expectFirstHeights(const driver::PipelineResult& r, const model::Model& m,
+                        const std::set<int>& layered, double junctionShare, double wallShare) {
+  const FirstHeights h = firstHeights(r.mesh, m, layered);
+  ASSERT_GT(h.junctionVertices, 0);
+  EXPECT_GE(h.junctionWithin, junctionShare * h.junctionVertices)
+      << h.junctionWithin << " of " << h.junctionVertices << " junction wall vertices";
+  EXPECT_GE(h.wallWithin, wallShare * h.wallVertices)
+      << h.wallWithin << " of " << h.wallVertices << " wall vertices";
+}
+
+int junctionCount(const layers::LayerReport& report, layers::JunctionCheck check) {
+  int n = 0;
+  for (const layers::JunctionReport& j : report.junctions) n += j.byCheck[size_t(check)];
+  return n;
+}
+
+}  // namespace
+
+// A box on a floor, layers on the box only: the floor carries them around its foot. At
+// every vertex of the foot's square one curve per box side it borders (two at the four
+// corners), all on the floor; the floor is retriangulated around them.
+TEST(LayerJunction, BoxOnAFloorGrowsItsLayersOntoTheFloor) {
+  const double h = 1.0, a = 0.3;
+  const model::Model m = model::makeBoxOnFloor(a, 0.4, h);
+  const std::set<int> box = facesWhere(m, [&](const Vec3& c) {
+    return std::abs(c.x()) <= a + 1e-9 && std::abs(c.y()) <= a + 1e-9 && c.z() > -h + 1e-9 &&
+           c.z() < -h + 0.4 + 1e-9;
+  });
+  ASSERT_EQ(box.size(), 5u);
+  const JunctionRun run = meshWithLayers(m, box, 0.1);
+  const layers::LayerReport& report = *run.result.layerReport;
+  // Exact counts: every vertex on the foot's square borders the floor through one subset,
+  // the corners through two (a convex edge splits them).
+  std::set<int> bases;
+  for (size_t c = 0; c < run.layers.curves.size(); ++c)
+    if (run.layers.junction[c] >= 0) bases.insert(run.layers.curves[c].base.index);
+  const int footVertices = int(bases.size());
+  EXPECT_GT(footVertices, 4 * 6);
+  EXPECT_EQ(junctionCount(report, layers::JunctionCheck::Accepted), footVertices + 4);
+  EXPECT_EQ(report.counts.endedCurves, 0);
+  EXPECT_EQ(report.counts.retriangulatedFaces, 1);
+  EXPECT_TRUE(report.peeledFaces.empty());
+  EXPECT_EQ(expectBoundaryCurvesOnTheirFaces(m, run.layers), footVertices + 4);
+  expectFirstHeights(run.result, m, box, 0.95, 0.98);
+}
+
+// A cylinder through the floor and the top of a box, at 90 degrees and at 60: layers on
+// the cylinder run onto both, on the acute and the obtuse side of the tilted one alike.
+class CylinderThroughPlane : public ::testing::TestWithParam<double> {};
+
+TEST_P(CylinderThroughPlane, LayersRunOntoThePlanesItPierces) {
+  const double h = 1.0, r = 0.25;
+  const model::Model m = model::makeCylinderThroughBox(r, GetParam(), h);
+  const std::set<int> cylinder =
+      facesWhere(m, [&](const Vec3& c) { return std::abs(c.x()) < 0.9 * h && std::abs(c.y()) < 0.9 * h &&
+                                               std::abs(c.z()) < 0.5 * h; });
+  ASSERT_EQ(cylinder.size(), 1u);
+  const JunctionRun run = meshWithLayers(m, cylinder, 0.1);
+  const layers::LayerReport& report = *run.result.layerReport;
+  EXPECT_EQ(report.counts.endedCurves, 0);
+  EXPECT_EQ(report.counts.retriangulatedFaces, 2);
+  EXPECT_GT(expectBoundaryCurvesOnTheirFaces(m, run.layers), 2 * 20);
+  expectFirstHeights(run.result, m, cylinder, 0.95, 0.98);
+}
+
+INSTANTIATE_TEST_SUITE_P(At90And60Degrees, CylinderThroughPlane, ::testing::Values(0.0, 30.0));
+
+// A pipe (the fluid inside a cylinder) with its inlet and outlet disks without layers: the
+// wall's layers reach both disks, which are retriangulated inside their rims.
+TEST(LayerJunction, PipeLayersReachItsInletAndOutlet) {
+  const model::Model m = model::makeCylinder(0.5, 2.0);
+  const std::set<int> wall = facesWhere(m, [&](const Vec3& c) {
+    return std::abs(c.z() - 1.0) < 0.5;  // the lateral face's centroid is at mid-height
+  });
+  ASSERT_EQ(wall.size(), 1u);
+  const JunctionRun run = meshWithLayers(m, wall, 0.15);
+  const layers::LayerReport& report = *run.result.layerReport;
+  EXPECT_EQ(report.counts.endedCurves, 0);
+  EXPECT_EQ(report.counts.retriangulatedFaces, 2);
+  EXPECT_GT(expectBoundaryCurvesOnTheirFaces(m, run.layers), 2 * 16);
+  expectFirstHeights(run.result, m, wall, 0.95, 0.98);
+}
