@@ -168,7 +168,7 @@ TEST(LayerJunction, BoxOnAFloorGrowsItsLayersOntoTheFloor) {
   for (size_t c = 0; c < run.layers.curves.size(); ++c)
     if (run.layers.junction[c] >= 0) bases.insert(run.layers.curves[c].base.index);
   const int footVertices = int(bases.size());
-  EXPECT_GT(footVertices, 4 * 6);
+  EXPECT_GE(footVertices, 24);  // the 2.4 perimeter at size 0.1
   EXPECT_EQ(junctionCount(report, layers::JunctionCheck::Accepted), footVertices + 4);
   EXPECT_EQ(report.counts.endedCurves, 0);
   EXPECT_EQ(report.counts.retriangulatedFaces, 1);
