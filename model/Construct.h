@@ -55,6 +55,12 @@ Model makeSphereInBox(double radius, double halfWidth);
 /// fluid every edge of the inner cube is convex (a wall that needs layer blends).
 Model makeCubeInBox(double innerHalfWidth, double halfWidth);
 
+/// Two regions, the boxes [-h, h]^2 x [-h, 0] and [-h, h]^2 x [0, h] sharing the interface
+/// face z = 0, each with a vertical cylinder of `radius` through its centre cut out: a body
+/// cut by a block interface (its wall is two faces, one in each region, meeting the
+/// interface along a circle).
+Model makeCylinderThroughStackedBoxes(double radius, double halfWidth);
+
 /// The fluid of the box [-h, h]^3 around a box standing on its floor: the inner box spans
 /// [-a, a]^2 and z from the floor (-h) up to -h + innerHeight. The inner box's four sides
 /// and top meet the floor along a square (a junction with the floor, issue 17's case).

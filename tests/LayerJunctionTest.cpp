@@ -119,11 +119,14 @@ int expectBoundaryCurvesOnTheirFaces(const model::Model& m, const layers::LayerR
     ++n;
     const std::vector<double> heights = r.requested[c].heights();
     for (int k = 1; k <= curve.layerCount(); ++k) {
+      // On the face, or on a model edge of it (a corner between two faces without layers).
       const EntityId on = curve.classification[size_t(k)];
-      EXPECT_EQ(on.dim, 2);
-      EXPECT_EQ(on.tag, r.junctionFace[c]);
+      EXPECT_TRUE(on.dim == 2 || on.dim == 1);
+      EXPECT_TRUE(layers::inClosureOfFace(m, on, r.junctionFace[c]));
       const Vec3& p = curve.nodes[size_t(k)];
-      EXPECT_LT(m.closestPointOnFace(on.tag, p).distance, 1e-6 * heights.back());
+      const double off = on.dim == 2 ? m.closestPointOnFace(on.tag, p).distance
+                                     : m.closestPointOnEdge(on.tag, p).distance;
+      EXPECT_LT(off, 1e-6 * heights.back());
       if (k == 1)
         EXPECT_NEAR((p - curve.nodes[0]).norm(), heights[0], 0.01 * heights[0]);
     }
@@ -210,6 +213,68 @@ TEST(LayerJunction, PipeLayersReachItsInletAndOutlet) {
   const layers::LayerReport& report = *run.result.layerReport;
   EXPECT_EQ(report.counts.endedCurves, 0);
   EXPECT_EQ(report.counts.retriangulatedFaces, 2);
+  EXPECT_GT(expectBoundaryCurvesOnTheirFaces(m, run.layers), 2 * 16);
+  expectFirstHeights(run.result, m, wall, 0.95, 0.98);
+}
+
+// Two regions stacked on an interface face with layers on both of its uses: each side's
+// layers run onto the outer faces of its own region, so both regions' side faces are
+// retriangulated around them.
+TEST(LayerJunction, InterfaceLayeredOnBothSidesGrowsOntoEachRegionsOuterFaces) {
+  const model::Model m = model::makeStackedBoxes(Vec3(-1, -1, -1), Vec3(1, 1, 1), 0.0);
+  const std::set<int> interface = facesWhere(m, [](const Vec3& c) { return std::abs(c.z()) < 1e-9; });
+  ASSERT_EQ(interface.size(), 1u);
+  ASSERT_EQ(m.faceType(*interface.begin()), model::FaceType::Interface);
+  const JunctionRun run = meshWithLayers(m, interface, 0.2);
+  const layers::LayerReport& report = *run.result.layerReport;
+  ASSERT_EQ(report.faces.size(), 2u);  // both uses
+  EXPECT_EQ(report.counts.endedCurves, 0);
+  // The four side faces of each region carry the layers of their own region's side.
+  EXPECT_EQ(report.counts.retriangulatedFaces, 8);
+  // Per region, the interface's rim of 8 at size 0.2: 40 wall vertices, each with one
+  // curve on a side face, or on the vertical model edge at the four corners (7.2).
+  EXPECT_EQ(expectBoundaryCurvesOnTheirFaces(m, run.layers), 2 * 40);
+  int onEdges = 0;
+  for (const layers::GrowthCurve& c : run.layers.curves)
+    onEdges += c.layerCount() > 0 && c.classification[1].dim == 1;
+  EXPECT_EQ(onEdges, 2 * 4);
+  expectFirstHeights(run.result, m, interface, 0.95, 0.98);
+}
+
+// A body cut by a block interface: a cylinder through two stacked regions, its wall one
+// face in each. Where the two walls meet the interface face, their curves on it are one
+// curve shared by both regions, so the layers run on through the interface; the interface
+// is retriangulated with layer faces that have layer tets on both sides.
+TEST(LayerJunction, LayersOfABodyCutByAnInterfaceContinueAcrossIt) {
+  const double h = 1.0, r = 0.3;
+  const model::Model m = model::makeCylinderThroughStackedBoxes(r, h);
+  ASSERT_EQ(m.count(3), 2);
+  const std::set<int> wall = facesWhere(m, [&](const Vec3& c) {
+    return std::abs(c.x()) < 0.9 * h && std::abs(c.y()) < 0.9 * h && std::abs(c.z()) > 1e-9 &&
+           std::abs(c.z()) < 0.9 * h;
+  });
+  ASSERT_EQ(wall.size(), 2u);
+  const JunctionRun run = meshWithLayers(m, wall, 0.1);
+  const layers::LayerReport& report = *run.result.layerReport;
+  EXPECT_EQ(report.counts.endedCurves, 0);
+  // Floor, top and the interface.
+  EXPECT_EQ(report.counts.retriangulatedFaces, 3);
+  int shared = 0, atInterface = 0;
+  int interfaceFace = -1;
+  for (int f = 0; f < m.count(2); ++f)
+    if (m.faceType(f) == model::FaceType::Interface) interfaceFace = f;
+  ASSERT_GE(interfaceFace, 0);
+  for (size_t c = 0; c < run.layers.curves.size(); ++c) {
+    if (run.layers.junctionFace[c] != interfaceFace) continue;
+    ++atInterface;
+    shared += run.layers.sharedWith[c] >= 0;
+  }
+  // Every vertex of the circle has one curve from each region, merged into one.
+  EXPECT_GT(atInterface, 2 * 16);
+  EXPECT_EQ(2 * shared, atInterface);
+  int bothSides = 0;
+  for (const auto& [tri, side] : run.layers.footprint) bothSides += side == 0;
+  EXPECT_GT(bothSides, 0);
   EXPECT_GT(expectBoundaryCurvesOnTheirFaces(m, run.layers), 2 * 16);
   expectFirstHeights(run.result, m, wall, 0.95, 0.98);
 }

@@ -256,8 +256,10 @@ void runMeshingPass(const model::Model& model, const PipelineOptions& options,
       const int tag = result.mesh.classification(f.face).tag;
       if (layered.count(FaceUse{tag, -1})) f.below = -1;
       if (layered.count(FaceUse{tag, +1})) f.above = -1;
-      if (auto it = footprintSide.find(f.face); it != footprintSide.end())
-        (it->second > 0 ? f.above : f.below) = -1;
+      if (auto it = footprintSide.find(f.face); it != footprintSide.end()) {
+        if (it->second >= 0) f.above = -1;
+        if (it->second <= 0) f.below = -1;
+      }
       if (f.below >= 0 || f.above >= 0) cavity.push_back(f);
     }
     for (const layers::ExposedFace& e : grown.exposed)

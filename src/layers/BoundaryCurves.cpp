@@ -55,7 +55,7 @@ const char* nameOf(JunctionCheck check) {
     case JunctionCheck::Accepted: return "accepted";
     case JunctionCheck::Disabled: return "disabled";
     case JunctionCheck::VertexOnly: return "touches the face only at a vertex";
-    case JunctionCheck::TwoFaces: return "borders two faces without layers (needs an edge curve)";
+    case JunctionCheck::TwoFaces: return "borders two faces without layers and no edge of both";
     case JunctionCheck::AlongFace: return "(b) no direction along the face";
     case JunctionCheck::Angle: return "(e) dihedral angle too wide or not visible";
     case JunctionCheck::OffFace: return "(f) top node off the face";
@@ -77,6 +77,18 @@ bool inClosureOfFace(const model::Model& model, EntityId on, int face) {
     }
   }
   return false;
+}
+
+std::vector<int> facesAround(const model::Model& model, EntityId on) {
+  std::vector<int> faces;
+  if (on.dim == 2) faces.push_back(on.tag);
+  if (on.dim == 1) faces = model.upward(on);
+  if (on.dim == 0)
+    for (int e : model.upward(on))
+      for (int f : model.upward(EntityId{1, e})) faces.push_back(f);
+  std::sort(faces.begin(), faces.end());
+  faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+  return faces;
 }
 
 std::vector<int> borderingUnlayeredFaces(const mesh::Mesh& m, const model::Model& model,
@@ -107,48 +119,82 @@ JunctionChoice chooseBoundaryCurve(const mesh::Mesh& m, const model::Model& mode
   faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
   if (faces.empty()) return choice;  // VertexOnly
   choice.face = faces.front();
-  if (faces.size() > 1) {
-    choice.check = JunctionCheck::TwoFaces;
-    return choice;
-  }
-  // (a) holds by construction: the bordering uses are uses without layers of this region.
-  // The face's normal at the base, of the use that bounds the region on the subset's side
-  // (an embedded face bounds it on both: the bordering use says which).
-  const FaceUse use = modelUseOf(m, uses.front());
+  choice.faces = faces;
   const Vec3& x = m.point(subset.vertex);
-  const model::ClosestPoint foot = model.closestPointOnFace(use.face, x);
-  const Vec3 nF = model.normal(use, foot.param).normalized();
-  // (b) the growth direction projected onto the face's tangent plane.
-  Vec3 d = growth - growth.dot(nF) * nF;
-  if (!(d.norm() > 1e-3 * growth.norm())) {
-    choice.check = JunctionCheck::AlongFace;
-    return choice;
+  // The lowest-order entity: a face, or the model edge of two faces at a model vertex.
+  Vec3 d;
+  std::vector<std::pair<FaceUse, Vec3>> planes;  // the faces' uses and normals at the base
+  for (int f : faces) {
+    FaceUse use{f, +1};
+    for (MeshFaceUse w : uses)
+      if (m.classification(w.face).tag == f) use = modelUseOf(m, w);
+    const model::ClosestPoint foot = model.closestPointOnFace(f, x);
+    planes.emplace_back(use, model.normal(use, foot.param).normalized());
   }
-  d.normalize();
+  const EntityId baseOn = m.classification(subset.vertex);
+  if (faces.size() == 1) {
+    // (b) the growth direction projected onto the face's tangent plane.
+    const Vec3& nF = planes.front().second;
+    d = growth - growth.dot(nF) * nF;
+    if (!(d.norm() > 1e-3 * growth.norm())) {
+      choice.check = JunctionCheck::AlongFace;
+      return choice;
+    }
+    d.normalize();
+  } else {
+    // A model edge at the base's model vertex that both faces (all of them) bound.
+    if (faces.size() > 2 || baseOn.dim != 0) {
+      choice.check = JunctionCheck::TwoFaces;
+      return choice;
+    }
+    for (int e : model.upward(baseOn)) {
+      const std::vector<int>& on = model.upward(EntityId{1, e});
+      if (std::binary_search(on.begin(), on.end(), faces[0]) &&
+          std::binary_search(on.begin(), on.end(), faces[1]))
+        choice.edge = e;
+    }
+    const std::vector<int>& ends = choice.edge >= 0 ? model.boundary(EntityId{1, choice.edge})
+                                                    : std::vector<int>{};
+    if (choice.edge < 0 || ends.size() != 2) {  // none, or a closed edge
+      choice.check = JunctionCheck::TwoFaces;
+      return choice;
+    }
+    // Along the edge's tangent, away from the base.
+    const model::ClosestPoint at = model.closestPointOnEdge(choice.edge, x);
+    d = model.edgeTangent(choice.edge, at.param.x());
+    if (ends[1] == baseOn.tag) d = -d;
+    if (!(d.dot(growth) > 0)) {
+      choice.check = JunctionCheck::AlongFace;
+      return choice;
+    }
+  }
   choice.direction = d;
-  // (e) the dihedral angle inside the region between the subset's half-plane and the
-  // face's half tangent plane (Fig. 5.9), for every use of the subset that borders the
-  // face: in the section across the junction, with t = d along the face and n_L the use's
-  // normal, the angle is atan2(n_L . t, -n_L . n_F).
+  // (e) the dihedral angle inside the region between the subset's half-plane and each
+  // face's half tangent plane (Fig. 5.9): in the section across the junction, with t = d
+  // along the face and n_L the use's normal, the angle is atan2(n_L . t, -n_L . n_F).
   double worst = 0;
   double seen = INFINITY;
   for (MeshFaceUse u : subset.uses) {
     const Vec3 nL = normalOf(m, u);
     seen = std::min(seen, nL.dot(d));
     if (!(nL.norm() > 0)) continue;
-    worst = std::max(worst, std::atan2(nL.dot(d), -nL.dot(nF)) * kDeg);
+    for (const auto& [use, nF] : planes)
+      worst = std::max(worst, std::atan2(nL.dot(d), -nL.dot(nF)) * kDeg);
   }
   choice.dihedralDeg = worst;
   if (worst > options.maxDihedralDeg || !(seen > options.minVisibility)) {
     choice.check = JunctionCheck::Angle;
     return choice;
   }
-  // (f) the top node stays on the trimmed face.
+  // (f) the top node stays on the trimmed face (or on the edge, short of its far end).
   const double top = stack.total > 0 ? stack.total : 0;
   if (top > 0) {
     const Vec3 p = x + top * d;
-    const model::ClosestPoint c = model.closestPointOnFace(use.face, p, foot.param);
-    if (!(c.distance <= options.offFaceFraction * top)) {
+    const model::ClosestPoint c = choice.edge >= 0
+                                      ? model.closestPointOnEdge(choice.edge, p)
+                                      : model.closestPointOnFace(choice.face, p);
+    const bool shortOfEnd = choice.edge < 0 || top < 0.5 * model.measure(EntityId{1, choice.edge});
+    if (!(c.distance <= options.offFaceFraction * top) || !shortOfEnd) {
       choice.check = JunctionCheck::OffFace;
       return choice;
     }

@@ -20,9 +20,11 @@
 ///      direction;
 ///  (f) the top node's closest point on the trimmed face is where the straight line puts
 ///      it, so no node is forced onto the face's boundary.
-/// A subset bordering two faces without layers needs a curve on their common model edge
-/// (7.2), which galm does not grow yet: it is rejected with its own reason, and the old
-/// ending rule (layers tapered to zero there) applies to it. So does every other rejection.
+/// A subset at a model vertex bordering two faces without layers gets a curve on their
+/// common model edge (the lowest-order entity, 7.2), along the edge's tangent, with the same
+/// checks against both faces; the edge's mesh is then retriangulated (FaceRetriangulation.h).
+/// Where the checks reject every entity, the old ending rule (layers tapered to zero there)
+/// applies.
 
 #include <string>
 #include <vector>
@@ -43,7 +45,7 @@ enum class JunctionCheck {
   Accepted,         ///< a boundary growth curve on the face
   Disabled,         ///< boundary growth curves are switched off (LayerOptions)
   VertexOnly,       ///< the face without layers touches the vertex but borders no use
-  TwoFaces,         ///< borders two faces without layers: needs a curve on their edge
+  TwoFaces,         ///< borders two faces without layers with no common model edge
   AlongFace,        ///< (b) the direction has no component along the face
   Angle,            ///< (e) estimated dihedral angle too wide, or a use cannot see it
   OffFace,          ///< (f) the top node would leave the trimmed face
@@ -68,12 +70,17 @@ struct BoundaryCurveOptions {
   /// (f) The top node may lie this share of its height off its closest point on the face
   /// (the sag of a curved face under a straight line; more means it left the face).
   double offFaceFraction = 0.1;
+  /// Boundary curves of two regions at one vertex on one (interface) face whose directions
+  /// differ by less than this (degrees) are one curve shared by both regions.
+  double sharedCurveDeg = 15.0;
 };
 
 /// A boundary growth curve chosen for a subset, or why none was.
 struct JunctionChoice {
   JunctionCheck check = JunctionCheck::VertexOnly;  ///< Accepted or the rejecting check
   int face = -1;                    ///< the model face the curve lies on (or was tried)
+  int edge = -1;                    ///< for a curve on a model edge: that edge
+  std::vector<int> faces;           ///< the faces without layers it borders
   Vec3 direction = Vec3::Zero();    ///< unit direction tangent to the face at the base
   double dihedralDeg = 0;           ///< the estimated dihedral angle (e)
 };
@@ -92,6 +99,10 @@ JunctionChoice chooseBoundaryCurve(const mesh::Mesh& mesh, const model::Model& m
                                    const std::set<FaceUse>& layered, const Vec3& growth,
                                    const attrib::LayerStack& stack,
                                    const BoundaryCurveOptions& options = {});
+
+/// The model faces whose closure holds model entity `on` (a face: itself; an edge: the
+/// faces it bounds; a vertex: the faces of its edges), sorted.
+std::vector<int> facesAround(const model::Model& model, EntityId on);
 
 /// True if model entity `on` lies in the closure of model face `face`.
 bool inClosureOfFace(const model::Model& model, EntityId on, int face);

@@ -151,7 +151,8 @@ struct Planned {
 
 Planned planFace(const mesh::Mesh& m, const model::Model& model,
                  const std::vector<GrowthCurve>& curves, int face,
-                 const std::vector<FootprintTriangle>& foot, const RetriangulationOptions& o) {
+                 const std::vector<FootprintTriangle>& foot, const std::vector<const EdgeChain*>& chains,
+                 const RetriangulationOptions& o) {
   Planned out;
   auto refuse = [&](std::string why) {
     out.refused = std::move(why);
@@ -208,6 +209,25 @@ Planned planFace(const mesh::Mesh& m, const model::Model& model,
             cavity.insert(t).second)
           queue.push_back(t);
     }
+  // The triangles on the old vertices of re-made model edges go too.
+  std::set<int> chainRemoved;  // old edge vertices under the curves
+  std::set<std::pair<int, int>> chainOld;  // old mesh edges of the model edges, either way
+  for (const EdgeChain* ch : chains)
+    for (Entity v : ch->removed) {
+      chainRemoved.insert(v.index);
+      for (Entity t : m.computeAdjacent(v, 2))
+        if (t.topo == Topo::Triangle && m.classification(t) == EntityId{2, face} &&
+            cavity.insert(t).second)
+          queue.push_back(t);
+    }
+  for (const EdgeChain* ch : chains) {
+    // The old chain: the base, the removed vertices, the kept one, along the edge.
+    std::vector<int> old{ch->chain.front().level};
+    for (Entity v : ch->removed) old.push_back(v.index);
+    old.push_back(ch->chain.back().level);
+    for (size_t i = 0; i + 1 < old.size(); ++i)
+      chainOld.insert({std::min(old[i], old[i + 1]), std::max(old[i], old[i + 1])});
+  }
   if (cavity.empty()) return refuse("no triangle of it meets the layers' wall vertices");
   while (!queue.empty()) {
     const Entity t = queue.back();
@@ -246,9 +266,15 @@ Planned planFace(const mesh::Mesh& m, const model::Model& model,
   std::set<int> borderVertices;
   for (const auto& [e, n] : edgeUses)
     if (!edgeUses.count({e.second, e.first})) {
+      // The old mesh of a re-made model edge gives way to its chain.
+      if (chainOld.count({std::min(e.first, e.second), std::max(e.first, e.second)})) continue;
       border.push_back(e);
       borderVertices.insert(e.first), borderVertices.insert(e.second);
     }
+  for (int v : chainRemoved) {
+    borderVertices.erase(v);
+    out.plan.removedVertices.push_back(Entity{Topo::Vertex, v});
+  }
   // The footprint's outline: its edges used once.
   std::map<std::pair<NodeKey, NodeKey>, int> footEdges;
   for (const FootprintTriangle& f : foot)
@@ -263,9 +289,13 @@ Planned planFace(const mesh::Mesh& m, const model::Model& model,
   for (Entity t : cavity) out.plan.removedTriangles.push_back(t);
   std::map<NodeKey, P2> points = keyPoint;
   for (int v : borderVertices) points[NodeKey{-1, v}] = chart(m.point(Entity{Topo::Vertex, v}));
+  for (const EdgeChain* ch : chains)
+    for (const NodeKey& k : {ch->chain.front(), ch->chain.back()})
+      if (!points.count(k)) points[k] = chart(pointOfKey(m, curves, k));
   for (int v : cavityVertices) {
     const NodeKey k{-1, v};
-    if (borderVertices.count(v) || keyPoint.count(k)) continue;
+    if (borderVertices.count(v) || keyPoint.count(k) || chainRemoved.count(v) || points.count(k))
+      continue;
     const Entity vertex{Topo::Vertex, v};
     double len = 0;
     int n = 0;
@@ -301,6 +331,8 @@ Planned planFace(const mesh::Mesh& m, const model::Model& model,
     };
     for (const auto& [a, b] : outline) add(a, b);
     for (const auto& [a, b] : border) add(NodeKey{-1, a}, NodeKey{-1, b});
+    for (const EdgeChain* ch : chains)
+      for (size_t i = 0; i + 1 < ch->chain.size(); ++i) add(ch->chain[i], ch->chain[i + 1]);
     for (const auto& [a, b] : constraints) cdt.insert_constraint(handle.at(a), handle.at(b));
   } catch (const std::exception& ex) {
     if (getenv("GALM_DEBUG_RETRI")) {
@@ -374,7 +406,9 @@ Planned planFace(const mesh::Mesh& m, const model::Model& model,
     out.plan.fill.push_back(tri);
   }
   // The fill and the footprint tile the cavity: no gap, no overlap.
-  if (!(std::abs(fillArea + footArea - cavityArea) <= 1e-6 * cavityArea))
+  // (A re-made curved model edge is a slightly different chord line: a looser bound.)
+  const double areaTolerance = chains.empty() ? 1e-6 : 1e-3;
+  if (!(std::abs(fillArea + footArea - cavityArea) <= areaTolerance * cavityArea))
     return refuse("the layers' faces do not lie inside the face (areas differ by " +
                   std::to_string(100 * std::abs(fillArea + footArea - cavityArea) / cavityArea) +
                   "%)");
@@ -391,6 +425,7 @@ std::vector<FootprintTriangle> findFootprint(const mesh::Mesh& m, const model::M
     std::array<NodeKey, 3> keys;
     std::array<Vec3, 3> points;
     Vec3 apex;
+    std::array<int, 2> regions{-1, -1};  // of its first two tets
   };
   std::map<std::array<NodeKey, 3>, FaceOfTets> faces;
   // Only columns with a curve on a face can have faces on it.
@@ -412,20 +447,33 @@ std::vector<FootprintTriangle> findFootprint(const mesh::Mesh& m, const model::M
           std::array<NodeKey, 3> sorted = keys;
           std::sort(sorted.begin(), sorted.end());
           FaceOfTets& f = faces[sorted];
-          if (f.count++ == 0) f.keys = keys, f.points = pts, f.apex = tet.points[size_t(skip)];
+          if (f.count == 0) f.keys = keys, f.points = pts, f.apex = tet.points[size_t(skip)];
+          if (f.count < 2) f.regions[size_t(f.count)] = t.region;
+          ++f.count;
         }
   }
   std::vector<FootprintTriangle> out;
   for (const auto& [sorted, f] : faces) {
-    if (f.count != 1) continue;
+    // One layer tet, or two of different regions: a face on an interface face between two
+    // regions whose layers run on across it (a shared growth curve, side 0).
+    const bool shared = f.count == 2 && f.regions[0] != f.regions[1];
+    if (f.count != 1 && !shared) continue;
+    // The face: one around a boundary curve's node whose closure holds all three corners.
     int face = -1;
-    for (const NodeKey& k : f.keys)
-      if (k.curve >= 0 && classificationOfKey(m, curves, k).dim == 2)
-        face = classificationOfKey(m, curves, k).tag;
+    for (const NodeKey& k : f.keys) {
+      const EntityId on = classificationOfKey(m, curves, k);
+      if (k.curve < 0 || face >= 0 || (on.dim != 1 && on.dim != 2)) continue;
+      for (int candidate : facesAround(model, on)) {
+        bool all = true;
+        for (const NodeKey& q : f.keys)
+          all = all && inClosureOfFace(model, classificationOfKey(m, curves, q), candidate);
+        if (all) {
+          face = candidate;
+          break;
+        }
+      }
+    }
     if (face < 0) continue;
-    bool all = true;
-    for (const NodeKey& k : f.keys) all = all && inClosureOfFace(model, classificationOfKey(m, curves, k), face);
-    if (!all) continue;
     FootprintTriangle ft;
     ft.face = face;
     ft.keys = f.keys;
@@ -435,7 +483,7 @@ std::vector<FootprintTriangle> findFootprint(const mesh::Mesh& m, const model::M
       std::swap(ft.keys[1], ft.keys[2]);
       std::swap(p[1], p[2]);
     }
-    ft.side = orient3d(p[0], p[1], p[2], f.apex) > 0 ? +1 : -1;
+    ft.side = shared ? 0 : orient3d(p[0], p[1], p[2], f.apex) > 0 ? +1 : -1;
     out.push_back(ft);
   }
   std::sort(out.begin(), out.end(), [](const FootprintTriangle& a, const FootprintTriangle& b) {
@@ -451,28 +499,112 @@ RetriangulationPlans planFaceRetriangulation(const mesh::Mesh& m, const model::M
   RetriangulationPlans out;
   std::map<int, std::vector<FootprintTriangle>> byFace;
   for (const FootprintTriangle& f : footprint) byFace[f.face].push_back(f);
-  for (const auto& [face, list] : byFace) {
-    Planned p = planFace(m, model, curves, face, list, options);
-    if (p.refused.empty()) out.plans.push_back(std::move(p.plan));
-    else out.refused.emplace_back(face, p.refused);
+  std::map<int, std::string> refused;
+  // 7.2: the model edges that boundary curves run along, re-made from each curve's base
+  // through its nodes to the first old vertex clear of its top.
+  std::set<int> removedAnywhere;
+  for (size_t c = 0; c < curves.size(); ++c) {
+    const GrowthCurve& curve = curves[c];
+    if (curve.layerCount() == 0 || curve.classification[1].dim != 1) continue;
+    EdgeChain ch;
+    ch.edge = curve.classification[1].tag;
+    const EntityId onEdge{1, ch.edge};
+    const Vec3& base = curve.nodes.front();
+    const double reach = (curve.nodes.back() - base).norm();
+    ch.chain.push_back(NodeKey{-1, curve.base.index});
+    for (int k = 1; k <= curve.layerCount(); ++k) ch.chain.push_back(NodeKey{int(c), k});
+    Entity prev = curve.base, at{};
+    for (Entity e : m.up(curve.base))
+      if (m.classification(e) == onEdge) at = m.vertices(e)[0] == curve.base ? m.vertices(e)[1] : m.vertices(e)[0];
+    std::string why;
+    for (int guard = 0; at.valid() && guard < 100000; ++guard) {
+      const double d = (m.point(at) - base).norm();
+      const double step = (m.point(at) - m.point(prev)).norm();
+      if (d > reach + options.clearance * step) break;
+      if (m.classification(at).dim == 0) {  // the edge's far end: keep it if beyond the top
+        if (!(d > reach)) why = "a curve on model edge " + std::to_string(ch.edge) + " reaches its end";
+        break;
+      }
+      if (!removedAnywhere.insert(at.index).second) {
+        why = "two curves on model edge " + std::to_string(ch.edge) + " overlap";
+        break;
+      }
+      ch.removed.push_back(at);
+      Entity next{};
+      for (Entity e : m.up(at))
+        if (m.classification(e) == onEdge) {
+          const Entity other = m.vertices(e)[0] == at ? m.vertices(e)[1] : m.vertices(e)[0];
+          if (other != prev) next = other;
+        }
+      prev = at;
+      at = next;
+    }
+    if (!at.valid() && why.empty()) why = "the mesh of model edge " + std::to_string(ch.edge) + " ends";
+    if (!why.empty()) {
+      for (int f : model.upward(onEdge)) refused.emplace(f, why);
+      continue;
+    }
+    ch.chain.push_back(NodeKey{-1, at.index});
+    out.edges.push_back(std::move(ch));
   }
+  for (const auto& [face, list] : byFace) {
+    if (refused.count(face)) continue;
+    std::vector<const EdgeChain*> chains;
+    for (const EdgeChain& ch : out.edges)
+      if (inClosureOfFace(model, EntityId{1, ch.edge}, face)) chains.push_back(&ch);
+    Planned p = planFace(m, model, curves, face, list, chains, options);
+    if (p.refused.empty()) out.plans.push_back(std::move(p.plan));
+    else refused.emplace(face, p.refused);
+  }
+  // A re-made model edge needs every face it bounds re-made: refuse them together.
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (const EdgeChain& ch : out.edges) {
+      const std::vector<int>& faces = model.upward(EntityId{1, ch.edge});
+      std::string why;
+      for (int f : faces) {
+        if (refused.count(f))
+          why = "it shares model edge " + std::to_string(ch.edge) + " with a refused face";
+        else if (std::none_of(out.plans.begin(), out.plans.end(),
+                              [&](const FacePlan& p) { return p.face == f; }))
+          why = "model edge " + std::to_string(ch.edge) + " is also on a face without its layers";
+      }
+      if (why.empty()) continue;
+      for (int f : faces) changed = refused.emplace(f, why).second || changed;
+    }
+    std::erase_if(out.plans, [&](const FacePlan& p) { return refused.count(p.face) > 0; });
+  }
+  std::erase_if(out.edges, [&](const EdgeChain& ch) {
+    for (int f : model.upward(EntityId{1, ch.edge}))
+      if (refused.count(f)) return true;
+    return false;
+  });
+  for (const auto& [face, why] : refused) out.refused.emplace_back(face, why);
   return out;
 }
 
-std::vector<std::pair<Entity, int>> applyFacePlans(mesh::Mesh& m, const std::vector<FacePlan>& plans,
+std::vector<std::pair<Entity, int>> applyFacePlans(mesh::Mesh& m, const RetriangulationPlans& plans,
                                                    const VertexOfKey& vertexOf) {
   std::vector<std::pair<Entity, int>> made;
-  for (const FacePlan& plan : plans) {
-    std::set<Entity> edges;
+  std::set<Entity> edges, vertices;
+  for (const FacePlan& plan : plans.plans) {
     for (Entity t : plan.removedTriangles) {
       GALM_CHECK(m.up(t).empty(), "face retriangulation: a cavity triangle has tets");
       for (Entity e : m.downs(t)) edges.insert(e);
       m.destroy(t);
     }
-    for (Entity e : edges)
-      if (m.up(e).empty()) m.destroy(e);
-    for (Entity v : plan.removedVertices)
-      if (m.up(v).empty()) m.destroy(v);
+    vertices.insert(plan.removedVertices.begin(), plan.removedVertices.end());
+  }
+  for (Entity e : edges)
+    if (m.up(e).empty()) m.destroy(e);
+  for (Entity v : vertices)
+    if (m.alive(v) && m.up(v).empty()) m.destroy(v);
+  for (const EdgeChain& ch : plans.edges)
+    for (size_t i = 0; i + 1 < ch.chain.size(); ++i) {
+      const Entity vs[2] = {vertexOf(ch.chain[i]), vertexOf(ch.chain[i + 1])};
+      m.buildEntity(Topo::Edge, EntityId{1, ch.edge}, vs);
+    }
+  for (const FacePlan& plan : plans.plans) {
     const EntityId on{2, plan.face};
     for (const FootprintTriangle& f : plan.footprint) {
       const Entity vs[3] = {vertexOf(f.keys[0]), vertexOf(f.keys[1]), vertexOf(f.keys[2])};

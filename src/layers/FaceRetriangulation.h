@@ -44,12 +44,13 @@ namespace galm::layers {
 struct FootprintTriangle {
   std::array<NodeKey, 3> keys;  ///< corners, ordered along the model face's +1 normal
   int face = -1;                ///< the model face
-  int side = +1;                ///< the side of the face the layer tet is on
+  int side = +1;  ///< the side of the face the layer tet is on; 0: layer tets on both sides
 };
 
-/// The footprint faces of all cells: the faces of exactly one layer tet whose corners all
-/// lie in the closure of one model face, at least one of them a node of a boundary growth
-/// curve on that face.
+/// The footprint faces of all cells: the faces of exactly one layer tet (or of two, of
+/// different regions: layers continuing across an interface face) whose corners all lie in
+/// the closure of one model face, at least one of them a node of a boundary growth curve on
+/// that face.
 std::vector<FootprintTriangle> findFootprint(const mesh::Mesh& mesh, const model::Model& model,
                                              const std::vector<GrowthCurve>& curves,
                                              const std::vector<CurveTriangle>& triangles);
@@ -70,9 +71,19 @@ struct FacePlan {
   std::vector<FootprintTriangle> footprint;      ///< the footprint faces on this face
 };
 
+/// Model edge retriangulation (7.2): the mesh of a model edge along which a boundary growth
+/// curve runs (a curve on the edge of two faces without layers) is re-made from the curve's
+/// base through its nodes to the first old vertex clear of its top.
+struct EdgeChain {
+  int edge = -1;                         ///< the model edge
+  std::vector<NodeKey> chain;            ///< base, curve nodes, the old vertex kept
+  std::vector<mesh::Entity> removed;     ///< old vertices of the edge under the curve
+};
+
 /// Plans for every face with a footprint, and the faces that were refused with why.
 struct RetriangulationPlans {
   std::vector<FacePlan> plans;                        ///< by face, ascending
+  std::vector<EdgeChain> edges;                       ///< model edges re-made (7.2)
   std::vector<std::pair<int, std::string>> refused;   ///< (face, reason)
 };
 
@@ -87,11 +98,11 @@ RetriangulationPlans planFaceRetriangulation(const mesh::Mesh& mesh, const model
 using VertexOfKey = std::function<mesh::Entity(const NodeKey&)>;
 
 /// Carries out the plans: removes the cavities' triangles (and the edges and vertices left
-/// unused), then adds the footprint and fill triangles classified on their faces. The
-/// cavity triangles must have no tets yet. Returns every footprint triangle made, with
-/// the side of its layer tet.
+/// unused), re-makes the model edges' chains, then adds the footprint and fill triangles
+/// classified on their faces. The cavity triangles must have no tets yet. Returns every
+/// footprint triangle made, with the side of its layer tet (0: both).
 std::vector<std::pair<mesh::Entity, int>> applyFacePlans(mesh::Mesh& mesh,
-                                                         const std::vector<FacePlan>& plans,
+                                                         const RetriangulationPlans& plans,
                                                          const VertexOfKey& vertexOf);
 
 }  // namespace galm::layers

@@ -37,11 +37,13 @@ int countInvalid(const Curves& curves, const LayeredTriangles& topo,
   return int(invalidPrisms(curves, topo, prism).size());
 }
 
-// A straight curve whose nodes above the base all lie on one model face: a boundary
-// growth curve (5.6) grown along the face's tangent plane.
+// A straight curve whose nodes above the base all lie on one model face or edge: a
+// boundary growth curve (5.6) grown along the face's tangent plane or the edge's tangent.
 bool onModelFace(const GrowthCurve& c) {
   for (size_t k = 1; k < c.classification.size(); ++k)
-    if (c.classification[k].dim != 2 || c.classification[k] != c.classification[1]) return false;
+    if (c.classification[k].dim < 1 || c.classification[k].dim > 2 ||
+        c.classification[k] != c.classification[1])
+      return false;
   return c.classification.size() > 1;
 }
 

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "common/Error.h"
+#include "layers/BoundaryCurves.h"
 #include "layers/LayerCells.h"
 #include "layers/LayerCollisions.h"
 
@@ -44,20 +45,25 @@ struct ExposedFaces {
 // The top of curve triangle t. Layer tops keep a clearance from other faces of a share of
 // their size; the model's own faces do not (a thin wall without layers is the model, not
 // a collision).
-CheckedTriangle topOf(const std::vector<GrowthCurve>& curves, const CurveTriangle& t,
+CheckedTriangle topOf(const model::Model& model, const std::vector<GrowthCurve>& curves,
+                      const CurveTriangle& t,
                       double clearance, bool& active) {
   const ColumnTop top = columnTop(curves, t.curves);
   active = !top.degenerate;
   CheckedTriangle c;
   bool raised = false;
+  std::vector<int> touched;  // faces without layers its nodes lie on (boundary curves)
   for (int i = 0; i < 3; ++i) {
     c.points[i] = nodePointOf(curves, t.curves[i], curves[t.curves[i]].layerCount());
     c.nodes[i] = nodeIdentity(top.keys[i]);
     raised = raised || curves[t.curves[i]].layerCount() > 0;
     const GrowthCurve& curve = curves[t.curves[i]];
     const EntityId on = curve.classification[size_t(curve.layerCount())];
-    if (curve.layerCount() > 0 && on.dim == 2) c.touchesFace = on.tag;
+    if (curve.layerCount() > 0 && (on.dim == 2 || on.dim == 1))
+      for (int f : facesAround(model, on))
+        if (std::find(touched.begin(), touched.end(), f) == touched.end()) touched.push_back(f);
   }
+  for (size_t f = 0; f < touched.size() && f < c.touchesFace.size(); ++f) c.touchesFace[f] = touched[f];
   c.oriented = true;  // counter-clockwise seen from the layers: the normal is the cavity's
   if (raised && clearance > 0) c.clearance = clearance * longestEdge(c.points);
   return c;
@@ -70,7 +76,7 @@ ExposedFaces exposedFaces(const mesh::Mesh& m, const model::Model& model,
   ExposedFaces out;
   for (const CurveTriangle& t : triangles) {
     bool active = false;
-    out.checked.push_back(topOf(curves, t, clearance, active));
+    out.checked.push_back(topOf(model, curves, t, clearance, active));
     out.active.push_back(active ? 1 : 0);
     out.faceOf.push_back(t.face);
   }
@@ -250,7 +256,7 @@ CollisionRepairStats repairCollisions(const mesh::Mesh& m, const model::Model& m
     const std::vector<int> moved(movedSet.begin(), movedSet.end());
     for (int i : moved) {
       bool active = false;
-      const CheckedTriangle top = topOf(curves, triangles[i], clearance, active);
+      const CheckedTriangle top = topOf(model, curves, triangles[i], clearance, active);
       index.update(i, top, active);
       if (active && flatTop(curves, triangles[i], top))
         flat.insert(i);

@@ -98,9 +98,10 @@ bool closerThan(const CheckedTriangle& a, const CheckedTriangle& b, double d) {
 
 // The pair test of findIntersectingTriangles: crossing, or too close while facing.
 bool collide(const CheckedTriangle& a, const CheckedTriangle& b) {
-  if ((a.touchesFace >= 0 && a.touchesFace == b.onFace) ||
-      (b.touchesFace >= 0 && b.touchesFace == a.onFace))
-    return false;
+  for (int f : a.touchesFace)
+    if (f >= 0 && f == b.onFace) return false;
+  for (int f : b.touchesFace)
+    if (f >= 0 && f == a.onFace) return false;
   const double clearance = std::max(a.clearance, b.clearance);
   return intersectBeyondShared(a, b) || (clearance > 0 && closerThan(a, b, clearance));
 }

@@ -40,7 +40,7 @@ struct CheckedTriangle {
   /// A layer top with a node on a model face without layers (a boundary growth curve,
   /// 5.6): the model face it meets along the junction, where that face is retriangulated
   /// around the layers (7.6), so its current triangles are not checked against it.
-  int touchesFace = -1;
+  std::array<int, 4> touchesFace{-1, -1, -1, -1};
   /// A triangle of the model: its model face (-1 for layer tops).
   int onFace = -1;
 };

@@ -1,6 +1,7 @@
 #include "layers/LayerGrowth.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <queue>
@@ -195,19 +196,20 @@ LayerResult growLayers(mesh::Mesh& m, const model::Model& model, const LayerSpec
         // neighbours transition down to it. A face without layers next to it: a boundary
         // growth curve on that face (5.6), or, where the checks reject it, the same.
         bool ended = !dir.visible;
-        int onFace = -1;
+        EntityId nodesOn{};  // a boundary curve's model edge or face
         int junction = -1, junctionFace = -1;
         if (touchesUnlayered(m, model, v, region, layered)) {
           JunctionChoice choice = chooseBoundaryCurve(m, model, subset, region, layered, d,
                                                       stack, options.boundaryCurves);
-          if (choice.check == JunctionCheck::Accepted && peeled.count(choice.face))
-            choice.check = JunctionCheck::Retriangulation;
+          for (int f : choice.faces)
+            if (choice.check == JunctionCheck::Accepted && peeled.count(f))
+              choice.check = JunctionCheck::Retriangulation;
           junction = int(choice.check);
           junctionFace = choice.face;
           ++result.counts.junctionCurves[size_t(junction)];
           if (choice.check == JunctionCheck::Accepted && dir.visible) {
             d = choice.direction;
-            onFace = choice.face;
+            nodesOn = choice.edge >= 0 ? EntityId{1, choice.edge} : EntityId{2, choice.face};
           } else {
             ended = true;
           }
@@ -216,9 +218,9 @@ LayerResult growLayers(mesh::Mesh& m, const model::Model& model, const LayerSpec
         curves.push_back(makeInteriorGrowthCurve(v, x, m.classification(v), int(j), d,
                                                  ended ? attrib::LayerStack{} : stack,
                                                  EntityId{3, region}));
-        if (onFace >= 0)
+        if (nodesOn.valid())
           for (size_t k = 1; k < curves.back().classification.size(); ++k)
-            curves.back().classification[k] = EntityId{2, onFace};
+            curves.back().classification[k] = nodesOn;
         result.requested.push_back(stack);
         curveRegion.push_back(region);
         result.junction.push_back(junction);
@@ -230,6 +232,36 @@ LayerResult growLayers(mesh::Mesh& m, const model::Model& model, const LayerSpec
         result.isBlendCurve.push_back(0);
         for (MeshFaceUse u : subset.uses) curveAt[{vi, u}] = c;
       }
+    }
+
+    // Boundary curves of two regions at one vertex on one face, in one direction: a wall
+    // that runs on across an interface face (a body cut by a block interface). They are
+    // one curve, shared by the columns of both regions (the coincident curves of 5.6 (g)),
+    // so the layers continue through the interface instead of ending at it.
+    result.sharedWith.assign(curves.size(), -1);
+    {
+      std::map<std::pair<int, int>, std::vector<int>> onFaceAt;  // (base, face) -> curves
+      for (size_t c = 0; c < curves.size(); ++c)
+        if (curves[c].layerCount() > 0 && curves[c].classification[1].dim == 2)
+          onFaceAt[{curves[c].base.index, curves[c].classification[1].tag}].push_back(int(c));
+      const double cosTwin = std::cos(options.boundaryCurves.sharedCurveDeg * M_PI / 180.0);
+      for (const auto& [key, list] : onFaceAt)
+        for (size_t i = 0; i < list.size(); ++i) {
+          const int a = list[i];
+          if (result.sharedWith[size_t(a)] >= 0) continue;
+          for (size_t j = i + 1; j < list.size(); ++j) {
+            const int b = list[j];
+            if (result.sharedWith[size_t(b)] >= 0 || curveRegion[size_t(a)] == curveRegion[size_t(b)] ||
+                !(direction[size_t(a)].dot(direction[size_t(b)]) > cosTwin))
+              continue;
+            for (auto& [use, c] : curveAt)
+              if (c == b) c = a;
+            seenFrom[size_t(a)].insert(seenFrom[size_t(a)].end(), seenFrom[size_t(b)].begin(),
+                                       seenFrom[size_t(b)].end());
+            truncateGrowthCurve(curves[size_t(b)], 0);
+            result.sharedWith[size_t(b)] = a;
+          }
+        }
     }
 
     // Proximity: no stack takes more of the gap to the opposite wall than the rule allows.
@@ -274,6 +306,7 @@ LayerResult growLayers(mesh::Mesh& m, const model::Model& model, const LayerSpec
       curves.push_back(std::move(curve));
       result.requested.push_back(result.requested[like]);
       curveRegion.push_back(curveRegion[size_t(like)]);
+      result.sharedWith.push_back(-1);
       result.junction.push_back(-1);
       result.junctionFace.push_back(-1);
       direction.push_back(d);
@@ -355,9 +388,11 @@ LayerResult growLayers(mesh::Mesh& m, const model::Model& model, const LayerSpec
     // Boundary growth curves were grown straight along the face's tangent plane: their
     // nodes go onto the true face now (closest points; on a plane they are there already).
     for (GrowthCurve& c : curves)
-      for (size_t k = 1; k < c.nodes.size(); ++k)
-        if (c.classification[k].dim == 2)
-          c.nodes[k] = model.closestPointOnFace(c.classification[k].tag, c.nodes[k]).point;
+      for (size_t k = 1; k < c.nodes.size(); ++k) {
+        const EntityId on = c.classification[k];
+        if (on.dim == 2) c.nodes[k] = model.closestPointOnFace(on.tag, c.nodes[k]).point;
+        if (on.dim == 1) c.nodes[k] = model.closestPointOnEdge(on.tag, c.nodes[k]).point;
+      }
     for (size_t t = 0; t < triangles.size(); ++t)
       for (int l = 0; l < cellCount(curves, triangles[t].curves); ++l) {
         const PrismCheck check = checkCell(curves, triangles[t].curves, l, options.prisms);
@@ -386,8 +421,9 @@ LayerResult growLayers(mesh::Mesh& m, const model::Model& model, const LayerSpec
     nodes.push_back(curves[c].base);
     for (size_t k = 1; k < curves[c].nodes.size(); ++k) {
       const EntityId on = curves[c].classification[k];
-      const Vec2 param = on.dim == 2 ? model.closestPointOnFace(on.tag, curves[c].nodes[k]).param
-                                     : Vec2::Zero();
+      const Vec2 param = on.dim == 2   ? model.closestPointOnFace(on.tag, curves[c].nodes[k]).param
+                         : on.dim == 1 ? model.closestPointOnEdge(on.tag, curves[c].nodes[k]).param
+                                       : Vec2::Zero();
       nodes.push_back(m.createVertex(curves[c].nodes[k], on, param));
     }
   }
@@ -395,7 +431,7 @@ LayerResult growLayers(mesh::Mesh& m, const model::Model& model, const LayerSpec
     return k.curve < 0 ? Entity{Topo::Vertex, k.level} : result.nodeVertices[k.curve][k.level];
   };
   // The faces without layers take the layers' faces on them into their surface meshes.
-  result.footprint = applyFacePlans(m, plans.plans, vertexOf);
+  result.footprint = applyFacePlans(m, plans, vertexOf);
   result.counts.retriangulatedFaces = int(plans.plans.size());
   result.counts.footprintTriangles = int(result.footprint.size());
   std::vector<Entity> madeTets;

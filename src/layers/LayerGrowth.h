@@ -145,6 +145,9 @@ struct LayerResult {
   std::vector<int> junction;
   /// Per curve: the face without layers it borders at a junction (-1 if none).
   std::vector<int> junctionFace;
+  /// Per curve: the curve of another region it was merged into (a wall continuing across
+  /// an interface face: one shared curve on the face), or -1; a merged curve has no layers.
+  std::vector<int> sharedWith;
   /// Triangles of faces without layers that are faces of layer tets (the footprint, 7.6),
   /// with the side of the face their layer tet is on: that side is not cavity.
   std::vector<std::pair<mesh::Entity, int>> footprint;

@@ -238,7 +238,8 @@ LayerReport makeLayerReport(const LayerResult& r, const mesh::Mesh& m, const mod
     std::map<std::pair<int, int>, std::map<int, bool>> nodes;  // base vertex -> all within
     for (size_t c = 0; c < r.curves.size(); ++c) {
       if (c >= r.junction.size() || r.junction[c] < 0) continue;
-      const GrowthCurve& curve = r.curves[c];
+      const size_t shared = c < r.sharedWith.size() && r.sharedWith[c] >= 0 ? size_t(r.sharedWith[c]) : c;
+      const GrowthCurve& curve = r.curves[shared];
       const EntityId on = m.classification(curve.base);
       const std::pair<int, int> key{on.dim == 1 ? on.tag : -1, r.junctionFace[c]};
       JunctionReport& row = rows[key];
