@@ -147,25 +147,32 @@ using CDT = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::No_constrai
 struct Planned {
   FacePlan plan;
   std::string refused;
+  // Where a new triangle came out flat: cavity vertices to drop, or vertices around which
+  // the cavity must grow, for another try.
+  std::vector<int> drop, grow;
 };
 
 Planned planFace(const mesh::Mesh& m, const model::Model& model,
                  const std::vector<GrowthCurve>& curves, int face,
                  const std::vector<FootprintTriangle>& foot, const std::vector<const EdgeChain*>& chains,
+                 const std::set<int>& drop, const std::set<int>& grow,
                  const RetriangulationOptions& o) {
   Planned out;
   auto refuse = [&](std::string why) {
     out.refused = std::move(why);
     return out;
   };
-  // The chart: the footprint's area-weighted mean normal.
+  // The chart: the footprint's area-weighted mean normal (a face with no footprint, only a
+  // re-made model edge of a curve in another region: the face's normal at the curve).
   Vec3 n0 = Vec3::Zero();
-  const Vec3 origin = pointOfKey(m, curves, foot.front().keys[0]);
+  const Vec3 origin = foot.empty() ? pointOfKey(m, curves, chains.front()->chain.front())
+                                   : pointOfKey(m, curves, foot.front().keys[0]);
   for (const FootprintTriangle& f : foot) {
     const Vec3 a = pointOfKey(m, curves, f.keys[0]), b = pointOfKey(m, curves, f.keys[1]),
                c = pointOfKey(m, curves, f.keys[2]);
     n0 += (b - a).cross(c - a);
   }
+  if (foot.empty()) n0 = faceNormalAt(model, face, origin);
   if (!(n0.norm() > 0)) return refuse("its layer faces have no area");
   n0.normalize();
   const Vec3 e1 = (std::abs(n0.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY()).cross(n0).normalized();
@@ -188,6 +195,9 @@ Planned planFace(const mesh::Mesh& m, const model::Model& model,
   for (const auto& t : foot2)
     if (!(area2(t) > 1e-12 * scale * scale))
       return refuse("a layer face on it folds over in the face's tangent plane");
+  // A chain's nodes are points of the patch too.
+  for (const EdgeChain* ch : chains)
+    for (const NodeKey& k : ch->chain) keyPoint[k] = chart(pointOfKey(m, curves, k));
   const RTree footTree = treeOf(foot2);
 
   // 1. The cavity: triangles of the face at the footprint's wall vertices, grown across the
@@ -209,9 +219,20 @@ Planned planFace(const mesh::Mesh& m, const model::Model& model,
             cavity.insert(t).second)
           queue.push_back(t);
     }
+  // Earlier tries' flat triangles: the cavity grows around these vertices.
+  for (int v : grow)
+    for (Entity t : m.computeAdjacent(Entity{Topo::Vertex, v}, 2))
+      if (t.topo == Topo::Triangle && m.classification(t) == EntityId{2, face} &&
+          cavity.insert(t).second)
+        queue.push_back(t);
   // The triangles on the old vertices of re-made model edges go too.
   std::set<int> chainRemoved;  // old edge vertices under the curves
   std::set<std::pair<int, int>> chainOld;  // old mesh edges of the model edges, either way
+  for (const EdgeChain* ch : chains)
+    for (Entity t : m.computeAdjacent(Entity{Topo::Vertex, ch->chain.front().level}, 2))
+      if (t.topo == Topo::Triangle && m.classification(t) == EntityId{2, face} &&
+          cavity.insert(t).second)
+        queue.push_back(t);
   for (const EdgeChain* ch : chains)
     for (Entity v : ch->removed) {
       chainRemoved.insert(v.index);
@@ -305,7 +326,7 @@ Planned planFace(const mesh::Mesh& m, const model::Model& model,
     }
     const P2 p = chart(m.point(vertex));
     const double near = o.clearance * (n ? len / n : 0);
-    if (m.classification(vertex) == EntityId{2, face} &&
+    if (m.classification(vertex) == EntityId{2, face} && !drop.count(v) &&
         pointDistanceToSet(p, near, footTree, foot2) > near)
       points[k] = p;
     else
@@ -403,6 +424,24 @@ Planned planFace(const mesh::Mesh& m, const model::Model& model,
     const Vec3 normal = (b - a).cross(c - a);
     if (!(normal.dot(faceNormalAt(model, face, (a + b + c) / 3)) > 0))
       return refuse("a new triangle would face against the model face");
+    // No flat triangle (TetGen cannot take one, and every tet on it would be folded): the
+    // vertex at its widest angle is dropped, if it is the face's own, or the cavity grows
+    // around it, and the face is tried again.
+    const std::array<Vec3, 3> p3{a, b, c};
+    for (int i = 0; i < 3; ++i) {
+      const Vec3 u = p3[(i + 1) % 3] - p3[i], w = p3[(i + 2) % 3] - p3[i];
+      const double cosine = u.dot(w) / (u.norm() * w.norm());
+      if (!(cosine > std::cos(o.maxFillAngleDeg * M_PI / 180.0))) {
+        for (int j = 0; j < 3; ++j) {
+          const NodeKey& k = tri[size_t((i + j) % 3)];
+          if (k.curve >= 0) continue;
+          if (borderVertices.count(k.level)) out.grow.push_back(k.level);
+          else if (cavityVertices.count(k.level)) out.drop.push_back(k.level);
+        }
+        return refuse("a new triangle would be flat (an angle over " +
+                      std::to_string(int(o.maxFillAngleDeg)) + " degrees)");
+      }
+    }
     out.plan.fill.push_back(tri);
   }
   // The fill and the footprint tile the cavity: no gap, no overlap.
@@ -547,12 +586,24 @@ RetriangulationPlans planFaceRetriangulation(const mesh::Mesh& m, const model::M
     ch.chain.push_back(NodeKey{-1, at.index});
     out.edges.push_back(std::move(ch));
   }
+  // Every face on a re-made model edge is re-made, with or without a footprint of its own.
+  for (const EdgeChain& ch : out.edges)
+    for (int f : model.upward(EntityId{1, ch.edge})) byFace[f];
   for (const auto& [face, list] : byFace) {
     if (refused.count(face)) continue;
     std::vector<const EdgeChain*> chains;
     for (const EdgeChain& ch : out.edges)
       if (inClosureOfFace(model, EntityId{1, ch.edge}, face)) chains.push_back(&ch);
-    Planned p = planFace(m, model, curves, face, list, chains, options);
+    if (list.empty() && chains.empty()) continue;
+    std::set<int> drop, grow;
+    Planned p;
+    for (int attempt = 0; attempt < options.attempts; ++attempt) {
+      p = planFace(m, model, curves, face, list, chains, drop, grow, options);
+      const size_t before = drop.size() + grow.size();
+      drop.insert(p.drop.begin(), p.drop.end());
+      grow.insert(p.grow.begin(), p.grow.end());
+      if (p.refused.empty() || drop.size() + grow.size() == before) break;
+    }
     if (p.refused.empty()) out.plans.push_back(std::move(p.plan));
     else refused.emplace(face, p.refused);
   }
@@ -595,8 +646,17 @@ std::vector<std::pair<Entity, int>> applyFacePlans(mesh::Mesh& m, const Retriang
     }
     vertices.insert(plan.removedVertices.begin(), plan.removedVertices.end());
   }
+  // Mesh edges on model edges stay (the new triangles use them again), except the old
+  // mesh of a re-made model edge under its curve.
+  for (const EdgeChain& ch : plans.edges) {
+    std::vector<Entity> old{vertexOf(ch.chain.front())};
+    old.insert(old.end(), ch.removed.begin(), ch.removed.end());
+    old.push_back(vertexOf(ch.chain.back()));
+    for (size_t i = 0; i + 1 < old.size(); ++i)
+      if (const Entity e = m.findEdge(old[i], old[i + 1]); e.valid() && m.up(e).empty()) m.destroy(e);
+  }
   for (Entity e : edges)
-    if (m.up(e).empty()) m.destroy(e);
+    if (m.alive(e) && m.up(e).empty() && m.classification(e).dim == 2) m.destroy(e);
   for (Entity v : vertices)
     if (m.alive(v) && m.up(v).empty()) m.destroy(v);
   for (const EdgeChain& ch : plans.edges)

@@ -22,7 +22,9 @@
 ///     footprint, constrained by the footprint's outline and the cavity's border; its
 ///     triangles between the two are the new face triangles. Refused unless every
 ///     constraint is an edge of it and the fill and the footprint tile the cavity exactly
-///     (areas in the chart).
+///     (areas in the chart), and no new triangle is flat: one with an angle over
+///     `maxFillAngleDeg` is remade with its widest vertex dropped (a vertex of the face) or
+///     the cavity grown around it (a vertex of its border), a few times.
 ///
 /// A refused face is reported: the caller peels its layers back to the ending rule.
 /// Nothing here changes the mesh until applyFacePlans.
@@ -60,6 +62,10 @@ struct RetriangulationOptions {
   /// A face triangle closer to the footprint than this share of its mean edge length is
   /// re-made too, and an interior vertex that close is dropped (no sliver against it).
   double clearance = 0.3;
+  /// Largest angle of a new face triangle (degrees): a flatter one is remade by dropping
+  /// or growing around its widest vertex, up to `attempts` tries.
+  double maxFillAngleDeg = 160.0;
+  int attempts = 8;  ///< tries per face (see maxFillAngleDeg)
 };
 
 /// The new triangulation of the patch of one model face around its footprint.

@@ -393,13 +393,31 @@ LayerResult growLayers(mesh::Mesh& m, const model::Model& model, const LayerSpec
         if (on.dim == 2) c.nodes[k] = model.closestPointOnFace(on.tag, c.nodes[k]).point;
         if (on.dim == 1) c.nodes[k] = model.closestPointOnEdge(on.tag, c.nodes[k]).point;
       }
+    // A cell left invalid on a boundary curve peels that curve's faces (7.6's fallback:
+    // its layers end there instead), and phase 1 runs again; any other is an error.
+    std::set<int> invalidOn;
     for (size_t t = 0; t < triangles.size(); ++t)
       for (int l = 0; l < cellCount(curves, triangles[t].curves); ++l) {
         const PrismCheck check = checkCell(curves, triangles[t].curves, l, options.prisms);
-        if (!check.valid)
+        if (check.valid) continue;
+        std::set<int> faces;
+        for (int c : triangles[t].curves)
+          if (curves[size_t(c)].isBoundary() && curves[size_t(c)].layerCount() > 0)
+            for (int f : facesAround(model, curves[size_t(c)].classification[1]))
+              if (!layered.count(FaceUse{f, +1}) || !layered.count(FaceUse{f, -1})) faces.insert(f);
+        bool peelable = false;
+        for (int f : faces) peelable = peelable || !peeled.count(f);
+        if (!peelable)
           throwMeshing("layers: " + cellText(curves, triangles[t], l, check) +
                        " after the repair (smoothing, shrinking, pruning)");
+        invalidOn.insert(faces.begin(), faces.end());
       }
+    if (!invalidOn.empty()) {
+      for (int f : invalidOn)
+        if (peeled.insert(f).second)
+          peeledFaces.emplace_back(f, "a layer cell running onto it stays invalid after the repair");
+      continue;
+    }
     result.counts.growthCurves = int(curves.size());
 
     // Model face retriangulation (7.6): planned now, carried out with the tets below.
