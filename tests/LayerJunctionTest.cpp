@@ -23,6 +23,7 @@
 #include "layers/LayerReport.h"
 #include "model/Construct.h"
 #include "surface/SurfaceMesher.h"
+#include "FirstHeights.h"
 
 using namespace galm;
 
@@ -45,42 +46,6 @@ std::string layersOn(const std::set<int>& faces, int count = 5) {
     yaml += "  - select: " + std::to_string(f) + "\n    layers: {first: " + std::to_string(kFirst) +
             ", ratio: 1.2, count: " + std::to_string(count) + "}\n";
   return yaml;
-}
-
-bool onLayeredClosure(const model::Model& m, EntityId on, const std::set<int>& layered) {
-  for (int f : layered)
-    if (layers::inClosureOfFace(m, on, f)) return true;
-  return false;
-}
-
-// The user's metric, from the mesh alone: for every vertex classified on a model edge
-// between a layered face and a face without layers, the distance to its nearest
-// edge-connected vertex that is off the layered faces' closure, against kFirst.
-struct FirstHeights {
-  int junctionVertices = 0, junctionWithin = 0;
-  int wallVertices = 0, wallWithin = 0;
-};
-FirstHeights firstHeights(const mesh::Mesh& mesh, const model::Model& m, const std::set<int>& layered) {
-  FirstHeights out;
-  for (mesh::Entity v : mesh.entities(0)) {
-    const EntityId on = mesh.classification(v);
-    if (!onLayeredClosure(m, on, layered)) continue;
-    bool junction = false;
-    if (on.dim == 1)
-      for (int f : m.upward(on)) junction = junction || !layered.count(f);
-    double nearest = INFINITY;
-    for (mesh::Entity e : mesh.up(v)) {
-      for (mesh::Entity w : mesh.vertices(e)) {
-        if (w == v || onLayeredClosure(m, mesh.classification(w), layered)) continue;
-        nearest = std::min(nearest, (mesh.point(w) - mesh.point(v)).norm());
-      }
-    }
-    const bool within = std::abs(nearest - kFirst) <= 0.2 * kFirst;
-    ++out.wallVertices;
-    out.wallWithin += within;
-    if (junction) ++out.junctionVertices, out.junctionWithin += within;
-  }
-  return out;
 }
 
 struct JunctionRun {
@@ -136,7 +101,7 @@ int expectBoundaryCurvesOnTheirFaces(const model::Model& m, const layers::LayerR
 
 void expectFirstHeights(const driver::PipelineResult& r, const model::Model& m,
                         const std::set<int>& layered, double junctionShare, double wallShare) {
-  const FirstHeights h = firstHeights(r.mesh, m, layered);
+  const firstheights::FirstHeights h = firstheights::measure(r.mesh, m, layered, kFirst);
   ASSERT_GT(h.junctionVertices, 0);
   EXPECT_GE(h.junctionWithin, junctionShare * h.junctionVertices)
       << h.junctionWithin << " of " << h.junctionVertices << " junction wall vertices";

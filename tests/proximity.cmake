@@ -12,3 +12,6 @@ galm_test(collision_index_tests CollisionIndexTest.cpp LIBS layers)
 # plane at 90 and 60 degrees, a pipe with inlet and outlet; boundary growth curves on those
 # faces and the faces retriangulated around them.
 galm_test(layer_junction_tests LayerJunctionTest.cpp LIBS driver layers surface)
+# The same on the real CAD (label external): wings on symmetry planes, a pipe's inlet and
+# outlet, an aircraft across block interfaces.
+galm_test(layer_junction_external_tests LayerJunctionExternalTest.cpp LIBS driver layers EXTERNAL TIMEOUT 1800)

@@ -155,7 +155,7 @@ struct Planned {
 Planned planFace(const mesh::Mesh& m, const model::Model& model,
                  const std::vector<GrowthCurve>& curves, int face,
                  const std::vector<FootprintTriangle>& foot, const std::vector<const EdgeChain*>& chains,
-                 const std::set<int>& drop, const std::set<int>& grow,
+                 const std::set<int>& drop, const std::set<int>& grow, bool lastTry,
                  const RetriangulationOptions& o) {
   Planned out;
   auto refuse = [&](std::string why) {
@@ -355,22 +355,7 @@ Planned planFace(const mesh::Mesh& m, const model::Model& model,
     for (const EdgeChain* ch : chains)
       for (size_t i = 0; i + 1 < ch->chain.size(); ++i) add(ch->chain[i], ch->chain[i + 1]);
     for (const auto& [a, b] : constraints) cdt.insert_constraint(handle.at(a), handle.at(b));
-  } catch (const std::exception& ex) {
-    if (getenv("GALM_DEBUG_RETRI")) {
-      fprintf(stderr, "%s\n", ex.what());
-      std::vector<std::pair<P2, P2>> segs;
-      for (const auto& [a, b] : outline) segs.emplace_back(points.at(a), points.at(b));
-      const size_t nOutline = segs.size();
-      for (const auto& [a, b] : border) segs.emplace_back(points.at(NodeKey{-1, a}), points.at(NodeKey{-1, b}));
-      for (size_t i = 0; i < segs.size(); ++i)
-        for (size_t j = i + 1; j < segs.size(); ++j)
-          if (segmentsCross(segs[i].first, segs[i].second, segs[j].first, segs[j].second))
-            fprintf(stderr, "cross %zu(%s) %zu(%s): (%g %g)-(%g %g) x (%g %g)-(%g %g)\n", i,
-                    i < nOutline ? "outline" : "border", j, j < nOutline ? "outline" : "border",
-                    segs[i].first.x(), segs[i].first.y(), segs[i].second.x(), segs[i].second.y(),
-                    segs[j].first.x(), segs[j].first.y(), segs[j].second.x(), segs[j].second.y());
-      fprintf(stderr, "outline %zu border %zu\n", nOutline, segs.size() - nOutline);
-    }
+  } catch (const std::exception&) {  // No_constraint_intersection_tag: they cross
     return refuse("the layers' outline crosses the face's mesh or itself");
   }
   if (int(cdt.number_of_vertices()) != int(points.size()))
@@ -424,23 +409,25 @@ Planned planFace(const mesh::Mesh& m, const model::Model& model,
     const Vec3 normal = (b - a).cross(c - a);
     if (!(normal.dot(faceNormalAt(model, face, (a + b + c) / 3)) > 0))
       return refuse("a new triangle would face against the model face");
-    // No flat triangle (TetGen cannot take one, and every tet on it would be folded): the
-    // vertex at its widest angle is dropped, if it is the face's own, or the cavity grows
-    // around it, and the face is tried again.
+    // No flat triangle (TetGen cannot take a degenerate one, and every tet on a flat one is
+    // folded): the vertex at the widest angle over maxFillAngleDeg is dropped, if it is the
+    // face's own, or the cavity grows around it, and the face is tried again; on the last
+    // try only an angle over flatFillAngleDeg refuses the face.
     const std::array<Vec3, 3> p3{a, b, c};
     for (int i = 0; i < 3; ++i) {
       const Vec3 u = p3[(i + 1) % 3] - p3[i], w = p3[(i + 2) % 3] - p3[i];
-      const double cosine = u.dot(w) / (u.norm() * w.norm());
-      if (!(cosine > std::cos(o.maxFillAngleDeg * M_PI / 180.0))) {
+      const double angle = std::acos(std::clamp(u.dot(w) / (u.norm() * w.norm()), -1.0, 1.0)) * 180 / M_PI;
+      if (!(angle <= o.maxFillAngleDeg)) {
         for (int j = 0; j < 3; ++j) {
           const NodeKey& k = tri[size_t((i + j) % 3)];
           if (k.curve >= 0) continue;
           if (borderVertices.count(k.level)) out.grow.push_back(k.level);
           else if (cavityVertices.count(k.level)) out.drop.push_back(k.level);
         }
-        return refuse("a new triangle would be flat (an angle over " +
-                      std::to_string(int(o.maxFillAngleDeg)) + " degrees)");
       }
+      if (!(angle <= (lastTry ? o.flatFillAngleDeg : o.maxFillAngleDeg)))
+        return refuse("a new triangle would be flat (an angle of " + std::to_string(int(angle)) +
+                      " degrees)");
     }
     out.plan.fill.push_back(tri);
   }
@@ -597,12 +584,17 @@ RetriangulationPlans planFaceRetriangulation(const mesh::Mesh& m, const model::M
     if (list.empty() && chains.empty()) continue;
     std::set<int> drop, grow;
     Planned p;
-    for (int attempt = 0; attempt < options.attempts; ++attempt) {
-      p = planFace(m, model, curves, face, list, chains, drop, grow, options);
+    for (int attempt = 0;; ++attempt) {
+      const bool last = attempt + 1 >= options.attempts;
+      p = planFace(m, model, curves, face, list, chains, drop, grow, last, options);
+      if (p.refused.empty() || last) break;
       const size_t before = drop.size() + grow.size();
       drop.insert(p.drop.begin(), p.drop.end());
       grow.insert(p.grow.begin(), p.grow.end());
-      if (p.refused.empty() || drop.size() + grow.size() == before) break;
+      if (drop.size() + grow.size() == before) {  // nothing to change: the last try decides
+        p = planFace(m, model, curves, face, list, chains, drop, grow, true, options);
+        break;
+      }
     }
     if (p.refused.empty()) out.plans.push_back(std::move(p.plan));
     else refused.emplace(face, p.refused);

@@ -24,7 +24,8 @@
 ///     constraint is an edge of it and the fill and the footprint tile the cavity exactly
 ///     (areas in the chart), and no new triangle is flat: one with an angle over
 ///     `maxFillAngleDeg` is remade with its widest vertex dropped (a vertex of the face) or
-///     the cavity grown around it (a vertex of its border), a few times.
+///     the cavity grown around it (a vertex of its border), a few times; over
+///     `flatFillAngleDeg` at the end refuses the face.
 ///
 /// A refused face is reported: the caller peels its layers back to the ending rule.
 /// Nothing here changes the mesh until applyFacePlans.
@@ -65,6 +66,9 @@ struct RetriangulationOptions {
   /// Largest angle of a new face triangle (degrees): a flatter one is remade by dropping
   /// or growing around its widest vertex, up to `attempts` tries.
   double maxFillAngleDeg = 160.0;
+  /// An angle over this (degrees) after the last try refuses the face (nearly degenerate:
+  /// TetGen cannot take it).
+  double flatFillAngleDeg = 175.0;
   int attempts = 8;  ///< tries per face (see maxFillAngleDeg)
 };
 

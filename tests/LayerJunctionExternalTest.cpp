@@ -1,0 +1,133 @@
+// Layers that meet faces without layers on real CAD (issue 17, label external): the wing of
+// the ONERA M6 and the DLR-F6 airliner on their symmetry planes, the U-bend pipe at its
+// inlet and outlet, the block-decomposed aircraft across its block interfaces. Each run
+// must give a valid conforming mesh (runPipeline checks it against the model) with no
+// dihedral angle of 175 degrees or more; the first layer height is measured from the mesh
+// alone (FirstHeights.h), at the wall vertices on the junction edges and over all of them.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <memory>
+#include <set>
+#include <string>
+
+#include "FirstHeights.h"
+#include "attrib/AttributeSet.h"
+#include "driver/Pipeline.h"
+#include "layers/LayerReport.h"
+#include "mesh/Quality.h"
+#include "model/Model.h"
+
+using namespace galm;
+
+namespace {
+
+struct Case {
+  const char* file;
+  const char* attributes;
+  double first;           // the attribute file's first height
+  int elementsPerCircle;  // curvature sizing (coarser on the long pipe, to keep it small)
+  double junctionShare;   // required share of junction wall vertices within 20%
+  double wallShare;       // required share of all wall vertices within 20%
+  double coverage;        // required coverage (0: reported only, see the README)
+};
+
+const Case kCases[] = {
+    // The wing inside the half-sphere far field (chord 1, R = 100): its faces are the ones
+    // inside a box around it; the symmetry plane is not.
+    {"onera_m6_halfsphere_domain.igs",
+     "faces:\n  - select: {inside: [-5, -5, -5, 5, 5, 5]}\n    size: 0.04\n"
+     "    layers: {first: 0.0005, ratio: 1.2, count: 10}\n",
+     0.0005, 32, 0.95, 0.98, 0.0},
+    // The aircraft: every face inside the box but the symmetry plane y = 0 (issue 4's spec).
+    {"dlr_f6_box_domain.brep",
+     "faces:\n  - select: {inside: [-499, -699, -299, 999, 0.01, 299]}\n"
+     "    layers: {first: 0.05, count: 10, total: 5}\n",
+     0.05, 32, 0.95, 0.98, 0.0},
+    // The pipe's wall (faces 0, 2, 4); the inlet and outlet disks at x = -3.5 have none.
+    {"u_bend_pipe.step",
+     "size: 0.03\nfaces:\n  - select: [0, 2, 4]\n    layers: {first: 0.0005, ratio: 1.2, count: 8}\n",
+     0.0005, 16, 0.95, 0.98, 0.98},
+};
+
+class LayerJunctionExternal : public ::testing::TestWithParam<Case> {};
+
+}  // namespace
+
+TEST_P(LayerJunctionExternal, LayersRunOntoTheFacesWithoutLayers) {
+  const Case& c = GetParam();
+  const model::Model model = model::Model::load(std::string(GALM_EXTERNAL_DIR) + "/" + c.file);
+  driver::PipelineOptions opt;  // strict layers: any failure of the layer stage throws
+  opt.surface.elementsPerCircle = c.elementsPerCircle;
+  opt.volumeTolerance = 0;  // one pass: the layers, not the chord volume, are under test
+  opt.attributes = std::make_shared<const attrib::AttributeSet>(
+      attrib::parseAttributes(c.attributes, std::string(c.file) + ".yaml", model));
+  const driver::PipelineResult r = driver::runPipeline(model, opt);  // throws if invalid
+  ASSERT_TRUE(r.layerReport.has_value());
+  const layers::LayerReport& report = *r.layerReport;
+  std::set<int> layered;
+  for (const layers::FaceLayerReport& f : report.faces) layered.insert(f.use.face);
+  const firstheights::FirstHeights h = firstheights::measure(r.mesh, model, layered, c.first);
+  ASSERT_GT(h.junctionVertices, 0) << c.file;
+  EXPECT_GE(h.junctionWithin, c.junctionShare * h.junctionVertices) << c.file;
+  EXPECT_GE(h.wallWithin, c.wallShare * h.wallVertices) << c.file;
+  if (c.coverage > 0) EXPECT_GE(report.coverage, c.coverage) << c.file;
+  double worst = 0;
+  for (mesh::Entity t : r.mesh.entities(3)) {
+    const auto v = r.mesh.vertices(t);
+    worst = std::max(worst, mesh::tetMaxDihedralAngle(r.mesh.point(v[0]), r.mesh.point(v[1]),
+                                                     r.mesh.point(v[2]), r.mesh.point(v[3])));
+  }
+  EXPECT_LT(worst, 175.0) << c.file;
+  int boundary = 0, junction = 0;
+  for (const layers::JunctionReport& j : report.junctions) {
+    junction += j.curves;
+    boundary += j.byCheck[size_t(layers::JunctionCheck::Accepted)];
+  }
+  std::printf("%s: %d tets; first height within 20%%: %.1f%% of %d junction wall vertices, "
+              "%.1f%% of %d wall vertices; coverage %.1f%%; %d of %d junction curves on the "
+              "faces, %d faces retriangulated, %zu peeled; largest dihedral %.1f deg\n",
+              c.file, r.mesh.count(mesh::Topo::Tet), 100.0 * h.junctionWithin / h.junctionVertices,
+              h.junctionVertices, 100.0 * h.wallWithin / h.wallVertices, h.wallVertices,
+              100 * report.coverage, boundary, junction, report.counts.retriangulatedFaces,
+              report.peeledFaces.size(), worst);
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, LayerJunctionExternal, ::testing::ValuesIn(kCases),
+                         [](const ::testing::TestParamInfo<Case>& info) {
+                           std::string n = info.param.file;
+                           for (char& ch : n)
+                             if (!isalnum(static_cast<unsigned char>(ch))) ch = '_';
+                           return n;
+                         });
+
+// The block-decomposed aircraft (27 regions): its walls meet the block interfaces, where
+// their curves are shared by the regions on either side. Not all of its interface faces can
+// be retriangulated yet (they are peeled, and the layers end there, each listed with its
+// reason): the run must stay valid and put some junction curves on the interfaces.
+TEST(LayerJunctionExternalMultiblock, AircraftAcrossBlockInterfacesStaysValid) {
+  const model::Model model =
+      model::Model::load(std::string(GALM_EXTERNAL_DIR) + "/simple_plane_multiblock.brep");
+  driver::PipelineOptions opt;
+  opt.volumeTolerance = 0;
+  opt.attributes = std::make_shared<const attrib::AttributeSet>(attrib::parseAttributes(
+      "faces:\n  - select: [0, 12, 18, 21, 29, 33, 36, 40, 46, 51, 55, 62, 65, 70, 80, 82, 86, "
+      "91, 96, 99, 102, 103]\n    size: 0.01\n    layers: {first: 0.00002, ratio: 1.2, count: 8}\n",
+      "simple_plane.yaml", model));
+  const driver::PipelineResult r = driver::runPipeline(model, opt);  // throws if invalid
+  ASSERT_TRUE(r.layerReport.has_value());
+  const layers::LayerReport& report = *r.layerReport;
+  std::set<int> layered;
+  for (const layers::FaceLayerReport& f : report.faces) layered.insert(f.use.face);
+  const firstheights::FirstHeights h = firstheights::measure(r.mesh, model, layered, 0.00002);
+  EXPECT_GT(h.junctionWithin, 0);
+  EXPECT_GT(report.counts.retriangulatedFaces, 0);
+  for (const auto& [face, why] : report.peeledFaces) EXPECT_FALSE(why.empty()) << face;
+  std::printf("simple_plane_multiblock.brep: %d tets; first height within 20%%: %.1f%% of %d "
+              "junction wall vertices, %.1f%% of %d wall vertices; coverage %.1f%%; %d faces "
+              "retriangulated, %zu peeled\n",
+              r.mesh.count(mesh::Topo::Tet), 100.0 * h.junctionWithin / std::max(1, h.junctionVertices),
+              h.junctionVertices, 100.0 * h.wallWithin / std::max(1, h.wallVertices), h.wallVertices,
+              100 * report.coverage, report.counts.retriangulatedFaces, report.peeledFaces.size());
+}
