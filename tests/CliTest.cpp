@@ -6,6 +6,7 @@
 #include "model/Construct.h"
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -230,4 +231,37 @@ TEST(Cli, MeshWithAThicknessRequestRefinesAfterTheFill) {
   std::ifstream in(report);
   std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_TRUE(std::regex_search(json, std::regex("\"deficientPaths\":\\s*0"))) << json.substr(0, 400);
+}
+
+// A layer stage that fails is exit 4 with the face named and no output by default; with
+// --allow-no-layers the mesh is written without layers and the report says why.
+TEST(Cli, FailedLayersAreAnErrorUnlessAllowed) {
+  galm::model::Model m = galm::model::makeCubeInBox(1.0, 3.0);
+  const std::string model = tmp("failing_layers.brep"), attrib = tmp("failing_layers.yaml");
+  galm::model::writeBrep(m, model);
+  int side = -1;
+  for (int f = 0; f < m.count(2); ++f)
+    if (std::abs(m.centroid(galm::EntityId{2, f}).x() - 1.0) < 1e-9) side = f;
+  ASSERT_GE(side, 0);
+  // The count falls below one inside the face, not at its corners and centroid.
+  write(attrib, "faces:\n  - select: " + std::to_string(side) +
+                    "\n    layers: {first: 0.01, ratio: 1.2, count: \"1 - 100*y^2*(y^2-1)^2\"}\n");
+  const std::string out = tmp("failing_layers.msh"), report = tmp("failing_layers.json");
+  fs::remove(out);
+  fs::remove(report);
+  CliRun strict = run("mesh " + model + " --attrib " + attrib + " --size 0.3 -o " + out +
+                      " --report " + report);
+  EXPECT_EQ(strict.code, 4) << strict.output;
+  EXPECT_NE(strict.output.find("model face " + std::to_string(side)), std::string::npos)
+      << strict.output;
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_FALSE(fs::exists(report));
+  CliRun allowed = run("mesh " + model + " --attrib " + attrib + " --size 0.3 --allow-no-layers -o " +
+                       out + " --report " + report);
+  ASSERT_EQ(allowed.code, 0) << allowed.output;
+  EXPECT_NE(allowed.output.find("meshing without layers"), std::string::npos) << allowed.output;
+  std::ifstream in(report);
+  const std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(json.find("\"status\": \"failed\""), std::string::npos) << json;
+  EXPECT_NE(json.find("model face " + std::to_string(side)), std::string::npos) << json;
 }

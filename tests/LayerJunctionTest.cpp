@@ -10,6 +10,7 @@
 //    faces) is the requested one within 20%.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
@@ -18,6 +19,7 @@
 #include <string>
 
 #include "attrib/AttributeSet.h"
+#include "common/Error.h"
 #include "driver/Pipeline.h"
 #include "layers/LayerGrowth.h"
 #include "layers/LayerReport.h"
@@ -242,4 +244,37 @@ TEST(LayerJunction, LayersOfABodyCutByAnInterfaceContinueAcrossIt) {
   EXPECT_GT(bothSides, 0);
   EXPECT_GT(expectBoundaryCurvesOnTheirFaces(m, run.layers), 2 * 16);
   expectFirstHeights(run.result, m, wall, 0.95, 0.98);
+}
+
+// Never silently without layers: a layer stage that fails (here a count formula that falls
+// below one inside a face, though not at its corners and centroid, where the attribute
+// file is checked) is an error naming the face by default; with strictLayers off
+// (`--allow-no-layers`) the mesh has no layers and the result says why.
+TEST(LayerJunction, AFailedLayerStageIsAnErrorUnlessLayersMayBeMissing) {
+  const model::Model m = model::makeCubeInBox(1.0, 3.0);
+  const std::set<int> side = facesWhere(m, [](const Vec3& c) { return std::abs(c.x() - 1.0) < 1e-9; });
+  ASSERT_EQ(side.size(), 1u);
+  const std::string yaml = "faces:\n  - select: " + std::to_string(*side.begin()) +
+                           "\n    layers: {first: 0.01, ratio: 1.2, count: \"1 - 100*y^2*(y^2-1)^2\"}\n";
+  driver::PipelineOptions opt;
+  opt.surface.size = 0.25;
+  opt.attributes =
+      std::make_shared<const attrib::AttributeSet>(attrib::parseAttributes(yaml, "case.yaml", m));
+  ASSERT_TRUE(opt.strictLayers);  // the default
+  try {
+    driver::runPipeline(m, opt);
+    ADD_FAILURE() << "the layer stage did not fail";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Meshing);
+    EXPECT_NE(std::string(e.what()).find("face " + std::to_string(*side.begin())), std::string::npos)
+        << e.what();
+  }
+  opt.strictLayers = false;
+  const driver::PipelineResult r = driver::runPipeline(m, opt);  // valid, without layers
+  ASSERT_TRUE(r.layerFailure.has_value());
+  EXPECT_NE(r.layerFailure->find("face " + std::to_string(*side.begin())), std::string::npos);
+  EXPECT_FALSE(r.layerReport.has_value());
+  EXPECT_TRUE(r.layerOfTet.empty() ||
+              std::all_of(r.layerOfTet.begin(), r.layerOfTet.end(), [](int l) { return l < 0; }));
+  EXPECT_GT(r.mesh.count(mesh::Topo::Tet), 0);
 }

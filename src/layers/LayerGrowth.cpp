@@ -65,7 +65,13 @@ attrib::LayerStack subsetStack(const mesh::Mesh& m, const FaceUseSubset& subset,
   std::optional<attrib::LayerStack> stack;
   for (MeshFaceUse u : subset.uses) {
     const FaceUse mu = modelUseOf(m, u);
-    std::optional<attrib::LayerStack> s = specs(mu, x);
+    std::optional<attrib::LayerStack> s;
+    try {
+      s = specs(mu, x);
+    } catch (const std::invalid_argument& e) {  // a formula that is not valid here
+      throwMeshing("layers: model face " + std::to_string(mu.face) + ": " + e.what() + " at " +
+                   pointText(x));
+    }
     if (!s || s->count < 1)
       throwMeshing("layers: model face " + std::to_string(mu.face) +
                    " has layers but none are given at " + pointText(x));
