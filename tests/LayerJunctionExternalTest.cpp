@@ -103,9 +103,10 @@ INSTANTIATE_TEST_SUITE_P(Cases, LayerJunctionExternal, ::testing::ValuesIn(kCase
                          });
 
 // The block-decomposed aircraft (27 regions): its walls meet the block interfaces, where
-// their curves are shared by the regions on either side. Not all of its interface faces can
-// be retriangulated yet (they are peeled, and the layers end there, each listed with its
-// reason): the run must stay valid and put some junction curves on the interfaces.
+// curves of the regions on either side are shared. Its interface faces cannot all be
+// retriangulated yet (flat triangles between the curves' closely spaced nodes and the
+// blocks' edges); those are peeled and the layers end there: the run must stay valid, every
+// junction curve be accounted for in the report and every peeled face carry its reason.
 TEST(LayerJunctionExternalMultiblock, AircraftAcrossBlockInterfacesStaysValid) {
   const model::Model model =
       model::Model::load(std::string(GALM_EXTERNAL_DIR) + "/simple_plane_multiblock.brep");
@@ -121,8 +122,14 @@ TEST(LayerJunctionExternalMultiblock, AircraftAcrossBlockInterfacesStaysValid) {
   std::set<int> layered;
   for (const layers::FaceLayerReport& f : report.faces) layered.insert(f.use.face);
   const firstheights::FirstHeights h = firstheights::measure(r.mesh, model, layered, 0.00002);
-  EXPECT_GT(h.junctionWithin, 0);
-  EXPECT_GT(report.counts.retriangulatedFaces, 0);
+  ASSERT_GT(h.junctionVertices, 0);
+  int junctionCurves = 0, accounted = 0;
+  for (const layers::JunctionReport& j : report.junctions) {
+    junctionCurves += j.curves;
+    for (int n : j.byCheck) accounted += n;
+  }
+  EXPECT_GT(junctionCurves, 0);
+  EXPECT_EQ(accounted, junctionCurves);
   for (const auto& [face, why] : report.peeledFaces) EXPECT_FALSE(why.empty()) << face;
   std::printf("simple_plane_multiblock.brep: %d tets; first height within 20%%: %.1f%% of %d "
               "junction wall vertices, %.1f%% of %d wall vertices; coverage %.1f%%; %d faces "

@@ -60,6 +60,7 @@ const char* nameOf(JunctionCheck check) {
     case JunctionCheck::Angle: return "(e) dihedral angle too wide or not visible";
     case JunctionCheck::OffFace: return "(f) top node off the face";
     case JunctionCheck::Retriangulation: return "face retriangulation failed (peeled)";
+    case JunctionCheck::CurvedEdge: return "(f) the model edge turns under the curve";
   }
   return "?";
 }
@@ -197,6 +198,14 @@ JunctionChoice chooseBoundaryCurve(const mesh::Mesh& m, const model::Model& mode
     if (!(c.distance <= options.offFaceFraction * top) || !shortOfEnd) {
       choice.check = JunctionCheck::OffFace;
       return choice;
+    }
+    if (choice.edge >= 0) {
+      const Vec3 t0 = model.edgeTangent(choice.edge, model.closestPointOnEdge(choice.edge, x).param.x());
+      const Vec3 t1 = model.edgeTangent(choice.edge, c.param.x());
+      if (!(std::abs(t0.dot(t1)) >= std::cos(options.maxEdgeTurnDeg * std::numbers::pi / 180))) {
+        choice.check = JunctionCheck::CurvedEdge;
+        return choice;
+      }
     }
   }
   choice.check = JunctionCheck::Accepted;

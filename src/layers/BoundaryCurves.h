@@ -50,10 +50,11 @@ enum class JunctionCheck {
   Angle,            ///< (e) estimated dihedral angle too wide, or a use cannot see it
   OffFace,          ///< (f) the top node would leave the trimmed face
   Retriangulation,  ///< 7.6 the face could not be retriangulated: peeled to an ending
+  CurvedEdge,       ///< (f) a curve on a model edge that turns under it (see below)
 };
 
 /// Number of JunctionCheck values (for per-check counts).
-constexpr int kJunctionChecks = 8;
+constexpr int kJunctionChecks = 9;
 
 /// A short name of a check ("accepted", "two faces", "angle", ...).
 const char* nameOf(JunctionCheck check);
@@ -73,6 +74,10 @@ struct BoundaryCurveOptions {
   /// Boundary curves of two regions at one vertex on one (interface) face whose directions
   /// differ by less than this (degrees) are one curve shared by both regions.
   double sharedCurveDeg = 15.0;
+  /// A curve on a model edge is grown only where the edge turns by less than this
+  /// (degrees) under it: on a curved edge its closely spaced first nodes make nearly
+  /// straight angles, and the faces' triangles between them would be flat.
+  double maxEdgeTurnDeg = 0.05;
 };
 
 /// A boundary growth curve chosen for a subset, or why none was.

@@ -65,6 +65,7 @@ CheckedTriangle topOf(const model::Model& model, const std::vector<GrowthCurve>&
   }
   for (size_t f = 0; f < touched.size() && f < c.touchesFace.size(); ++f) c.touchesFace[f] = touched[f];
   c.oriented = true;  // counter-clockwise seen from the layers: the normal is the cavity's
+  c.region = t.region;
   if (raised && clearance > 0) c.clearance = clearance * longestEdge(c.points);
   return c;
 }

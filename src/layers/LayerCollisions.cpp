@@ -98,6 +98,7 @@ bool closerThan(const CheckedTriangle& a, const CheckedTriangle& b, double d) {
 
 // The pair test of findIntersectingTriangles: crossing, or too close while facing.
 bool collide(const CheckedTriangle& a, const CheckedTriangle& b) {
+  if (a.region >= 0 && b.region >= 0 && a.region != b.region) return false;
   for (int f : a.touchesFace)
     if (f >= 0 && f == b.onFace) return false;
   for (int f : b.touchesFace)

@@ -43,6 +43,10 @@ struct CheckedTriangle {
   std::array<int, 4> touchesFace{-1, -1, -1, -1};
   /// A triangle of the model: its model face (-1 for layer tops).
   int onFace = -1;
+  /// A layer top: the model region its layers lie in (-1 for the model's triangles). Tops
+  /// of two regions never collide: the model's faces keep the regions apart, and a top
+  /// that left its region would cross one of its own region's faces first.
+  int region = -1;
 };
 
 /// Pairs (i, j), i < j, of triangles that intersect other than in shared nodes and the

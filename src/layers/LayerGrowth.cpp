@@ -246,10 +246,11 @@ LayerResult growLayers(mesh::Mesh& m, const model::Model& model, const LayerSpec
     // so the layers continue through the interface instead of ending at it.
     result.sharedWith.assign(curves.size(), -1);
     {
-      std::map<std::pair<int, int>, std::vector<int>> onFaceAt;  // (base, face) -> curves
+      // (base, the face or model edge the nodes lie on) -> curves
+      std::map<std::pair<int, EntityId>, std::vector<int>> onFaceAt;
       for (size_t c = 0; c < curves.size(); ++c)
-        if (curves[c].layerCount() > 0 && curves[c].classification[1].dim == 2)
-          onFaceAt[{curves[c].base.index, curves[c].classification[1].tag}].push_back(int(c));
+        if (curves[c].layerCount() > 0 && curves[c].isBoundary())
+          onFaceAt[{curves[c].base.index, curves[c].classification[1]}].push_back(int(c));
       const double cosTwin = std::cos(options.boundaryCurves.sharedCurveDeg * M_PI / 180.0);
       for (const auto& [key, list] : onFaceAt)
         for (size_t i = 0; i < list.size(); ++i) {
