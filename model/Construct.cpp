@@ -14,7 +14,12 @@
 #include <TopTools_ListOfShape.hxx>
 #include <BRepBuilderAPI_MakeFace.hxx>
 #include <BRepBuilderAPI_MakePolygon.hxx>
+#include <BRepBuilderAPI_MakeWire.hxx>
 #include <BRepPrimAPI_MakeBox.hxx>
+#include <BRepPrimAPI_MakePrism.hxx>
+#include <GeomAPI_PointsToBSpline.hxx>
+#include <Geom_BSplineCurve.hxx>
+#include <TColgp_Array1OfPnt.hxx>
 #include <BRepPrimAPI_MakeCylinder.hxx>
 #include <BRepPrimAPI_MakeSphere.hxx>
 #include <BRepTools.hxx>
@@ -294,6 +299,41 @@ Model makeCubeInBox(double innerHalfWidth, double halfWidth) {
     rethrowOcc(failure, "cube in box", "making the cube failed");
   }
   return cutFromBox(cube, halfWidth, "cube in box");
+}
+
+Model makeWingStubOnWall(double chord, double span, double halfWidth) {
+  if (!(chord > 0) || !(span > 0) || !(chord < 1.6 * halfWidth) || !(span < 1.6 * halfWidth))
+    throwInput("wing stub on wall: the wing must fit inside the box");
+  TopoDS_Shape wing;
+  try {
+    const double h = halfWidth;
+    // NACA 0012 half-thickness (closed at the trailing edge): the upper and the lower
+    // surface as two B-splines from the sharp trailing edge to the leading edge, in the
+    // plane y = y0 below the wall.
+    constexpr int kPoints = 25;
+    const double x0 = -0.5 * chord, y0 = -h - 0.1 * span;
+    auto thickness = [&](double t) {
+      return 0.6 * chord * (0.2969 * std::sqrt(t) - 0.1260 * t - 0.3516 * t * t + 0.2843 * t * t * t -
+                            0.1036 * t * t * t * t);
+    };
+    BRepBuilderAPI_MakeWire wire;
+    for (double side : {1.0, -1.0}) {
+      TColgp_Array1OfPnt pts(1, kPoints);
+      for (int i = 0; i < kPoints; ++i) {
+        // Cosine spacing from t = 1 (TE) to 0 (LE), finer at both ends.
+        const double t = 0.5 * (1 + std::cos(M_PI * double(i) / (kPoints - 1)));
+        const double z = i == 0 || i == kPoints - 1 ? 0.0 : side * thickness(t);
+        pts.SetValue(i + 1, gp_Pnt(x0 + chord * t, y0, z));
+      }
+      GeomAPI_PointsToBSpline fit(pts, 3, 8, GeomAbs_C2, 1e-6 * chord);
+      wire.Add(BRepBuilderAPI_MakeEdge(fit.Curve()).Edge());
+    }
+    const TopoDS_Face profile = BRepBuilderAPI_MakeFace(wire.Wire(), /*onlyPlane=*/true).Face();
+    wing = BRepPrimAPI_MakePrism(profile, gp_Vec(0, 1.1 * span, 0)).Shape();
+  } catch (const Standard_Failure& failure) {
+    rethrowOcc(failure, "wing stub on wall", "making the wing failed");
+  }
+  return cutFromBox(wing, halfWidth, "wing stub on wall");
 }
 
 Model makeBoxOnFloor(double innerHalfWidth, double innerHeight, double halfWidth) {

@@ -61,6 +61,11 @@ Model makeCubeInBox(double innerHalfWidth, double halfWidth);
 /// interface along a circle).
 Model makeCylinderThroughStackedBoxes(double radius, double halfWidth);
 
+/// The fluid of the box [-h, h]^3 around a wing stub standing on its wall y = -h (a
+/// symmetry plane): a NACA 0012 section of `chord` with a sharp trailing edge, centred on
+/// x = 0, z = 0, extruded along +y by `span` from the wall; a flat tip.
+Model makeWingStubOnWall(double chord, double span, double halfWidth);
+
 /// The fluid of the box [-h, h]^3 around a box standing on its floor: the inner box spans
 /// [-a, a]^2 and z from the floor (-h) up to -h + innerHeight. The inner box's four sides
 /// and top meet the floor along a square (a junction with the floor, issue 17's case).

@@ -278,3 +278,31 @@ TEST(LayerJunction, AFailedLayerStageIsAnErrorUnlessLayersMayBeMissing) {
               std::all_of(r.layerOfTet.begin(), r.layerOfTet.end(), [](int l) { return l < 0; }));
   EXPECT_GT(r.mesh.count(mesh::Topo::Tet), 0);
 }
+
+// A wing stub with a sharp trailing edge on a symmetry plane: the root's curves, the two
+// of the trailing edge's root vertex and the blend fanned between them, all lie on the
+// plane, which is retriangulated around the root.
+TEST(LayerJunction, WingStubOnASymmetryPlaneKeepsItsLayersAtTheRoot) {
+  const double h = 1.0;
+  const model::Model m = model::makeWingStubOnWall(1.0, 0.6, h);
+  const std::set<int> wing = facesWhere(m, [&](const Vec3& c) {
+    return std::abs(c.x()) < 0.9 * h && std::abs(c.z()) < 0.9 * h && c.y() > -h + 1e-9 && c.y() < 0.9 * h;
+  });
+  ASSERT_GE(wing.size(), 2u);  // the wing's surface and its tip
+  const JunctionRun run = meshWithLayers(m, wing, 0.05);
+  const layers::LayerReport& report = *run.result.layerReport;
+  EXPECT_EQ(report.counts.endedCurves, 0);
+  EXPECT_EQ(report.counts.retriangulatedFaces, 1);
+  EXPECT_TRUE(report.peeledFaces.empty());
+  EXPECT_GT(report.counts.edgeBlends, 0);  // around the trailing edge
+  // The root's perimeter (about 2 chords) at size 0.05: some 40 wall vertices.
+  EXPECT_GE(expectBoundaryCurvesOnTheirFaces(m, run.layers), 36);
+  int blendsOnThePlane = 0;
+  for (size_t c = 0; c < run.layers.curves.size(); ++c)
+    blendsOnThePlane += run.layers.isBlendCurve[c] && run.layers.curves[c].layerCount() > 0 &&
+                        run.layers.curves[c].classification[1].dim == 2;
+  EXPECT_GT(blendsOnThePlane, 0);
+  // Over all wall vertices the 95% of issue 4: the sharp trailing edge and the flat tip
+  // prune a few cells, away from the root.
+  expectFirstHeights(run.result, m, wing, 0.95, 0.95);
+}

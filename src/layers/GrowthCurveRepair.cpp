@@ -37,22 +37,11 @@ int countInvalid(const Curves& curves, const LayeredTriangles& topo,
   return int(invalidPrisms(curves, topo, prism).size());
 }
 
-// A straight curve whose nodes above the base all lie on one model face or edge: a
-// boundary growth curve (5.6) grown along the face's tangent plane or the edge's tangent.
-bool onModelFace(const GrowthCurve& c) {
-  for (size_t k = 1; k < c.classification.size(); ++k)
-    if (c.classification[k].dim < 1 || c.classification[k].dim > 2 ||
-        c.classification[k] != c.classification[1])
-      return false;
-  return c.classification.size() > 1;
-}
-
-// A curve the shrinking may lower: straight, with layers, interior or on a model face
-// (6.4.2: a boundary curve is lowered along its straight line, which stays in the face's
-// tangent plane; its nodes are put onto the face at the end).
-bool movable(const GrowthCurve& c) {
-  return c.layerCount() > 0 && (c.isInterior() || onModelFace(c));
-}
+// A curve the shrinking may lower: straight interior, with layers. A boundary growth
+// curve (5.6) is not shrunk (6.4.2 would lower it along its face): where its cells are
+// invalid, pruning takes its top layers instead, which keeps its first height, the one a
+// junction with a symmetry plane or an inlet is meshed for.
+bool movable(const GrowthCurve& c) { return c.isInterior() && c.layerCount() > 0; }
 
 // A curve the smoothing may turn: interior only. A boundary curve would leave its face;
 // 6.3.2 would smooth it by its boundary neighbours alone, which is not done here.
