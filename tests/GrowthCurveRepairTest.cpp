@@ -268,6 +268,31 @@ TEST(GrowthCurveRepair, PruningDownToZeroLayers) {
       EXPECT_LE(std::abs(s.curves[i].layerCount() - s.curves[j].layerCount()), 1);
 }
 
+// Pruning with a slope (PruneOptions::maxSlopeDeg): the neighbours of a curve cut to
+// nothing keep the layers whose tops lie under 45 degrees from it (at the unit spacing,
+// tops 0.25 and 0.625 under 1 on the axes, and 1.1875 too under 1.41 on the diagonals),
+// where the thesis' rule keeps one; and only the curves allowed to.
+TEST(GrowthCurveRepair, PruningWithASlopeKeepsTheLayersUnderIt) {
+  const attrib::LayerStack layers = geometricLayers(0.25, 1.5, 3);
+  for (bool allowed : {true, false}) {
+    Surface s = makeSurface(4, 3, [](double, double) { return 0.0; }, layers);
+    ASSERT_EQ(invalidByCheckPrism(s), 0);
+    const int cut = s.id(1, 1);
+    truncateGrowthCurve(s.curves[cut], 0);
+    PruneOptions o;
+    o.maxSlopeDeg = 45;
+    const std::vector<char> slopeAllowed(s.curves.size(), allowed ? 1 : 0);
+    o.slopeAllowed = &slopeAllowed;
+    pruneAround(s.curves, s.topo, {cut}, o);
+    EXPECT_EQ(invalidByCheckPrism(s), 0);
+    for (int j : s.topo.adjacent[cut]) {
+      const double d = (s.curves[j].nodes[0] - s.curves[cut].nodes[0]).norm();
+      const int fits = d > 1.2 ? 3 : 2;
+      EXPECT_EQ(s.curves[j].layerCount(), allowed ? fits : 1) << "neighbour at distance " << d;
+    }
+  }
+}
+
 // A valid convex surface is left bit-identical by the whole repair.
 TEST(GrowthCurveRepair, ValidConfigurationUntouched) {
   Surface s = makeSurface(5, 5, [](double x, double y) { return -0.1 * ((x - 2) * (x - 2) + y); },

@@ -30,7 +30,8 @@ struct Case {
   int elementsPerCircle;  // curvature sizing (coarser on the long pipe, to keep it small)
   double junctionShare;   // required share of junction wall vertices within 20%
   double wallShare;       // required share of all wall vertices within 20%
-  double coverage;        // required coverage (0: reported only, see the README)
+  double coverage;        // required coverage (the issue's: 98% on wings and pipes, 95% on
+                          // the airliner)
 };
 
 const Case kCases[] = {
@@ -39,12 +40,12 @@ const Case kCases[] = {
     {"onera_m6_halfsphere_domain.igs",
      "faces:\n  - select: {inside: [-5, -5, -5, 5, 5, 5]}\n    size: 0.04\n"
      "    layers: {first: 0.0005, ratio: 1.2, count: 10}\n",
-     0.0005, 32, 0.95, 0.98, 0.0},
+     0.0005, 32, 0.95, 0.98, 0.98},
     // The aircraft: every face inside the box but the symmetry plane y = 0 (issue 4's spec).
     {"dlr_f6_box_domain.brep",
      "faces:\n  - select: {inside: [-499, -699, -299, 999, 0.01, 299]}\n"
      "    layers: {first: 0.05, count: 10, total: 5}\n",
-     0.05, 32, 0.95, 0.98, 0.0},
+     0.05, 32, 0.95, 0.98, 0.95},
     // The pipe's wall (faces 0, 2, 4); the inlet and outlet disks at x = -3.5 have none.
     {"u_bend_pipe.step",
      "size: 0.03\nfaces:\n  - select: [0, 2, 4]\n    layers: {first: 0.0005, ratio: 1.2, count: 8}\n",
@@ -72,7 +73,7 @@ TEST_P(LayerJunctionExternal, LayersRunOntoTheFacesWithoutLayers) {
   ASSERT_GT(h.junctionVertices, 0) << c.file;
   EXPECT_GE(h.junctionWithin, c.junctionShare * h.junctionVertices) << c.file;
   EXPECT_GE(h.wallWithin, c.wallShare * h.wallVertices) << c.file;
-  if (c.coverage > 0) EXPECT_GE(report.coverage, c.coverage) << c.file;
+  EXPECT_GE(report.coverage, c.coverage) << c.file;
   double worst = 0;
   for (mesh::Entity t : r.mesh.entities(3)) {
     const auto v = r.mesh.vertices(t);

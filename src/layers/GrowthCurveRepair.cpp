@@ -418,18 +418,35 @@ namespace {
 
 // Recursive neighbour pruning (Fig. 6.8c): every curve adjacent to one in `queue` keeps at
 // most `diff` layers more than it; `cut` gets the curves cut here.
+double slopeOf(const PruneOptions& o) {
+  return o.maxSlopeDeg > 0 ? std::tan(std::min(o.maxSlopeDeg, 89.0) * std::numbers::pi / 180.0) : 0.0;
+}
+
+// The neighbour rule of pruning: a curve next to pruned curve i keeps at most `diff` more
+// layers than i, or (slope > 0, and the curve allowed it by `steep`) every layer whose top
+// lies below i's top plus slope times their distance, whichever is more.
 void pruneNeighbours(Curves& curves, const LayeredTriangles& topo, std::deque<int> queue,
-                     int diff, std::set<int>& cut) {
+                     int diff, double slope, const std::vector<char>* steep, std::set<int>& cut) {
   while (!queue.empty()) {
     const int i = queue.front();
     queue.pop_front();
-    const int limit = curves[i].layerCount() + diff;
-    for (int j : topo.adjacent[i])
+    for (int j : topo.adjacent[i]) {
+      int limit = curves[i].layerCount() + diff;
+      if (slope > 0 && !(steep && !(*steep)[size_t(j)])) {
+        const double below = curveHeight(curves[i]) +
+                             slope * (curves[j].nodes.front() - curves[i].nodes.front()).norm();
+        int fits = 0;
+        while (fits < curves[j].layerCount() &&
+               (curves[j].nodes[size_t(fits) + 1] - curves[j].nodes.front()).norm() <= below)
+          ++fits;
+        limit = std::max(limit, fits);
+      }
       if (curves[j].layerCount() > limit) {
         truncateGrowthCurve(curves[j], limit);
         cut.insert(j);
         queue.push_back(j);
       }
+    }
   }
 }
 
@@ -451,7 +468,8 @@ std::vector<PrismRef> invalidPrismsAround(const Curves& curves, const LayeredTri
 // Pruning from the invalid prisms `bad`; each round re-checks only the triangles of the
 // curves it cut (a triangle none of whose curves changed keeps its status).
 void pruneFrom(Curves& curves, const LayeredTriangles& topo, std::vector<PrismRef> bad,
-               int diff, const PrismCheckOptions& prism) {
+               int diff, double slope, const std::vector<char>* steep,
+               const PrismCheckOptions& prism) {
   // Each round removes at least one layer (an invalid cell l has a curve with more than l
   // layers), so it ends.
   while (!bad.empty()) {
@@ -470,7 +488,7 @@ void pruneFrom(Curves& curves, const LayeredTriangles& topo, std::vector<PrismRe
     }
     // A cell above a cut is now a transition whose cut curves stay at their new tops; it is
     // checked again in the next round.
-    pruneNeighbours(curves, topo, queue, diff, cut);
+    pruneNeighbours(curves, topo, queue, diff, slope, steep, cut);
     bad = invalidPrismsAround(curves, topo, cut, prism);
   }
 }
@@ -495,7 +513,8 @@ PruneStats pruneGrowthCurves(Curves& curves, const LayeredTriangles& topo,
   for (size_t c = 0; c < curves.size(); ++c) before[c] = curves[c].layerCount();
   std::vector<PrismRef> bad = invalidPrisms(curves, topo, prism);
   const int invalidBefore = int(bad.size());
-  pruneFrom(curves, topo, std::move(bad), std::max(0, o.maxLevelDifference), prism);
+  pruneFrom(curves, topo, std::move(bad), std::max(0, o.maxLevelDifference), slopeOf(o),
+            o.slopeAllowed, prism);
   return pruneStats(curves, before, invalidBefore);
 }
 
@@ -505,10 +524,11 @@ PruneStats pruneAround(Curves& curves, const LayeredTriangles& topo, const std::
   for (size_t c = 0; c < curves.size(); ++c) before[c] = curves[c].layerCount();
   const int diff = std::max(0, o.maxLevelDifference);
   std::set<int> changed(cut.begin(), cut.end());
-  pruneNeighbours(curves, topo, std::deque<int>(cut.begin(), cut.end()), diff, changed);
+  pruneNeighbours(curves, topo, std::deque<int>(cut.begin(), cut.end()), diff, slopeOf(o),
+                  o.slopeAllowed, changed);
   std::vector<PrismRef> bad = invalidPrismsAround(curves, topo, changed, prism);
   const int invalidBefore = int(bad.size());
-  pruneFrom(curves, topo, std::move(bad), diff, prism);
+  pruneFrom(curves, topo, std::move(bad), diff, slopeOf(o), o.slopeAllowed, prism);
   return pruneStats(curves, before, invalidBefore);
 }
 

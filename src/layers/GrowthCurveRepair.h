@@ -171,6 +171,15 @@ struct PruneOptions {
   /// Largest difference in layer counts allowed between a pruned curve and its adjacent
   /// curves ("allowed to differ by only one node", 6.5).
   int maxLevelDifference = 1;
+  /// Besides that, a neighbour keeps every layer whose top lies under the pruned curve's
+  /// top plus tan(maxSlopeDeg) times their distance (0: the thesis' rule alone). One layer
+  /// per ring spreads a pruned corner over as many rings as there are layers; a slope in
+  /// height confines the taper to where the transition cells would be steep.
+  double maxSlopeDeg = 0.0;
+  /// Per curve, whether the slope may let it keep more layers (null: all may). The layer
+  /// stage allows it only where a curve kept its requested total: in a gap too narrow for
+  /// the stack, a jump of many levels leaves the volume fill steep fans of slivers.
+  const std::vector<char>* slopeAllowed = nullptr;
 };
 
 /// What pruning did.
@@ -188,7 +197,8 @@ void truncateGrowthCurve(GrowthCurve& curve, int layers);
 /// Prunes top down (6.5): while a prism is invalid, the three curves of its triangle are cut
 /// below it (keeping only the valid layers under the lowest invalid one), then adjacent
 /// curves are cut recursively to at most maxLevelDifference layers more than a pruned
-/// neighbour. Ends with no invalid prism (a curve may be left with zero layers).
+/// neighbour (or as the slope allows, PruneOptions). Ends with no invalid prism (a curve
+/// may be left with zero layers).
 PruneStats pruneGrowthCurves(std::vector<GrowthCurve>& curves, const LayeredTriangles& topo,
                              const PruneOptions& options = {},
                              const PrismCheckOptions& prism = {});

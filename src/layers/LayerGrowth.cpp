@@ -350,6 +350,12 @@ LayerResult growLayers(mesh::Mesh& m, const model::Model& model, const LayerSpec
         endLayers(curves, topo, endedHere, options.endSlope, result.endingLimit);
     RepairOptions repair = options.repair;
     repair.prism = options.prisms;
+    repair.pruning.maxSlopeDeg = options.pruneSlopeDeg;
+    std::vector<char> slopeAllowed(curves.size(), 0);
+    for (size_t c = 0; c < curves.size(); ++c)
+      slopeAllowed[c] = curves[c].layerCount() > 0 &&
+                        curveHeight(curves[c]) >= 0.99 * result.requested[c].total;
+    repair.pruning.slopeAllowed = &slopeAllowed;
     double thinnest = INFINITY;
     for (const attrib::LayerStack& s : result.requested)
       if (s.count > 0) thinnest = std::min(thinnest, s.first);

@@ -70,6 +70,10 @@ struct LayerOptions {
   /// Where layers end at faces without layers (Fig. 7.15): a curve at distance d from the
   /// nearest curve without layers keeps only the layers below endSlope * d.
   double endSlope = 1.0;
+  /// The layer stage prunes with a 45-degree slope besides the thesis' one layer per
+  /// ring (PruneOptions::maxSlopeDeg), so a pruned corner does not thin a whole wing; only
+  /// next to curves that kept their requested total (not in gaps the stack had to fit).
+  double pruneSlopeDeg = 45.0;
   BoundaryCurveOptions boundaryCurves;   ///< growth curves on faces without layers (5.6)
   RetriangulationOptions retriangulation;  ///< of those faces around the layers (7.6)
 };
