@@ -8,6 +8,7 @@
 #include <boost/geometry.hpp>
 #include <boost/geometry/index/rtree.hpp>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <set>
 
@@ -125,14 +126,6 @@ double pointDistanceToSet(const P2& p, double grow, const RTree& tree,
     for (int i = 0; i < 3; ++i) best = std::min(best, pointSegmentDistance(p, t[i], t[(i + 1) % 3]));
   }
   return best;
-}
-
-bool insideSet(const P2& p, const RTree& tree, const std::vector<std::array<P2, 3>>& tris) {
-  std::vector<RValue> hits;
-  tree.query(bgi::intersects(RPoint(p.x(), p.y())), std::back_inserter(hits));
-  for (const RValue& h : hits)
-    if (inTriangle(p, tris[size_t(h.second)])) return true;
-  return false;
 }
 
 // ---- the CDT ------------------------------------------------------------------------------
@@ -282,7 +275,6 @@ Planned planFace(const mesh::Mesh& m, const model::Model& model,
       ++edgeUses[{v[i].index, v[(i + 1) % 3].index}];
     }
   }
-  const RTree cavityTree = treeOf(cavity2);
   std::vector<std::pair<int, int>> border;
   std::set<int> borderVertices;
   for (const auto& [e, n] : edgeUses)
@@ -332,6 +324,13 @@ Planned planFace(const mesh::Mesh& m, const model::Model& model,
     else
       out.plan.removedVertices.push_back(vertex);
   }
+  // Where a refusal happens, for the report.
+  auto nearText = [&](const std::array<NodeKey, 3>&, const Vec3& a, const Vec3& b, const Vec3& c) {
+    const Vec3 x = (a + b + c) / 3;
+    char buf[96];
+    std::snprintf(buf, sizeof buf, " near (%.6g, %.6g, %.6g)", x.x(), x.y(), x.z());
+    return std::string(buf);
+  };
   CDT cdt;
   std::vector<NodeKey> keyOf;
   std::map<NodeKey, CDT::Vertex_handle> handle;
@@ -369,33 +368,78 @@ Planned planFace(const mesh::Mesh& m, const model::Model& model,
     if (!isEdge(NodeKey{-1, a}, NodeKey{-1, b}))
       return refuse("a point of it lies on the border of the patch");
 
-  // Components between constraints; each is fill or not as one of its triangles is.
-  std::map<CDT::Face_handle, int> component;
-  std::vector<char> isFill;
-  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
-    if (component.count(f)) continue;
-    const int id = int(isFill.size());
-    const P2 c((f->vertex(0)->point().x() + f->vertex(1)->point().x() + f->vertex(2)->point().x()) / 3,
-               (f->vertex(0)->point().y() + f->vertex(1)->point().y() + f->vertex(2)->point().y()) / 3);
-    isFill.push_back(insideSet(c, cavityTree, cavity2) && !insideSet(c, footTree, foot2));
-    std::vector<CDT::Face_handle> stack{f};
-    component[f] = id;
+  // Which triangles are fill: the region between the patch's border (with the re-made
+  // model edges' chains) and the footprint's outline. Decided by parity from the outside,
+  // flipped across each edge that bounds that region (a border or chain edge that is not
+  // an outline edge, or the reverse; the footprint's wall edges are both and bound only the
+  // footprint), never by testing points: a model edge's mesh is straight up to rounding,
+  // so the hull slivers the CDT makes on its far side have centroids on the border itself.
+  auto unordered = [](const NodeKey& a, const NodeKey& b) {
+    return a < b ? std::make_pair(a, b) : std::make_pair(b, a);
+  };
+  std::set<std::pair<NodeKey, NodeKey>> flips;
+  auto toggle = [&](const NodeKey& a, const NodeKey& b) {
+    if (!flips.insert(unordered(a, b)).second) flips.erase(unordered(a, b));
+  };
+  {
+    std::set<std::pair<NodeKey, NodeKey>> outer;  // border and chains, each once
+    for (const auto& [a, b] : border) outer.insert(unordered(NodeKey{-1, a}, NodeKey{-1, b}));
+    for (const EdgeChain* ch : chains)
+      for (size_t i = 0; i + 1 < ch->chain.size(); ++i) outer.insert(unordered(ch->chain[i], ch->chain[i + 1]));
+    std::set<std::pair<NodeKey, NodeKey>> inner;
+    for (const auto& [a, b] : outline) inner.insert(unordered(a, b));
+    for (const auto& [a, b] : outer) toggle(a, b);
+    for (const auto& [a, b] : inner) toggle(a, b);
+  }
+  auto flipsAcross = [&](CDT::Face_handle f, int i) {
+    if (!f->is_constrained(i)) return false;
+    const NodeKey a = keyOf[size_t(f->vertex(CDT::cw(i))->info() - 1)];
+    const NodeKey b = keyOf[size_t(f->vertex(CDT::ccw(i))->info() - 1)];
+    return flips.count(unordered(a, b)) > 0;
+  };
+  auto nearFace = [&](CDT::Face_handle f) {
+    std::array<NodeKey, 3> tri;
+    std::array<Vec3, 3> p;
+    for (int i = 0; i < 3; ++i) {
+      tri[size_t(i)] = keyOf[size_t(f->vertex(i)->info() - 1)];
+      p[size_t(i)] = pointOfKey(m, curves, tri[size_t(i)]);
+    }
+    return nearText(tri, p[0], p[1], p[2]);
+  };
+  std::map<CDT::Face_handle, int> parity;  // 1: fill
+  {
+    std::vector<CDT::Face_handle> stack;
+    for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f)
+      for (int i = 0; i < 3; ++i)
+        if (cdt.is_infinite(f->neighbor(i))) {
+          const int p = flipsAcross(f, i) ? 1 : 0;
+          const auto [it, fresh] = parity.emplace(f, p);
+          if (fresh) stack.push_back(f);
+          else if (it->second != p) return refuse("the layers' outline and the patch's border cross" + nearFace(f));
+        }
     while (!stack.empty()) {
       const CDT::Face_handle g = stack.back();
       stack.pop_back();
       for (int i = 0; i < 3; ++i) {
-        if (g->is_constrained(i)) continue;
         const CDT::Face_handle h = g->neighbor(i);
-        if (cdt.is_infinite(h) || component.count(h)) continue;
-        component[h] = id;
-        stack.push_back(h);
+        if (cdt.is_infinite(h)) continue;
+        const int p = parity.at(g) ^ (flipsAcross(g, i) ? 1 : 0);
+        const auto [it, fresh] = parity.emplace(h, p);
+        if (fresh) stack.push_back(h);
+        else if (it->second != p) return refuse("the layers' outline and the patch's border cross" + nearFace(h));
       }
     }
+  }
+  std::set<std::array<NodeKey, 3>> footSorted;
+  for (const FootprintTriangle& f : foot) {
+    std::array<NodeKey, 3> sorted = f.keys;
+    std::sort(sorted.begin(), sorted.end());
+    footSorted.insert(sorted);
   }
   double fillArea = 0, footArea = 0;
   for (const auto& t : foot2) footArea += area2(t);
   for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
-    if (!isFill[size_t(component.at(f))]) continue;
+    if (!parity.at(f)) continue;
     std::array<NodeKey, 3> tri;
     std::array<P2, 3> t2;
     for (int i = 0; i < 3; ++i) {
@@ -408,7 +452,7 @@ Planned planFace(const mesh::Mesh& m, const model::Model& model,
                c = pointOfKey(m, curves, tri[2]);
     const Vec3 normal = (b - a).cross(c - a);
     if (!(normal.dot(faceNormalAt(model, face, (a + b + c) / 3)) > 0))
-      return refuse("a new triangle would face against the model face");
+      return refuse("a new triangle would face against the model face" + nearText(tri, a, b, c));
     // No flat triangle (TetGen cannot take a degenerate one, and every tet on a flat one is
     // folded): the vertex at the widest angle over maxFillAngleDeg is dropped, if it is the
     // face's own, or the cavity grows around it, and the face is tried again; on the last
@@ -427,7 +471,12 @@ Planned planFace(const mesh::Mesh& m, const model::Model& model,
       }
       if (!(angle <= (lastTry ? o.flatFillAngleDeg : o.maxFillAngleDeg)))
         return refuse("a new triangle would be flat (an angle of " + std::to_string(int(angle)) +
-                      " degrees)");
+                      " degrees)" + nearText(tri, a, b, c));
+    }
+    {
+      std::array<NodeKey, 3> sorted = tri;
+      std::sort(sorted.begin(), sorted.end());
+      if (footSorted.count(sorted)) return refuse("a new triangle is a layer face" + nearText(tri, a, b, c));
     }
     out.plan.fill.push_back(tri);
   }
@@ -454,10 +503,12 @@ std::vector<FootprintTriangle> findFootprint(const mesh::Mesh& m, const model::M
     std::array<int, 2> regions{-1, -1};  // of its first two tets
   };
   std::map<std::array<NodeKey, 3>, FaceOfTets> faces;
-  // Only columns with a curve on a face can have faces on it.
+  // Only columns with a curve on a model face or edge can have faces on a model face.
   auto onFace = [&](int c) {
-    for (size_t k = 1; k < curves[size_t(c)].classification.size(); ++k)
-      if (curves[size_t(c)].classification[k].dim == 2) return true;
+    for (size_t k = 1; k < curves[size_t(c)].classification.size(); ++k) {
+      const int dim = curves[size_t(c)].classification[k].dim;
+      if (dim == 1 || dim == 2) return true;
+    }
     return false;
   };
   for (const CurveTriangle& t : triangles) {
@@ -599,29 +650,16 @@ RetriangulationPlans planFaceRetriangulation(const mesh::Mesh& m, const model::M
     if (p.refused.empty()) out.plans.push_back(std::move(p.plan));
     else refused.emplace(face, p.refused);
   }
-  // A re-made model edge needs every face it bounds re-made: refuse them together.
-  for (bool changed = true; changed;) {
-    changed = false;
-    for (const EdgeChain& ch : out.edges) {
-      const std::vector<int>& faces = model.upward(EntityId{1, ch.edge});
-      std::string why;
-      for (int f : faces) {
-        if (refused.count(f))
-          why = "it shares model edge " + std::to_string(ch.edge) + " with a refused face";
-        else if (std::none_of(out.plans.begin(), out.plans.end(),
-                              [&](const FacePlan& p) { return p.face == f; }))
-          why = "model edge " + std::to_string(ch.edge) + " is also on a face without its layers";
-      }
-      if (why.empty()) continue;
-      for (int f : faces) changed = refused.emplace(f, why).second || changed;
-    }
-    std::erase_if(out.plans, [&](const FacePlan& p) { return refused.count(p.face) > 0; });
-  }
-  std::erase_if(out.edges, [&](const EdgeChain& ch) {
-    for (int f : model.upward(EntityId{1, ch.edge}))
-      if (refused.count(f)) return true;
-    return false;
-  });
+  // A re-made model edge needs every face it bounds re-made. Where one of them is refused
+  // the plans are void: the caller peels only the refused faces and plans again, and then
+  // the curves on that edge end, so its other faces are planned without the chain (they
+  // are not refused with it: one bad face must not peel a whole network of interfaces).
+  if (refused.empty())
+    for (const EdgeChain& ch : out.edges)
+      for (int f : model.upward(EntityId{1, ch.edge}))
+        if (std::none_of(out.plans.begin(), out.plans.end(), [&](const FacePlan& p) { return p.face == f; }))
+          refused.emplace(f, "model edge " + std::to_string(ch.edge) + " is also on a face without its layers");
+  if (!refused.empty()) out.plans.clear(), out.edges.clear();
   for (const auto& [face, why] : refused) out.refused.emplace_back(face, why);
   return out;
 }
