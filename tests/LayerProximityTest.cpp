@@ -62,9 +62,14 @@ TEST(LayerProximity, LimitDropsLayersThenKeepsOneThinLayer) {
 }
 
 TEST(LayerProximity, LimitTakesTheGapFractionAndTheFillGap) {
-  layers::ProximityOptions o;  // 0.45 of the gap; a fill gap of 0.25 mesh sizes
+  // 0.45 of the gap; a fill gap of 0.25 mesh sizes, or a third of a narrower gap
+  layers::ProximityOptions o;
   EXPECT_NEAR(layers::proximityLimit(1.0, 0.1, o), 0.45, 1e-15);
-  EXPECT_NEAR(layers::proximityLimit(1.0, 2.0, o), 0.25, 1e-15);  // (1 - 0.5) / 2
+  EXPECT_NEAR(layers::proximityLimit(1.0, 1.0, o), 0.375, 1e-15);  // (1 - 0.25) / 2
+  EXPECT_NEAR(layers::proximityLimit(1.0, 2.0, o), 1.0 / 3.0, 1e-15);  // (1 - 1/3) / 2
+  // A gap a twentieth of the mesh size keeps layers (a third of it), not none.
+  EXPECT_NEAR(layers::proximityLimit(0.1, 2.0, o), 0.1 / 3.0, 1e-15);
+  o.minFillShare = 0;  // the mesh-size rule alone
   EXPECT_EQ(layers::proximityLimit(0.1, 2.0, o), 0.0);
   EXPECT_TRUE(std::isinf(layers::proximityLimit(INFINITY, 1.0, o)));
 }

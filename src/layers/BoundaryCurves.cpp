@@ -61,6 +61,7 @@ const char* nameOf(JunctionCheck check) {
     case JunctionCheck::OffFace: return "(f) top node off the face";
     case JunctionCheck::Retriangulation: return "face retriangulation failed (peeled)";
     case JunctionCheck::CurvedEdge: return "(f) the model edge turns under the curve";
+    case JunctionCheck::Interference: return "(g) the layers across the interface face end or turn away here";
   }
   return "?";
 }

@@ -51,10 +51,11 @@ enum class JunctionCheck {
   OffFace,          ///< (f) the top node would leave the trimmed face
   Retriangulation,  ///< 7.6 the face could not be retriangulated: peeled to an ending
   CurvedEdge,       ///< (f) a curve on a model edge that turns under it (see below)
+  Interference,     ///< (g) the other region's layers on the interface face differ here
 };
 
 /// Number of JunctionCheck values (for per-check counts).
-constexpr int kJunctionChecks = 9;
+constexpr int kJunctionChecks = 10;
 
 /// A short name of a check ("accepted", "two faces", "angle", ...).
 const char* nameOf(JunctionCheck check);

@@ -182,6 +182,7 @@ LayerResult growLayers(mesh::Mesh& m, const model::Model& model, const LayerSpec
     std::vector<std::vector<Vec3>> seenFrom;     // face-use normals each curve must see
     std::vector<char> endedHere;                 // curves given no layers (Fig. 7.15)
     std::vector<int> curveRegion;                // model region each curve grows into
+    std::vector<std::vector<int>> junctionFaces; // faces without layers each curve borders
     std::map<std::pair<int, MeshFaceUse>, int> curveAt;
     for (const auto& [vi, list] : subsetsOfVertex) {
       const Entity v{Topo::Vertex, vi};
@@ -204,9 +205,11 @@ LayerResult growLayers(mesh::Mesh& m, const model::Model& model, const LayerSpec
         bool ended = !dir.visible;
         EntityId nodesOn{};  // a boundary curve's model edge or face
         int junction = -1, junctionFace = -1;
+        std::vector<int> junctionFacesHere;
         if (touchesUnlayered(m, model, v, region, layered)) {
           JunctionChoice choice = chooseBoundaryCurve(m, model, subset, region, layered, d,
                                                       stack, options.boundaryCurves);
+          junctionFacesHere = choice.faces;
           for (int f : choice.faces)
             if (choice.check == JunctionCheck::Accepted && peeled.count(f))
               choice.check = JunctionCheck::Retriangulation;
@@ -231,6 +234,7 @@ LayerResult growLayers(mesh::Mesh& m, const model::Model& model, const LayerSpec
         curveRegion.push_back(region);
         result.junction.push_back(junction);
         result.junctionFace.push_back(junctionFace);
+        junctionFaces.push_back(junctionFacesHere);
         direction.push_back(d.normalized());
         seenFrom.push_back(normals);
         endedHere.push_back(ended ? 1 : 0);
@@ -269,6 +273,51 @@ LayerResult growLayers(mesh::Mesh& m, const model::Model& model, const LayerSpec
             result.sharedWith[size_t(b)] = a;
           }
         }
+    }
+
+    // 5.6 (g) across an interface face: where the layers of two regions meet one interface
+    // face at a vertex, their curves there are one shared curve, or neither grows. A
+    // curve of one side on the face next to the other side's ended (or differently
+    // turned) curve would put the two sides' layer faces over each other on the face;
+    // with both ended, the two sides' transition cells make the same faces there.
+    {
+      std::map<int, std::vector<int>> atBase;  // base vertex -> curves with a junction
+      for (size_t c = 0; c < curves.size(); ++c)
+        if (result.junction[c] >= 0 && result.sharedWith[c] < 0) atBase[curves[c].base.index].push_back(int(c));
+      auto facesOf = [&](int c) {
+        return curves[size_t(c)].layerCount() > 0 && curves[size_t(c)].isBoundary()
+                   ? facesAround(model, curves[size_t(c)].classification[1])
+                   : junctionFaces[size_t(c)];
+      };
+      auto interfaceOf = [&](int f, int r1, int r2) {
+        const auto a = model.regionOf(FaceUse{f, -1}), b = model.regionOf(FaceUse{f, +1});
+        return a && b && ((*a == r1 && *b == r2) || (*a == r2 && *b == r1));
+      };
+      std::vector<int> interfering;
+      for (const auto& [base, list] : atBase)
+        for (int a : list) {
+          if (curves[size_t(a)].layerCount() == 0 || !curves[size_t(a)].isBoundary()) continue;
+          const std::vector<int> fa = facesOf(a);
+          bool clash = false;
+          for (int b : list) {
+            if (b == a || curveRegion[size_t(b)] == curveRegion[size_t(a)]) continue;
+            for (int f : facesOf(b))
+              clash = clash || (std::binary_search(fa.begin(), fa.end(), f) &&
+                                interfaceOf(f, curveRegion[size_t(a)], curveRegion[size_t(b)]));
+          }
+          if (clash) interfering.push_back(a);
+        }
+      for (int a : interfering) {
+        truncateGrowthCurve(curves[size_t(a)], 0);
+        endedHere[size_t(a)] = 1;
+        for (size_t c = 0; c < curves.size(); ++c)  // it and the curves it stands for
+          if ((int(c) == a || result.sharedWith[c] == a) &&
+              result.junction[c] == int(JunctionCheck::Accepted)) {
+            --result.counts.junctionCurves[size_t(JunctionCheck::Accepted)];
+            ++result.counts.junctionCurves[size_t(JunctionCheck::Interference)];
+            result.junction[c] = int(JunctionCheck::Interference);
+          }
+      }
     }
 
     // Proximity: no stack takes more of the gap to the opposite wall than the rule allows.
@@ -315,6 +364,7 @@ LayerResult growLayers(mesh::Mesh& m, const model::Model& model, const LayerSpec
       curveRegion.push_back(curveRegion[size_t(like)]);
       result.sharedWith.push_back(-1);
       result.junction.push_back(-1);
+      junctionFaces.emplace_back();
       result.junctionFace.push_back(-1);
       direction.push_back(d);
       seenFrom.push_back({d});

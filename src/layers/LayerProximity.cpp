@@ -70,8 +70,13 @@ double proximityLimit(double gap, double meshSize, const ProximityOptions& o) {
   if (!std::isfinite(gap)) return std::numeric_limits<double>::infinity();
   double limit = std::numeric_limits<double>::infinity();
   if (o.gapFraction > 0) limit = o.gapFraction * gap;
-  // Both walls may grow into the gap: each keeps to half of what leaves the fill its gap.
-  if (o.minFillGap > 0) limit = std::min(limit, 0.5 * (gap - o.minFillGap * meshSize));
+  // Both walls may grow into the gap: each keeps to half of what leaves the fill its gap
+  // (a quarter of the mesh size, or a third of a gap narrower than that).
+  if (o.minFillGap > 0) {
+    const double fill = o.minFillShare > 0 ? std::min(o.minFillGap * meshSize, o.minFillShare * gap)
+                                           : o.minFillGap * meshSize;
+    limit = std::min(limit, 0.5 * (gap - fill));
+  }
   return std::max(0.0, limit);
 }
 

@@ -23,8 +23,13 @@ struct ProximityOptions {
   /// walls may grow layers into the gap: 0.45 leaves a tenth of it); 0: off.
   double gapFraction = 0.45;
   /// Smallest gap left between the layer tops of two walls, as a share of the local
-  /// surface mesh size; 0: none.
+  /// surface mesh size; 0: none. In a gap narrower than that (a thin block against a
+  /// wall, a slot under the mesh size) it is `minFillShare` of the gap instead.
   double minFillGap = 0.25;
+  /// Share of the gap the fill keeps where minFillGap would take it all: the fill there is
+  /// thinner than the mesh size whatever the layers do, and dropping every layer would
+  /// thin them silently where analysts need them (narrow gaps).
+  double minFillShare = 1.0 / 3.0;
   /// Largest share of the height at which a curve meets a converging neighbour (in a
   /// concave corner or pocket) its layers may reach; 0: off.
   double convergenceFraction = 0.5;
