@@ -108,7 +108,7 @@ INSTANTIATE_TEST_SUITE_P(Cases, LayerJunctionExternal, ::testing::ValuesIn(kCase
 // retriangulated yet (flat triangles between the curves' closely spaced nodes and the
 // blocks' edges); those are peeled and the layers end there: the run must stay valid, every
 // junction curve be accounted for in the report and every peeled face carry its reason.
-TEST(LayerJunctionExternalMultiblock, AircraftAcrossBlockInterfacesStaysValid) {
+TEST(LayerJunctionExternalMultiblock, AircraftAcrossBlockInterfacesIsValidWithNoFacePeeled) {
   const model::Model model =
       model::Model::load(std::string(GALM_EXTERNAL_DIR) + "/simple_plane_multiblock.brep");
   driver::PipelineOptions opt;
@@ -132,6 +132,11 @@ TEST(LayerJunctionExternalMultiblock, AircraftAcrossBlockInterfacesStaysValid) {
   EXPECT_GT(junctionCurves, 0);
   EXPECT_EQ(accounted, junctionCurves);
   for (const auto& [face, why] : report.peeledFaces) EXPECT_FALSE(why.empty()) << face;
+  // The interfaces are planes that cut the walls: every face's retriangulation is planned
+  // (no face is peeled; curves are, one by one, where a layer cell on them stays invalid).
+  EXPECT_TRUE(report.peeledFaces.empty()) << report.peeledFaces.size() << " faces peeled, the first "
+                                          << report.peeledFaces.front().first << ": "
+                                          << report.peeledFaces.front().second;
   std::printf("simple_plane_multiblock.brep: %d tets; first height within 20%%: %.1f%% of %d "
               "junction wall vertices, %.1f%% of %d wall vertices; coverage %.1f%%; %d faces "
               "retriangulated, %zu peeled\n",

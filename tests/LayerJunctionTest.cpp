@@ -94,8 +94,9 @@ int expectBoundaryCurvesOnTheirFaces(const model::Model& m, const layers::LayerR
       const double off = on.dim == 2 ? m.closestPointOnFace(on.tag, p).distance
                                      : m.closestPointOnEdge(on.tag, p).distance;
       EXPECT_LT(off, 1e-6 * heights.back());
-      if (k == 1)
+      if (k == 1) {
         EXPECT_NEAR((p - curve.nodes[0]).norm(), heights[0], 0.01 * heights[0]);
+      }
     }
   }
   return n;

@@ -59,7 +59,7 @@ const char* nameOf(JunctionCheck check) {
     case JunctionCheck::AlongFace: return "(b) no direction along the face";
     case JunctionCheck::Angle: return "(e) dihedral angle too wide or not visible";
     case JunctionCheck::OffFace: return "(f) top node off the face";
-    case JunctionCheck::Retriangulation: return "face retriangulation failed (peeled)";
+    case JunctionCheck::Retriangulation: return "peeled (the face retriangulation or a layer cell on it failed)";
     case JunctionCheck::CurvedEdge: return "(f) the model edge turns under the curve";
     case JunctionCheck::Interference: return "(g) the layers across the interface face end or turn away here";
   }

@@ -49,7 +49,7 @@ enum class JunctionCheck {
   AlongFace,        ///< (b) the direction has no component along the face
   Angle,            ///< (e) estimated dihedral angle too wide, or a use cannot see it
   OffFace,          ///< (f) the top node would leave the trimmed face
-  Retriangulation,  ///< 7.6 the face could not be retriangulated: peeled to an ending
+  Retriangulation,  ///< 7.6 peeled to an ending: the face or a layer cell on the curve failed
   CurvedEdge,       ///< (f) a curve on a model edge that turns under it (see below)
   Interference,     ///< (g) the other region's layers on the interface face differ here
 };

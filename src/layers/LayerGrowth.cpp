@@ -168,6 +168,9 @@ LayerResult growLayers(mesh::Mesh& m, const model::Model& model, const LayerSpec
   // junction curves end as if it had failed the checks of 5.6.
   std::set<int> peeled;
   std::vector<std::pair<int, std::string>> peeledFaces;
+  // Boundary curves peeled one by one first, as (base vertex, region): those under a layer
+  // cell that stays invalid. Only when that is not enough is the whole face peeled.
+  std::set<std::pair<int, int>> peeledCurves;
   std::vector<CurveTriangle> triangles;
   std::vector<UseColumn> columns;
   RetriangulationPlans plans;
@@ -213,6 +216,8 @@ LayerResult growLayers(mesh::Mesh& m, const model::Model& model, const LayerSpec
           for (int f : choice.faces)
             if (choice.check == JunctionCheck::Accepted && peeled.count(f))
               choice.check = JunctionCheck::Retriangulation;
+          if (choice.check == JunctionCheck::Accepted && peeledCurves.count({vi, region}))
+            choice.check = JunctionCheck::Retriangulation;
           junction = int(choice.check);
           junctionFace = choice.face;
           ++result.counts.junctionCurves[size_t(junction)];
@@ -456,18 +461,29 @@ LayerResult growLayers(mesh::Mesh& m, const model::Model& model, const LayerSpec
         if (on.dim == 2) c.nodes[k] = model.closestPointOnFace(on.tag, c.nodes[k]).point;
         if (on.dim == 1) c.nodes[k] = model.closestPointOnEdge(on.tag, c.nodes[k]).point;
       }
-    // A cell left invalid on a boundary curve peels that curve's faces (7.6's fallback:
-    // its layers end there instead), and phase 1 runs again; any other is an error.
+    // A cell left invalid on boundary curves peels those curves (7.6's fallback: their
+    // layers end there instead, the neighbourhood is rebuilt around interior curves) and
+    // phase 1 runs again; a cell still invalid on peeled curves peels their faces; any other
+    // is an error.
     std::set<int> invalidOn;
+    std::set<std::pair<int, int>> invalidCurves;
     for (size_t t = 0; t < triangles.size(); ++t)
       for (int l = 0; l < cellCount(curves, triangles[t].curves); ++l) {
         const PrismCheck check = checkCell(curves, triangles[t].curves, l, options.prisms);
         if (check.valid) continue;
         std::set<int> faces;
+        std::set<std::pair<int, int>> onCurves;  // its boundary curves not yet peeled
         for (int c : triangles[t].curves)
-          if (curves[size_t(c)].isBoundary() && curves[size_t(c)].layerCount() > 0)
+          if (curves[size_t(c)].isBoundary() && curves[size_t(c)].layerCount() > 0) {
             for (int f : facesAround(model, curves[size_t(c)].classification[1]))
               if (!layered.count(FaceUse{f, +1}) || !layered.count(FaceUse{f, -1})) faces.insert(f);
+            const std::pair<int, int> key{curves[size_t(c)].base.index, curveRegion[size_t(c)]};
+            if (!peeledCurves.count(key)) onCurves.insert(key);
+          }
+        if (!onCurves.empty()) {
+          invalidCurves.insert(onCurves.begin(), onCurves.end());
+          continue;
+        }
         bool peelable = false;
         for (int f : faces) peelable = peelable || !peeled.count(f);
         if (!peelable)
@@ -475,7 +491,8 @@ LayerResult growLayers(mesh::Mesh& m, const model::Model& model, const LayerSpec
                        " after the repair (smoothing, shrinking, pruning)");
         invalidOn.insert(faces.begin(), faces.end());
       }
-    if (!invalidOn.empty()) {
+    if (!invalidCurves.empty() || !invalidOn.empty()) {
+      peeledCurves.insert(invalidCurves.begin(), invalidCurves.end());
       for (int f : invalidOn)
         if (peeled.insert(f).second)
           peeledFaces.emplace_back(f, "a layer cell running onto it stays invalid after the repair");
