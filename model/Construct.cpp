@@ -133,6 +133,29 @@ Model makeCylinderThroughStackedBoxes(double radius, double halfWidth) {
   return wrapShape(compound, "cylinder through stacked boxes");
 }
 
+Model makeCylinderThroughBoxGrid(double radius, double halfWidth) {
+  if (!(radius > 0) || !(radius < 0.8 * halfWidth))
+    throwInput("cylinder through a box grid: need 0 < radius < 0.8 half-width");
+  TopoDS_Compound compound;
+  try {
+    const double h = halfWidth;
+    const TopoDS_Shape cylinder =
+        BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(0, 0, -2 * h), gp_Dir(0, 0, 1)), radius, 4 * h).Shape();
+    BRep_Builder builder;
+    builder.MakeCompound(compound);
+    for (const auto& [xlo, xhi] : {std::pair{-h, 0.0}, std::pair{0.0, h}})
+      for (const auto& [zlo, zhi] : {std::pair{-h, 0.0}, std::pair{0.0, h}}) {
+        BRepAlgoAPI_Cut cut(BRepPrimAPI_MakeBox(gp_Pnt(xlo, -h, zlo), gp_Pnt(xhi, h, zhi)).Shape(), cylinder);
+        if (!cut.IsDone()) throwInput("cylinder through a box grid: the boolean cut failed");
+        builder.Add(compound, cut.Shape());
+      }
+  } catch (const Standard_Failure& failure) {
+    rethrowOcc(failure, "cylinder through a box grid", "making the shape failed");
+  }
+  // Model construction runs the general fuse, which merges the boxes' shared faces.
+  return wrapShape(compound, "cylinder through a box grid");
+}
+
 Model makeTubeOnBlock(double side, double wall, double tubeHeight, double blockHeight) {
   if (!(wall > 0 && 2 * wall < side && tubeHeight > 0 && blockHeight > 0))
     throwInput("tube on block: needs 0 < 2 wall < side and positive heights");

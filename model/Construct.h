@@ -61,6 +61,13 @@ Model makeCubeInBox(double innerHalfWidth, double halfWidth);
 /// interface along a circle).
 Model makeCylinderThroughStackedBoxes(double radius, double halfWidth);
 
+/// Four regions, the boxes of [-h, h]^3 split by the planes x = 0 and z = 0, with a vertical
+/// cylinder of `radius` through the centre cut out: a body cut by two block interfaces that
+/// cross on it (a block-decomposed domain). The plane x = 0 holds the cylinder's axis, so its
+/// walls meet it along straight lines, and at the two points where those lines cross the
+/// circle of z = 0 the walls of all four regions meet both interfaces.
+Model makeCylinderThroughBoxGrid(double radius, double halfWidth);
+
 /// The fluid of the box [-h, h]^3 around a wing stub standing on its wall y = -h (a
 /// symmetry plane): a NACA 0012 section of `chord` with a sharp trailing edge, centred on
 /// x = 0, z = 0, extruded along +y by `span` from the wall; a flat tip.

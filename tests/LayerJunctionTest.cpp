@@ -247,6 +247,44 @@ TEST(LayerJunction, LayersOfABodyCutByAnInterfaceContinueAcrossIt) {
   expectFirstHeights(run.result, m, wall, 0.95, 0.98);
 }
 
+// Two block interfaces crossing on the body (x = 0 holds the cylinder's axis, z = 0 cuts it
+// across), as in a block-decomposed domain: the curves on the straight lines where x = 0
+// meets the wall, and those on the edge where the two interfaces cross, run on the model's
+// straight edges, whose re-made chains lie on the hull of each interface's patch; at the two
+// points where the lines cross the circle, the walls of all four regions meet. Every
+// interface is retriangulated (none is peeled), the curves on them are shared by the
+// regions on either side, and the first heights hold.
+TEST(LayerJunction, LayersOfABodyCutByTwoCrossingInterfacesContinueAcrossBoth) {
+  const double h = 1.0, r = 0.3;
+  const model::Model m = model::makeCylinderThroughBoxGrid(r, h);
+  ASSERT_EQ(m.count(3), 4);
+  std::set<int> wall;  // the cylinder's pieces (four, or more where its seam splits one)
+  for (int f = 0; f < m.count(2); ++f) {
+    const Vec3 c = m.centroid(EntityId{2, f});
+    if (m.faceType(f) != model::FaceType::Interface && std::hypot(c.x(), c.y()) < r &&
+        std::abs(c.z()) > 1e-9 && std::abs(c.z()) < 0.9 * h)
+      wall.insert(f);
+  }
+  ASSERT_GE(wall.size(), 4u);
+  const JunctionRun run = meshWithLayers(m, wall, 0.1);
+  const layers::LayerReport& report = *run.result.layerReport;
+  EXPECT_TRUE(report.peeledFaces.empty()) << report.peeledFaces.size() << " faces peeled, the first "
+                                          << report.peeledFaces.front().first << ": "
+                                          << report.peeledFaces.front().second;
+  EXPECT_EQ(report.counts.endedCurves, 0);
+  int interfaces = 0;
+  for (int f = 0; f < m.count(2); ++f) interfaces += m.faceType(f) == model::FaceType::Interface;
+  EXPECT_GE(interfaces, 4);  // x = 0 above and below z = 0, z = 0 on either side of x = 0
+  int shared = 0;
+  for (size_t c = 0; c < run.layers.curves.size(); ++c) shared += run.layers.sharedWith[c] >= 0;
+  EXPECT_GT(shared, 2 * 16);
+  int bothSides = 0;
+  for (const auto& [tri, side] : run.layers.footprint) bothSides += side == 0;
+  EXPECT_GT(bothSides, 0);
+  EXPECT_GT(expectBoundaryCurvesOnTheirFaces(m, run.layers), 2 * 16);
+  expectFirstHeights(run.result, m, wall, 0.95, 0.98);
+}
+
 // Never silently without layers: a layer stage that fails (here a count formula that falls
 // below one inside a face, though not at its corners and centroid, where the attribute
 // file is checked) is an error naming the face by default; with strictLayers off
