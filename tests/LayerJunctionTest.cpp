@@ -23,6 +23,7 @@
 #include "driver/Pipeline.h"
 #include "layers/LayerGrowth.h"
 #include "layers/LayerReport.h"
+#include "layers/RetriangulatedSurface.h"
 #include "model/Construct.h"
 #include "surface/SurfaceMesher.h"
 #include "FirstHeights.h"
@@ -344,4 +345,38 @@ TEST(LayerJunction, WingStubOnASymmetryPlaneKeepsItsLayersAtTheRoot) {
   // Over all wall vertices the 95% of issue 4: the sharp trailing edge and the flat tip
   // prune a few cells, away from the root.
   expectFirstHeights(run.result, m, wing, 0.95, 0.95);
+}
+
+// The retriangulated surface's self-intersection check (RetriangulatedSurface.h): a plan's
+// new triangle through another face's kept triangle is a crossing; the same triangle beside
+// it is not; a kept triangle the plan removes does not count.
+TEST(RetriangulatedSurface, ANewTriangleThroughAnotherFacesTriangleIsACrossing) {
+  mesh::Mesh m;
+  const EntityId floor{2, 0}, wall{2, 1};
+  const mesh::Entity a = m.createVertex(Vec3(0, 0, 0), floor), b = m.createVertex(Vec3(1, 0, 0), floor),
+               c = m.createVertex(Vec3(1, 1, 0), floor), d = m.createVertex(Vec3(0, 1, 0), floor);
+  // A triangle of another face standing across the plane z = 0 at y = 0.3, x in (0.35, 0.65).
+  const mesh::Entity p = m.createVertex(Vec3(0.2, 0.3, -0.5), wall), q = m.createVertex(Vec3(0.8, 0.3, -0.5), wall),
+               r = m.createVertex(Vec3(0.5, 0.3, 0.5), wall);
+  const mesh::Entity upright[3] = {p, q, r};
+  const mesh::Entity standing = m.buildEntity(mesh::Topo::Triangle, wall, upright);
+  auto key = [](mesh::Entity v) { return layers::NodeKey{-1, v.index}; };
+  auto planOf = [&](std::array<layers::NodeKey, 3> tri) {
+    layers::RetriangulationPlans plans;
+    layers::FacePlan plan;
+    plan.face = floor.tag;
+    plan.fill.push_back(tri);
+    plans.plans.push_back(plan);
+    return plans;
+  };
+  const std::vector<layers::GrowthCurve> noCurves;
+  const auto through = layers::findSurfaceCrossings(m, noCurves, planOf({key(a), key(b), key(c)}));
+  ASSERT_EQ(through.size(), 1u);
+  EXPECT_EQ(through[0].face, floor.tag);
+  EXPECT_EQ(through[0].otherFace, wall.tag);
+  EXPECT_NEAR(through[0].near.z(), 0.0, 1e-12);
+  EXPECT_TRUE(layers::findSurfaceCrossings(m, noCurves, planOf({key(a), key(c), key(d)})).empty());
+  layers::RetriangulationPlans removing = planOf({key(a), key(b), key(c)});
+  removing.plans[0].removedTriangles.push_back(standing);
+  EXPECT_TRUE(layers::findSurfaceCrossings(m, noCurves, removing).empty());
 }

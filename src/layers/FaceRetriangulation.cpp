@@ -15,6 +15,7 @@
 #include "common/Check.h"
 #include "common/Predicates.h"
 #include "layers/BoundaryCurves.h"
+#include "layers/RetriangulatedSurface.h"
 
 namespace galm::layers {
 
@@ -659,6 +660,14 @@ RetriangulationPlans planFaceRetriangulation(const mesh::Mesh& m, const model::M
       for (int f : model.upward(EntityId{1, ch.edge}))
         if (std::none_of(out.plans.begin(), out.plans.end(), [&](const FacePlan& p) { return p.face == f; }))
           refused.emplace(f, "model edge " + std::to_string(ch.edge) + " is also on a face without its layers");
+  // Each face was planned in its own tangent plane: the surface they make together must
+  // not cross itself (RetriangulatedSurface.h).
+  if (refused.empty())
+    for (const SurfaceCrossing& c : findSurfaceCrossings(m, curves, out)) {
+      char at[96];
+      std::snprintf(at, sizeof at, " near (%.6g, %.6g, %.6g)", c.near.x(), c.near.y(), c.near.z());
+      refused.emplace(c.face, "a new triangle crosses the mesh of face " + std::to_string(c.otherFace) + at);
+    }
   if (!refused.empty()) out.plans.clear(), out.edges.clear();
   for (const auto& [face, why] : refused) out.refused.emplace_back(face, why);
   return out;

@@ -98,7 +98,10 @@ struct RetriangulationPlans {
 };
 
 /// Plans the retriangulation of every model face with footprint triangles; `curves`
-/// holds the node positions the layer vertices will have (on the faces).
+/// holds the node positions the layer vertices will have (on the faces). A face whose new
+/// triangles would cross the surface the plans make is refused (RetriangulatedSurface.h);
+/// where any face is refused, `plans` and `edges` are empty (the caller peels and plans
+/// again).
 RetriangulationPlans planFaceRetriangulation(const mesh::Mesh& mesh, const model::Model& model,
                                              const std::vector<GrowthCurve>& curves,
                                              const std::vector<FootprintTriangle>& footprint,
