@@ -131,6 +131,40 @@ TEST(GrowthCurveRepair, SmoothingFixesTiltedCrossover) {
   }
 }
 
+// 6.3.2: a boundary curve (5.6, its nodes on the face without layers y = 0 at the strip's
+// edge) tilted across its neighbours within that face is smoothed by its boundary neighbours
+// alone, so it stays on the face; the interior curves beside it lean into +y and would pull
+// it off the face.
+TEST(GrowthCurveRepair, SmoothingTurnsABoundaryCurveByItsBoundaryNeighboursOnly) {
+  const attrib::LayerStack layers = geometricLayers(0.25, 1.5, 4);  // T = 2.03 > spacing
+  Surface s = makeSurface(5, 4, [](double, double) { return 0.0; }, layers);
+  const EntityId face{2, 7};
+  const Vec3 lean = Vec3(0, 0.2, 1).normalized();
+  for (int j = 0; j < s.ny; ++j)
+    for (int i = 0; i < s.nx; ++i) {
+      GrowthCurve& c = s.curves[size_t(s.id(i, j))];
+      if (j == 0) {
+        for (size_t k = 1; k < c.classification.size(); ++k) c.classification[k] = face;
+      } else {
+        c.nodes = placeStraightNodes(c.nodes[0], lean, layers);
+      }
+    }
+  const int tilted = s.id(2, 0);
+  ASSERT_TRUE(s.curves[size_t(tilted)].isBoundary());
+  const Vec3 d(std::sin(std::numbers::pi / 3), 0, std::cos(std::numbers::pi / 3));
+  s.curves[size_t(tilted)].nodes = placeStraightNodes(s.curves[size_t(tilted)].nodes[0], d, layers);
+  ASSERT_GT(invalidByCheckPrism(s), 0);
+  const SmoothingStats st = smoothGrowthCurves(s.curves, s.topo);
+  EXPECT_GT(st.smoothedCurves, 0);
+  EXPECT_EQ(st.invalidAfter, 0);
+  EXPECT_EQ(invalidByCheckPrism(s), 0);
+  for (int i = 0; i < s.nx; ++i) {
+    const GrowthCurve& c = s.curves[size_t(s.id(i, 0))];
+    for (const Vec3& p : c.nodes) EXPECT_NEAR(p.y(), 0.0, 1e-12) << "a boundary curve left its face";
+  }
+  EXPECT_GT(s.curves[size_t(tilted)].span().normalized().z(), 0.9);
+}
+
 // Smoothing never takes a direction a face use cannot see (6.3.1 step 4).
 TEST(GrowthCurveRepair, SmoothingKeepsVisibility) {
   const attrib::LayerStack layers = geometricLayers(0.25, 1.5, 4);

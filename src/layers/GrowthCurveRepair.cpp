@@ -43,9 +43,26 @@ int countInvalid(const Curves& curves, const LayeredTriangles& topo,
 // junction with a symmetry plane or an inlet is meshed for.
 bool movable(const GrowthCurve& c) { return c.isInterior() && c.layerCount() > 0; }
 
-// A curve the smoothing may turn: interior only. A boundary curve would leave its face;
-// 6.3.2 would smooth it by its boundary neighbours alone, which is not done here.
-bool smoothable(const GrowthCurve& c) { return c.isInterior() && c.layerCount() > 0; }
+// A boundary curve on a model face (5.6; not one along a model edge, which must follow
+// the edge), with layers.
+bool onFaceCurve(const GrowthCurve& c) {
+  return c.isBoundary() && c.layerCount() > 0 && c.classification[1].dim == 2;
+}
+
+// A curve the smoothing may turn: an interior curve, or a boundary curve on a face (6.3.2:
+// turned by its neighbours on the same face alone, so that it stays on the face; the
+// caller puts its nodes onto the curved face afterwards).
+bool smoothable(const GrowthCurve& c) {
+  return (c.isInterior() && c.layerCount() > 0) || onFaceCurve(c);
+}
+
+// Whether curve j may pull curve i's direction: any neighbour with layers for an interior
+// curve, only boundary neighbours on the same model face for a boundary one.
+bool pulls(const GrowthCurve& i, const GrowthCurve& j) {
+  if (j.layerCount() == 0) return false;  // no direction to contribute
+  if (!i.isBoundary()) return true;
+  return onFaceCurve(j) && j.classification[1] == i.classification[1];
+}
 
 // Scales a straight curve's heights by s about its base (nodes and layer stack), so that
 // node k stays on the same ray at s times its distance.
@@ -235,12 +252,21 @@ SmoothingStats smoothGrowthCurves(Curves& curves, const LayeredTriangles& topo,
       Vec3 sum = Vec3::Zero();
       double weights = 0;
       for (int j : topo.adjacent[i]) {
-        if (curves[j].layerCount() == 0) continue;  // no direction to contribute
+        if (!pulls(curves[i], curves[j])) continue;
         const double w = (curves[j].nodes.front() - base).norm();  // |e| of 6.3.1 (3b)
         sum += w * curves[j].span();
         weights += w;
       }
       if (weights <= 0) continue;
+      // A boundary curve's neighbours on its face form a chain along the junction, on
+      // which the undamped average of 6.3.1 swings back and forth between passes: it keeps
+      // its own direction with the neighbours' mean weight.
+      if (curves[i].isBoundary()) {
+        int n = 0;
+        for (int j : topo.adjacent[i]) n += pulls(curves[i], curves[j]) ? 1 : 0;
+        sum += (weights / n) * curves[i].span();
+        weights += weights / n;
+      }
       const Vec3 ave = sum / weights;
       const double len = ave.norm();
       if (!(len > 0) || !std::isfinite(len)) continue;
