@@ -21,9 +21,11 @@
 ///    with T1 the lower (shrunk) curve's total height and L_e the RMS length of the edges at
 ///    its base vertex (the thesis' "approximate value ... at the vertex"); theta_max = pi/4.
 ///  - "75% per pass": each attempt scales the curve to 0.75^a of its height, a = 1..15.
-///  - Only interior (straight) curves are smoothed and shrunk; boundary curves (6.3.2,
-///    6.4.2) need re-growing on the model (5.6) and are left to the growth stage. All
-///    curves can be pruned.
+///  - Interior (straight) curves are smoothed and shrunk. A boundary curve on a face is
+///    smoothed by its neighbours on that face alone (6.3.2), damped by its own direction;
+///    the growth stage puts its nodes back onto the curved face. Boundary curves are not
+///    shrunk (6.4.2 would re-grow them along the face; pruning keeps their first height),
+///    nor are curves along model edges smoothed. All curves can be pruned.
 
 #include <array>
 #include <vector>
