@@ -6,6 +6,9 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <BRepAlgoAPI_BuilderAlgo.hxx>
 #include <BRepAlgoAPI_Cut.hxx>
@@ -111,9 +114,14 @@ Model makeStackedBoxes(const Vec3& lo, const Vec3& hi, double zSplit) {
   return wrapShape(compound, "stacked boxes");
 }
 
-Model makeCylinderThroughStackedBoxes(double radius, double halfWidth) {
+namespace {
+
+// The boxes (lower and upper corners) with a vertical cylinder of `radius` through the
+// centre cut out of each, as one compound (the regions of a body cut by block interfaces).
+Model cylinderThroughBoxes(double radius, double halfWidth,
+                           const std::vector<std::pair<gp_Pnt, gp_Pnt>>& boxes, const std::string& name) {
   if (!(radius > 0) || !(radius < 0.8 * halfWidth))
-    throwInput("cylinder through stacked boxes: need 0 < radius < 0.8 half-width");
+    throwInput(name + ": need 0 < radius < 0.8 half-width");
   TopoDS_Compound compound;
   try {
     const double h = halfWidth;
@@ -121,39 +129,33 @@ Model makeCylinderThroughStackedBoxes(double radius, double halfWidth) {
         BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(0, 0, -2 * h), gp_Dir(0, 0, 1)), radius, 4 * h).Shape();
     BRep_Builder builder;
     builder.MakeCompound(compound);
-    for (const auto& [zlo, zhi] : {std::pair{-h, 0.0}, std::pair{0.0, h}}) {
-      BRepAlgoAPI_Cut cut(BRepPrimAPI_MakeBox(gp_Pnt(-h, -h, zlo), gp_Pnt(h, h, zhi)).Shape(), cylinder);
-      if (!cut.IsDone()) throwInput("cylinder through stacked boxes: the boolean cut failed");
+    for (const auto& [lo, hi] : boxes) {
+      BRepAlgoAPI_Cut cut(BRepPrimAPI_MakeBox(lo, hi).Shape(), cylinder);
+      if (!cut.IsDone()) throwInput(name + ": the boolean cut failed");
       builder.Add(compound, cut.Shape());
     }
   } catch (const Standard_Failure& failure) {
-    rethrowOcc(failure, "cylinder through stacked boxes", "making the shape failed");
+    rethrowOcc(failure, name, "making the shape failed");
   }
-  // Model construction runs the general fuse, which merges the two faces at z = 0.
-  return wrapShape(compound, "cylinder through stacked boxes");
+  // Model construction runs the general fuse, which merges the boxes' shared faces.
+  return wrapShape(compound, name);
+}
+
+}  // namespace
+
+Model makeCylinderThroughStackedBoxes(double radius, double halfWidth) {
+  const double h = halfWidth;
+  return cylinderThroughBoxes(radius, h, {{gp_Pnt(-h, -h, -h), gp_Pnt(h, h, 0)}, {gp_Pnt(-h, -h, 0), gp_Pnt(h, h, h)}},
+                              "cylinder through stacked boxes");
 }
 
 Model makeCylinderThroughBoxGrid(double radius, double halfWidth) {
-  if (!(radius > 0) || !(radius < 0.8 * halfWidth))
-    throwInput("cylinder through a box grid: need 0 < radius < 0.8 half-width");
-  TopoDS_Compound compound;
-  try {
-    const double h = halfWidth;
-    const TopoDS_Shape cylinder =
-        BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(0, 0, -2 * h), gp_Dir(0, 0, 1)), radius, 4 * h).Shape();
-    BRep_Builder builder;
-    builder.MakeCompound(compound);
-    for (const auto& [xlo, xhi] : {std::pair{-h, 0.0}, std::pair{0.0, h}})
-      for (const auto& [zlo, zhi] : {std::pair{-h, 0.0}, std::pair{0.0, h}}) {
-        BRepAlgoAPI_Cut cut(BRepPrimAPI_MakeBox(gp_Pnt(xlo, -h, zlo), gp_Pnt(xhi, h, zhi)).Shape(), cylinder);
-        if (!cut.IsDone()) throwInput("cylinder through a box grid: the boolean cut failed");
-        builder.Add(compound, cut.Shape());
-      }
-  } catch (const Standard_Failure& failure) {
-    rethrowOcc(failure, "cylinder through a box grid", "making the shape failed");
-  }
-  // Model construction runs the general fuse, which merges the boxes' shared faces.
-  return wrapShape(compound, "cylinder through a box grid");
+  const double h = halfWidth;
+  std::vector<std::pair<gp_Pnt, gp_Pnt>> boxes;
+  for (const auto& [xlo, xhi] : {std::pair{-h, 0.0}, std::pair{0.0, h}})
+    for (const auto& [zlo, zhi] : {std::pair{-h, 0.0}, std::pair{0.0, h}})
+      boxes.emplace_back(gp_Pnt(xlo, -h, zlo), gp_Pnt(xhi, h, zhi));
+  return cylinderThroughBoxes(radius, h, boxes, "cylinder through a box grid");
 }
 
 Model makeTubeOnBlock(double side, double wall, double tubeHeight, double blockHeight) {
