@@ -326,7 +326,7 @@ Planned planFace(const mesh::Mesh& m, const model::Model& model,
       out.plan.removedVertices.push_back(vertex);
   }
   // Where a refusal happens, for the report.
-  auto nearText = [&](const std::array<NodeKey, 3>&, const Vec3& a, const Vec3& b, const Vec3& c) {
+  auto nearText = [](const Vec3& a, const Vec3& b, const Vec3& c) {
     const Vec3 x = (a + b + c) / 3;
     char buf[96];
     std::snprintf(buf, sizeof buf, " near (%.6g, %.6g, %.6g)", x.x(), x.y(), x.z());
@@ -399,13 +399,9 @@ Planned planFace(const mesh::Mesh& m, const model::Model& model,
     return flips.count(unordered(a, b)) > 0;
   };
   auto nearFace = [&](CDT::Face_handle f) {
-    std::array<NodeKey, 3> tri;
     std::array<Vec3, 3> p;
-    for (int i = 0; i < 3; ++i) {
-      tri[size_t(i)] = keyOf[size_t(f->vertex(i)->info() - 1)];
-      p[size_t(i)] = pointOfKey(m, curves, tri[size_t(i)]);
-    }
-    return nearText(tri, p[0], p[1], p[2]);
+    for (int i = 0; i < 3; ++i) p[size_t(i)] = pointOfKey(m, curves, keyOf[size_t(f->vertex(i)->info() - 1)]);
+    return nearText(p[0], p[1], p[2]);
   };
   std::map<CDT::Face_handle, int> parity;  // 1: fill
   {
@@ -453,7 +449,7 @@ Planned planFace(const mesh::Mesh& m, const model::Model& model,
                c = pointOfKey(m, curves, tri[2]);
     const Vec3 normal = (b - a).cross(c - a);
     if (!(normal.dot(faceNormalAt(model, face, (a + b + c) / 3)) > 0))
-      return refuse("a new triangle would face against the model face" + nearText(tri, a, b, c));
+      return refuse("a new triangle would face against the model face" + nearText(a, b, c));
     // No flat triangle (TetGen cannot take a degenerate one, and every tet on a flat one is
     // folded): the vertex at the widest angle over maxFillAngleDeg is dropped, if it is the
     // face's own, or the cavity grows around it, and the face is tried again; on the last
@@ -472,12 +468,12 @@ Planned planFace(const mesh::Mesh& m, const model::Model& model,
       }
       if (!(angle <= (lastTry ? o.flatFillAngleDeg : o.maxFillAngleDeg)))
         return refuse("a new triangle would be flat (an angle of " + std::to_string(int(angle)) +
-                      " degrees)" + nearText(tri, a, b, c));
+                      " degrees)" + nearText(a, b, c));
     }
     {
       std::array<NodeKey, 3> sorted = tri;
       std::sort(sorted.begin(), sorted.end());
-      if (footSorted.count(sorted)) return refuse("a new triangle is a layer face" + nearText(tri, a, b, c));
+      if (footSorted.count(sorted)) return refuse("a new triangle is a layer face" + nearText(a, b, c));
     }
     out.plan.fill.push_back(tri);
   }

@@ -20,7 +20,8 @@
 ///  3. A constrained Delaunay triangulation (CGAL) of the footprint's vertices, the
 ///     cavity's border and the cavity's interior vertices that stay clear of the
 ///     footprint, constrained by the footprint's outline and the cavity's border; its
-///     triangles between the two are the new face triangles. Refused unless every
+///     triangles between the two (by parity across those constraints from the outside,
+///     not by point tests) are the new face triangles. Refused unless every
 ///     constraint is an edge of it and the fill and the footprint tile the cavity exactly
 ///     (areas in the chart), and no new triangle is flat: one with an angle over
 ///     `maxFillAngleDeg` is remade with its widest vertex dropped (a vertex of the face) or
