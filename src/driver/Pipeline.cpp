@@ -6,8 +6,10 @@
 #include <cstdio>
 #include <map>
 #include <mutex>
+#include <memory>
 #include <optional>
 #include <set>
+#include <stdexcept>
 
 #include "common/Check.h"
 #include "common/Error.h"
@@ -180,8 +182,10 @@ volume::VolumeOptions volumeOptionsFor(const model::Model& model, volume::Volume
   return o;
 }
 
-void runMeshingPass(const model::Model& model, const PipelineOptions& options,
-                    PipelineResult& result, const Logger& log) {
+// The surface mesh with the options in `result`, faces whose triangles meet other faces'
+// off the model edges meshed again at half size.
+void meshSurfaces(const model::Model& model, const PipelineOptions& options,
+                  PipelineResult& result, const Logger& log) {
   for (int attempt = 0;; ++attempt) {
     StageTimer timer(log, "surface");
     result.mesh = surface::meshSurface(model, result.surface, log);
@@ -206,6 +210,24 @@ void runMeshingPass(const model::Model& model, const PipelineOptions& options,
     log.info("refine: the surface meshes of " + std::to_string(bad.size()) +
              " face(s) touch off the model edges: meshing them again at half size");
   }
+}
+
+// The total layer height asked for on a use at a point (nullopt: none, or a formula not
+// valid there, which the layer stage reports).
+layers::LayerTotalAt totalsOf(const layers::LayerSpecSource& specs) {
+  return [specs](FaceUse use, const Vec3& x) -> std::optional<double> {
+    try {
+      const std::optional<attrib::LayerStack> s = specs(use, x);
+      if (s && s->count > 0) return s->total;
+    } catch (const std::invalid_argument&) {
+    }
+    return std::nullopt;
+  };
+}
+
+void runMeshingPass(const model::Model& model, const PipelineOptions& options,
+                    PipelineResult& result, const Logger& log) {
+  meshSurfaces(model, options, result, log);
   // Boundary layers grow from the surface mesh; the volume fill then meshes the cavity
   // between their tops and the model faces without layers.
   const layers::LayerSpecSource specs =
@@ -215,7 +237,27 @@ void runMeshingPass(const model::Model& model, const PipelineOptions& options,
   result.layerReport.reset();
   result.layerFailure.reset();
   std::optional<layers::LayerResult> grownLayers;
-  if (options.fillVolume && specs && layers::anyLayeredUse(model, specs)) {
+  const bool withLayers = options.fillVolume && specs && layers::anyLayeredUse(model, specs);
+  if (withLayers && !result.surface.capAt) {
+    // Where the layers would leave the fill a slab much thinner than the triangles on
+    // either side, TetGen could only fill it with flat tets: mesh the surface again finer
+    // there (once; later passes keep the cap).
+    auto sizes = std::make_shared<layers::FillSizes>(layers::fillSizes(
+        result.mesh, model, totalsOf(specs), options.layers.proximity, options.layers.fillSizing));
+    if (sizes->count() > 0) {
+      char line[240];
+      std::snprintf(line, sizeof line,
+                    "refine: %d wall vertices' layers leave the fill a slab under 1/%g of the "
+                    "mesh size: meshing the surface again, down to %.4g there",
+                    sizes->count(), options.layers.fillSizing.maxSlabAspect, sizes->smallest());
+      log.info(line);
+      result.fillRefinedVertices = sizes->count();
+      result.fillRefinedSize = sizes->smallest();
+      result.surface.capAt = [sizes](const Vec3& p) { return sizes->at(p); };
+      meshSurfaces(model, options, result, log);
+    }
+  }
+  if (withLayers) {
     // Flat surface triangles are repaired now, while no layer rests on them yet: on a
     // layered face they would give folded prisms, and next to one the fill could not
     // change them any more.
@@ -235,6 +277,8 @@ void runMeshingPass(const model::Model& model, const PipelineOptions& options,
       result.layerOfTet = grownLayers->layerOfTet;
       result.prisms = grownLayers->prisms;
       result.layerReport = layers::makeLayerReport(*grownLayers, result.mesh, model);
+      result.layerReport->fillRefinedVertices = result.fillRefinedVertices;
+      result.layerReport->fillRefinedSize = result.fillRefinedSize;
       result.times.layers = timer.done(std::to_string(grownLayers->curves.size()) +
                                        " growth curves, " + std::to_string(grownLayers->prisms) +
                                        " prisms, " + std::to_string(grownLayers->layerTets) +

@@ -59,6 +59,10 @@ struct PipelineResult {
   mesh::Mesh mesh;   ///< the classified mesh
   StageTimes times;  ///< seconds per stage
   int refinements = 0;  ///< volume-accuracy passes that were needed
+  /// Wall vertices around which the surface was meshed finer for the fill beside the
+  /// layers (layers/FillSizing.h), and the smallest size asked (0: none).
+  int fillRefinedVertices = 0;
+  double fillRefinedSize = 0;
   surface::SurfaceOptions surface;  ///< the surface options of the final pass
   /// Boundary layer index (0 at the wall) of each tet, by tet index; -1 for the tets of the
   /// volume fill. Empty without layers.

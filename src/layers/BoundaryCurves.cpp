@@ -62,6 +62,7 @@ const char* nameOf(JunctionCheck check) {
     case JunctionCheck::Retriangulation: return "peeled (the face retriangulation or a layer cell on it failed)";
     case JunctionCheck::CurvedEdge: return "(f) the model edge turns under the curve";
     case JunctionCheck::Interference: return "(g) the layers across the interface face end or turn away here";
+    case JunctionCheck::WideAngle: return "(e) dihedral angle too wide: an interior curve, its layers stand on the face";
   }
   return "?";
 }
@@ -139,7 +140,11 @@ JunctionChoice chooseBoundaryCurve(const mesh::Mesh& m, const model::Model& mode
     const Vec3& nF = planes.front().second;
     d = growth - growth.dot(nF) * nF;
     if (!(d.norm() > 1e-3 * growth.norm())) {
-      choice.check = JunctionCheck::AlongFace;
+      // The face continues the wall in its plane (180 degrees, where growth and the
+      // face's normal into the region agree): the widest case of (e).
+      choice.check = growth.dot(nF) > 0 && baseOn.dim == 1 ? JunctionCheck::WideAngle
+                                                           : JunctionCheck::AlongFace;
+      choice.dihedralDeg = 180;
       return choice;
     }
     d.normalize();
@@ -184,6 +189,10 @@ JunctionChoice chooseBoundaryCurve(const mesh::Mesh& m, const model::Model& mode
       worst = std::max(worst, std::atan2(nL.dot(d), -nL.dot(nF)) * kDeg);
   }
   choice.dihedralDeg = worst;
+  if (worst > options.maxDihedralDeg && faces.size() == 1 && baseOn.dim == 1) {
+    choice.check = JunctionCheck::WideAngle;
+    return choice;
+  }
   if (worst > options.maxDihedralDeg || !(seen > options.minVisibility)) {
     choice.check = JunctionCheck::Angle;
     return choice;

@@ -52,10 +52,13 @@ enum class JunctionCheck {
   Retriangulation,  ///< 7.6 peeled to an ending: the face or a layer cell on the curve failed
   CurvedEdge,       ///< (f) a curve on a model edge that turns under it (see below)
   Interference,     ///< (g) the other region's layers on the interface face differ here
+  /// (e) wider than a boundary curve allows, but the face continues the wall nearly flat:
+  /// the curve stays interior and the layers' side stands on the face (not ended).
+  WideAngle,
 };
 
 /// Number of JunctionCheck values (for per-check counts).
-constexpr int kJunctionChecks = 10;
+constexpr int kJunctionChecks = 11;
 
 /// A short name of a check ("accepted", "two faces", "angle", ...).
 const char* nameOf(JunctionCheck check);
@@ -65,7 +68,11 @@ struct BoundaryCurveOptions {
   bool enabled = true;  ///< try boundary growth curves at all (false: layers end there)
   /// (e) Largest estimated dihedral angle between the layered half-plane and the face's
   /// half tangent plane inside the region: wider, the prisms on the face would be nearly
-  /// flat (at 180 degrees the face continues the wall and the layers must end).
+  /// flat. Wider at a vertex on a model edge with one face beyond it, the curve is the
+  /// interior one (JunctionCheck::WideAngle): the face continues the wall at more than
+  /// this, so the interior direction leans away from it, and the layers' side, standing on
+  /// the face along the edge, makes no cell flatter than the wall's own. Elsewhere the
+  /// layers end there.
   double maxDihedralDeg = 150.0;
   /// (e) Every use of the subset must see the direction on the face: d . n > this.
   double minVisibility = 0.1;

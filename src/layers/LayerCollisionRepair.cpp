@@ -56,6 +56,7 @@ CheckedTriangle topOf(const model::Model& model, const std::vector<GrowthCurve>&
   for (int i = 0; i < 3; ++i) {
     c.points[i] = nodePointOf(curves, t.curves[i], curves[t.curves[i]].layerCount());
     c.nodes[i] = nodeIdentity(top.keys[i]);
+    c.bases[i] = nodeIdentity(NodeKey{-1, curves[t.curves[i]].base.index});
     raised = raised || curves[t.curves[i]].layerCount() > 0;
     const GrowthCurve& curve = curves[t.curves[i]];
     const EntityId on = curve.classification[size_t(curve.layerCount())];
@@ -91,7 +92,7 @@ ExposedFaces exposedFaces(const mesh::Mesh& m, const model::Model& model,
     if (!open) continue;
     CheckedTriangle c;
     const auto vs = m.vertices(t);
-    for (int i = 0; i < 3; ++i) c.points[i] = m.point(vs[i]), c.nodes[i] = vs[i].index;
+    for (int i = 0; i < 3; ++i) c.points[i] = m.point(vs[i]), c.nodes[i] = c.bases[i] = vs[i].index;
     c.onFace = on.tag;
     out.checked.push_back(c);
     out.active.push_back(1);

@@ -104,7 +104,12 @@ bool collide(const CheckedTriangle& a, const CheckedTriangle& b) {
   for (int f : b.touchesFace)
     if (f >= 0 && f == a.onFace) return false;
   const double clearance = std::max(a.clearance, b.clearance);
-  return intersectBeyondShared(a, b) || (clearance > 0 && closerThan(a, b, clearance));
+  // A top over a vertex of a model triangle rises from it: as close as its height there.
+  bool atWall = false;
+  if ((a.onFace < 0) != (b.onFace < 0))
+    for (int64_t p : a.bases)
+      for (int64_t q : b.bases) atWall = atWall || (p >= 0 && p == q);
+  return intersectBeyondShared(a, b) || (clearance > 0 && !atWall && closerThan(a, b, clearance));
 }
 
 // The bounding box of t grown by its clearance.

@@ -30,6 +30,10 @@ namespace galm::layers {
 struct CheckedTriangle {
   std::array<Vec3, 3> points;    ///< corners
   std::array<int64_t, 3> nodes;  ///< corner node identities
+  /// The identities of the base vertices under its corners (a layer top: its curves' bases;
+  /// the model's triangles: their own corners). A top and a model triangle with a base
+  /// vertex in common meet at the wall: only their crossing counts, not their closeness.
+  std::array<int64_t, 3> bases{-1, -1, -1};
   /// The distance every triangle sharing no node with this one must keep from it (a gap
   /// much thinner than the triangles around it can only be filled with folded tets); 0:
   /// only intersections count.

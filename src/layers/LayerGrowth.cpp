@@ -216,7 +216,8 @@ LayerResult growLayers(mesh::Mesh& m, const model::Model& model, const LayerSpec
           for (int f : choice.faces)
             if (choice.check == JunctionCheck::Accepted && peeled.count(f))
               choice.check = JunctionCheck::Retriangulation;
-          if (choice.check == JunctionCheck::Accepted && peeledCurves.count({vi, region}))
+          if ((choice.check == JunctionCheck::Accepted || choice.check == JunctionCheck::WideAngle) &&
+              peeledCurves.count({vi, region}))
             choice.check = JunctionCheck::Retriangulation;
           junction = int(choice.check);
           junctionFace = choice.face;
@@ -224,8 +225,8 @@ LayerResult growLayers(mesh::Mesh& m, const model::Model& model, const LayerSpec
           if (choice.check == JunctionCheck::Accepted && dir.visible) {
             d = choice.direction;
             nodesOn = choice.edge >= 0 ? EntityId{1, choice.edge} : EntityId{2, choice.face};
-          } else {
-            ended = true;
+          } else if (choice.check != JunctionCheck::WideAngle) {
+            ended = true;  // (a WideAngle curve is the interior one, d as it is)
           }
         }
         const int c = int(curves.size());
@@ -473,13 +474,17 @@ LayerResult growLayers(mesh::Mesh& m, const model::Model& model, const LayerSpec
         if (check.valid) continue;
         std::set<int> faces;
         std::set<std::pair<int, int>> onCurves;  // its boundary curves not yet peeled
-        for (int c : triangles[t].curves)
-          if (curves[size_t(c)].isBoundary() && curves[size_t(c)].layerCount() > 0) {
-            for (int f : facesAround(model, curves[size_t(c)].classification[1]))
-              if (!layered.count(FaceUse{f, +1}) || !layered.count(FaceUse{f, -1})) faces.insert(f);
+        for (int c : triangles[t].curves) {
+          // An interior curve kept at a wide junction (WideAngle) peels like a boundary one.
+          const bool wide = result.junction[size_t(c)] == int(JunctionCheck::WideAngle);
+          if ((curves[size_t(c)].isBoundary() || wide) && curves[size_t(c)].layerCount() > 0) {
+            if (!wide)
+              for (int f : facesAround(model, curves[size_t(c)].classification[1]))
+                if (!layered.count(FaceUse{f, +1}) || !layered.count(FaceUse{f, -1})) faces.insert(f);
             const std::pair<int, int> key{curves[size_t(c)].base.index, curveRegion[size_t(c)]};
             if (!peeledCurves.count(key)) onCurves.insert(key);
           }
+        }
         if (!onCurves.empty()) {
           invalidCurves.insert(onCurves.begin(), onCurves.end());
           continue;

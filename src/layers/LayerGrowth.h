@@ -37,6 +37,7 @@
 #include "layers/GrowthCurve.h"
 #include "layers/GrowthCurveRepair.h"
 #include "layers/LayerCollisionRepair.h"
+#include "layers/FillSizing.h"
 #include "layers/LayerProximity.h"
 #include "layers/LayerConstructs.h"
 #include "layers/GrowthDirection.h"
@@ -64,6 +65,9 @@ struct LayerOptions {
   BlendOptions blends;               ///< extra growth curves in wide blends (eq. 7.2)
   RepairOptions repair;              ///< smoothing, shrinking, pruning (ch. 6)
   ProximityOptions proximity;        ///< layers thinned to fit the gap to the opposite wall
+  /// The surface refined where the layers leave the fill too thin a slab (FillSizing.h;
+  /// applied by the pipeline, before the layers, on the first surface mesh).
+  FillSizingOptions fillSizing;
   /// Layer tops closer to another exposed face than this share of their longest edge
   /// count as colliding (8.1): the fill could only put folded tets in such a gap.
   double clearance = 0.04;

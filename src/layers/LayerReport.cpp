@@ -179,6 +179,8 @@ nlohmann::ordered_json toObject(const LayerReport& r) {
   nlohmann::ordered_json peeled = nlohmann::ordered_json::array();
   for (const auto& [face, why] : r.peeledFaces) peeled.push_back({{"face", face}, {"reason", why}});
   j["peeledFaces"] = std::move(peeled);
+  j["fillRefinement"] = {{"wallVertices", r.fillRefinedVertices},
+                         {"smallestSize", number(r.fillRefinedSize)}};
   j["retriangulatedFaces"] = c.retriangulatedFaces;
   j["footprintTriangles"] = c.footprintTriangles;
   const CollisionRepairStats& k = r.collisions;
@@ -428,7 +430,9 @@ std::string toText(const LayerReport& r) {
                        std::to_string(row.curves) + " curves on the face";
     for (int i = 1; i < kJunctionChecks; ++i)
       if (row.byCheck[size_t(i)])
-        line += ", " + std::to_string(row.byCheck[size_t(i)]) + " ended: " + nameOf(JunctionCheck(i));
+        line += ", " + std::to_string(row.byCheck[size_t(i)]) +
+                (JunctionCheck(i) == JunctionCheck::WideAngle ? " interior: " : " ended: ") +
+                nameOf(JunctionCheck(i));
     line += "; first height within " + percent(r.tolerance) + " at " +
             std::to_string(row.wallNodesWithinTolerance) + " of " + std::to_string(row.wallNodes) +
             " wall nodes\n";
@@ -436,6 +440,10 @@ std::string toText(const LayerReport& r) {
   }
   for (const auto& [face, why] : r.peeledFaces)
     out += "  peeled: face " + std::to_string(face) + " (" + why + "): its layers end there\n";
+  if (r.fillRefinedVertices > 0)
+    out += "  fill refinement: the surface meshed finer (down to " + fmt(r.fillRefinedSize) +
+           ") around " + std::to_string(r.fillRefinedVertices) +
+           " wall vertices whose layers leave the fill a thin slab\n";
   if (!r.worst.empty()) {
     const ThinnedPlace& p = r.worst.front();
     char line[240];

@@ -111,6 +111,11 @@ struct LayerReport {
   std::vector<JunctionReport> junctions;
   /// Faces without layers whose retriangulation was refused (their layers end), with why.
   std::vector<std::pair<int, std::string>> peeledFaces;
+  /// Wall vertices whose layers would have left the fill too thin a slab, where the
+  /// surface was meshed again finer (FillSizing.h; set by the pipeline), and the smallest
+  /// size asked there (0 if none).
+  int fillRefinedVertices = 0;
+  double fillRefinedSize = 0;
 };
 
 /// Returns `reportJson` with {"status": "failed", "reason": why} under the key "layers":

@@ -84,12 +84,7 @@ class SizeField {
       return global_;
     const int tag = map_.modelOfGmsh[dim][gmshTag];
     if (tag < 0) return global_;
-    if (dim == 2) return faceAt(tag, p);
-    if (dim == 1) return edgeAt(tag, p);
-    if (!varyingVertex_[tag]) return vertexSize_[tag];
-    double h = std::numeric_limits<double>::max();
-    for (int e : model_.upward(EntityId{0, tag})) h = std::min(h, edgeAt(e, p));
-    return h == std::numeric_limits<double>::max() ? global_ : h;
+    return capped(entityAt(dim, tag, p), p);
   }
 
   // Largest and smallest constant sizes (Gmsh clamps the callback to its min/max options).
@@ -105,9 +100,24 @@ class SizeField {
     for (double v : edgeSize_) h = std::min(h, v);
     return h;
   }
-  bool varying() const { return bool(opt_.faceSizeAt) || bool(opt_.edgeSizeAt); }
+  bool varying() const {
+    return bool(opt_.faceSizeAt) || bool(opt_.edgeSizeAt) || bool(opt_.capAt);
+  }
 
  private:
+  double entityAt(int dim, int tag, const Vec3& p) const {
+    if (dim == 2) return faceAt(tag, p);
+    if (dim == 1) return edgeAt(tag, p);
+    if (!varyingVertex_[tag]) return vertexSize_[tag];
+    double h = std::numeric_limits<double>::max();
+    for (int e : model_.upward(EntityId{0, tag})) h = std::min(h, edgeAt(e, p));
+    return h == std::numeric_limits<double>::max() ? global_ : h;
+  }
+  double capped(double h, const Vec3& p) const {
+    if (!opt_.capAt) return h;
+    const double cap = opt_.capAt(p);
+    return cap > 0 && cap < h ? cap : h;
+  }
   // The user's size, but never coarser than the curvature asks for.
   double capFace(int face, double h) const {
     return curved_.faces[face] < global_ ? std::min(h, curved_.faces[face]) : h;

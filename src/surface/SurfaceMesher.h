@@ -33,6 +33,9 @@ struct SurfaceOptions {
   /// Spatially varying size of a model edge at a point; <= 0: nothing asked. Used for edges
   /// not in edgeSizes. Empty: none.
   std::function<double(int edge, const Vec3& p)> edgeSizeAt;
+  /// A cap on every size at a point, whatever asked for it (the volume fill's refinement
+  /// beside the layers, layers/FillSizing.h); +infinity or <= 0: none there. Empty: none.
+  std::function<double(const Vec3& p)> capAt;
   int algorithm = 6;             ///< Gmsh 2D algorithm (6: Frontal-Delaunay, 5: Delaunay, 1: MeshAdapt)
 };
 
