@@ -361,6 +361,26 @@ Model makeWingStubOnWall(double chord, double span, double halfWidth) {
   return cutFromBox(wing, halfWidth, "wing stub on wall");
 }
 
+Model makeCreasedBox(double creaseDeg, double halfWidth) {
+  if (!(std::abs(creaseDeg) < 40))
+    throwInput("creased box: the crease must turn the floor by less than 40 degrees");
+  TopoDS_Shape box;
+  try {
+    // The section in the plane y = -h, extruded along +y.
+    const double h = halfWidth, rise = h * std::tan(creaseDeg * M_PI / 180.0);
+    BRepBuilderAPI_MakePolygon section;
+    for (const gp_Pnt& p : {gp_Pnt(-h, -h, -h), gp_Pnt(0, -h, -h), gp_Pnt(h, -h, -h + rise),
+                            gp_Pnt(h, -h, h), gp_Pnt(-h, -h, h)})
+      section.Add(p);
+    section.Close();
+    const TopoDS_Face face = BRepBuilderAPI_MakeFace(section.Wire(), /*onlyPlane=*/true).Face();
+    box = BRepPrimAPI_MakePrism(face, gp_Vec(0, 2 * h, 0)).Shape();
+  } catch (const Standard_Failure& failure) {
+    rethrowOcc(failure, "creased box", "making the box failed");
+  }
+  return wrapShape(box, "creased box");
+}
+
 Model makeBoxOnFloor(double innerHalfWidth, double innerHeight, double halfWidth) {
   if (!(innerHalfWidth > 0) || !(halfWidth > innerHalfWidth) || !(innerHeight > 0) ||
       !(innerHeight < 2 * halfWidth))

@@ -73,6 +73,11 @@ Model makeCylinderThroughBoxGrid(double radius, double halfWidth);
 /// x = 0, z = 0, extruded along +y by `span` from the wall; a flat tip.
 Model makeWingStubOnWall(double chord, double span, double halfWidth);
 
+/// A box [-h, h]^3 whose floor is two planar faces meeting along the line x = 0, z = -h:
+/// the half x < 0 is flat, the half x > 0 turns up into the box by `creaseDeg` (the floor's
+/// inside angle along the crease is 180 - creaseDeg; negative turns it down, outwards).
+Model makeCreasedBox(double creaseDeg, double halfWidth);
+
 /// The fluid of the box [-h, h]^3 around a box standing on its floor: the inner box spans
 /// [-a, a]^2 and z from the floor (-h) up to -h + innerHeight. The inner box's four sides
 /// and top meet the floor along a square (a junction with the floor, issue 17's case).

@@ -24,6 +24,7 @@
 #include "layers/LayerGrowth.h"
 #include "layers/LayerReport.h"
 #include "layers/RetriangulatedSurface.h"
+#include "mesh/Quality.h"
 #include "model/Construct.h"
 #include "surface/SurfaceMesher.h"
 #include "FirstHeights.h"
@@ -346,6 +347,64 @@ TEST(LayerJunction, WingStubOnASymmetryPlaneKeepsItsLayersAtTheRoot) {
   // prune a few cells, away from the root.
   expectFirstHeights(run.result, m, wing, 0.95, 0.95);
 }
+
+// A wall continued by a face without layers at a wide angle: a floor creased by 10 degrees
+// into the box (an inside angle of 170), out of it (190), or split in its plane (180).
+// 5.6 (e) rejects a curve on the face (its cells would be flat), and the curves on the
+// crease stay interior with every layer (JunctionCheck::WideAngle): the layers' side
+// stands on the other half of the floor. Ending them there would thin the first cell.
+class WideJunction : public ::testing::TestWithParam<double> {};
+
+TEST_P(WideJunction, AWallContinuedAtAWideAngleKeepsEveryLayerOnInteriorCurves) {
+  const double h = 1.0, crease = GetParam();
+  const model::Model m = crease != 0 ? model::makeCreasedBox(crease, h)
+                                     : model::makeSplitWallSlab(Vec3(-h, -h, -h), Vec3(h, h, h), {}, {0.0});
+  const std::set<int> floor = facesWhere(m, [&](const Vec3& c) { return c.z() < -h + 1e-6 && c.x() < 0; });
+  ASSERT_EQ(floor.size(), 1u);
+  // The crease: the model edge of both halves of the floor.
+  int creaseEdge = -1;
+  for (int e = 0; e < m.count(1); ++e) {
+    const auto up = m.upward(EntityId{1, e});
+    if (up.size() == 2 && std::count(up.begin(), up.end(), *floor.begin()) == 1) {
+      const Vec3 c = m.centroid(EntityId{2, up[0] == *floor.begin() ? up[1] : up[0]});
+      if (c.x() > 0 && std::abs(c.z() + h) < 0.2 * h) creaseEdge = e;  // the floor's other half
+    }
+  }
+  ASSERT_GE(creaseEdge, 0);
+  const JunctionRun run = meshWithLayers(m, floor, 0.2);
+  int onCrease = 0;
+  for (mesh::Entity v : run.result.mesh.entities(0))
+    onCrease += run.result.mesh.classification(v) == EntityId{1, creaseEdge};
+  ASSERT_GT(onCrease, 3);
+  int wide = 0;
+  for (size_t c = 0; c < run.layers.curves.size(); ++c) {
+    const layers::GrowthCurve& curve = run.layers.curves[c];
+    if (run.layers.junction[c] < 0 || curve.classification[0] != EntityId{1, creaseEdge}) continue;
+    EXPECT_EQ(run.layers.junction[c], int(layers::JunctionCheck::WideAngle))
+        << layers::nameOf(layers::JunctionCheck(run.layers.junction[c]));
+    EXPECT_EQ(curve.layerCount(), 5) << "at " << curve.nodes[0].transpose();
+    EXPECT_EQ(curve.classification.back().dim, 3);  // interior: inside the region
+    ++wide;
+  }
+  EXPECT_EQ(wide, onCrease);  // one curve per crease vertex, each kept interior
+  EXPECT_EQ(junctionCount(*run.result.layerReport, layers::JunctionCheck::WideAngle), onCrease);
+  expectFirstHeights(run.result, m, floor, 0.95, 0.95);
+  double worst = 0;
+  for (mesh::Entity t : run.result.mesh.entities(3)) {
+    const auto v = run.result.mesh.vertices(t);
+    double angles[6];
+    mesh::tetDihedralAngles(run.result.mesh.point(v[0]), run.result.mesh.point(v[1]),
+                            run.result.mesh.point(v[2]), run.result.mesh.point(v[3]), angles);
+    worst = std::max(worst, *std::max_element(angles, angles + 6));
+  }
+  EXPECT_LT(worst, 175.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Creases, WideJunction, ::testing::Values(10.0, 0.0, -10.0),
+                         [](const ::testing::TestParamInfo<double>& i) {
+                           return i.param > 0 ? std::string("Inside170") : i.param < 0 ? std::string("Outside190")
+                                                                                   : std::string("InItsPlane180");
+                         });
 
 // The retriangulated surface's self-intersection check (RetriangulatedSurface.h): a plan's
 // new triangle through another face's kept triangle is a crossing; the same triangle beside

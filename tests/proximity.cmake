@@ -15,3 +15,6 @@ galm_test(layer_junction_tests LayerJunctionTest.cpp LIBS driver layers surface)
 # The same on the real CAD (label external): wings on symmetry planes, a pipe's inlet and
 # outlet, an aircraft across block interfaces.
 galm_test(layer_junction_external_tests LayerJunctionExternalTest.cpp LIBS driver layers EXTERNAL TIMEOUT 1800)
+# The fill's refinement beside the layers: the size field, what a thin slab asks for, and
+# the pipeline meshing it again finer.
+galm_test(fill_sizing_tests FillSizingTest.cpp LIBS driver layers surface)
