@@ -37,6 +37,7 @@ struct MeshArgs {
   double volumeTolerance = 0.01;
   double gapFraction = 0.45;
   double layerClearance = 0.04;
+  double fillSlabAspect = layers::FillSizingOptions{}.maxSlabAspect;
   bool quiet = false;
 };
 
@@ -98,6 +99,7 @@ int runMesh(const MeshArgs& a) {
   options.volumeTolerance = a.volumeTolerance;
   options.layers.proximity.gapFraction = a.gapFraction;
   options.layers.clearance = a.layerClearance;
+  options.layers.fillSizing.maxSlabAspect = a.fillSlabAspect;
   driver::PipelineResult result = driver::runPipeline(model, options, log);
 
   StageTimer writeTimer(log, "write");
@@ -177,6 +179,12 @@ Command addMeshCommand(CLI::App& app) {
                   "Distance layer tops keep from faces across the cavity, as a share of their "
                   "longest edge (0: only intersections count)")
       ->check(CLI::Range(0.0, 0.5))
+      ->capture_default_str();
+  sub->add_option("--fill-slab-aspect", args->fillSlabAspect,
+                  "Where the layers would leave the volume fill a slab thinner than the surface "
+                  "mesh size divided by this, mesh the surface there again finer (0: off; a "
+                  "thinner slab can only be filled with flat tets)")
+      ->check(CLI::Range(0.0, 100.0))
       ->capture_default_str();
   sub->add_flag("--strict-layers", args->strictLayers,
                 "Stop (exit 4) where the attribute file's layers cannot be grown (the default)");

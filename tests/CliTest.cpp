@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -264,4 +265,33 @@ TEST(Cli, FailedLayersAreAnErrorUnlessAllowed) {
   const std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(json.find("\"status\": \"failed\""), std::string::npos) << json;
   EXPECT_NE(json.find("model face " + std::to_string(side)), std::string::npos) << json;
+}
+
+// The fill's refinement beside the layers from the command line: a slab 0.02 thick with
+// layers on its bottom at size 0.25 is meshed again finer and the report says so
+// (layers.fillRefinement); --fill-slab-aspect 0 turns it off and the report has none.
+TEST(Cli, ThinSlabWithLayersIsRefinedForTheFillUnlessTurnedOff) {
+  const galm::model::Model m = galm::model::makeBox(galm::Vec3(0, 0, 0), galm::Vec3(1, 1, 0.02));
+  const std::string model = tmp("thin_slab.brep"), attrib = tmp("thin_slab.yaml");
+  galm::model::writeBrep(m, model);
+  int bottom = -1;
+  for (int f = 0; f < m.count(2); ++f)
+    if (std::abs(m.centroid(galm::EntityId{2, f}).z()) < 1e-9) bottom = f;
+  ASSERT_GE(bottom, 0);
+  write(attrib, "faces:\n  - select: " + std::to_string(bottom) +
+                    "\n    layers: {first: 0.001, ratio: 1.2, count: 5}\n");
+  const std::string out = tmp("thin_slab.msh"), report = tmp("thin_slab.json");
+  auto refinedVertices = [&](const std::string& extra) {
+    CliRun r = run("mesh " + model + " --attrib " + attrib + " --size 0.25 -o " + out +
+                   " --report " + report + extra);
+    EXPECT_EQ(r.code, 0) << r.output;
+    std::ifstream in(report);
+    const std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const size_t at = json.find("\"fillRefinement\"");
+    EXPECT_NE(at, std::string::npos) << json;
+    const size_t n = json.find("\"wallVertices\":", at);
+    return n == std::string::npos ? -1 : std::atoi(json.c_str() + n + 15);
+  };
+  EXPECT_GT(refinedVertices(""), 0);
+  EXPECT_EQ(refinedVertices(" --fill-slab-aspect 0"), 0);
 }

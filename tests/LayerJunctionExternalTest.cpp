@@ -104,11 +104,14 @@ INSTANTIATE_TEST_SUITE_P(Cases, LayerJunctionExternal, ::testing::ValuesIn(kCase
                          });
 
 // The block-decomposed aircraft (27 regions): its walls meet the block interfaces, where
-// curves of the regions on either side are shared. Its interface faces cannot all be
-// retriangulated yet (flat triangles between the curves' closely spaced nodes and the
-// blocks' edges); those are peeled and the layers end there: the run must stay valid, every
-// junction curve be accounted for in the report and every peeled face carry its reason.
-TEST(LayerJunctionExternalMultiblock, AircraftAcrossBlockInterfacesIsValidWithNoFacePeeled) {
+// curves of the regions on either side are shared, and the blocks around the wing are
+// thinner than the mesh size (0.0007 to 0.003 against 0.008): the surface is meshed again
+// finer there (FillSizing.h), and at the leading and trailing edges, where the interface
+// plane z = 0 continues the wing's surfaces at 170-180 degrees, the curves stay interior
+// (5.6 (e), JunctionCheck::WideAngle). The figures: 95% of the junction wall
+// vertices and 98% of all with the first height within 20%, coverage 95%, no tet of 175
+// degrees; every junction curve accounted for in the report, no face peeled.
+TEST(LayerJunctionExternalMultiblock, AircraftAcrossBlockInterfacesKeepsItsLayersWithNoFacePeeled) {
   const model::Model model =
       model::Model::load(std::string(GALM_EXTERNAL_DIR) + "/simple_plane_multiblock.brep");
   driver::PipelineOptions opt;
@@ -124,13 +127,26 @@ TEST(LayerJunctionExternalMultiblock, AircraftAcrossBlockInterfacesIsValidWithNo
   for (const layers::FaceLayerReport& f : report.faces) layered.insert(f.use.face);
   const firstheights::FirstHeights h = firstheights::measure(r.mesh, model, layered, 0.00002);
   ASSERT_GT(h.junctionVertices, 0);
-  int junctionCurves = 0, accounted = 0;
+  EXPECT_GE(h.junctionWithin, 0.95 * h.junctionVertices);
+  EXPECT_GE(h.wallWithin, 0.98 * h.wallVertices);
+  EXPECT_GE(report.coverage, 0.95);
+  EXPECT_GT(report.fillRefinedVertices, 0);  // the thin blocks around the wing
+  double worst = 0;
+  for (mesh::Entity t : r.mesh.entities(3)) {
+    const auto v = r.mesh.vertices(t);
+    worst = std::max(worst, mesh::tetMaxDihedralAngle(r.mesh.point(v[0]), r.mesh.point(v[1]),
+                                                     r.mesh.point(v[2]), r.mesh.point(v[3])));
+  }
+  EXPECT_LT(worst, 175.0);
+  int junctionCurves = 0, accounted = 0, wide = 0;
   for (const layers::JunctionReport& j : report.junctions) {
     junctionCurves += j.curves;
     for (int n : j.byCheck) accounted += n;
+    wide += j.byCheck[size_t(layers::JunctionCheck::WideAngle)];
   }
   EXPECT_GT(junctionCurves, 0);
   EXPECT_EQ(accounted, junctionCurves);
+  EXPECT_GT(wide, 0);  // the leading and trailing edges
   for (const auto& [face, why] : report.peeledFaces) EXPECT_FALSE(why.empty()) << face;
   // The interfaces are planes that cut the walls: every face's retriangulation is planned
   // (no face is peeled; curves are, one by one, where a layer cell on them stays invalid).
@@ -139,8 +155,10 @@ TEST(LayerJunctionExternalMultiblock, AircraftAcrossBlockInterfacesIsValidWithNo
                                           << report.peeledFaces.front().second;
   std::printf("simple_plane_multiblock.brep: %d tets; first height within 20%%: %.1f%% of %d "
               "junction wall vertices, %.1f%% of %d wall vertices; coverage %.1f%%; %d faces "
-              "retriangulated, %zu peeled\n",
+              "retriangulated, %zu peeled; %d wall vertices with the fill refined; largest "
+              "dihedral %.1f deg\n",
               r.mesh.count(mesh::Topo::Tet), 100.0 * h.junctionWithin / std::max(1, h.junctionVertices),
               h.junctionVertices, 100.0 * h.wallWithin / std::max(1, h.wallVertices), h.wallVertices,
-              100 * report.coverage, report.counts.retriangulatedFaces, report.peeledFaces.size());
+              100 * report.coverage, report.counts.retriangulatedFaces, report.peeledFaces.size(),
+              report.fillRefinedVertices, worst);
 }
