@@ -381,6 +381,30 @@ Model makeCreasedBox(double creaseDeg, double halfWidth) {
   return wrapShape(box, "creased box");
 }
 
+Model makeFlangedWeb(double flangeWidth, double flangeThickness, double webThickness,
+                     double webHeight, double length) {
+  if (!(webThickness > 0) || !(webThickness < flangeWidth) || !(flangeThickness > 0) ||
+      !(webHeight > 0) || !(length > 0))
+    throwInput("flanged web: the web must be positive and narrower than the flanges");
+  TopoDS_Shape solid;
+  try {
+    const double b = 0.5 * flangeWidth, w = 0.5 * webThickness, t = flangeThickness;
+    const double top = 2 * t + webHeight;
+    BRepBuilderAPI_MakePolygon section;  // the I in the plane y = 0, counter-clockwise
+    for (const gp_Pnt& p : {gp_Pnt(-b, 0, 0), gp_Pnt(b, 0, 0), gp_Pnt(b, 0, t), gp_Pnt(w, 0, t),
+                            gp_Pnt(w, 0, top - t), gp_Pnt(b, 0, top - t), gp_Pnt(b, 0, top),
+                            gp_Pnt(-b, 0, top), gp_Pnt(-b, 0, top - t), gp_Pnt(-w, 0, top - t),
+                            gp_Pnt(-w, 0, t), gp_Pnt(-b, 0, t)})
+      section.Add(p);
+    section.Close();
+    const TopoDS_Face face = BRepBuilderAPI_MakeFace(section.Wire(), /*onlyPlane=*/true).Face();
+    solid = BRepPrimAPI_MakePrism(face, gp_Vec(0, length, 0)).Shape();
+  } catch (const Standard_Failure& failure) {
+    rethrowOcc(failure, "flanged web", "making the solid failed");
+  }
+  return wrapShape(solid, "flanged web");
+}
+
 Model makeBoxOnFloor(double innerHalfWidth, double innerHeight, double halfWidth) {
   if (!(innerHalfWidth > 0) || !(halfWidth > innerHalfWidth) || !(innerHeight > 0) ||
       !(innerHeight < 2 * halfWidth))

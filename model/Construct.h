@@ -78,6 +78,13 @@ Model makeWingStubOnWall(double chord, double span, double halfWidth);
 /// inside angle along the crease is 180 - creaseDeg; negative turns it down, outwards).
 Model makeCreasedBox(double creaseDeg, double halfWidth);
 
+/// A thick block with a thin web: an I-section (two flanges `flangeWidth` wide and
+/// `flangeThickness` thick joined by a web `webThickness` thick and `webHeight` high)
+/// extruded along +y by `length`; the web's mid-plane is x = 0, the bottom flange z in
+/// [0, flangeThickness]. One region.
+Model makeFlangedWeb(double flangeWidth, double flangeThickness, double webThickness,
+                     double webHeight, double length);
+
 /// The fluid of the box [-h, h]^3 around a box standing on its floor: the inner box spans
 /// [-a, a]^2 and z from the floor (-h) up to -h + innerHeight. The inner box's four sides
 /// and top meet the floor along a square (a junction with the floor, issue 17's case).

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <functional>
 
@@ -373,6 +374,55 @@ TEST(ThinPipeline, ThickBoxIsLeftAlone) {
   EXPECT_EQ(r.thickness[0].before.deficient, 0);
   EXPECT_EQ(r.thickness[0].after.tets, r.thickness[0].before.tets);
   EXPECT_FALSE(r.thickness[0].bodies[0].remeshed);
+}
+
+}  // namespace
+}  // namespace galm
+
+namespace galm {
+namespace {
+
+// A thick block with a thin web (issue 18): an I-section whose web (0.3 thick) has 3 edges
+// through at size 0.1 while the flanges (1 thick) have 10. The region is not thin
+// everywhere, so the web is cut out of it along its junctions with the flanges (ThinCut.h:
+// two cut faces, one per flange), rebuilt as columns of 4 wedges, and the paths from one
+// side's junction edge to the other's, which run through the flanges' tets beside the
+// cuts, are split (PathSplits.h). Measured on the original model: every wall vertex with
+// an opposite vertex has 4 edges through, the mesh is valid on the one region it has.
+TEST(ThinPipeline, AThickBlockWithAThinWebGetsFourThroughTheWeb) {
+  const double web = 0.3;
+  model::Model m = model::makeFlangedWeb(3, 1, web, 2, 3);
+  ASSERT_EQ(m.count(3), 1);
+  driver::PipelineOptions opt;
+  opt.surface.size = 0.1;
+  opt.attributes = std::make_shared<attrib::AttributeSet>(attrib::parseAttributes(
+      "thickness:\n  - select: all\n    elements: 4\n", "web.yaml", m));
+  driver::PipelineResult r = driver::runPipeline(m, opt);
+  EXPECT_EQ(r.thinCuts, 2);  // the web's junctions with the two flanges
+  ASSERT_EQ(r.thickness.size(), 1u);
+  const thin::ThickenReport& rep = r.thickness[0];
+  EXPECT_GT(rep.before.deficient, 0);
+  EXPECT_EQ(rep.after.deficient, 0);
+  EXPECT_GE(rep.after.minThrough, 4);
+  EXPECT_TRUE(rep.remaining.empty());
+  bool webRebuilt = false;
+  for (const thin::BodyRemesh& b : rep.bodies) webRebuilt = webRebuilt || b.remeshed;
+  EXPECT_TRUE(webRebuilt);
+  // Valid and conforming on the model itself: one region, the cut faces' triangles interior.
+  EXPECT_TRUE(driver::checkAgainstModel(r.mesh, m).empty());
+  EXPECT_TRUE(mesh::verify(r.mesh).ok());
+  for (mesh::Entity t : r.mesh.entities(3)) EXPECT_EQ(r.mesh.classification(t), (EntityId{3, 0}));
+  EXPECT_NEAR(meshVolume(r.mesh), m.measure({3, 0}), 1e-6 * m.measure({3, 0}));
+  EXPECT_LT(rep.after.maxDihedral, 170.0);
+  // The flanges keep an isotropic mesh: far fewer tets than an isotropic mesh with 4
+  // through the web everywhere.
+  EXPECT_LT(rep.after.tets, isotropicLowerBound(m.measure({3, 0}), web, 4) / 5);
+  std::printf("flanged web: %d -> %d deficient paths of %d -> %d vertices with an opposite vertex; "
+              "%d -> %d tets (isotropic with 4 through the web: at least %.0f); largest dihedral "
+              "%.1f deg, 99.9%% under %.1f deg; %d splits along the cuts\n",
+              rep.before.deficient, rep.after.deficient, rep.before.withOpposite, rep.after.withOpposite,
+              rep.before.tets, rep.after.tets, isotropicLowerBound(m.measure({3, 0}), web, 4),
+              rep.after.maxDihedral, rep.after.p999Dihedral, rep.outlineSplits);
 }
 
 }  // namespace

@@ -15,6 +15,8 @@
 #include "common/Error.h"
 #include "common/Predicates.h"
 #include "driver/SurfaceCheck.h"
+#include "driver/ThinCut.h"
+#include "thin/PathSplits.h"
 #include "layers/LayerGrowth.h"
 #include "mesh/Quality.h"
 #include "mesh/Verify.h"
@@ -359,6 +361,122 @@ void runMeshingPass(const model::Model& model, const PipelineOptions& options,
   }
 }
 
+// Thin walls inside thick regions (ThinCut.h): after the passes on the model, the walls
+// whose paths are still deficient are cut out of their regions, the cut model is meshed
+// and thickened, and its mesh classified back on the model. Without any cut, or where the
+// cut model's mesh fails, the first result stays (with its deficient paths reported).
+void cutThinWalls(const model::Model& model, const PipelineOptions& options,
+                  PipelineResult& result, const Logger& log) {
+  if (!options.attributes || options.attributes->thickness().empty() || !options.fillVolume) return;
+  int deficient = 0;
+  for (const thin::ThickenReport& r : result.thickness) deficient += r.after.deficient;
+  if (deficient == 0) return;
+  if (std::any_of(result.layerOfTet.begin(), result.layerOfTet.end(), [](int l) { return l >= 0; })) {
+    log.info("thin walls: not cut out where the regions have boundary layers");
+    return;
+  }
+  std::map<int, std::set<int>> facesFor;  // elements -> faces, as applyThicknessRequests
+  for (const attrib::ThicknessRequest& r : options.attributes->thickness()) {
+    if (r.entity.dim == 2) facesFor[r.elements].insert(r.entity.tag);
+    if (r.entity.dim == 3)
+      for (FaceUse u : model.usesOfRegion(r.entity.tag)) facesFor[r.elements].insert(u.face);
+  }
+  std::vector<WallCut> cuts;
+  std::vector<std::string> notes;
+  for (const auto& [elements, faces] : facesFor) {
+    if (elements < 2) continue;
+    std::vector<WallCut> c = findWallCuts(result.mesh, model, {faces.begin(), faces.end()}, elements, notes);
+    cuts.insert(cuts.end(), c.begin(), c.end());
+  }
+  for (const std::string& n : notes) log.info("thin walls: " + n);
+  if (cuts.empty()) return;
+  std::vector<std::pair<int, int>> pairs;
+  std::set<int> walls;
+  for (const WallCut& c : cuts) {
+    pairs.emplace_back(c.edge, c.oppositeEdge);
+    walls.insert(c.face);
+  }
+  std::optional<model::SplitModel> split;
+  try {
+    split = model::splitByRuledFaces(model, pairs);
+  } catch (const Error& e) {
+    log.warn("thin walls: " + std::string(e.what()) + "; their deficient paths stay");
+    return;
+  }
+  log.info("thin walls: " + std::to_string(walls.size()) + " wall(s) cut out of their regions along " +
+           std::to_string(pairs.size()) + " edge(s) (" + std::to_string(split->cutFaces) +
+           " cut faces, " + std::to_string(split->model.count(3)) + " regions): meshing again");
+  PipelineOptions o = options;
+  o.attributes = nullptr;  // the sizes come mapped; the thickness requests are run below
+  PipelineResult cut;
+  cut.surface = surfaceOptionsOnCut(result.surface, *split);
+  std::vector<thin::ThickenReport> reports;
+  try {
+    runMeshingPass(split->model, o, cut, log);
+    for (const auto& [elements, faces] : facesFor) {
+      if (elements < 2) continue;
+      StageTimer timer(log, "thickness");
+      thin::ThickenOptions to;
+      to.through = elements;
+      for (int f = 0; f < split->model.count(2); ++f) {
+        const EntityId on = split->origin[2][size_t(f)];
+        if (on.dim == 2 && faces.count(on.tag)) to.faces.push_back(f);
+      }
+      thin::ThickenReport report = thin::thicken(cut.mesh, split->model, to, log);
+      timer.done(std::to_string(report.after.deficient) + " deficient paths left on the cut model");
+      reports.push_back(std::move(report));
+    }
+    classifyBack(cut.mesh, *split, model);
+    const std::vector<std::string> problems = checkAgainstModel(cut.mesh, model);
+    if (!problems.empty()) throwMeshing("the cut model's mesh fails its checks on the model: " + problems.front());
+  } catch (const Error& e) {
+    log.warn("thin walls: " + std::string(e.what()) + "; keeping the mesh without the cut");
+    return;
+  }
+  // On the model itself the cut faces are gone: paths from one side's outline to the
+  // other's may run through the thick part's tets beside them. Splits along those paths
+  // (PathSplits.h), then the measures and the paths left; `before` stays the first pass's.
+  size_t i = 0;
+  for (const auto& [elements, faces] : facesFor) {
+    if (elements < 2) continue;
+    thin::ThickenReport& r = reports[i++];
+    thin::ThickenOptions to;
+    to.through = elements;
+    to.faces.assign(faces.begin(), faces.end());
+    thin::OppositeOptions so;
+    so.through = elements;
+    so.faces = to.faces;
+    const thin::PathSplitStats splits = thin::splitDeficientPaths(cut.mesh, model, so);
+    r.outlineSplits = splits.splits;
+    if (splits.splits > 0 || splits.left > 0)
+      log.info("thin walls: " + std::to_string(splits.splits) + " edges split along paths beside the cuts in " +
+               std::to_string(splits.rounds) + " rounds, " + std::to_string(splits.left) + " deficient paths left");
+    thin::OppositeSearch after;
+    r.after = thin::measureThickness(cut.mesh, model, to, &after);
+    r.remaining.clear();
+    for (const thin::OppositeVertex& ov : after.vertices) {
+      if (!ov.deficient(elements)) continue;
+      thin::RemainingPath p;
+      p.vertex = ov.vertex.index;
+      p.point = cut.mesh.point(ov.vertex);
+      p.face = ov.face;
+      p.shortest = ov.shortest;
+      p.reason = splits.refused > 0
+                     ? "its path runs through tets beside the rebuilt wall, and splitting them would make tets over " +
+                           attrib::formatNumber(thin::PathSplitOptions{}.maxDihedralDeg) + " degrees"
+                     : "its path runs through tets beside the rebuilt wall, still short after " +
+                           std::to_string(splits.rounds) + " rounds of splits";
+      r.remaining.push_back(std::move(p));
+    }
+    for (thin::ThickenReport& first : result.thickness)
+      if (first.through == elements) r.before = first.before;
+  }
+  result.mesh = std::move(cut.mesh);
+  result.thickness = std::move(reports);
+  result.layerOfTet.clear();
+  result.thinCuts = int(pairs.size());
+}
+
 }  // namespace
 
 void applyAttributeSizes(const std::shared_ptr<const attrib::AttributeSet>& attributes,
@@ -443,6 +561,7 @@ PipelineResult runPipeline(const model::Model& model, const PipelineOptions& opt
              })) +
              "): meshing their " + std::to_string(faces.size()) + " faces again at half size");
   }
+  cutThinWalls(model, options, result, log);
   return result;
 }
 

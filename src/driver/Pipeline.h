@@ -59,6 +59,8 @@ struct PipelineResult {
   mesh::Mesh mesh;   ///< the classified mesh
   StageTimes times;  ///< seconds per stage
   int refinements = 0;  ///< volume-accuracy passes that were needed
+  /// Model edges along which thin walls were cut out of thick regions (ThinCut.h); 0: none.
+  int thinCuts = 0;
   /// Wall vertices around which the surface was meshed finer for the fill beside the
   /// layers (layers/FillSizing.h), and the smallest size asked (0: none).
   int fillRefinedVertices = 0;

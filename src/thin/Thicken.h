@@ -63,6 +63,8 @@ struct ThickenReport {
   bool columnsBesideLayers = false;      ///< the column method was not run (boundary layers)
   QualityResult quality;                 ///< the 13.2 quality swaps
   std::vector<RemainingPath> remaining;  ///< deficient paths left
+  /// Edges split along paths beside the thin walls cut out of thick regions (PathSplits.h).
+  int outlineSplits = 0;
   double seconds = 0;                    ///< wall time
 };
 

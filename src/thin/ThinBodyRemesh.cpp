@@ -407,6 +407,9 @@ class BodyRemesher {
   struct PathPlan {
     std::vector<Located> points;  // levels 1..n (n: the image)
     EntityId on;                  // entity of levels 1..n-1 and of the path edges
+    /// The mesh vertices of levels 1..n where the path keeps an edge's mesh (keepAcrossEdge);
+    /// empty: new vertices are made.
+    std::vector<Entity> existing;
   };
   struct ColumnPlan {
     std::array<Entity, 3> base;  // ordered so that its normal points out of the body
@@ -440,6 +443,67 @@ class BodyRemesher {
     }
     p.points.push_back(img);
     return p;
+  }
+
+  // A model edge across the thickness that a face outside the body bounds too (a face of
+  // a neighbouring region, or of the thick part the wall was cut out of, spanning both):
+  // its mesh stays, so that the other face keeps conforming. Edge splits (A.1, which split
+  // the faces and tets around it, the neighbour's included) give it n segments, and the
+  // path of the reference corner along it reuses its vertices.
+  std::string keepAcrossEdge(int e, int foreign, const std::function<void()>& save) {
+    Entity from;
+    PathPlan* path = nullptr;
+    for (auto& [v, p] : paths_)
+      if (p.on == EntityId{1, e}) {
+        from = v;
+        path = &p;
+        break;
+      }
+    const std::string what = "model edge " + std::to_string(e) + " across the thickness, shared with face " +
+                             std::to_string(foreign) + " outside the body, ";
+    if (!path) return what + "has no path of a reference corner along it";
+    auto chainOf = [&] {
+      std::vector<Entity> chain{from};
+      Entity previous;
+      for (;;) {
+        Entity next;
+        for (Entity ed : mesh_.up(chain.back())) {
+          if (mesh_.classification(ed) != EntityId{1, e}) continue;
+          const Entity o = otherVertex(mesh_, ed, chain.back());
+          if (o != previous) next = o;
+        }
+        if (!next.valid() || chain.size() > size_t(4 * n_ + 4)) break;
+        previous = chain.back();
+        chain.push_back(next);
+      }
+      return chain;
+    };
+    std::vector<Entity> chain = chainOf();
+    while (int(chain.size()) - 1 < n_) {
+      size_t longest = 0;
+      double length = -1;
+      for (size_t i = 0; i + 1 < chain.size(); ++i) {
+        const double l = (mesh_.point(chain[i + 1]) - mesh_.point(chain[i])).norm();
+        if (l > length) longest = i, length = l;
+      }
+      const model::ClosestPoint c = model_.closestPointOnEdge(
+          e, 0.5 * (mesh_.point(chain[longest]) + mesh_.point(chain[longest + 1])));
+      save();
+      if (!mesh::splitEdge(mesh_, mesh_.findEdge(chain[longest], chain[longest + 1]), c.point, c.param))
+        return what + "cannot be split into " + std::to_string(n_) + " edges near " + where(c.point);
+      chain = chainOf();
+    }
+    if (int(chain.size()) - 1 != n_)
+      return what + "has " + std::to_string(chain.size() - 1) + " edges, more than the " +
+             std::to_string(n_) + " asked";
+    if ((mesh_.point(chain.back()) - path->points.back().point).norm() > 1e-6 * walls_.thickness + 1e-12)
+      return what + "does not end at the image of its reference corner";
+    path->existing.assign(chain.begin() + 1, chain.end());
+    for (int k = 0; k < n_; ++k) {
+      const Entity v = chain[size_t(k) + 1];
+      path->points[size_t(k)] = Located{mesh_.point(v), mesh_.param(v), mesh_.classification(v)};
+    }
+    return "";
   }
 
   // Untangling (where the images of a few triangles fold over, near CAD sliver faces).
@@ -674,9 +738,10 @@ class BodyRemesher {
                    " of region " + std::to_string(*r) + ", which has boundary layers";
       if (onOpp({1, e})) continue;
       for (int f : model_.upward({1, e}))
-        if (!walls_.faces.count(f))
-          return "model edge " + std::to_string(e) + " across the thickness is shared with face " +
-                 std::to_string(f) + " of another region";
+        if (!walls_.faces.count(f)) {
+          if (std::string why = keepAcrossEdge(e, f, save); !why.empty()) return why;
+          break;
+        }
     }
     // Columns; where a few fold over, their images are untangled and the columns made again.
     for (int round = 0;; ++round) {
@@ -822,7 +887,8 @@ class BodyRemesher {
       const auto reused = reused_.find(v);  // (a seam's image is the vertex that is there)
       for (size_t k = 0; k < p.points.size(); ++k) {
         const Located& l = p.points[k];
-        c.push_back(k + 1 == p.points.size() && reused != reused_.end()
+        c.push_back(!p.existing.empty() ? p.existing[k]
+                    : k + 1 == p.points.size() && reused != reused_.end()
                         ? reused->second
                         : mesh_.createVertex(l.point, l.on, l.param));
       }

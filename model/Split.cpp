@@ -1,0 +1,131 @@
+// A model cut by ruled faces inside its regions (the thin-section method's thin bodies cut
+// out of thick regions), with the map back to the original entities.
+
+#include "model/Split.h"
+
+#include <BRepAlgoAPI_Splitter.hxx>
+#include <BRepFill.hxx>
+#include <BRepTools.hxx>
+#include <BRep_Tool.hxx>
+#include <Geom_Surface.hxx>
+#include <Standard_Failure.hxx>
+#include <TopExp.hxx>
+#include <TopTools_ListOfShape.hxx>
+#include <TopoDS.hxx>
+#include <TopoDS_Edge.hxx>
+#include <TopoDS_Face.hxx>
+#include <TopoDS_Vertex.hxx>
+
+#include "common/Error.h"
+#include "model/ModelImpl.h"
+
+namespace galm::model {
+
+namespace {
+
+// The length of the ruling at one end of a ruled face (S(u, v) with v across): short where
+// the rulings join matching ends, long where the face is twisted.
+double endRuling(const TopoDS_Face& f) {
+  double u0, u1, v0, v1;
+  BRepTools::UVBounds(f, u0, u1, v0, v1);
+  const Handle(Geom_Surface) s = BRep_Tool::Surface(f);
+  return s->Value(u0, v0).Distance(s->Value(u0, v1)) + s->Value(u1, v0).Distance(s->Value(u1, v1));
+}
+
+// The ruled face between edges a and b, with the rulings joining their matching ends (a
+// twisted ruled face would cross itself). BRepFill::Face follows the edges' curves, which
+// may run either way: of the two faces, the one with the shorter end rulings.
+TopoDS_Face ruledFace(const TopoDS_Edge& a, const TopoDS_Edge& b) {
+  TopoDS_Face face = BRepFill::Face(a, b);
+  TopoDS_Edge other = b;
+  other.Reverse();
+  const TopoDS_Face flipped = BRepFill::Face(a, other);
+  if (!flipped.IsNull() && (face.IsNull() || endRuling(flipped) < endRuling(face))) face = flipped;
+  return face;
+}
+
+}  // namespace
+
+SplitModel splitByRuledFaces(const Model& model, const std::vector<std::pair<int, int>>& edgePairs) {
+  const ModelImpl& impl = ModelImpl::of(model);
+  const std::string source = model.sourceName();
+  auto pairText = [](int a, int b) { return "edges " + std::to_string(a) + " and " + std::to_string(b); };
+  TopoDS_Shape shape;
+  BRepAlgoAPI_Splitter splitter;
+  try {
+    TopTools_ListOfShape arguments, tools;
+    arguments.Append(impl.shape);
+    for (auto [a, b] : edgePairs) {
+      TopoDS_Face face;
+      try {
+        face = ruledFace(TopoDS::Edge(impl.shapeOf({1, a})), TopoDS::Edge(impl.shapeOf({1, b})));
+      } catch (const Standard_Failure& f) {
+        throwMeshing(source + ": no ruled face between model " + pairText(a, b) + ": " +
+                     (f.GetMessageString() ? f.GetMessageString() : "OCCT failure"));
+      }
+      if (face.IsNull())
+        throwMeshing(source + ": no ruled face between model " + pairText(a, b));
+      tools.Append(face);
+    }
+    splitter.SetArguments(arguments);
+    splitter.SetTools(tools);
+    splitter.Build();
+    if (!splitter.IsDone()) throwMeshing(source + ": cutting the thin walls out of their regions failed");
+    shape = splitter.Shape();
+  } catch (const Standard_Failure& f) {
+    throwMeshing(source + ": cutting the thin walls out of their regions failed: " +
+                 (f.GetMessageString() ? f.GetMessageString() : "OCCT failure"));
+  }
+  SplitModel out{ModelImpl::build(ConformResult{shape, {}}, source), {}, 0};
+  const ModelImpl& cut = ModelImpl::of(out.model);
+  if (out.model.count(3) <= model.count(3))
+    throwMeshing(source + ": cutting at model edges " + [&] {
+      std::string s;
+      for (auto [a, b] : edgePairs) s += (s.empty() ? "" : ", ") + std::to_string(a) + "/" + std::to_string(b);
+      return s;
+    }() + " made no new region (the ruled faces do not close off a part)");
+  for (int d = 0; d <= 3; ++d) out.origin[d].assign(size_t(out.model.count(d)), EntityId{});
+  // Entities of the model and their pieces, by the splitter's history.
+  for (int d = 0; d <= 3; ++d)
+    for (int t = 0; t < model.count(d); ++t) {
+      const TopoDS_Shape& s = impl.shapeOf({d, t});
+      const TopTools_ListOfShape& pieces = splitter.Modified(s);
+      if (pieces.IsEmpty()) {
+        const int here = splitter.IsDeleted(s) ? -1 : cut.tagOf(d, s);
+        if (here >= 0) out.origin[d][size_t(here)] = EntityId{d, t};
+        continue;
+      }
+      for (const TopoDS_Shape& p : pieces) {
+        const int here = cut.tagOf(d, p);
+        if (here >= 0) out.origin[d][size_t(here)] = EntityId{d, t};
+      }
+    }
+  for (int r = 0; r < out.model.count(3); ++r)
+    if (!out.origin[3][size_t(r)].valid())
+      throwMeshing(source + ": region " + std::to_string(r) + " of the cut model comes from no region");
+  // New faces are the cut faces: inside the region on either side.
+  for (int f = 0; f < out.model.count(2); ++f) {
+    if (out.origin[2][size_t(f)].valid()) continue;
+    ++out.cutFaces;
+    for (int side : {-1, +1})
+      if (auto r = out.model.regionOf({f, side})) out.origin[2][size_t(f)] = out.origin[3][size_t(*r)];
+  }
+  // New edges and vertices lie on the lowest original entity of the entities around them.
+  auto lowest = [&](int dim, int tag) {
+    EntityId best{};
+    for (int u : out.model.upward({dim, tag})) {
+      const EntityId o = out.origin[size_t(dim + 1)][size_t(u)];
+      if (o.valid() && (!best.valid() || o.dim < best.dim)) best = o;
+    }
+    // A new edge between pieces of one original edge's faces lies on an original face, a
+    // new vertex on a piece of an original edge on that edge: one dimension up at most.
+    return best;
+  };
+  for (int e = 0; e < out.model.count(1); ++e)
+    if (!out.origin[1][size_t(e)].valid()) out.origin[1][size_t(e)] = lowest(1, e);
+  for (int v = 0; v < out.model.count(0); ++v)
+    if (!out.origin[0][size_t(v)].valid()) out.origin[0][size_t(v)] = lowest(0, v);
+  return out;
+}
+
+}  // namespace galm::model
