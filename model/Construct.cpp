@@ -18,6 +18,8 @@
 #include <BRepBuilderAPI_MakeFace.hxx>
 #include <BRepBuilderAPI_MakePolygon.hxx>
 #include <BRepBuilderAPI_MakeWire.hxx>
+#include <GC_MakeArcOfCircle.hxx>
+#include <Geom_TrimmedCurve.hxx>
 #include <BRepPrimAPI_MakeBox.hxx>
 #include <BRepPrimAPI_MakePrism.hxx>
 #include <GeomAPI_PointsToBSpline.hxx>
@@ -403,6 +405,36 @@ Model makeFlangedWeb(double flangeWidth, double flangeThickness, double webThick
     rethrowOcc(failure, "flanged web", "making the solid failed");
   }
   return wrapShape(solid, "flanged web");
+}
+
+Model makeFilletedLBracket(double baseWidth, double baseHeight, double legThickness,
+                           double legHeight, double filletRadius, double length) {
+  const double w = baseWidth, hb = baseHeight, t = legThickness, top = baseHeight + legHeight,
+               r = filletRadius;
+  if (!(t > 0) || !(r > 0) || !(t + r < w) || !(r < legHeight) || !(hb > 0) || !(length > 0))
+    throwInput("L-bracket: the leg and its fillet must fit on the base");
+  TopoDS_Shape solid;
+  try {
+    auto at = [](double x, double z) { return gp_Pnt(x, 0, z); };
+    BRepBuilderAPI_MakeWire wire;
+    auto line = [&](const gp_Pnt& a, const gp_Pnt& b) { wire.Add(BRepBuilderAPI_MakeEdge(a, b).Edge()); };
+    line(at(0, 0), at(w, 0));
+    line(at(w, 0), at(w, hb));
+    line(at(w, hb), at(t + r, hb));
+    // The fillet: a quarter circle about (t + r, hb + r) from the base's top to the leg.
+    const double s = std::sqrt(0.5);
+    wire.Add(BRepBuilderAPI_MakeEdge(
+                 GC_MakeArcOfCircle(at(t + r, hb), at(t + r - s * r, hb + r - s * r), at(t, hb + r)).Value())
+                 .Edge());
+    line(at(t, hb + r), at(t, top));
+    line(at(t, top), at(0, top));
+    line(at(0, top), at(0, 0));
+    const TopoDS_Face face = BRepBuilderAPI_MakeFace(wire.Wire(), /*onlyPlane=*/true).Face();
+    solid = BRepPrimAPI_MakePrism(face, gp_Vec(0, length, 0)).Shape();
+  } catch (const Standard_Failure& failure) {
+    rethrowOcc(failure, "L-bracket", "making the solid failed");
+  }
+  return wrapShape(solid, "L-bracket");
 }
 
 Model makeBoxOnFloor(double innerHalfWidth, double innerHeight, double halfWidth) {

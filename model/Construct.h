@@ -85,6 +85,13 @@ Model makeCreasedBox(double creaseDeg, double halfWidth);
 Model makeFlangedWeb(double flangeWidth, double flangeThickness, double webThickness,
                      double webHeight, double length);
 
+/// An L-bracket: a leg `legThickness` thick and `legHeight` high standing on a thick base
+/// (`baseWidth` by `baseHeight` in section), its outer face flush with the base's side
+/// (x = 0, one model face), a fillet of `filletRadius` in the inner corner; the section
+/// in the plane y = 0 is extruded along +y by `length`. One region.
+Model makeFilletedLBracket(double baseWidth, double baseHeight, double legThickness,
+                           double legHeight, double filletRadius, double length);
+
 /// The fluid of the box [-h, h]^3 around a box standing on its floor: the inner box spans
 /// [-a, a]^2 and z from the floor (-h) up to -h + innerHeight. The inner box's four sides
 /// and top meet the floor along a square (a junction with the floor, issue 17's case).

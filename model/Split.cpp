@@ -4,6 +4,10 @@
 #include "model/Split.h"
 
 #include <BRepAlgoAPI_Splitter.hxx>
+#include <BRepBuilderAPI_MakeEdge.hxx>
+#include <GeomAPI_PointsToBSpline.hxx>
+#include <Geom_BSplineCurve.hxx>
+#include <TColgp_Array1OfPnt.hxx>
 #include <BRepFill.hxx>
 #include <BRepTools.hxx>
 #include <BRep_Tool.hxx>
@@ -32,6 +36,19 @@ double endRuling(const TopoDS_Face& f) {
   return s->Value(u0, v0).Distance(s->Value(u0, v1)) + s->Value(u1, v0).Distance(s->Value(u1, v1));
 }
 
+// An edge through points (a straight segment through two, else an interpolating B-spline).
+TopoDS_Edge curveThrough(const std::vector<Vec3>& points) {
+  if (points.size() < 2) throwMeshing("a cut's opposite curve needs two points or more");
+  if (points.size() == 2)
+    return BRepBuilderAPI_MakeEdge(gp_Pnt(points[0].x(), points[0].y(), points[0].z()),
+                                   gp_Pnt(points[1].x(), points[1].y(), points[1].z())).Edge();
+  TColgp_Array1OfPnt pts(1, int(points.size()));
+  for (size_t i = 0; i < points.size(); ++i)
+    pts.SetValue(int(i) + 1, gp_Pnt(points[i].x(), points[i].y(), points[i].z()));
+  GeomAPI_PointsToBSpline fit(pts, 1, 3, GeomAbs_C2, 1e-7 * (points.front() - points.back()).norm());
+  return BRepBuilderAPI_MakeEdge(fit.Curve()).Edge();
+}
+
 // The ruled face between edges a and b, with the rulings joining their matching ends (a
 // twisted ruled face would cross itself). BRepFill::Face follows the edges' curves, which
 // may run either way: of the two faces, the one with the shorter end rulings.
@@ -46,19 +63,23 @@ TopoDS_Face ruledFace(const TopoDS_Edge& a, const TopoDS_Edge& b) {
 
 }  // namespace
 
-SplitModel splitByRuledFaces(const Model& model, const std::vector<std::pair<int, int>>& edgePairs) {
+SplitModel splitByRuledFaces(const Model& model, const std::vector<RuledCut>& cuts) {
   const ModelImpl& impl = ModelImpl::of(model);
   const std::string source = model.sourceName();
-  auto pairText = [](int a, int b) { return "edges " + std::to_string(a) + " and " + std::to_string(b); };
+  auto pairText = [](int a, int b) {
+    return "edge " + std::to_string(a) + (b >= 0 ? " and edge " + std::to_string(b) : " and its image");
+  };
   TopoDS_Shape shape;
   BRepAlgoAPI_Splitter splitter;
   try {
     TopTools_ListOfShape arguments, tools;
     arguments.Append(impl.shape);
-    for (auto [a, b] : edgePairs) {
+    for (const RuledCut& c : cuts) {
+      const int a = c.edge, b = c.oppositeEdge;
       TopoDS_Face face;
       try {
-        face = ruledFace(TopoDS::Edge(impl.shapeOf({1, a})), TopoDS::Edge(impl.shapeOf({1, b})));
+        face = ruledFace(TopoDS::Edge(impl.shapeOf({1, a})),
+                         b >= 0 ? TopoDS::Edge(impl.shapeOf({1, b})) : curveThrough(c.oppositePoints));
       } catch (const Standard_Failure& f) {
         throwMeshing(source + ": no ruled face between model " + pairText(a, b) + ": " +
                      (f.GetMessageString() ? f.GetMessageString() : "OCCT failure"));
@@ -81,7 +102,7 @@ SplitModel splitByRuledFaces(const Model& model, const std::vector<std::pair<int
   if (out.model.count(3) <= model.count(3))
     throwMeshing(source + ": cutting at model edges " + [&] {
       std::string s;
-      for (auto [a, b] : edgePairs) s += (s.empty() ? "" : ", ") + std::to_string(a) + "/" + std::to_string(b);
+      for (const RuledCut& c : cuts) s += (s.empty() ? "" : ", ") + std::to_string(c.edge);
       return s;
     }() + " made no new region (the ruled faces do not close off a part)");
   for (int d = 0; d <= 3; ++d) out.origin[d].assign(size_t(out.model.count(d)), EntityId{});

@@ -26,10 +26,18 @@ struct SplitModel {
   int cutFaces = 0;  ///< faces added by the cut
 };
 
-/// Cuts `model` by the ruled faces between the given pairs of model edges (each pair: two
-/// edges facing each other across a region, joined by straight segments between their
-/// matching points; the edges' directions are matched by their ends). Throws Error(Meshing)
-/// naming the edges if a ruled face cannot be made or the cut adds no region.
-SplitModel splitByRuledFaces(const Model& model, const std::vector<std::pair<int, int>>& edgePairs);
+/// One cut: the ruled face between a model edge and the curve facing it across a region,
+/// joined by straight segments between matching points (directions matched by the ends).
+struct RuledCut {
+  int edge = -1;          ///< the model edge on one side
+  int oppositeEdge = -1;  ///< the model edge facing it, or -1:
+  /// the points of a curve on the opposite face (the edge's image, where that face runs on
+  /// past the wall's end), from the image of the edge's start to that of its end.
+  std::vector<Vec3> oppositePoints;
+};
+
+/// Cuts `model` by the ruled faces of `cuts`. Throws Error(Meshing) naming the edges if a
+/// ruled face cannot be made or the cut adds no region.
+SplitModel splitByRuledFaces(const Model& model, const std::vector<RuledCut>& cuts);
 
 }  // namespace galm::model

@@ -427,3 +427,41 @@ TEST(ThinPipeline, AThickBlockWithAThinWebGetsFourThroughTheWeb) {
 
 }  // namespace
 }  // namespace galm
+
+namespace galm {
+namespace {
+
+// An L-bracket (issue 18): a leg 0.3 thick on a thick base, a fillet in the inner corner,
+// the leg's outer face flush with the base's side (one CAD face down to the floor). The
+// leg's inner face ends at the fillet; its opposite face runs on into the base, so the cut
+// ends on that face along the edge's image there (ThinCut.h), splitting it. The leg is
+// rebuilt with 4 through; the base and the fillet keep an isotropic mesh.
+TEST(ThinPipeline, AnLBracketWithAFilletOnAThickBaseGetsFourThroughItsLeg) {
+  const double leg = 0.3;
+  model::Model m = model::makeFilletedLBracket(2.5, 1, leg, 2, 0.3, 2);
+  ASSERT_EQ(m.count(3), 1);
+  driver::PipelineOptions opt;
+  opt.surface.size = 0.1;
+  opt.attributes = std::make_shared<attrib::AttributeSet>(attrib::parseAttributes(
+      "thickness:\n  - select: all\n    elements: 4\n", "bracket.yaml", m));
+  driver::PipelineResult r = driver::runPipeline(m, opt);
+  EXPECT_EQ(r.thinCuts, 1);  // the leg's inner face at the fillet, onto the outer face
+  ASSERT_EQ(r.thickness.size(), 1u);
+  const thin::ThickenReport& rep = r.thickness[0];
+  EXPECT_GT(rep.before.deficient, 0);
+  EXPECT_EQ(rep.after.deficient, 0) << rep.remaining.size() << " left, the first: "
+                                    << (rep.remaining.empty() ? "" : rep.remaining[0].reason);
+  EXPECT_GE(rep.after.minThrough, 4);
+  EXPECT_TRUE(driver::checkAgainstModel(r.mesh, m).empty());
+  EXPECT_TRUE(mesh::verify(r.mesh).ok());
+  for (mesh::Entity t : r.mesh.entities(3)) EXPECT_EQ(r.mesh.classification(t), (EntityId{3, 0}));
+  EXPECT_NEAR(meshVolume(r.mesh), m.measure({3, 0}), 1e-3 * m.measure({3, 0}));  // chords on the fillet
+  EXPECT_LT(rep.after.maxDihedral, 170.0);
+  std::printf("L-bracket: %d -> %d deficient paths of %d -> %d vertices with an opposite vertex; "
+              "%d -> %d tets; largest dihedral %.1f deg; %d splits along the cut\n",
+              rep.before.deficient, rep.after.deficient, rep.before.withOpposite, rep.after.withOpposite,
+              rep.before.tets, rep.after.tets, rep.after.maxDihedral, rep.outlineSplits);
+}
+
+}  // namespace
+}  // namespace galm

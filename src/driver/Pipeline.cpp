@@ -390,10 +390,10 @@ void cutThinWalls(const model::Model& model, const PipelineOptions& options,
   }
   for (const std::string& n : notes) log.info("thin walls: " + n);
   if (cuts.empty()) return;
-  std::vector<std::pair<int, int>> pairs;
+  std::vector<model::RuledCut> pairs;
   std::set<int> walls;
   for (const WallCut& c : cuts) {
-    pairs.emplace_back(c.edge, c.oppositeEdge);
+    pairs.push_back(model::RuledCut{c.edge, c.oppositeEdge, c.oppositePoints});
     walls.insert(c.face);
   }
   std::optional<model::SplitModel> split;

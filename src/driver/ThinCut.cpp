@@ -115,15 +115,30 @@ std::vector<WallCut> findWallCuts(const mesh::Mesh& mesh, const model::Model& mo
           for (const Vec3& p : samples) far = std::max(far, model.closestPointOnEdge(f, p).distance);
           if (far < bestReach) best = f, bestReach = far;
         }
-        if (best < 0 || !(bestReach <= o.reach * thickness)) {
-          notes.push_back("the thin wall " + std::to_string(a) + " of region " + std::to_string(region) +
-                          " ends at a thick part along edge " + std::to_string(e) +
-                          ", but no edge of its opposite wall " + std::to_string(b) +
-                          " faces it: it is not cut out");
+        if (best >= 0 && bestReach <= o.reach * thickness) {
+          if (!used.insert({std::min(e, best), std::max(e, best)}).second) continue;
+          cuts.push_back(WallCut{region, a, e, b, best, {}});
           continue;
         }
-        if (!used.insert({std::min(e, best), std::max(e, best)}).second) continue;
-        cuts.push_back(WallCut{region, a, e, b, best});
+        // No edge of B faces it: B runs on past the wall's end (an L-bracket's outer face,
+        // flush with its base's side). The cut ends on B, along the edge's image there.
+        std::vector<Vec3> image;
+        const model::ParamRange range = model.paramRange({1, e});
+        bool onB = true;
+        for (int i = 0; i <= o.imageSamples && onB; ++i) {
+          const Vec3 p = model.edgePoint(e, range.lo.x() + (range.hi.x() - range.lo.x()) * i / o.imageSamples);
+          const model::ClosestPoint c = model.closestPointOnFace(b, p);
+          onB = c.distance <= o.reach * thickness;
+          image.push_back(c.point);
+        }
+        if (!onB) {
+          notes.push_back("the thin wall " + std::to_string(a) + " of region " + std::to_string(region) +
+                          " ends at a thick part along edge " + std::to_string(e) +
+                          ", but neither an edge nor the face of its opposite wall " + std::to_string(b) +
+                          " faces it within " + std::to_string(o.reach) + " wall thicknesses: it is not cut out");
+          continue;
+        }
+        cuts.push_back(WallCut{region, a, e, b, -1, std::move(image)});
       }
     }
   }

@@ -30,7 +30,9 @@ struct WallCut {
   int face = -1;          ///< the wall face the edge bounds
   int edge = -1;          ///< the edge where it ends at the thick part
   int oppositeFace = -1;  ///< the face across the wall
-  int oppositeEdge = -1;  ///< its edge facing `edge`
+  int oppositeEdge = -1;  ///< its edge facing `edge`, or -1 where the opposite face runs on
+                          ///< past the wall's end: then
+  std::vector<Vec3> oppositePoints;  ///< the image of `edge` on it (closest points)
 };
 
 /// Options of the search for cuts.
@@ -43,6 +45,8 @@ struct WallCutOptions {
   double reach = 1.5;
   /// and have a length within this share of the edge's.
   double lengthTolerance = 0.3;
+  /// Segments of the edge's image on the opposite face where no edge of it faces the edge.
+  int imageSamples = 8;
 };
 
 /// The cuts that make the thin walls of `mesh`'s regions (a tet mesh on `model`) bodies of
