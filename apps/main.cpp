@@ -39,5 +39,11 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     std::cerr << "galm: internal error: " << e.what() << std::endl;
     return galm::exitCodeOf(galm::ErrorKind::Internal);
+  } catch (const std::string& what) {  // Gmsh's API throws its last error as a string
+    std::cerr << "galm: internal error: " << what << std::endl;
+    return galm::exitCodeOf(galm::ErrorKind::Internal);
+  } catch (...) {
+    std::cerr << "galm: internal error: an exception of unknown type" << std::endl;
+    return galm::exitCodeOf(galm::ErrorKind::Internal);
   }
 }

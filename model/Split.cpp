@@ -3,6 +3,10 @@
 
 #include "model/Split.h"
 
+#include <algorithm>
+#include <memory>
+#include <optional>
+
 #include <BRepAlgoAPI_Splitter.hxx>
 #include <BRepBuilderAPI_MakeEdge.hxx>
 #include <GeomAPI_PointsToBSpline.hxx>
@@ -37,8 +41,14 @@ double endRuling(const TopoDS_Face& f) {
 }
 
 // An edge through points (a straight segment through two, else an interpolating B-spline).
-TopoDS_Edge curveThrough(const std::vector<Vec3>& points) {
-  if (points.size() < 2) throwMeshing("a cut's opposite curve needs two points or more");
+TopoDS_Edge curveThrough(const std::vector<Vec3>& all) {
+  // Points closer than a thousandth of the curve's span to the one before are dropped.
+  double span = 0;
+  for (const Vec3& p : all) span = std::max(span, (p - all.front()).norm());
+  std::vector<Vec3> points;
+  for (const Vec3& p : all)
+    if (points.empty() || (p - points.back()).norm() > 1e-3 * span) points.push_back(p);
+  if (points.size() < 2) throwMeshing("the image of the edge is a point");
   if (points.size() == 2)
     return BRepBuilderAPI_MakeEdge(gp_Pnt(points[0].x(), points[0].y(), points[0].z()),
                                    gp_Pnt(points[1].x(), points[1].y(), points[1].z())).Edge();
@@ -69,50 +79,97 @@ SplitModel splitByRuledFaces(const Model& model, const std::vector<RuledCut>& cu
   auto pairText = [](int a, int b) {
     return "edge " + std::to_string(a) + (b >= 0 ? " and edge " + std::to_string(b) : " and its image");
   };
-  TopoDS_Shape shape;
-  BRepAlgoAPI_Splitter splitter;
-  try {
-    TopTools_ListOfShape arguments, tools;
-    arguments.Append(impl.shape);
-    for (const RuledCut& c : cuts) {
-      const int a = c.edge, b = c.oppositeEdge;
-      TopoDS_Face face;
-      try {
-        face = ruledFace(TopoDS::Edge(impl.shapeOf({1, a})),
-                         b >= 0 ? TopoDS::Edge(impl.shapeOf({1, b})) : curveThrough(c.oppositePoints));
-      } catch (const Standard_Failure& f) {
-        throwMeshing(source + ": no ruled face between model " + pairText(a, b) + ": " +
-                     (f.GetMessageString() ? f.GetMessageString() : "OCCT failure"));
-      }
-      if (face.IsNull())
-        throwMeshing(source + ": no ruled face between model " + pairText(a, b));
-      tools.Append(face);
+  std::vector<std::string> skipped;
+  std::vector<TopoDS_Face> faces;  // the ruled faces that could be made
+  std::vector<int> cutOf;          // their cut's index
+  for (size_t i = 0; i < cuts.size(); ++i) {
+    const int a = cuts[i].edge, b = cuts[i].oppositeEdge;
+    // A cut that cannot be made is skipped (its wall is then not closed off, and stays).
+    TopoDS_Face face;
+    try {
+      face = ruledFace(TopoDS::Edge(impl.shapeOf({1, a})),
+                       b >= 0 ? TopoDS::Edge(impl.shapeOf({1, b})) : curveThrough(cuts[i].oppositePoints));
+    } catch (const Standard_Failure& f) {
+      skipped.push_back("no ruled face between model " + pairText(a, b) + ": " +
+                        (f.GetMessageString() ? f.GetMessageString() : "OCCT failure"));
+      continue;
+    } catch (const Error& e) {
+      skipped.push_back("no ruled face between model " + pairText(a, b) + ": " + e.what());
+      continue;
     }
-    splitter.SetArguments(arguments);
-    splitter.SetTools(tools);
-    splitter.Build();
-    if (!splitter.IsDone()) throwMeshing(source + ": cutting the thin walls out of their regions failed");
-    shape = splitter.Shape();
-  } catch (const Standard_Failure& f) {
-    throwMeshing(source + ": cutting the thin walls out of their regions failed: " +
-                 (f.GetMessageString() ? f.GetMessageString() : "OCCT failure"));
+    if (face.IsNull()) {
+      skipped.push_back("no ruled face between model " + pairText(a, b));
+      continue;
+    }
+    faces.push_back(face);
+    cutOf.push_back(int(i));
   }
-  SplitModel out{ModelImpl::build(ConformResult{shape, {}}, source), {}, 0};
-  const ModelImpl& cut = ModelImpl::of(out.model);
-  if (out.model.count(3) <= model.count(3))
-    throwMeshing(source + ": cutting at model edges " + [&] {
+  // Split; a ruled face that separates no two regions (a wall whose outline the cuts do not
+  // close) would stay inside its region as an embedded face: it is dropped and the split
+  // made again without it.
+  std::unique_ptr<BRepAlgoAPI_Splitter> splitter;
+  std::optional<Model> made;
+  for (int attempt = 0; attempt < 4; ++attempt) {
+    if (faces.empty()) break;
+    splitter = std::make_unique<BRepAlgoAPI_Splitter>();
+    TopoDS_Shape shape;
+    try {
+      TopTools_ListOfShape arguments, tools;
+      arguments.Append(impl.shape);
+      for (const TopoDS_Face& f : faces) tools.Append(f);
+      splitter->SetArguments(arguments);
+      splitter->SetTools(tools);
+      splitter->Build();
+      if (!splitter->IsDone()) throwMeshing(source + ": cutting the thin walls out of their regions failed");
+      shape = splitter->Shape();
+    } catch (const Standard_Failure& f) {
+      throwMeshing(source + ": cutting the thin walls out of their regions failed: " +
+                   (f.GetMessageString() ? f.GetMessageString() : "OCCT failure"));
+    }
+    made.emplace(ModelImpl::build(ConformResult{shape, {}}, source));
+    const ModelImpl& trial = ModelImpl::of(*made);
+    std::vector<TopoDS_Face> kept;
+    std::vector<int> keptCut;
+    for (size_t i = 0; i < faces.size(); ++i) {
+      TopTools_ListOfShape pieces = splitter->Modified(faces[i]);
+      if (pieces.IsEmpty()) pieces.Append(faces[i]);
+      bool separates = true;
+      for (const TopoDS_Shape& p : pieces) {
+        const int f = trial.tagOf(2, p);
+        if (f < 0) continue;
+        const auto below = made->regionOf({f, -1}), above = made->regionOf({f, +1});
+        separates = separates && below && above && *below != *above;
+      }
+      if (separates) {
+        kept.push_back(faces[i]);
+        keptCut.push_back(cutOf[i]);
+      } else {
+        skipped.push_back("the ruled face at model edge " + std::to_string(cuts[size_t(cutOf[i])].edge) +
+                          " closes off no part (the wall's other cuts are missing)");
+      }
+    }
+    if (kept.size() == faces.size()) break;
+    faces = std::move(kept);
+    cutOf = std::move(keptCut);
+    made.reset();
+  }
+  if (!made || made->count(3) <= model.count(3))
+    throwMeshing(source + ": the " + std::to_string(cuts.size()) + " cuts at the thin walls' ends (model edges " + [&] {
       std::string s;
-      for (const RuledCut& c : cuts) s += (s.empty() ? "" : ", ") + std::to_string(c.edge);
-      return s;
-    }() + " made no new region (the ruled faces do not close off a part)");
+      for (size_t i = 0; i < cuts.size() && i < 8; ++i) s += (i ? ", " : "") + std::to_string(cuts[i].edge);
+      return s + (cuts.size() > 8 ? ", ..." : "");
+    }() + ") close off no part of a region: the walls' outlines are not closed by them");
+  SplitModel out{std::move(*made), {}, 0, std::move(skipped)};
+  const ModelImpl& cut = ModelImpl::of(out.model);
+  BRepAlgoAPI_Splitter& splitterRef = *splitter;
   for (int d = 0; d <= 3; ++d) out.origin[d].assign(size_t(out.model.count(d)), EntityId{});
   // Entities of the model and their pieces, by the splitter's history.
   for (int d = 0; d <= 3; ++d)
     for (int t = 0; t < model.count(d); ++t) {
       const TopoDS_Shape& s = impl.shapeOf({d, t});
-      const TopTools_ListOfShape& pieces = splitter.Modified(s);
+      const TopTools_ListOfShape& pieces = splitterRef.Modified(s);
       if (pieces.IsEmpty()) {
-        const int here = splitter.IsDeleted(s) ? -1 : cut.tagOf(d, s);
+        const int here = splitterRef.IsDeleted(s) ? -1 : cut.tagOf(d, s);
         if (here >= 0) out.origin[d][size_t(here)] = EntityId{d, t};
         continue;
       }

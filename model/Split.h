@@ -24,6 +24,7 @@ struct SplitModel {
   /// the face; a cut face -> its region; a new edge on a face -> the face; and so on.
   std::array<std::vector<EntityId>, 4> origin;
   int cutFaces = 0;  ///< faces added by the cut
+  std::vector<std::string> skipped;  ///< cuts whose ruled face could not be made, with why
 };
 
 /// One cut: the ruled face between a model edge and the curve facing it across a region,
@@ -36,8 +37,8 @@ struct RuledCut {
   std::vector<Vec3> oppositePoints;
 };
 
-/// Cuts `model` by the ruled faces of `cuts`. Throws Error(Meshing) naming the edges if a
-/// ruled face cannot be made or the cut adds no region.
+/// Cuts `model` by the ruled faces of `cuts`; a cut whose ruled face cannot be made is
+/// skipped (and listed). Throws Error(Meshing) if the cut adds no region.
 SplitModel splitByRuledFaces(const Model& model, const std::vector<RuledCut>& cuts);
 
 }  // namespace galm::model

@@ -403,6 +403,7 @@ void cutThinWalls(const model::Model& model, const PipelineOptions& options,
     log.warn("thin walls: " + std::string(e.what()) + "; their deficient paths stay");
     return;
   }
+  for (const std::string& why : split->skipped) log.info("thin walls: " + why + ": that cut is skipped");
   log.info("thin walls: " + std::to_string(walls.size()) + " wall(s) cut out of their regions along " +
            std::to_string(pairs.size()) + " edge(s) (" + std::to_string(split->cutFaces) +
            " cut faces, " + std::to_string(split->model.count(3)) + " regions): meshing again");
@@ -429,8 +430,14 @@ void cutThinWalls(const model::Model& model, const PipelineOptions& options,
     classifyBack(cut.mesh, *split, model);
     const std::vector<std::string> problems = checkAgainstModel(cut.mesh, model);
     if (!problems.empty()) throwMeshing("the cut model's mesh fails its checks on the model: " + problems.front());
-  } catch (const Error& e) {
+  } catch (const std::exception& e) {
     log.warn("thin walls: " + std::string(e.what()) + "; keeping the mesh without the cut");
+    return;
+  } catch (const std::string& what) {  // Gmsh's API throws its last error as a string
+    log.warn("thin walls: meshing the cut model failed (Gmsh: " + what + "); keeping the mesh without the cut");
+    return;
+  } catch (...) {
+    log.warn("thin walls: meshing the cut model failed; keeping the mesh without the cut");
     return;
   }
   // On the model itself the cut faces are gone: paths from one side's outline to the
