@@ -382,6 +382,15 @@ TEST(ThinPipeline, ThickBoxIsLeftAlone) {
 namespace galm {
 namespace {
 
+// The pipeline on m at `size` with `thickness: {select: all, elements: 4}`.
+driver::PipelineResult meshWithFourThrough(const model::Model& m, double size) {
+  driver::PipelineOptions opt;
+  opt.surface.size = size;
+  opt.attributes = std::make_shared<attrib::AttributeSet>(attrib::parseAttributes(
+      "thickness:\n  - select: all\n    elements: 4\n", "part.yaml", m));
+  return driver::runPipeline(m, opt);
+}
+
 // A thick block with a thin web (issue 18): an I-section whose web (0.3 thick) has 3 edges
 // through at size 0.1 while the flanges (1 thick) have 10. The region is not thin
 // everywhere, so the web is cut out of it along its junctions with the flanges (ThinCut.h:
@@ -393,18 +402,16 @@ TEST(ThinPipeline, AThickBlockWithAThinWebGetsFourThroughTheWeb) {
   const double web = 0.3;
   model::Model m = model::makeFlangedWeb(3, 1, web, 2, 3);
   ASSERT_EQ(m.count(3), 1);
-  driver::PipelineOptions opt;
-  opt.surface.size = 0.1;
-  opt.attributes = std::make_shared<attrib::AttributeSet>(attrib::parseAttributes(
-      "thickness:\n  - select: all\n    elements: 4\n", "web.yaml", m));
-  driver::PipelineResult r = driver::runPipeline(m, opt);
+  driver::PipelineResult r = meshWithFourThrough(m, 0.1);
   EXPECT_EQ(r.thinCuts, 2);  // the web's junctions with the two flanges
   ASSERT_EQ(r.thickness.size(), 1u);
   const thin::ThickenReport& rep = r.thickness[0];
   EXPECT_GT(rep.before.deficient, 0);
   EXPECT_EQ(rep.after.deficient, 0);
   EXPECT_GE(rep.after.minThrough, 4);
-  EXPECT_TRUE(rep.remaining.empty());
+  for (const thin::RemainingPath& p : rep.remaining)
+    ADD_FAILURE() << "left: face " << p.face << " at " << p.point.transpose() << ", " << p.shortest
+                  << " edges: " << p.reason;
   bool webRebuilt = false;
   for (const thin::BodyRemesh& b : rep.bodies) webRebuilt = webRebuilt || b.remeshed;
   EXPECT_TRUE(webRebuilt);
@@ -440,11 +447,7 @@ TEST(ThinPipeline, AnLBracketWithAFilletOnAThickBaseGetsFourThroughItsLeg) {
   const double leg = 0.3;
   model::Model m = model::makeFilletedLBracket(2.5, 1, leg, 2, 0.3, 2);
   ASSERT_EQ(m.count(3), 1);
-  driver::PipelineOptions opt;
-  opt.surface.size = 0.1;
-  opt.attributes = std::make_shared<attrib::AttributeSet>(attrib::parseAttributes(
-      "thickness:\n  - select: all\n    elements: 4\n", "bracket.yaml", m));
-  driver::PipelineResult r = driver::runPipeline(m, opt);
+  driver::PipelineResult r = meshWithFourThrough(m, 0.1);
   EXPECT_EQ(r.thinCuts, 1);  // the leg's inner face at the fillet, onto the outer face
   ASSERT_EQ(r.thickness.size(), 1u);
   const thin::ThickenReport& rep = r.thickness[0];

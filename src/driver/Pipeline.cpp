@@ -391,10 +391,12 @@ void cutThinWalls(const model::Model& model, const PipelineOptions& options,
   for (const std::string& n : notes) log.info("thin walls: " + n);
   if (cuts.empty()) return;
   std::vector<model::RuledCut> pairs;
-  std::set<int> walls;
+  std::set<int> walls, cutWalls;  // the walls cut out; with their opposite walls
   for (const WallCut& c : cuts) {
     pairs.push_back(model::RuledCut{c.edge, c.oppositeEdge, c.oppositePoints});
     walls.insert(c.face);
+    cutWalls.insert(c.face);
+    cutWalls.insert(c.oppositeFace);
   }
   std::optional<model::SplitModel> split;
   try {
@@ -412,6 +414,7 @@ void cutThinWalls(const model::Model& model, const PipelineOptions& options,
   PipelineResult cut;
   cut.surface = surfaceOptionsOnCut(result.surface, *split);
   std::vector<thin::ThickenReport> reports;
+  std::vector<mesh::Entity> onCuts;
   try {
     runMeshingPass(split->model, o, cut, log);
     for (const auto& [elements, faces] : facesFor) {
@@ -426,6 +429,12 @@ void cutThinWalls(const model::Model& model, const PipelineOptions& options,
       thin::ThickenReport report = thin::thicken(cut.mesh, split->model, to, log);
       timer.done(std::to_string(report.after.deficient) + " deficient paths left on the cut model");
       reports.push_back(std::move(report));
+    }
+    // The vertices on the cut faces, before they become interior.
+    for (mesh::Entity v : cut.mesh.entities(0)) {
+      const EntityId on = cut.mesh.classification(v);
+      if (on.dim >= 0 && on.dim < 3 && split->origin[size_t(on.dim)][size_t(on.tag)].dim == 3)
+        onCuts.push_back(v);
     }
     classifyBack(cut.mesh, *split, model);
     const std::vector<std::string> problems = checkAgainstModel(cut.mesh, model);
@@ -450,10 +459,36 @@ void cutThinWalls(const model::Model& model, const PipelineOptions& options,
     thin::ThickenOptions to;
     to.through = elements;
     to.faces.assign(faces.begin(), faces.end());
+    // The walls rebuilt on the cut model, as faces of the model.
+    std::set<int> rebuilt;
+    for (const thin::BodyRemesh& b : r.bodies)
+      if (b.remeshed)
+        for (const std::vector<int>* side : {&b.reference, &b.opposite, &b.sides})
+          for (int f : *side)
+            if (split->origin[2][size_t(f)].dim == 2) rebuilt.insert(split->origin[2][size_t(f)].tag);
+    // Only the paths that start near a cut face beside a rebuilt wall are split (within 2N
+    // edges: the refilled tets beside it); elsewhere the splits would only spread.
+    std::set<mesh::Entity> near;
+    if (!rebuilt.empty()) {
+      std::vector<mesh::Entity> frontier = onCuts;
+      near.insert(onCuts.begin(), onCuts.end());
+      for (int depth = 0; depth < 2 * elements; ++depth) {
+        std::vector<mesh::Entity> next;
+        for (mesh::Entity v : frontier)
+          for (mesh::Entity e : cut.mesh.up(v)) {
+            const mesh::Entity w = cut.mesh.down(e, 0) == v ? cut.mesh.down(e, 1) : cut.mesh.down(e, 0);
+            if (near.insert(w).second) next.push_back(w);
+          }
+        frontier = std::move(next);
+      }
+    }
     thin::OppositeOptions so;
     so.through = elements;
     so.faces = to.faces;
-    const thin::PathSplitStats splits = thin::splitDeficientPaths(cut.mesh, model, so);
+    thin::PathSplitOptions po;
+    po.include = [&near](mesh::Entity v) { return near.count(v) > 0; };
+    const thin::PathSplitStats splits =
+        near.empty() ? thin::PathSplitStats{} : thin::splitDeficientPaths(cut.mesh, model, so, po);
     r.outlineSplits = splits.splits;
     if (splits.splits > 0 || splits.left > 0)
       log.info("thin walls: " + std::to_string(splits.splits) + " edges split along paths beside the cuts in " +
@@ -468,15 +503,28 @@ void cutThinWalls(const model::Model& model, const PipelineOptions& options,
       p.point = cut.mesh.point(ov.vertex);
       p.face = ov.face;
       p.shortest = ov.shortest;
-      p.reason = splits.refused > 0
-                     ? "its path runs through tets beside the rebuilt wall, and splitting them would make tets over " +
-                           attrib::formatNumber(thin::PathSplitOptions{}.maxDihedralDeg) + " degrees"
-                     : "its path runs through tets beside the rebuilt wall, still short after " +
-                           std::to_string(splits.rounds) + " rounds of splits";
+      if (!cutWalls.count(ov.face) && !rebuilt.count(ov.face))
+        p.reason = "its face is no wall cut out of its region (the log's `thin walls:` lines say why)";
+      else if (!rebuilt.count(ov.face))
+        p.reason = "its wall was cut out of its region but not rebuilt (the log's `thin body:` lines say why)";
+      else if (splits.refused > 0)
+        p.reason = "its path runs through tets beside the rebuilt wall, and splitting them would make tets over " +
+                   attrib::formatNumber(thin::PathSplitOptions{}.maxDihedralDeg) + " degrees";
+      else
+        p.reason = "its path runs through tets beside the rebuilt wall, still short after " +
+                   std::to_string(splits.rounds) + " rounds of splits";
       r.remaining.push_back(std::move(p));
     }
     for (thin::ThickenReport& first : result.thickness)
       if (first.through == elements) r.before = first.before;
+  }
+  // Never worse: the cut stays only if it leaves fewer deficient paths.
+  int left = 0;
+  for (const thin::ThickenReport& r : reports) left += r.after.deficient;
+  if (left >= deficient) {
+    log.info("thin walls: the cut model leaves " + std::to_string(left) + " deficient paths, against " +
+             std::to_string(deficient) + " without the cut: keeping the mesh without it");
+    return;
   }
   result.mesh = std::move(cut.mesh);
   result.thickness = std::move(reports);

@@ -65,7 +65,7 @@ PathSplitStats splitDeficientPaths(mesh::Mesh& mesh, const model::Model& model,
     // in index order, so that the result does not depend on the order of the entries).
     std::set<std::pair<int, int>> chosen;
     for (const OppositeVertex& ov : search.vertices) {
-      if (!ov.deficient(so.through)) continue;
+      if (!ov.deficient(so.through) || (o.include && !o.include(ov.vertex))) continue;
       const std::vector<Entity> path = shortPath(mesh, ov.vertex, ov.opposite, so.through);
       Entity best;
       double longest = 0;

@@ -25,6 +25,8 @@ struct PathSplitOptions {
   double maxDihedralDeg = 165.0; ///< largest dihedral angle a split may make (degrees)
   /// Tets that must stay as they are (boundary layers): no edge of theirs is split.
   std::function<bool(mesh::Entity tet)> isFixed;
+  /// The deficient paths to split (unset: all), by their start vertex.
+  std::function<bool(mesh::Entity vertex)> include;
 };
 
 /// What the splits did.
