@@ -142,3 +142,11 @@ TEST(FillSizing, ThePipelineMeshesAThinSlabAgainFinerAndSaysSo) {
   }
   EXPECT_LT(worst, 175.0);
 }
+
+// The ceiling: past it the field asks nothing (and a query looks at few points).
+TEST(FillSizing, TheFieldAsksNothingOverItsCeiling) {
+  const layers::FillSizes field({Vec3(0, 0, 0)}, {0.1}, 0.5, 1.0);
+  EXPECT_DOUBLE_EQ(field.at(Vec3(1, 0, 0)), 0.6);
+  EXPECT_DOUBLE_EQ(field.at(Vec3(1.8, 0, 0)), 1.0);
+  EXPECT_TRUE(std::isinf(field.at(Vec3(2, 0, 0))));
+}

@@ -31,8 +31,9 @@ struct FillSizes::Index {
   bgi::rtree<Value, bgi::rstar<16>> tree;
 };
 
-FillSizes::FillSizes(std::vector<Vec3> points, std::vector<double> sizes, double grading)
-    : points_(std::move(points)), sizes_(std::move(sizes)), grading_(grading),
+FillSizes::FillSizes(std::vector<Vec3> points, std::vector<double> sizes, double grading,
+                     double ceiling)
+    : points_(std::move(points)), sizes_(std::move(sizes)), grading_(grading), ceiling_(ceiling),
       index_(std::make_unique<Index>()) {
   smallest_ = kInfinity;
   std::vector<Value> values;
@@ -59,15 +60,15 @@ double FillSizes::at(const Vec3& p) const {
   for (const Value& v : near)
     best = std::min(best, sizes_[size_t(v.second)] + grading_ * (points_[size_t(v.second)] - p).norm());
   if (!(grading_ > 0)) return best;
-  const double reach = (best - smallest_) / grading_;
-  if (!(reach > 0)) return best;
+  const double reach = (std::min(best, ceiling_) - smallest_) / grading_;
+  if (!(reach > 0)) return best <= ceiling_ ? best : kInfinity;
   const Box box(Point(p.x() - reach, p.y() - reach, p.z() - reach),
                 Point(p.x() + reach, p.y() + reach, p.z() + reach));
   near.clear();
   index_->tree.query(bgi::intersects(box), std::back_inserter(near));
   for (const Value& v : near)
     best = std::min(best, sizes_[size_t(v.second)] + grading_ * (points_[size_t(v.second)] - p).norm());
-  return best;
+  return best <= ceiling_ ? best : kInfinity;
 }
 
 FillSizes fillSizes(const mesh::Mesh& m, const model::Model& model, const LayerTotalAt& totalAt,
@@ -112,6 +113,7 @@ FillSizes fillSizes(const mesh::Mesh& m, const model::Model& model, const LayerT
   std::vector<Vec3> points;
   std::vector<double> sizes;
   std::map<int, size_t> sampleOf;  // vertex -> its sample (one per vertex: the smallest size)
+  double coarsest = 0;             // the largest local mesh size of the vertices that ask
   for (size_t i = 0; i < rays.size(); ++i) {
     if (!std::isfinite(gaps[i])) continue;
     // The local mesh size: the mean length of the surface edges at the vertex.
@@ -126,6 +128,7 @@ FillSizes fillSizes(const mesh::Mesh& m, const model::Model& model, const LayerT
     const double slab = gaps[i] - layers;
     const double want = std::max(o.maxSlabAspect * slab, h / o.maxRefinement);
     if (!(want * o.minGain < h)) continue;
+    coarsest = std::max(coarsest, h);
     auto [it, fresh] = sampleOf.try_emplace(rays[i].base.index, points.size());
     if (fresh) {
       points.push_back(rays[i].origin);
@@ -134,7 +137,7 @@ FillSizes fillSizes(const mesh::Mesh& m, const model::Model& model, const LayerT
       sizes[it->second] = std::min(sizes[it->second], want);
     }
   }
-  return FillSizes(std::move(points), std::move(sizes), o.grading);
+  return FillSizes(std::move(points), std::move(sizes), o.grading, o.reachFactor * coarsest);
 }
 
 }  // namespace galm::layers

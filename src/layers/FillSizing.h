@@ -14,6 +14,7 @@
 /// each wall vertex's normal, the layers' share of it, the slab that is left.
 
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -40,14 +41,21 @@ struct FillSizingOptions {
   double maxRefinement = 8.0;
   /// A vertex asks for refinement only if its size falls by more than this factor.
   double minGain = 1.5;
+  /// The field asks nothing where it is coarser than this many times the largest local
+  /// mesh size of the vertices that asked (the graded sizes there are coarser than the
+  /// walls' own mesh).
+  double reachFactor = 4.0;
 };
 
 /// The sizes asked for: a field min_i (size_i + grading * |x - point_i|) over the points
-/// where the slab is too thin.
+/// where the slab is too thin, cut off where it exceeds a ceiling (there it asks nothing).
 class FillSizes {
  public:
-  /// The field of `sizes` at `points` with `grading` (both vectors of the same length).
-  FillSizes(std::vector<Vec3> points, std::vector<double> sizes, double grading);
+  /// The field of `sizes` at `points` with `grading` (both vectors of the same length),
+  /// asking nothing where it is over `ceiling`: a query looks only at the points within
+  /// (ceiling - smallest) / grading, so its cost stays bounded however many points ask.
+  FillSizes(std::vector<Vec3> points, std::vector<double> sizes, double grading,
+            double ceiling = std::numeric_limits<double>::infinity());
   ~FillSizes();
   FillSizes(FillSizes&&) noexcept;
   FillSizes& operator=(FillSizes&&) noexcept;
@@ -64,6 +72,7 @@ class FillSizes {
   std::vector<Vec3> points_;
   std::vector<double> sizes_;
   double grading_ = 0;
+  double ceiling_ = 0;
   double smallest_ = 0;
   std::unique_ptr<Index> index_;
 };
