@@ -216,6 +216,10 @@ TEST(ThinPipeline, PlateOnABlockIsRebuiltOnTheSharedFace) {
   EXPECT_NEAR(volume[1 - plate], 6 * 5 * zSplit, 1e-9);
   EXPECT_EQ(tets[plate] % 12, 0);
   EXPECT_LT(rep.after.maxDihedral, 160.0);
+  // Every wall vertex with an opposite vertex has 4 edges through (the block's 10 already).
+  EXPECT_GT(rep.before.deficient, 0);
+  EXPECT_EQ(rep.after.deficient, 0);
+  EXPECT_GE(rep.after.minThrough, 4);
 }
 
 // A thin tube welded onto a thick block (the upper region): the tube is rebuilt, the block
