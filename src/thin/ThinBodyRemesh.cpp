@@ -462,22 +462,7 @@ class BodyRemesher {
     const std::string what = "model edge " + std::to_string(e) + " across the thickness, shared with face " +
                              std::to_string(foreign) + " outside the body, ";
     if (!path) return what + "has no path of a reference corner along it";
-    auto chainOf = [&] {
-      std::vector<Entity> chain{from};
-      Entity previous;
-      for (;;) {
-        Entity next;
-        for (Entity ed : mesh_.up(chain.back())) {
-          if (mesh_.classification(ed) != EntityId{1, e}) continue;
-          const Entity o = otherVertex(mesh_, ed, chain.back());
-          if (o != previous) next = o;
-        }
-        if (!next.valid() || chain.size() > size_t(4 * n_ + 4)) break;
-        previous = chain.back();
-        chain.push_back(next);
-      }
-      return chain;
-    };
+    auto chainOf = [&] { return chainAlongEdge(mesh_, from, EntityId{1, e}, size_t(4 * n_ + 6)); };
     std::vector<Entity> chain = chainOf();
     while (int(chain.size()) - 1 < n_) {
       size_t longest = 0;

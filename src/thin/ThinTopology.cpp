@@ -54,6 +54,21 @@ bool ModelClosure::onClosure(EntityId e, int face) const {
   return std::binary_search(f.begin(), f.end(), face);
 }
 
+std::vector<Entity> chainAlongEdge(const Mesh& mesh, Entity from, EntityId edge, size_t limit) {
+  std::vector<Entity> chain{from};
+  Entity previous;
+  while (chain.size() < limit) {
+    Entity next;
+    for (Entity e : mesh.up(chain.back()))
+      if (mesh.classification(e) == edge && otherVertex(mesh, e, chain.back()) != previous)
+        next = otherVertex(mesh, e, chain.back());
+    if (!next.valid()) break;
+    previous = chain.back();
+    chain.push_back(next);
+  }
+  return chain;
+}
+
 Entity otherVertex(const Mesh& mesh, Entity edge, Entity v) {
   Entity a = mesh.down(edge, 0);
   return a == v ? mesh.down(edge, 1) : a;

@@ -31,6 +31,10 @@ class ModelClosure {
 
 /// The vertex of `edge` that is not `v`.
 mesh::Entity otherVertex(const mesh::Mesh& mesh, mesh::Entity edge, mesh::Entity v);
+/// The mesh vertices of model edge `edge` in order from `from` (a vertex at one of its
+/// ends), along the mesh edges classified on it; at most `limit` vertices.
+std::vector<mesh::Entity> chainAlongEdge(const mesh::Mesh& mesh, mesh::Entity from, EntityId edge,
+                                         size_t limit);
 /// The vertex of triangle `face` that is neither `a` nor `b`.
 mesh::Entity thirdVertex(const mesh::Mesh& mesh, mesh::Entity face, mesh::Entity a,
                          mesh::Entity b);
