@@ -54,6 +54,10 @@ struct LayerStack {
   double ratio = 1;                ///< r (for exponential: the ratio of the last two layers)
   int count = 0;                   ///< n
   std::vector<double> thickness;   ///< t_0 .. t_{n-1}
+  /// Thin-wall stacks (driver/ThinWallLayers.h): the share of the gap to the opposite wall
+  /// the stack fills. A limit on such a stack scales every layer alike: the count is the
+  /// number of elements through the wall, never dropped. 0: a boundary-layer stack.
+  double gapShare = 0;
   /// Heights of the layer tops above the wall: h_k = t_0 + ... + t_k (size n).
   std::vector<double> heights() const;
 };

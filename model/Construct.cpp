@@ -11,7 +11,10 @@
 #include <vector>
 
 #include <BRepAlgoAPI_BuilderAlgo.hxx>
+#include <BRepAlgoAPI_Common.hxx>
 #include <BRepAlgoAPI_Cut.hxx>
+#include <BRepAlgoAPI_Fuse.hxx>
+#include <ShapeUpgrade_UnifySameDomain.hxx>
 #include <BRepAlgoAPI_Splitter.hxx>
 #include <BRepBuilderAPI_MakeEdge.hxx>
 #include <TopTools_ListOfShape.hxx>
@@ -435,6 +438,34 @@ Model makeFilletedLBracket(double baseWidth, double baseHeight, double legThickn
     rethrowOcc(failure, "L-bracket", "making the solid failed");
   }
   return wrapShape(solid, "L-bracket");
+}
+
+Model makeBossedBox(double length, double width, double height, double wall, double bossRadius) {
+  const double t = wall, r = bossRadius;
+  if (!(t > 0) || !(r > t) || !(2 * (t + r) < std::min(length, width)) || !(height > 2 * t))
+    throwInput("bossed box: the walls and the bosses must fit in the box");
+  TopoDS_Shape solid;
+  try {
+    const TopoDS_Shape outer = BRepPrimAPI_MakeBox(gp_Pnt(0, 0, 0), gp_Pnt(length, width, height)).Shape();
+    // The cavity runs out through the top, so the cut leaves no face at z = height inside.
+    const TopoDS_Shape inner =
+        BRepPrimAPI_MakeBox(gp_Pnt(t, t, t), gp_Pnt(length - t, width - t, 2 * height)).Shape();
+    TopoDS_Shape box = BRepAlgoAPI_Cut(outer, inner).Shape();
+    for (double x : {t, length - t})
+      for (double y : {t, width - t}) {
+        const TopoDS_Shape boss =
+            BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(x, y, 0), gp_Dir(0, 0, 1)), r, height).Shape();
+        // The quarter of the boss inside the cavity (the rest lies in the walls).
+        const TopoDS_Shape clipped = BRepAlgoAPI_Common(boss, outer).Shape();
+        box = BRepAlgoAPI_Fuse(box, clipped).Shape();
+      }
+    ShapeUpgrade_UnifySameDomain unify(box, true, true, false);
+    unify.Build();
+    solid = unify.Shape();
+  } catch (const Standard_Failure& failure) {
+    rethrowOcc(failure, "bossed box", "making the solid failed");
+  }
+  return wrapShape(solid, "bossed box");
 }
 
 Model makeBoxOnFloor(double innerHalfWidth, double innerHeight, double halfWidth) {

@@ -132,6 +132,12 @@ Model makeSplitWallSlab(const Vec3& lo, const Vec3& hi, const std::vector<double
 /// is `gap` from the bottom face z = -h. 1 region, the 6 box faces and the sphere's.
 Model makeSphereNearWall(double radius, double gap, double halfWidth);
 
+/// A box casting (issue 18): the box [0, length] x [0, width] x [0, height] hollowed from
+/// its top, leaving walls and a floor `wall` thick, with a boss in each inner vertical
+/// corner: a cylinder of `bossRadius` about the corner line, from the floor to the top. 1
+/// region: thin walls and floor, thick bosses and corners. Throws unless the bosses fit.
+Model makeBossedBox(double length, double width, double height, double wall, double bossRadius);
+
 /// Writes the model's shape as an OCCT BREP file (samples are made this way).
 void writeBrep(const Model& model, const std::string& path);
 

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <map>
 #include <mutex>
 #include <memory>
@@ -16,6 +17,7 @@
 #include "common/Predicates.h"
 #include "driver/SurfaceCheck.h"
 #include "driver/ThinCut.h"
+#include "driver/ThinWallLayers.h"
 #include "thin/PathSplits.h"
 #include "layers/LayerGrowth.h"
 #include "mesh/Quality.h"
@@ -217,23 +219,31 @@ void meshSurfaces(const model::Model& model, const PipelineOptions& options,
 // The total layer height asked for on a use at a point (nullopt: none, or a formula not
 // valid there, which the layer stage reports).
 layers::LayerTotalAt totalsOf(const layers::LayerSpecSource& specs) {
-  return [specs](FaceUse use, const Vec3& x) -> std::optional<double> {
+  return [specs](FaceUse use, const Vec3& x) -> std::optional<layers::LayerHeight> {
     try {
       const std::optional<attrib::LayerStack> s = specs(use, x);
-      if (s && s->count > 0) return s->total;
+      if (s && s->count > 0) return layers::LayerHeight(s->total, s->gapShare);
     } catch (const std::invalid_argument&) {
     }
     return std::nullopt;
   };
 }
 
+// `thinWalls`: the layers of thin walls (ThinWallLayers.h), on uses the attributes give none.
 void runMeshingPass(const model::Model& model, const PipelineOptions& options,
-                    PipelineResult& result, const Logger& log) {
+                    PipelineResult& result, const Logger& log,
+                    const layers::LayerSpecSource& thinWalls = {}) {
   meshSurfaces(model, options, result, log);
   // Boundary layers grow from the surface mesh; the volume fill then meshes the cavity
   // between their tops and the model faces without layers.
-  const layers::LayerSpecSource specs =
+  layers::LayerSpecSource specs =
       options.attributes ? layers::layerSpecsOf(*options.attributes) : layers::LayerSpecSource();
+  if (thinWalls)
+    specs = [asked = specs, thinWalls](FaceUse use, const Vec3& x) -> std::optional<attrib::LayerStack> {
+      if (asked)
+        if (std::optional<attrib::LayerStack> s = asked(use, x)) return s;
+      return thinWalls(use, x);
+    };
   result.layerOfTet.clear();
   result.prisms = 0;
   result.layerReport.reset();
@@ -308,9 +318,23 @@ void runMeshingPass(const model::Model& model, const PipelineOptions& options,
       }
       if (f.below >= 0 || f.above >= 0) cavity.push_back(f);
     }
-    for (const layers::ExposedFace& e : grown.exposed)
-      cavity.push_back(e.cavitySide > 0 ? volume::CavityFace{e.face, -1, e.region}
-                                        : volume::CavityFace{e.face, e.region, -1});
+    // A triangle on a face between two regions whose columns on both sides carry no tets
+    // is exposed to both: one cavity face with a region on each side (TetGen must see
+    // every triangle once).
+    std::map<mesh::Entity, size_t> cavityIndex;
+    for (size_t i = 0; i < cavity.size(); ++i) cavityIndex.emplace(cavity[i].face, i);
+    for (const layers::ExposedFace& e : grown.exposed) {
+      const volume::CavityFace f = e.cavitySide > 0 ? volume::CavityFace{e.face, -1, e.region}
+                                                    : volume::CavityFace{e.face, e.region, -1};
+      auto [it, fresh] = cavityIndex.emplace(e.face, cavity.size());
+      if (fresh) {
+        cavity.push_back(f);
+        continue;
+      }
+      volume::CavityFace& known = cavity[it->second];
+      if (f.below >= 0) known.below = f.below;
+      if (f.above >= 0) known.above = f.above;
+    }
     volume::fillCavity(result.mesh, cavity, volumeOptionsFor(model, options.volume), log);
     result.layerOfTet.resize(result.mesh.capacity(mesh::Topo::Tet), -1);
     result.times.volume = volumeTimer.done(
@@ -359,6 +383,125 @@ void runMeshingPass(const model::Model& model, const PipelineOptions& options,
                     worstLayer, worstFill, flat);
     result.times.check = timer.done(buf);
   }
+}
+
+// Deficient paths left by the thickness requests' passes.
+int deficientPaths(const PipelineResult& result) {
+  int n = 0;
+  for (const thin::ThickenReport& r : result.thickness) n += r.after.deficient;
+  return n;
+}
+
+// Thin walls inside thick regions, grown as layers (ThinWallLayers.h): after the passes on
+// the model, the face uses whose paths are still deficient grow thin-wall layers and the
+// model is meshed again. The new mesh stays only if it leaves fewer deficient paths.
+// Returns true if it stayed.
+bool layThinWalls(const model::Model& model, const PipelineOptions& options, PipelineResult& result,
+                  const Logger& log) {
+  if (!options.attributes || options.attributes->thickness().empty() || !options.fillVolume) return false;
+  const int deficient = deficientPaths(result);
+  if (deficient == 0) return false;
+  std::set<int> rebuilt;  // regions rebuilt whole: their stacked wedges stay
+  for (const thin::ThickenReport& r : result.thickness)
+    for (const thin::BodyRemesh& b : r.bodies)
+      if (b.remeshed) rebuilt.insert(b.region);
+  std::map<int, std::set<int>> facesFor;  // elements -> faces, as applyThicknessRequests
+  for (const attrib::ThicknessRequest& r : options.attributes->thickness()) {
+    if (r.entity.dim == 2) facesFor[r.elements].insert(r.entity.tag);
+    if (r.entity.dim == 3)
+      for (FaceUse u : model.usesOfRegion(r.entity.tag)) facesFor[r.elements].insert(u.face);
+  }
+  ThinWalls all;                  // the walls of every request (the most elements where several ask)
+  int walls = 0;
+  for (const auto& [elements, faces] : facesFor) {
+    if (elements < 2) continue;
+    const ThinWallOptions two = options.thinWalls;
+    const std::vector<int> list(faces.begin(), faces.end());
+    ThinWalls found = findThinWalls(result.mesh, model, list, elements, rebuilt, two);
+    // A body rebuilt whole next to a region that grows thin-wall layers could not be
+    // rebuilt again (its rebuild would re-make the faces those layers stand on or beside):
+    // it grows layers too.
+    // So does a body still deficient after its rebuild: thin in two directions (a short
+    // ring, a narrow rib), its stacked wedges run one way only.
+    std::set<int> layeredRegions, keep = rebuilt;
+    for (const auto& [u, stack] : found.stacks) layeredRegions.insert(*model.regionOf(u));
+    for (int r : rebuilt)
+      for (FaceUse u : model.usesOfRegion(r))
+        if (auto other = model.regionOf(FaceUse{u.face, -u.side}); other && layeredRegions.count(*other))
+          keep.erase(r);
+    for (const thin::ThickenReport& rep : result.thickness)
+      if (rep.through == elements)
+        for (const thin::RemainingPath& p : rep.remaining)
+          for (int side : {-1, +1})
+            if (auto region = model.regionOf(FaceUse{p.face, side})) keep.erase(*region);
+    if (keep.size() < rebuilt.size()) {
+      log.info("thin walls: " + std::to_string(rebuilt.size() - keep.size()) +
+               " region(s) rebuilt whole touch regions with thin walls or are still deficient: they grow "
+               "thin-wall layers instead");
+      std::set<int> thin;
+      std::set_difference(rebuilt.begin(), rebuilt.end(), keep.begin(), keep.end(), std::inserter(thin, thin.end()));
+      found = findThinWalls(result.mesh, model, list, elements, keep, two, thin);
+    }
+    for (const std::string& n : found.notes) log.info("thin walls: " + n);
+    for (const auto& [u, stack] : found.stacks) {
+      auto [it, fresh] = all.stacks.try_emplace(u, stack);
+      if (!fresh && stack.elements > it->second.elements) it->second = stack;
+      all.thickness[u] = found.thickness.at(u);
+    }
+    for (auto [f, h] : found.stripSizes) {
+      auto [it, fresh] = all.stripSizes.try_emplace(f, h);
+      if (!fresh) it->second = std::min(it->second, h);
+    }
+  }
+  if (all.stacks.empty()) return false;
+  walls = int(all.stacks.size());
+  const std::vector<double> faceSize = meanEdgeLengthOnFaces(result.mesh, model);
+  const layers::LayerSpecSource specs = thinWallSpecs(all, faceSize);
+  log.info("thin walls: " + std::to_string(walls) + " face use(s) with deficient paths grow thin-wall layers (" +
+           std::to_string(deficient) + " deficient paths): meshing again");
+  PipelineResult laid;
+  laid.surface = result.surface;
+  // The side strips meshed finer (what the user's size cannot give across a thin wall).
+  int refinedStrips = 0;
+  for (auto [f, h] : all.stripSizes)
+    if (h < faceSize[size_t(f)] / 1.5) {
+      auto [it, fresh] = laid.surface.faceSizes.try_emplace(f, h);
+      if (!fresh) it->second = std::min(it->second, h);
+      ++refinedStrips;
+    }
+  if (refinedStrips > 0)
+    log.info("thin walls: " + std::to_string(refinedStrips) + " side strip(s) of thin walls meshed finer, with " +
+             "a triangle per element through the wall");
+  laid.refinements = result.refinements;
+  try {
+    runMeshingPass(model, options, laid, log, specs);
+  } catch (const Error& e) {
+    log.warn("thin walls: " + std::string(e.what()) + "; keeping the mesh without thin-wall layers");
+    return false;
+  }
+  int left = 0;
+  for (const thin::ThickenReport& r : laid.thickness) left += r.after.deficient;
+  if (left >= deficient) {
+    log.info("thin walls: thin-wall layers leave " + std::to_string(left) + " deficient paths, against " +
+             std::to_string(deficient) + " without: keeping the mesh without them");
+    return false;
+  }
+  for (thin::ThickenReport& r : laid.thickness) {
+    for (const thin::ThickenReport& first : result.thickness)
+      if (first.through == r.through) r.before = first.before;
+    // Why paths are left: the column method and the body rebuild do not run beside layers,
+    // so the thickenning's own reasons say nothing here.
+    for (thin::RemainingPath& p : r.remaining) {
+      bool grows = false;
+      for (int side : {-1, +1}) grows = grows || all.stacks.count(FaceUse{p.face, side});
+      p.reason = grows ? "the thin-wall layers on its face are lowered or end at this vertex (where they meet a "
+                         "face without them, collide or converge: the layer report says where, per face)"
+                       : "its face grows no thin-wall layers (it had no deficient path on the first mesh)";
+    }
+  }
+  laid.thinWallUses = walls;
+  result = std::move(laid);
+  return true;
 }
 
 // Thin walls inside thick regions (ThinCut.h): after the passes on the model, the walls
@@ -616,7 +759,19 @@ PipelineResult runPipeline(const model::Model& model, const PipelineOptions& opt
              })) +
              "): meshing their " + std::to_string(faces.size()) + " faces again at half size");
   }
-  cutThinWalls(model, options, result, log);
+  // Thin walls inside thick regions: grown as layers, or cut out along model edges where
+  // that closes them off; whichever leaves fewer deficient paths.
+  if (options.attributes && !options.attributes->thickness().empty() && deficientPaths(result) > 0) {
+    PipelineResult isotropic = result;
+    layThinWalls(model, options, result, log);
+    if (deficientPaths(result) > 0) {
+      cutThinWalls(model, options, isotropic, log);
+      if (isotropic.thinCuts > 0 && deficientPaths(isotropic) < deficientPaths(result)) {
+        log.info("thin walls: the cut leaves fewer deficient paths than the thin-wall layers: keeping the cut");
+        result = std::move(isotropic);
+      }
+    }
+  }
   return result;
 }
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "attrib/AttributeSet.h"
+#include "driver/ThinWallLayers.h"
 #include "common/Log.h"
 #include "layers/LayerGrowth.h"
 #include "layers/LayerReport.h"
@@ -44,6 +45,8 @@ struct PipelineOptions {
   bool strictLayers = true;
   /// Options of the layer stage (proximity rule, clearance, repair, blends).
   layers::LayerOptions layers;
+  /// Thin walls inside thick regions, grown as layers (ThinWallLayers.h).
+  ThinWallOptions thinWalls;
 };
 
 /// Per-stage wall times in seconds (for progress lines and benchmarks).
@@ -61,6 +64,8 @@ struct PipelineResult {
   int refinements = 0;  ///< volume-accuracy passes that were needed
   /// Model edges along which thin walls were cut out of thick regions (ThinCut.h); 0: none.
   int thinCuts = 0;
+  /// Face uses grown as thin walls (ThinWallLayers.h); 0: none.
+  int thinWallUses = 0;
   /// Wall vertices around which the surface was meshed finer for the fill beside the
   /// layers (layers/FillSizing.h), and the smallest size asked (0: none).
   int fillRefinedVertices = 0;

@@ -150,8 +150,9 @@ Planned planFace(const mesh::Mesh& m, const model::Model& model,
                  const std::vector<GrowthCurve>& curves, int face,
                  const std::vector<FootprintTriangle>& foot, const std::vector<const EdgeChain*>& chains,
                  const std::set<int>& drop, const std::set<int>& grow, bool lastTry,
-                 const RetriangulationOptions& o) {
+                 const std::set<int>& layeredBases, const RetriangulationOptions& o) {
   Planned out;
+  auto layeredBase = [&layeredBases](Entity v) { return layeredBases.count(v.index) > 0; };
   auto refuse = [&](std::string why) {
     out.refused = std::move(why);
     return out;
@@ -322,6 +323,8 @@ Planned planFace(const mesh::Mesh& m, const model::Model& model,
     if (m.classification(vertex) == EntityId{2, face} && !drop.count(v) &&
         pointDistanceToSet(p, near, footTree, foot2) > near)
       points[k] = p;
+    else if (layeredBase(vertex))
+      return refuse("its footprint would take the base vertex of other layers");
     else
       out.plan.removedVertices.push_back(vertex);
   }
@@ -574,9 +577,21 @@ RetriangulationPlans planFaceRetriangulation(const mesh::Mesh& m, const model::M
   std::map<int, std::vector<FootprintTriangle>> byFace;
   for (const FootprintTriangle& f : footprint) byFace[f.face].push_back(f);
   std::map<int, std::string> refused;
+  // A face between two regions whose layers both run onto it would be re-made twice, once
+  // per side: its layers end there instead.
+  for (const auto& [face, list] : byFace) {
+    bool above = false, below = false;
+    for (const FootprintTriangle& f : list) above = above || f.side > 0, below = below || f.side < 0;
+    if (above && below) refused.emplace(face, "the layers of both its sides run onto it");
+  }
   // 7.2: the model edges that boundary curves run along, re-made from each curve's base
   // through its nodes to the first old vertex clear of its top.
   std::set<int> removedAnywhere;
+  // The base vertices of curves with layers: a chain may not remove one (its cells stand
+  // on it), as where a curve runs along a model edge over another wall's vertices.
+  std::set<int> layeredBases;
+  for (const GrowthCurve& curve : curves)
+    if (curve.layerCount() > 0) layeredBases.insert(curve.base.index);
   for (size_t c = 0; c < curves.size(); ++c) {
     const GrowthCurve& curve = curves[c];
     if (curve.layerCount() == 0 || curve.classification[1].dim != 1) continue;
@@ -601,6 +616,10 @@ RetriangulationPlans planFaceRetriangulation(const mesh::Mesh& m, const model::M
       }
       if (!removedAnywhere.insert(at.index).second) {
         why = "two curves on model edge " + std::to_string(ch.edge) + " overlap";
+        break;
+      }
+      if (layeredBases.count(at.index)) {
+        why = "a curve on model edge " + std::to_string(ch.edge) + " runs over the base of other layers";
         break;
       }
       ch.removed.push_back(at);
@@ -634,13 +653,13 @@ RetriangulationPlans planFaceRetriangulation(const mesh::Mesh& m, const model::M
     Planned p;
     for (int attempt = 0;; ++attempt) {
       const bool last = attempt + 1 >= options.attempts;
-      p = planFace(m, model, curves, face, list, chains, drop, grow, last, options);
+      p = planFace(m, model, curves, face, list, chains, drop, grow, last, layeredBases, options);
       if (p.refused.empty() || last) break;
       const size_t before = drop.size() + grow.size();
       drop.insert(p.drop.begin(), p.drop.end());
       grow.insert(p.grow.begin(), p.grow.end());
       if (drop.size() + grow.size() == before) {  // nothing to change: the last try decides
-        p = planFace(m, model, curves, face, list, chains, drop, grow, true, options);
+        p = planFace(m, model, curves, face, list, chains, drop, grow, true, layeredBases, options);
         break;
       }
     }

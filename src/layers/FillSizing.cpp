@@ -79,9 +79,10 @@ FillSizes fillSizes(const mesh::Mesh& m, const model::Model& model, const LayerT
   struct Wall {
     Vec3 normal = Vec3::Zero();
     double total = kInfinity;
+    double gapShare = 0;  // of a thin wall's stack (the largest asked there)
   };
   std::map<std::pair<int, int>, Wall> walls;  // (vertex, region) -> wall
-  std::map<std::pair<int, FaceUse>, std::optional<double>> totals;
+  std::map<std::pair<int, FaceUse>, std::optional<LayerHeight>> totals;
   for (mesh::Entity t : m.entities(2)) {
     const EntityId on = m.classification(t);
     if (on.dim != 2) continue;
@@ -94,20 +95,22 @@ FillSizes fillSizes(const mesh::Mesh& m, const model::Model& model, const LayerT
       for (mesh::Entity v : vs) {
         auto [it, fresh] = totals.try_emplace({v.index, use});
         if (fresh) it->second = totalAt(use, m.point(v));
-        if (!it->second || !(*it->second > 0)) continue;
+        if (!it->second || !(it->second->total > 0)) continue;
         Wall& w = walls[{v.index, *region}];
         w.normal += n;
-        w.total = std::min(w.total, *it->second);
+        w.total = std::min(w.total, it->second->total);
+        w.gapShare = std::max(w.gapShare, it->second->gapShare);
       }
     }
   }
   std::vector<WallRay> rays;
-  std::vector<double> totalOf;
+  std::vector<double> totalOf, shareOf;
   for (const auto& [key, w] : walls) {
     if (!(w.normal.norm() > 0)) continue;
     const mesh::Entity v{mesh::Topo::Vertex, key.first};
     rays.push_back(WallRay{v, m.point(v), w.normal.normalized(), 0.0});
     totalOf.push_back(w.total);
+    shareOf.push_back(w.gapShare);
   }
   const std::vector<double> gaps = distancesToWalls(m, rays);
   std::vector<Vec3> points;
@@ -124,8 +127,11 @@ FillSizes fillSizes(const mesh::Mesh& m, const model::Model& model, const LayerT
         sum += (m.point(m.down(e, 0)) - m.point(m.down(e, 1))).norm(), ++n;
     if (n == 0) continue;
     const double h = sum / n;
-    const double layers = std::min(totalOf[i], proximityLimit(gaps[i], h, proximity));
-    const double slab = gaps[i] - layers;
+    // A thin wall's stacks grow from both walls, each to its share of the gap; boundary
+    // layers to what the proximity rule leaves them.
+    const double slab = shareOf[i] > 0
+                            ? gaps[i] - 2.0 * std::min(totalOf[i], shareOf[i] * gaps[i])
+                            : gaps[i] - std::min(totalOf[i], proximityLimit(gaps[i], h, proximity));
     const double want = std::max(o.maxSlabAspect * slab, h / o.maxRefinement);
     if (!(want * o.minGain < h)) continue;
     coarsest = std::max(coarsest, h);

@@ -77,9 +77,16 @@ class FillSizes {
   std::unique_ptr<Index> index_;
 };
 
-/// The total layer height asked for at a vertex on the layered use `use` (nullopt: the use
-/// has no layers).
-using LayerTotalAt = std::function<std::optional<double>(FaceUse use, const Vec3& x)>;
+/// The layers asked for at a vertex: their total height, and for a thin wall's stack its
+/// share of the gap (attrib::LayerStack::gapShare; 0: a boundary-layer stack).
+struct LayerHeight {
+  LayerHeight(double total, double gapShare = 0) : total(total), gapShare(gapShare) {}
+  double total;     ///< total height asked
+  double gapShare;  ///< share of the gap a thin wall's stack fills
+};
+
+/// The layers asked for at a vertex on the layered use `use` (nullopt: the use has none).
+using LayerTotalAt = std::function<std::optional<LayerHeight>(FaceUse use, const Vec3& x)>;
 
 /// Finds the wall vertices of `surface` (a classified surface mesh) whose layers would
 /// leave the fill a slab thinner than the local mesh size / maxSlabAspect, with the

@@ -59,6 +59,13 @@ GrowthCurve makeInteriorGrowthCurve(mesh::Entity base, const Vec3& basePoint, En
 attrib::LayerStack limitTotal(const attrib::LayerStack& s, double limit) {
   if (s.count == 0 || s.total <= limit) return s;
   attrib::LayerStack out = s;
+  if (s.gapShare > 0) {
+    // A thin wall's stack keeps its count: every layer scales alike.
+    for (double& x : out.thickness) x *= limit / s.total;
+    out.first = out.thickness.front();
+    out.total = limit;
+    return out;
+  }
   if (s.count * s.first <= limit) {
     // Keep the first height and the count; the ratio falls, thinning the upper layers.
     out.ratio = attrib::solveGeometricRatio(s.first, limit, s.count);
@@ -88,6 +95,7 @@ attrib::LayerStack limitTotal(const attrib::LayerStack& s, double limit) {
 void thinGrowthCurve(GrowthCurve& c, double total) {
   if (c.layerCount() == 0) return;
   attrib::LayerStack s;
+  s.gapShare = c.layers.gapShare;
   for (size_t k = 1; k < c.nodes.size(); ++k)
     s.thickness.push_back((c.nodes[k] - c.nodes[k - 1]).norm());
   s.count = int(s.thickness.size());

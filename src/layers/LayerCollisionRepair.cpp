@@ -65,6 +65,9 @@ CheckedTriangle topOf(const model::Model& model, const std::vector<GrowthCurve>&
         if (std::find(touched.begin(), touched.end(), f) == touched.end()) touched.push_back(f);
   }
   for (size_t f = 0; f < touched.size() && f < c.touchesFace.size(); ++f) c.touchesFace[f] = touched[f];
+  // A column with no layers at all is its wall triangle: on a face between two regions the
+  // other side's surface triangle is that same triangle, which is no collision.
+  active = active && raised;
   c.oriented = true;  // counter-clockwise seen from the layers: the normal is the cavity's
   c.region = t.region;
   if (raised && clearance > 0) c.clearance = clearance * longestEdge(c.points);
@@ -172,9 +175,13 @@ bool anyCollisions(const mesh::Mesh& m, const model::Model& model,
                    double clearance) {
   const ExposedFaces faces = exposedFaces(m, model, curves, triangles, layered, clearance);
   std::vector<CheckedTriangle> list;
+  std::vector<char> top;
   for (size_t i = 0; i < faces.checked.size(); ++i)
-    if (faces.active[i]) list.push_back(faces.checked[i]);
-  return !findIntersectingTriangles(list, 1).empty();
+    if (faces.active[i]) list.push_back(faces.checked[i]), top.push_back(int(i) < faces.layerTops);
+  // As repairCollisions: pairs of two surface triangles are not the layers' collisions.
+  for (const auto& [i, j] : findIntersectingTriangles(list, kMaxPairs))
+    if (top[size_t(i)] || top[size_t(j)]) return true;
+  return false;
 }
 
 CollisionRepairStats repairCollisions(const mesh::Mesh& m, const model::Model& model,
@@ -193,7 +200,17 @@ CollisionRepairStats repairCollisions(const mesh::Mesh& m, const model::Model& m
   const int layerTops = faces.layerTops;
   stats.checkedFaces = int(faces.checked.size());
   CollisionIndex index(std::move(faces.checked), bounds, std::move(faces.active));
-  std::vector<std::pair<int, int>> pairs = index.all(kMaxPairs);
+  // Pairs of two triangles of the surface mesh are the surface mesher's and the volume
+  // fill's business (TetGen merges the duplicate nodes of a seam and reports real
+  // crossings): the layers collide where a layer top is involved.
+  auto withTops = [layerTops](std::vector<std::pair<int, int>> p) {
+    p.erase(std::remove_if(p.begin(), p.end(), [layerTops](const std::pair<int, int>& q) {
+              return q.first >= layerTops && q.second >= layerTops;
+            }),
+            p.end());
+    return p;
+  };
+  std::vector<std::pair<int, int>> pairs = withTops(index.all(kMaxPairs));
   stats.firstPairs = int(pairs.size());
   std::set<int> flat;  // the flat tops, kept up to date as tops move
   for (int i = 0; i < layerTops; ++i) {
@@ -209,7 +226,7 @@ CollisionRepairStats repairCollisions(const mesh::Mesh& m, const model::Model& m
   for (int round = 0;; ++round) {
     if (pairs.empty() && flat.empty()) {
       if (round == 0) break;         // nothing to repair
-      pairs = index.all(kMaxPairs);  // the global pass: what the local checks missed
+      pairs = withTops(index.all(kMaxPairs));  // the global pass: what the local checks missed
       if (pairs.empty()) break;
     }
     ++stats.rounds;
@@ -268,7 +285,7 @@ CollisionRepairStats repairCollisions(const mesh::Mesh& m, const model::Model& m
     std::vector<std::pair<int, int>> kept;
     for (const auto& p : pairs)
       if (!movedSet.count(p.first) && !movedSet.count(p.second)) kept.push_back(p);
-    pairs = mergePairs(kept, index.around(moved, kMaxPairs));
+    pairs = mergePairs(kept, withTops(index.around(moved, kMaxPairs)));
     stats.recheckedFaces += int(moved.size());
   }
   stats.changedCurves = int(changed.size());

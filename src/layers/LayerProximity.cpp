@@ -82,11 +82,11 @@ double proximityLimit(double gap, double meshSize, const ProximityOptions& o) {
 
 int limitByProximity(const mesh::Mesh& m, std::vector<GrowthCurve>& curves,
                      const std::vector<Vec3>& direction, const ProximityOptions& o) {
-  if (o.gapFraction <= 0 && o.minFillGap <= 0) return 0;
+  const bool ruleOff = o.gapFraction <= 0 && o.minFillGap <= 0;
   std::vector<WallRay> rays;
   std::vector<int> which;
   for (size_t c = 0; c < curves.size(); ++c)
-    if (curves[c].layerCount() > 0) {
+    if (curves[c].layerCount() > 0 && (!ruleOff || curves[c].layers.gapShare > 0)) {
       rays.push_back(WallRay{curves[c].base, curves[c].nodes[0], direction[c],
                              1e-3 * curves[c].layers.first});
       which.push_back(int(c));
@@ -101,7 +101,11 @@ int limitByProximity(const mesh::Mesh& m, std::vector<GrowthCurve>& curves,
     for (mesh::Entity e : m.up(curve.base))
       if (m.classification(e).dim < 3)
         sum += (m.point(m.down(e, 0)) - m.point(m.down(e, 1))).norm(), ++n;
-    const double limit = proximityLimit(gaps[i], n > 0 ? sum / n : 0.0, o);
+    // A thin wall's stack fills its share of the gap (both walls grow, the fill keeps the
+    // middle); a boundary-layer stack keeps to the rule.
+    const double limit = curve.layers.gapShare > 0 && std::isfinite(gaps[i])
+                             ? curve.layers.gapShare * gaps[i]
+                             : proximityLimit(gaps[i], n > 0 ? sum / n : 0.0, o);
     if (curve.layers.total <= limit) continue;
     thinGrowthCurve(curve, limit);
     ++thinned;

@@ -10,6 +10,7 @@
 
 #include "common/Check.h"
 #include "common/Error.h"
+#include "volume/TetGenRun.h"
 #include "common/Predicates.h"
 
 namespace galm::volume {
@@ -17,18 +18,6 @@ namespace galm::volume {
 namespace {
 
 // TetGen reports failure by throwing an int (tetgen.cxx, terminatetetgen()).
-std::string tetgenMessage(int code) {
-  switch (code) {
-    case 1: return "out of memory";
-    case 2: return "internal error in TetGen";
-    case 3: return "the surface mesh intersects itself";
-    case 4: return "a feature is smaller than TetGen's tolerance (very short edge or thin gap)";
-    case 5: return "two boundary faces are too close to each other (nearly self-intersecting)";
-    case 10: return "TetGen rejected the input surface mesh";
-    default: return "TetGen failed with code " + std::to_string(code);
-  }
-}
-
 struct TriKey {
   std::array<int, 3> v;
   bool operator==(const TriKey&) const = default;
@@ -152,7 +141,7 @@ void fillCavity(mesh::Mesh& m, const std::vector<CavityFace>& cavityFaces,
   }
   if (tris.empty()) throwMeshing("volume: the surface mesh has no boundary triangles");
 
-  tetgenio in, out;
+  tetgenio in;
   in.firstnumber = 0;
   in.numberofpoints = int(vertexOfPoint.size());
   in.pointlist = new REAL[3 * in.numberofpoints];
@@ -185,16 +174,12 @@ void fillCavity(mesh::Mesh& m, const std::vector<CavityFace>& cavityFaces,
   }
   if (opt.maxSteinerPoints >= 0) sw += "S" + std::to_string(opt.maxSteinerPoints);
   sw += opt.verbose ? "V" : "Q";
-  try {
-    tetrahedralize(sw.data(), &in, &out);
-  } catch (int code) {
-    throwMeshing("volume: TetGen (" + sw + "): " + tetgenMessage(code));
-  }
-  if (out.numberoftetrahedra == 0) throwMeshing("volume: TetGen made no tetrahedra");
-  GALM_CHECK(out.numberofpoints >= in.numberofpoints, "TetGen lost input points");
+  const TetGenOutput out = runTetGen(sw, in);
+  if (out.tetCount() == 0) throwMeshing("volume: TetGen made no tetrahedra");
+  GALM_CHECK(out.pointCount() >= in.numberofpoints, "TetGen lost input points");
   for (int i = 0; i < in.numberofpoints; ++i)
     for (int k = 0; k < 3; ++k)
-      GALM_CHECK(out.pointlist[3 * i + k] == in.pointlist[3 * i + k],
+      GALM_CHECK(out.points[3 * i + k] == in.pointlist[3 * i + k],
                  "TetGen renumbered or moved input points (switch Y)");
 
   // Region of each tet: seeded where a tet touches a boundary triangle (the side of the
@@ -205,9 +190,9 @@ void fillCavity(mesh::Mesh& m, const std::vector<CavityFace>& cavityFaces,
   for (int i = 0; i < int(tris.size()); ++i)
     triOfKey.emplace(sortedKey(tris[i].v[0], tris[i].v[1], tris[i].v[2]), i);
 
-  const int nt = out.numberoftetrahedra;
-  const int* tv = out.tetrahedronlist;
-  auto pointAt = [&](int p) { return Vec3(out.pointlist[3 * p], out.pointlist[3 * p + 1], out.pointlist[3 * p + 2]); };
+  const int nt = out.tetCount();
+  const int* tv = out.tets.data();
+  auto pointAt = [&](int p) { return Vec3(out.points[3 * p], out.points[3 * p + 1], out.points[3 * p + 2]); };
   constexpr int kUnset = -2, kOutside = -1;
   std::vector<int> region(nt, kUnset);
   std::deque<int> queue;
@@ -238,7 +223,7 @@ void fillCavity(mesh::Mesh& m, const std::vector<CavityFace>& cavityFaces,
     int t = queue.front();
     queue.pop_front();
     for (int j = 0; j < 4; ++j) {
-      int n = out.neighborlist[4 * t + j];
+      int n = out.neighbours[4 * t + j];
       if (n < 0) continue;
       int a = tv[4 * t + (j + 1) % 4], b = tv[4 * t + (j + 2) % 4], c = tv[4 * t + (j + 3) % 4];
       {
@@ -262,13 +247,13 @@ void fillCavity(mesh::Mesh& m, const std::vector<CavityFace>& cavityFaces,
   }
 
   // Add the vertices TetGen inserted and the tets, classified on their region.
-  std::vector<Entity> vertexOf(out.numberofpoints);
+  std::vector<Entity> vertexOf(out.pointCount());
   for (int i = 0; i < in.numberofpoints; ++i) vertexOf[i] = vertexOfPoint[i];
-  std::vector<int> regionOfPoint(out.numberofpoints, kUnset);
+  std::vector<int> regionOfPoint(out.pointCount(), kUnset);
   for (int t = 0; t < nt; ++t)
     if (region[t] >= 0)
       for (int j = 0; j < 4; ++j) regionOfPoint[tv[4 * t + j]] = region[t];
-  for (int p = in.numberofpoints; p < out.numberofpoints; ++p)
+  for (int p = in.numberofpoints; p < out.pointCount(); ++p)
     if (regionOfPoint[p] >= 0)
       vertexOf[p] = m.createVertex(pointAt(p), EntityId{3, regionOfPoint[p]});
   size_t kept = 0;
@@ -327,7 +312,7 @@ void fillCavity(mesh::Mesh& m, const std::vector<CavityFace>& cavityFaces,
   }
   if (opt.verbose)
     log.info("volume: TetGen -" + sw + ": " + std::to_string(kept) + " tets, " +
-             std::to_string(out.numberofpoints - in.numberofpoints) + " interior points");
+             std::to_string(out.pointCount() - in.numberofpoints) + " interior points");
 }
 
 }  // namespace galm::volume
