@@ -32,6 +32,9 @@ TEST(ThinWallStack, BothWallsShareTheElementsAroundTheFill) {
     EXPECT_LE(both.elements, n + 1) << n;
     EXPECT_EQ(one.layers, n - 1) << n;
     EXPECT_EQ(one.elements, n) << n;
+    const driver::ThinWallStack spare = driver::stackFor(n, true, 1);
+    EXPECT_EQ(spare.layers, both.layers + 1) << n;
+    EXPECT_EQ(spare.elements, both.elements + 2) << n;
   }
 }
 

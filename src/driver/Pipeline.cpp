@@ -16,9 +16,8 @@
 #include "common/Error.h"
 #include "common/Predicates.h"
 #include "driver/SurfaceCheck.h"
-#include "driver/ThinCut.h"
-#include "driver/ThinWallLayers.h"
-#include "thin/PathSplits.h"
+#include "driver/MeshingPass.h"
+#include "driver/ThinPasses.h"
 #include "layers/LayerGrowth.h"
 #include "mesh/Quality.h"
 #include "mesh/Verify.h"
@@ -45,12 +44,7 @@ void applyThicknessRequests(const model::Model& model, const PipelineOptions& op
   for (mesh::Entity t : result.mesh.entities(3))
     if (t.index < int(result.layerOfTet.size()) && result.layerOfTet[t.index] >= 0)
       layerOfKey[key(t)] = result.layerOfTet[t.index];
-  std::map<int, std::set<int>> facesFor;  // elements -> faces
-  for (const attrib::ThicknessRequest& r : options.attributes->thickness()) {
-    if (r.entity.dim == 2) facesFor[r.elements].insert(r.entity.tag);
-    if (r.entity.dim == 3)
-      for (FaceUse u : model.usesOfRegion(r.entity.tag)) facesFor[r.elements].insert(u.face);
-  }
+  const std::map<int, std::set<int>> facesFor = thicknessFaces(*options.attributes, model);
   for (auto& [elements, faces] : facesFor) {
     if (elements < 2) continue;  // one element through needs nothing
     StageTimer timer(log, "thickness");
@@ -229,10 +223,11 @@ layers::LayerTotalAt totalsOf(const layers::LayerSpecSource& specs) {
   };
 }
 
-// `thinWalls`: the layers of thin walls (ThinWallLayers.h), on uses the attributes give none.
+}  // namespace
+
 void runMeshingPass(const model::Model& model, const PipelineOptions& options,
                     PipelineResult& result, const Logger& log,
-                    const layers::LayerSpecSource& thinWalls = {}) {
+                    const layers::LayerSpecSource& thinWalls) {
   meshSurfaces(model, options, result, log);
   // Boundary layers grow from the surface mesh; the volume fill then meshes the cavity
   // between their tops and the model faces without layers.
@@ -250,7 +245,8 @@ void runMeshingPass(const model::Model& model, const PipelineOptions& options,
   result.layerFailure.reset();
   std::optional<layers::LayerResult> grownLayers;
   const bool withLayers = options.fillVolume && specs && layers::anyLayeredUse(model, specs);
-  if (withLayers && !result.surface.capAt) {
+  if (withLayers && !result.fillSized) {
+    result.fillSized = true;
     // Where the layers would leave the fill a slab much thinner than the triangles on
     // either side, TetGen could only fill it with flat tets: mesh the surface again finer
     // there (once; later passes keep the cap).
@@ -265,7 +261,12 @@ void runMeshingPass(const model::Model& model, const PipelineOptions& options,
       log.info(line);
       result.fillRefinedVertices = sizes->count();
       result.fillRefinedSize = sizes->smallest();
-      result.surface.capAt = [sizes](const Vec3& p) { return sizes->at(p); };
+      // On top of a cap already there (the side strips of thin walls).
+      result.surface.capAt = [sizes, before = result.surface.capAt](const Vec3& p) {
+        const double cap = before ? before(p) : -1.0;
+        const double fill = sizes->at(p);
+        return cap > 0 && cap < fill ? cap : fill;
+      };
       meshSurfaces(model, options, result, log);
     }
   }
@@ -385,298 +386,6 @@ void runMeshingPass(const model::Model& model, const PipelineOptions& options,
   }
 }
 
-// Deficient paths left by the thickness requests' passes.
-int deficientPaths(const PipelineResult& result) {
-  int n = 0;
-  for (const thin::ThickenReport& r : result.thickness) n += r.after.deficient;
-  return n;
-}
-
-// Thin walls inside thick regions, grown as layers (ThinWallLayers.h): after the passes on
-// the model, the face uses whose paths are still deficient grow thin-wall layers and the
-// model is meshed again. The new mesh stays only if it leaves fewer deficient paths.
-// Returns true if it stayed.
-bool layThinWalls(const model::Model& model, const PipelineOptions& options, PipelineResult& result,
-                  const Logger& log) {
-  if (!options.attributes || options.attributes->thickness().empty() || !options.fillVolume) return false;
-  const int deficient = deficientPaths(result);
-  if (deficient == 0) return false;
-  std::set<int> rebuilt;  // regions rebuilt whole: their stacked wedges stay
-  for (const thin::ThickenReport& r : result.thickness)
-    for (const thin::BodyRemesh& b : r.bodies)
-      if (b.remeshed) rebuilt.insert(b.region);
-  std::map<int, std::set<int>> facesFor;  // elements -> faces, as applyThicknessRequests
-  for (const attrib::ThicknessRequest& r : options.attributes->thickness()) {
-    if (r.entity.dim == 2) facesFor[r.elements].insert(r.entity.tag);
-    if (r.entity.dim == 3)
-      for (FaceUse u : model.usesOfRegion(r.entity.tag)) facesFor[r.elements].insert(u.face);
-  }
-  ThinWalls all;                  // the walls of every request (the most elements where several ask)
-  int walls = 0;
-  for (const auto& [elements, faces] : facesFor) {
-    if (elements < 2) continue;
-    const ThinWallOptions two = options.thinWalls;
-    const std::vector<int> list(faces.begin(), faces.end());
-    ThinWalls found = findThinWalls(result.mesh, model, list, elements, rebuilt, two);
-    // A body rebuilt whole next to a region that grows thin-wall layers could not be
-    // rebuilt again (its rebuild would re-make the faces those layers stand on or beside):
-    // it grows layers too.
-    // So does a body still deficient after its rebuild: thin in two directions (a short
-    // ring, a narrow rib), its stacked wedges run one way only.
-    std::set<int> layeredRegions, keep = rebuilt;
-    for (const auto& [u, stack] : found.stacks) layeredRegions.insert(*model.regionOf(u));
-    for (int r : rebuilt)
-      for (FaceUse u : model.usesOfRegion(r))
-        if (auto other = model.regionOf(FaceUse{u.face, -u.side}); other && layeredRegions.count(*other))
-          keep.erase(r);
-    for (const thin::ThickenReport& rep : result.thickness)
-      if (rep.through == elements)
-        for (const thin::RemainingPath& p : rep.remaining)
-          for (int side : {-1, +1})
-            if (auto region = model.regionOf(FaceUse{p.face, side})) keep.erase(*region);
-    if (keep.size() < rebuilt.size()) {
-      log.info("thin walls: " + std::to_string(rebuilt.size() - keep.size()) +
-               " region(s) rebuilt whole touch regions with thin walls or are still deficient: they grow "
-               "thin-wall layers instead");
-      std::set<int> thin;
-      std::set_difference(rebuilt.begin(), rebuilt.end(), keep.begin(), keep.end(), std::inserter(thin, thin.end()));
-      found = findThinWalls(result.mesh, model, list, elements, keep, two, thin);
-    }
-    for (const std::string& n : found.notes) log.info("thin walls: " + n);
-    for (const auto& [u, stack] : found.stacks) {
-      auto [it, fresh] = all.stacks.try_emplace(u, stack);
-      if (!fresh && stack.elements > it->second.elements) it->second = stack;
-      all.thickness[u] = found.thickness.at(u);
-    }
-    for (auto [f, h] : found.stripSizes) {
-      auto [it, fresh] = all.stripSizes.try_emplace(f, h);
-      if (!fresh) it->second = std::min(it->second, h);
-    }
-  }
-  if (all.stacks.empty()) return false;
-  walls = int(all.stacks.size());
-  const std::vector<double> faceSize = meanEdgeLengthOnFaces(result.mesh, model);
-  const layers::LayerSpecSource specs = thinWallSpecs(all, faceSize);
-  log.info("thin walls: " + std::to_string(walls) + " face use(s) with deficient paths grow thin-wall layers (" +
-           std::to_string(deficient) + " deficient paths): meshing again");
-  PipelineResult laid;
-  laid.surface = result.surface;
-  // The side strips meshed finer (what the user's size cannot give across a thin wall).
-  int refinedStrips = 0;
-  for (auto [f, h] : all.stripSizes)
-    if (h < faceSize[size_t(f)] / 1.5) {
-      auto [it, fresh] = laid.surface.faceSizes.try_emplace(f, h);
-      if (!fresh) it->second = std::min(it->second, h);
-      ++refinedStrips;
-    }
-  if (refinedStrips > 0)
-    log.info("thin walls: " + std::to_string(refinedStrips) + " side strip(s) of thin walls meshed finer, with " +
-             "a triangle per element through the wall");
-  laid.refinements = result.refinements;
-  try {
-    runMeshingPass(model, options, laid, log, specs);
-  } catch (const Error& e) {
-    log.warn("thin walls: " + std::string(e.what()) + "; keeping the mesh without thin-wall layers");
-    return false;
-  }
-  int left = 0;
-  for (const thin::ThickenReport& r : laid.thickness) left += r.after.deficient;
-  if (left >= deficient) {
-    log.info("thin walls: thin-wall layers leave " + std::to_string(left) + " deficient paths, against " +
-             std::to_string(deficient) + " without: keeping the mesh without them");
-    return false;
-  }
-  for (thin::ThickenReport& r : laid.thickness) {
-    for (const thin::ThickenReport& first : result.thickness)
-      if (first.through == r.through) r.before = first.before;
-    // Why paths are left: the column method and the body rebuild do not run beside layers,
-    // so the thickenning's own reasons say nothing here.
-    for (thin::RemainingPath& p : r.remaining) {
-      bool grows = false;
-      for (int side : {-1, +1}) grows = grows || all.stacks.count(FaceUse{p.face, side});
-      p.reason = grows ? "the thin-wall layers on its face are lowered or end at this vertex (where they meet a "
-                         "face without them, collide or converge: the layer report says where, per face)"
-                       : "its face grows no thin-wall layers (it had no deficient path on the first mesh)";
-    }
-  }
-  laid.thinWallUses = walls;
-  result = std::move(laid);
-  return true;
-}
-
-// Thin walls inside thick regions (ThinCut.h): after the passes on the model, the walls
-// whose paths are still deficient are cut out of their regions, the cut model is meshed
-// and thickened, and its mesh classified back on the model. Without any cut, or where the
-// cut model's mesh fails, the first result stays (with its deficient paths reported).
-void cutThinWalls(const model::Model& model, const PipelineOptions& options,
-                  PipelineResult& result, const Logger& log) {
-  if (!options.attributes || options.attributes->thickness().empty() || !options.fillVolume) return;
-  int deficient = 0;
-  for (const thin::ThickenReport& r : result.thickness) deficient += r.after.deficient;
-  if (deficient == 0) return;
-  if (std::any_of(result.layerOfTet.begin(), result.layerOfTet.end(), [](int l) { return l >= 0; })) {
-    log.info("thin walls: not cut out where the regions have boundary layers");
-    return;
-  }
-  std::map<int, std::set<int>> facesFor;  // elements -> faces, as applyThicknessRequests
-  for (const attrib::ThicknessRequest& r : options.attributes->thickness()) {
-    if (r.entity.dim == 2) facesFor[r.elements].insert(r.entity.tag);
-    if (r.entity.dim == 3)
-      for (FaceUse u : model.usesOfRegion(r.entity.tag)) facesFor[r.elements].insert(u.face);
-  }
-  std::vector<WallCut> cuts;
-  std::vector<std::string> notes;
-  for (const auto& [elements, faces] : facesFor) {
-    if (elements < 2) continue;
-    std::vector<WallCut> c = findWallCuts(result.mesh, model, {faces.begin(), faces.end()}, elements, notes);
-    cuts.insert(cuts.end(), c.begin(), c.end());
-  }
-  for (const std::string& n : notes) log.info("thin walls: " + n);
-  if (cuts.empty()) return;
-  std::vector<model::RuledCut> pairs;
-  std::set<int> walls, cutWalls;  // the walls cut out; with their opposite walls
-  for (const WallCut& c : cuts) {
-    pairs.push_back(model::RuledCut{c.edge, c.oppositeEdge, c.oppositePoints});
-    walls.insert(c.face);
-    cutWalls.insert(c.face);
-    cutWalls.insert(c.oppositeFace);
-  }
-  std::optional<model::SplitModel> split;
-  try {
-    split = model::splitByRuledFaces(model, pairs);
-  } catch (const Error& e) {
-    log.warn("thin walls: " + std::string(e.what()) + "; their deficient paths stay");
-    return;
-  }
-  for (const std::string& why : split->skipped) log.info("thin walls: " + why + ": that cut is skipped");
-  log.info("thin walls: " + std::to_string(walls.size()) + " wall(s) cut out of their regions along " +
-           std::to_string(pairs.size()) + " edge(s) (" + std::to_string(split->cutFaces) +
-           " cut faces, " + std::to_string(split->model.count(3)) + " regions): meshing again");
-  PipelineOptions o = options;
-  o.attributes = nullptr;  // the sizes come mapped; the thickness requests are run below
-  PipelineResult cut;
-  cut.surface = surfaceOptionsOnCut(result.surface, *split);
-  std::vector<thin::ThickenReport> reports;
-  std::vector<mesh::Entity> onCuts;
-  try {
-    runMeshingPass(split->model, o, cut, log);
-    for (const auto& [elements, faces] : facesFor) {
-      if (elements < 2) continue;
-      StageTimer timer(log, "thickness");
-      thin::ThickenOptions to;
-      to.through = elements;
-      for (int f = 0; f < split->model.count(2); ++f) {
-        const EntityId on = split->origin[2][size_t(f)];
-        if (on.dim == 2 && faces.count(on.tag)) to.faces.push_back(f);
-      }
-      thin::ThickenReport report = thin::thicken(cut.mesh, split->model, to, log);
-      timer.done(std::to_string(report.after.deficient) + " deficient paths left on the cut model");
-      reports.push_back(std::move(report));
-    }
-    // The vertices on the cut faces, before they become interior.
-    for (mesh::Entity v : cut.mesh.entities(0)) {
-      const EntityId on = cut.mesh.classification(v);
-      if (on.dim >= 0 && on.dim < 3 && split->origin[size_t(on.dim)][size_t(on.tag)].dim == 3)
-        onCuts.push_back(v);
-    }
-    classifyBack(cut.mesh, *split, model);
-    const std::vector<std::string> problems = checkAgainstModel(cut.mesh, model);
-    if (!problems.empty()) throwMeshing("the cut model's mesh fails its checks on the model: " + problems.front());
-  } catch (const std::exception& e) {
-    log.warn("thin walls: " + std::string(e.what()) + "; keeping the mesh without the cut");
-    return;
-  } catch (const std::string& what) {  // Gmsh's API throws its last error as a string
-    log.warn("thin walls: meshing the cut model failed (Gmsh: " + what + "); keeping the mesh without the cut");
-    return;
-  } catch (...) {
-    log.warn("thin walls: meshing the cut model failed; keeping the mesh without the cut");
-    return;
-  }
-  // On the model itself the cut faces are gone: paths from one side's outline to the
-  // other's may run through the thick part's tets beside them. Splits along those paths
-  // (PathSplits.h), then the measures and the paths left; `before` stays the first pass's.
-  size_t i = 0;
-  for (const auto& [elements, faces] : facesFor) {
-    if (elements < 2) continue;
-    thin::ThickenReport& r = reports[i++];
-    thin::ThickenOptions to;
-    to.through = elements;
-    to.faces.assign(faces.begin(), faces.end());
-    // The walls rebuilt on the cut model, as faces of the model.
-    std::set<int> rebuilt;
-    for (const thin::BodyRemesh& b : r.bodies)
-      if (b.remeshed)
-        for (const std::vector<int>* side : {&b.reference, &b.opposite, &b.sides})
-          for (int f : *side)
-            if (split->origin[2][size_t(f)].dim == 2) rebuilt.insert(split->origin[2][size_t(f)].tag);
-    // Only the paths that start near a cut face beside a rebuilt wall are split (within 2N
-    // edges: the refilled tets beside it); elsewhere the splits would only spread.
-    std::set<mesh::Entity> near;
-    if (!rebuilt.empty()) {
-      std::vector<mesh::Entity> frontier = onCuts;
-      near.insert(onCuts.begin(), onCuts.end());
-      for (int depth = 0; depth < 2 * elements; ++depth) {
-        std::vector<mesh::Entity> next;
-        for (mesh::Entity v : frontier)
-          for (mesh::Entity e : cut.mesh.up(v)) {
-            const mesh::Entity w = cut.mesh.down(e, 0) == v ? cut.mesh.down(e, 1) : cut.mesh.down(e, 0);
-            if (near.insert(w).second) next.push_back(w);
-          }
-        frontier = std::move(next);
-      }
-    }
-    thin::OppositeOptions so;
-    so.through = elements;
-    so.faces = to.faces;
-    thin::PathSplitOptions po;
-    po.include = [&near](mesh::Entity v) { return near.count(v) > 0; };
-    const thin::PathSplitStats splits =
-        near.empty() ? thin::PathSplitStats{} : thin::splitDeficientPaths(cut.mesh, model, so, po);
-    r.outlineSplits = splits.splits;
-    if (splits.splits > 0 || splits.left > 0)
-      log.info("thin walls: " + std::to_string(splits.splits) + " edges split along paths beside the cuts in " +
-               std::to_string(splits.rounds) + " rounds, " + std::to_string(splits.left) + " deficient paths left");
-    thin::OppositeSearch after;
-    r.after = thin::measureThickness(cut.mesh, model, to, &after);
-    r.remaining.clear();
-    for (const thin::OppositeVertex& ov : after.vertices) {
-      if (!ov.deficient(elements)) continue;
-      thin::RemainingPath p;
-      p.vertex = ov.vertex.index;
-      p.point = cut.mesh.point(ov.vertex);
-      p.face = ov.face;
-      p.shortest = ov.shortest;
-      if (!cutWalls.count(ov.face) && !rebuilt.count(ov.face))
-        p.reason = "its face is no wall cut out of its region (the log's `thin walls:` lines say why)";
-      else if (!rebuilt.count(ov.face))
-        p.reason = "its wall was cut out of its region but not rebuilt (the log's `thin body:` lines say why)";
-      else if (splits.refused > 0)
-        p.reason = "its path runs through tets beside the rebuilt wall, and splitting them would make tets over " +
-                   attrib::formatNumber(thin::PathSplitOptions{}.maxDihedralDeg) + " degrees";
-      else
-        p.reason = "its path runs through tets beside the rebuilt wall, still short after " +
-                   std::to_string(splits.rounds) + " rounds of splits";
-      r.remaining.push_back(std::move(p));
-    }
-    for (thin::ThickenReport& first : result.thickness)
-      if (first.through == elements) r.before = first.before;
-  }
-  // Never worse: the cut stays only if it leaves fewer deficient paths.
-  int left = 0;
-  for (const thin::ThickenReport& r : reports) left += r.after.deficient;
-  if (left >= deficient) {
-    log.info("thin walls: the cut model leaves " + std::to_string(left) + " deficient paths, against " +
-             std::to_string(deficient) + " without the cut: keeping the mesh without it");
-    return;
-  }
-  result.mesh = std::move(cut.mesh);
-  result.thickness = std::move(reports);
-  result.layerOfTet.clear();
-  result.thinCuts = int(pairs.size());
-}
-
-}  // namespace
-
 void applyAttributeSizes(const std::shared_ptr<const attrib::AttributeSet>& attributes,
                          const model::Model& model, surface::SurfaceOptions& surface) {
   if (!attributes) return;
@@ -759,19 +468,7 @@ PipelineResult runPipeline(const model::Model& model, const PipelineOptions& opt
              })) +
              "): meshing their " + std::to_string(faces.size()) + " faces again at half size");
   }
-  // Thin walls inside thick regions: grown as layers, or cut out along model edges where
-  // that closes them off; whichever leaves fewer deficient paths.
-  if (options.attributes && !options.attributes->thickness().empty() && deficientPaths(result) > 0) {
-    PipelineResult isotropic = result;
-    layThinWalls(model, options, result, log);
-    if (deficientPaths(result) > 0) {
-      cutThinWalls(model, options, isotropic, log);
-      if (isotropic.thinCuts > 0 && deficientPaths(isotropic) < deficientPaths(result)) {
-        log.info("thin walls: the cut leaves fewer deficient paths than the thin-wall layers: keeping the cut");
-        result = std::move(isotropic);
-      }
-    }
-  }
+  meshThinWalls(model, options, result, log);
   return result;
 }
 

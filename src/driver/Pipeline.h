@@ -69,6 +69,8 @@ struct PipelineResult {
   /// Wall vertices around which the surface was meshed finer for the fill beside the
   /// layers (layers/FillSizing.h), and the smallest size asked (0: none).
   int fillRefinedVertices = 0;
+  /// The fill's refinement beside the layers was looked for (once: later passes keep it).
+  bool fillSized = false;
   double fillRefinedSize = 0;
   surface::SurfaceOptions surface;  ///< the surface options of the final pass
   /// Boundary layer index (0 at the wall) of each tet, by tet index; -1 for the tets of the

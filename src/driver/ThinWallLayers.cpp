@@ -4,6 +4,7 @@
 #include <map>
 #include <memory>
 
+#include "driver/Pipeline.h"
 #include "layers/FillSizing.h"
 #include "thin/OppositeVertices.h"
 
@@ -84,14 +85,24 @@ ThinWalls findThinWalls(const mesh::Mesh& mesh, const model::Model& model, const
     bool across = false;
     for (int side : {-1, +1})
       across = across || (uses.count(FaceUse{opposite, side}) && model.regionOf(FaceUse{opposite, side}) == region);
-    out.stacks[u] = stackFor(through, across);
+    out.stacks[u] = stackFor(through, across, o.spareLayers);
   }
   // Side strips: a narrow face that shares a model edge with a thin wall and one with the
   // wall opposite it spans the thickness.
-  auto narrow = [&](int f, double t) {
+  // A strip that is a thin wall itself (the top of a short ring) grows layers of its own,
+  // which meet the walls' at its edges: it is refined only where fewer than
+  // `wallStripTriangles` of its triangles span its width.
+  std::set<int> wallFaces;
+  for (FaceUse u : uses) wallFaces.insert(u.face);
+  const std::vector<double> meshSize = meanEdgeLengthOnFaces(mesh, model);
+  auto width = [&](int f) {
     double perimeter = 0;
     for (int e : model.boundary({2, f})) perimeter += model.measure({1, e});
-    return 2 * model.measure({2, f}) <= o.stripWidth * t * perimeter;
+    return perimeter > 0 ? 2 * model.measure({2, f}) / perimeter : 0.0;
+  };
+  auto narrow = [&](int f, double t) {
+    const double w = width(f);
+    return w <= o.stripWidth * t && (!wallFaces.count(f) || meshSize[size_t(f)] * o.wallStripTriangles > w);
   };
   auto touches = [&](int f, int g) {
     const std::vector<int> eg = model.boundary({2, g});
@@ -114,10 +125,10 @@ ThinWalls findThinWalls(const mesh::Mesh& mesh, const model::Model& model, const
   return out;
 }
 
-ThinWallStack stackFor(int through, bool bothWalls) {
+ThinWallStack stackFor(int through, bool bothWalls, int spare) {
   ThinWallStack s;
   // Two walls: L + 1 + L >= N with L = ceil((N - 1) / 2) = floor(N / 2); one: L + 1 = N.
-  s.layers = bothWalls ? std::max(1, through / 2) : std::max(1, through - 1);
+  s.layers = (bothWalls ? std::max(1, through / 2) : std::max(1, through - 1)) + std::max(0, spare);
   s.elements = bothWalls ? 2 * s.layers + 1 : s.layers + 1;
   return s;
 }

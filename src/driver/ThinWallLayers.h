@@ -60,6 +60,17 @@ struct ThinWallOptions {
   /// A face is narrow if it is at most this many wall thicknesses wide (width: twice its
   /// area over its perimeter; the body rebuild's rule for side strips).
   double stripWidth = 1.5;
+  /// A side strip that is a thin wall itself is meshed finer only where fewer than this
+  /// many of its triangles span its width (its own layers need room to meet the walls').
+  double wallStripTriangles = 2.0;
+  /// Growth of a strip's refined size with the distance from its edges on the walls.
+  double stripGrading = 0.15;
+  /// Layers each wall grows beyond what N needs, so that where the layer stage lowers or
+  /// ends one wall's stack (junctions, collisions, converging corners) the other wall's and
+  /// the fill still give N. 0 by default: every spare layer costs a layer of prisms over
+  /// every thin wall, and thins the fill's slab (which the surface may then need refined
+  /// for); with 1, N = 4 gets 7 through, past the N + 1 edges the thesis' search walks.
+  int spareLayers = 0;
 };
 
 /// The layers of one thin wall use.
@@ -69,8 +80,9 @@ struct ThinWallStack {
 };
 
 /// The stack for `through` elements across a wall that grows layers from both sides
-/// (`bothWalls`: L = ceil((N - 1) / 2) each, 2L + 1 elements) or from this one (N - 1).
-ThinWallStack stackFor(int through, bool bothWalls);
+/// (`bothWalls`: L = ceil((N - 1) / 2) each, 2L + 1 elements) or from this one (N - 1),
+/// with `spare` more layers on each wall.
+ThinWallStack stackFor(int through, bool bothWalls, int spare = 0);
 
 /// The thin walls found on a tet mesh.
 struct ThinWalls {

@@ -139,6 +139,8 @@ std::vector<std::pair<int, int>> mergePairs(const std::vector<std::pair<int, int
 }
 
 constexpr int kMaxPairs = 100000;
+// How many times the shrinking rounds a thin wall's curves get before a layer is pruned.
+constexpr int kThinWallShrinkFactor = 3;
 
 // A layer top with an angle over this, on a base without one, is lowered too: a fill tet on
 // so flat a kept triangle is folded (the fill cannot change the triangle).
@@ -252,7 +254,10 @@ CollisionRepairStats repairCollisions(const mesh::Mesh& m, const model::Model& m
       countBefore[c] = curves[c].layerCount(), topBefore[c] = curves[c].nodes.back();
     const std::vector<int> list(seeds.begin(), seeds.end());
     bool lowered = false;
-    if (round < shrinkRounds) {
+    // A thin wall's stack is the elements across the wall: pruning a layer loses one, so
+    // its curves are shrunk for longer first.
+    const bool thinWalls = std::all_of(list.begin(), list.end(), [&](int c) { return curves[c].layers.gapShare > 0; });
+    if (round < (thinWalls ? kThinWallShrinkFactor : 1) * shrinkRounds) {
       // Keep the first layer where it fits: thin the upper layers (then drop some).
       ShrinkOptions thinning = repair.shrinking;
       thinning.thinUpperLayers = true;

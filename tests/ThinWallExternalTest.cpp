@@ -1,0 +1,122 @@
+// Thin walls inside thick regions on third-party castings and assemblies (label
+// "external", issue 18): `galm mesh` with `thickness: {select: all, elements: 4}` at the
+// default size, as a user runs it. The thin walls grow thin-wall layers
+// (driver/ThinWallLayers.h); the result must be valid and conforming, better than the
+// isotropic mesh's paths, 99.9% of its tets under 170 degrees, and far smaller than an
+// isotropic mesh with 4 through.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "attrib/AttributeSet.h"
+#include "driver/Pipeline.h"
+#include "mesh/Quality.h"
+#include "mesh/Verify.h"
+#include "model/Construct.h"
+#include "thin/OppositeVertices.h"
+
+namespace galm {
+namespace {
+
+constexpr int kThrough = 4;
+
+double volumeOf(const mesh::Mesh& m) {
+  double v = 0;
+  for (mesh::Entity t : m.entities(3)) {
+    auto x = m.vertices(t);
+    Vec3 a = m.point(x[0]), b = m.point(x[1]), c = m.point(x[2]), d = m.point(x[3]);
+    v += (b - a).cross(c - a).dot(d - a) / 6.0;
+  }
+  return v;
+}
+
+double shareUnder(const mesh::Mesh& m, double deg) {
+  int under = 0, all = 0;
+  for (mesh::Entity t : m.entities(3)) {
+    const auto p = m.vertices(t);
+    double a[6];
+    mesh::tetDihedralAngles(m.point(p[0]), m.point(p[1]), m.point(p[2]), m.point(p[3]), a);
+    under += *std::max_element(a, a + 6) < deg;
+    ++all;
+  }
+  return all ? double(under) / all : 1.0;
+}
+
+// The wall thickness of the isotropic mesh's deficient paths (their median length): the
+// thickness the request is about.
+double deficientThickness(const mesh::Mesh& m, const model::Model& model) {
+  thin::OppositeOptions o;
+  o.through = kThrough;
+  std::vector<double> t;
+  for (const thin::OppositeVertex& v : thin::findOppositeVertices(m, model, o).vertices)
+    if (v.deficient(kThrough)) t.push_back((m.point(v.opposite) - m.point(v.vertex)).norm());
+  std::sort(t.begin(), t.end());
+  return t.empty() ? 0 : t[t.size() / 2];
+}
+
+// galm's isotropic mesh at size t / 4 on a slab t thick, in this run, scaled to `volume`
+// (as issue 6's thin tests measure it).
+double isotropicTets(double t, double volume) {
+  const double side = 10 * t;
+  model::Model slab = model::makeBox(Vec3(0, 0, 0), Vec3(side, side, t));
+  driver::PipelineOptions iso;
+  iso.surface.size = t / kThrough;
+  const int tets = driver::runPipeline(slab, iso).mesh.count(mesh::Topo::Tet);
+  return tets / (side * side * t) * volume;
+}
+
+void expectThinWallsGetFourThrough(const std::string& file) {
+  const model::Model m = model::Model::load(std::string(GALM_EXTERNAL_DIR) + "/" + file);
+  // The isotropic mesh at the default size: the thickness the walls have.
+  const driver::PipelineResult plain = driver::runPipeline(m, driver::PipelineOptions{});
+  const double t = deficientThickness(plain.mesh, m);
+  ASSERT_GT(t, 0) << file << ": no deficient path on the isotropic mesh";
+  driver::PipelineOptions opt;
+  opt.attributes = std::make_shared<attrib::AttributeSet>(attrib::parseAttributes(
+      "thickness:\n  - select: all\n    elements: 4\n", file + ".yaml", m));
+  const driver::PipelineResult r = driver::runPipeline(m, opt);
+  ASSERT_EQ(r.thickness.size(), 1u);
+  const thin::ThickenReport& rep = r.thickness[0];
+  EXPECT_GT(r.thinWallUses, 0) << file;
+  EXPECT_TRUE(mesh::verify(r.mesh).ok()) << file;
+  const std::vector<std::string> problems = driver::checkAgainstModel(r.mesh, m);
+  EXPECT_TRUE(problems.empty()) << file << ": " << (problems.empty() ? "" : problems[0]);
+  EXPECT_LT(rep.after.deficient, rep.before.deficient) << file;
+  EXPECT_EQ(int(rep.remaining.size()), rep.after.deficient) << file;
+  for (const thin::RemainingPath& p : rep.remaining) EXPECT_FALSE(p.reason.empty()) << file;
+  const double under170 = shareUnder(r.mesh, 170.0);
+  EXPECT_GE(under170, 0.999) << file;
+  const double isotropic = isotropicTets(t, volumeOf(r.mesh));
+  EXPECT_LT(rep.after.tets, isotropic / 5) << file;
+  // The done-when figure (wall vertices with an opposite vertex that have 4 through), also
+  // with the search walking 2N + 1 edges: issue 18 stays open until both reach 99%.
+  thin::OppositeOptions wide;
+  wide.through = 2 * kThrough;
+  int with = 0, ok = 0;
+  for (const thin::OppositeVertex& v : thin::findOppositeVertices(r.mesh, m, wide).vertices)
+    if (v.opposite.valid()) ++with, ok += v.shortest >= kThrough;
+  std::printf("%s: thickness %.3g; %d -> %d deficient paths of %d -> %d wall vertices with an opposite "
+              "vertex (%.2f%% with 4 through; searched to 2N + 1 edges: %.2f%% of %d); %d -> %d tets "
+              "(isotropic with 4 through: %.0f, ratio %.3f); largest dihedral %.1f deg, %.3f%% under 170\n",
+              file.c_str(), t, rep.before.deficient, rep.after.deficient, rep.before.withOpposite,
+              rep.after.withOpposite, 100.0 * (1.0 - double(rep.after.deficient) / rep.after.withOpposite),
+              100.0 * ok / std::max(1, with), with, rep.before.tets, rep.after.tets, isotropic,
+              rep.after.tets / isotropic, rep.after.maxDihedral, 100 * under170);
+}
+
+TEST(ThinWallExternal, EngineBlockWallsGetFourThrough) { expectThinWallsGetFourThrough("engine_block.stp"); }
+
+TEST(ThinWallExternal, ExhaustManifoldHoodFlangeAndDuctGetFourThrough) {
+  expectThinWallsGetFourThrough("exhaust_manifold.brep");
+}
+
+TEST(ThinWallExternal, AssemblyBracketsGetFourThrough) { expectThinWallsGetFourThrough("as1_assembly.stp"); }
+
+}  // namespace
+}  // namespace galm
