@@ -11,7 +11,6 @@
 #include "driver/MeshingPass.h"
 #include "driver/ThinCut.h"
 #include "driver/ThinWallLayers.h"
-#include "layers/FillSizing.h"
 #include "thin/PathSplits.h"
 
 namespace galm::driver {
@@ -98,41 +97,17 @@ bool layThinWalls(const model::Model& model, const PipelineOptions& options, Pip
            std::to_string(deficient) + " deficient paths): meshing again");
   PipelineResult laid;
   laid.surface = result.surface;
-  // The side strips meshed finer (what the user's size cannot give across a thin wall),
-  // near their edges with the walls: a size field graded from those edges' vertices.
-  std::vector<Vec3> stripPoints;
-  std::vector<double> stripSizes;
-  double coarsest = 0;
+  // The side strips meshed finer (what the user's size cannot give across a thin wall).
   int refinedStrips = 0;
-  for (auto [f, h] : all.stripSizes) {
-    if (!(h < faceSize[size_t(f)] / 1.5)) continue;
-    ++refinedStrips;
-    coarsest = std::max(coarsest, faceSize[size_t(f)]);
-    std::set<int> walled;  // the strip's edges on thin walls
-    for (int e : model.boundary({2, f}))
-      for (int g : model.upward({1, e}))
-        if (g != f && (all.stacks.count(FaceUse{g, -1}) || all.stacks.count(FaceUse{g, +1}))) walled.insert(e);
-    for (mesh::Entity v : result.mesh.entities(0)) {
-      const EntityId on = result.mesh.classification(v);
-      bool at = on.dim == 1 && walled.count(on.tag);
-      if (on.dim == 0)
-        for (int e : model.upward(on)) at = at || walled.count(e);
-      if (!at) continue;
-      stripPoints.push_back(result.mesh.point(v));
-      stripSizes.push_back(h);
+  for (auto [f, h] : all.stripSizes)
+    if (h < faceSize[size_t(f)] / 1.5) {
+      auto [it, fresh] = laid.surface.faceSizes.try_emplace(f, h);
+      if (!fresh) it->second = std::min(it->second, h);
+      ++refinedStrips;
     }
-  }
-  if (refinedStrips > 0) {
-    auto field = std::make_shared<layers::FillSizes>(stripPoints, stripSizes, options.thinWalls.stripGrading,
-                                                     coarsest);
-    laid.surface.capAt = [field, before = laid.surface.capAt](const Vec3& p) {
-      const double cap = before ? before(p) : -1.0;
-      const double strip = field->at(p);
-      return cap > 0 && cap < strip ? cap : strip;
-    };
-    log.info("thin walls: " + std::to_string(refinedStrips) + " side strip(s) of thin walls meshed finer along " +
-             "the walls, with a triangle per element through the wall");
-  }
+  if (refinedStrips > 0)
+    log.info("thin walls: " + std::to_string(refinedStrips) + " side strip(s) of thin walls meshed finer, with " +
+             "a triangle per element through the wall");
   laid.refinements = result.refinements;
   try {
     runMeshingPass(model, options, laid, log, specs);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <map>
+#include <iterator>
 #include <memory>
 
 #include "driver/Pipeline.h"
@@ -89,9 +90,10 @@ ThinWalls findThinWalls(const mesh::Mesh& mesh, const model::Model& model, const
   }
   // Side strips: a narrow face that shares a model edge with a thin wall and one with the
   // wall opposite it spans the thickness.
-  // A strip that is a thin wall itself (the top of a short ring) grows layers of its own,
-  // which meet the walls' at its edges: it is refined only where fewer than
-  // `wallStripTriangles` of its triangles span its width.
+  // A strip that is a thin wall itself grows layers of its own, which meet the walls' at its
+  // edges: in a body thin in two directions (the top of a short ring) it is refined where
+  // fewer than `wallStripTriangles` of its triangles span its width; elsewhere (a casting's
+  // narrow walls, a duct's) not, as that would refine whole walls.
   std::set<int> wallFaces;
   for (FaceUse u : uses) wallFaces.insert(u.face);
   const std::vector<double> meshSize = meanEdgeLengthOnFaces(mesh, model);
@@ -100,9 +102,23 @@ ThinWalls findThinWalls(const mesh::Mesh& mesh, const model::Model& model, const
     for (int e : model.boundary({2, f})) perimeter += model.measure({1, e});
     return perimeter > 0 ? 2 * model.measure({2, f}) / perimeter : 0.0;
   };
+  // A body thin in two directions: a region every face of which is a thin wall.
+  std::set<int> thinBodies;
+  for (FaceUse u : uses) thinBodies.insert(*model.regionOf(u));
+  for (auto it = thinBodies.begin(); it != thinBodies.end();) {
+    bool all = true;
+    for (FaceUse u : model.usesOfRegion(*it)) all = all && uses.count(u);
+    it = all ? std::next(it) : thinBodies.erase(it);
+  }
+  auto inThinBody = [&](int f) {
+    for (int side : {-1, +1})
+      if (auto r = model.regionOf(FaceUse{f, side}); r && thinBodies.count(*r)) return true;
+    return false;
+  };
   auto narrow = [&](int f, double t) {
     const double w = width(f);
-    return w <= o.stripWidth * t && (!wallFaces.count(f) || meshSize[size_t(f)] * o.wallStripTriangles > w);
+    return w <= o.stripWidth * t &&
+           (!wallFaces.count(f) || (inThinBody(f) && meshSize[size_t(f)] * o.wallStripTriangles > w));
   };
   auto touches = [&](int f, int g) {
     const std::vector<int> eg = model.boundary({2, g});

@@ -60,11 +60,10 @@ struct ThinWallOptions {
   /// A face is narrow if it is at most this many wall thicknesses wide (width: twice its
   /// area over its perimeter; the body rebuild's rule for side strips).
   double stripWidth = 1.5;
-  /// A side strip that is a thin wall itself is meshed finer only where fewer than this
-  /// many of its triangles span its width (its own layers need room to meet the walls').
+  /// A side strip that is a thin wall itself, in a body thin in two directions, is meshed
+  /// finer only where fewer than this many of its triangles span its width (its own layers
+  /// need room to meet the walls').
   double wallStripTriangles = 2.0;
-  /// Growth of a strip's refined size with the distance from its edges on the walls.
-  double stripGrading = 0.15;
   /// Layers each wall grows beyond what N needs, so that where the layer stage lowers or
   /// ends one wall's stack (junctions, collisions, converging corners) the other wall's and
   /// the fill still give N. 0 by default: every spare layer costs a layer of prisms over
