@@ -13,4 +13,4 @@ target_link_libraries(galm-bench-collisions PRIVATE layers surface model attrib)
 
 add_executable(galm-bench-thin ThinBench.cpp)
 galm_executable(galm-bench-thin)
-target_link_libraries(galm-bench-thin PRIVATE driver thin model)
+target_link_libraries(galm-bench-thin PRIVATE driver thin attrib model)
