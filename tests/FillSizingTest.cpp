@@ -110,6 +110,32 @@ TEST(FillSizing, AThinSlabWithLayersAsksForTheSizeItsFillNeeds) {
 // The pipeline on that slab: the surface is meshed again with the bottom's triangles no
 // longer than the size asked (within the grading over a triangle), the report says so,
 // the mesh is valid (runPipeline throws otherwise) and has no tet of 175 degrees or more.
+// A thin wall's stacks fill their share of the gap: one of two walls' (under half) leaves
+// the fill 1 - 2 share of it, a wall's alone (over half) 1 - share. A slab 0.05 thick at
+// size 0.25: share 2/5 leaves 0.01, share 3/4 leaves 0.0125; each asks 8 times that
+// (under the mesh size: the slab aspect rule).
+TEST(FillSizing, AThinWallsStackLeavesTheFillItsShareOfTheGap) {
+  const double gap = 0.05, size = 0.25;
+  const model::Model slab = model::makeBox(Vec3(0, 0, 0), Vec3(1, 1, gap));
+  surface::SurfaceOptions so;
+  so.size = size;
+  const mesh::Mesh m = surface::meshSurface(slab, so);
+  const int bottom = bottomOf(slab);
+  ASSERT_GE(bottom, 0);
+  auto stacks = [bottom](double share) -> layers::LayerTotalAt {
+    return [bottom, share](FaceUse use, const Vec3&) -> std::optional<layers::LayerHeight> {
+      if (use.face == bottom) return layers::LayerHeight(1.0, share);  // the share, not the total, binds
+      return std::nullopt;
+    };
+  };
+  const layers::FillSizingOptions options;
+  for (const auto& [share, left] : {std::pair{0.4, 1 - 2 * 0.4}, std::pair{0.75, 1 - 0.75}}) {
+    const layers::FillSizes sizes = layers::fillSizes(m, slab, stacks(share), {}, options);
+    ASSERT_GT(sizes.count(), 0) << share;
+    EXPECT_NEAR(sizes.smallest(), options.maxSlabAspect * left * gap, 1e-9) << share;
+  }
+}
+
 TEST(FillSizing, ThePipelineMeshesAThinSlabAgainFinerAndSaysSo) {
   const double gap = 0.02, size = 0.25;
   const model::Model slab = model::makeBox(Vec3(0, 0, 0), Vec3(1, 1, gap));

@@ -127,11 +127,13 @@ FillSizes fillSizes(const mesh::Mesh& m, const model::Model& model, const LayerT
         sum += (m.point(m.down(e, 0)) - m.point(m.down(e, 1))).norm(), ++n;
     if (n == 0) continue;
     const double h = sum / n;
-    // A thin wall's stacks grow from both walls, each to its share of the gap; boundary
-    // layers to what the proximity rule leaves them.
-    const double slab = shareOf[i] > 0
-                            ? gaps[i] - 2.0 * std::min(totalOf[i], shareOf[i] * gaps[i])
-                            : gaps[i] - std::min(totalOf[i], proximityLimit(gaps[i], h, proximity));
+    // A thin wall's stack fills its share of the gap: under half, it is one of two walls'
+    // (L / (2L + 1) each, driver/ThinWallLayers.h), over it, a wall's alone ((N - 1) / N).
+    // Boundary layers keep to what the proximity rule leaves them.
+    const double slab =
+        shareOf[i] > 0
+            ? gaps[i] - (shareOf[i] < 0.5 ? 2.0 : 1.0) * std::min(totalOf[i], shareOf[i] * gaps[i])
+            : gaps[i] - std::min(totalOf[i], proximityLimit(gaps[i], h, proximity));
     const double want = std::max(o.maxSlabAspect * slab, h / o.maxRefinement);
     if (!(want * o.minGain < h)) continue;
     coarsest = std::max(coarsest, h);
