@@ -14,4 +14,16 @@ Vec2 ModelGeometry::period(EntityId on) const {
   return Vec2(r.periodic[0] ? r.period.x() : 0.0, r.periodic[1] ? r.period.y() : 0.0);
 }
 
+std::pair<Vec3, Vec2> closestOnEntity(const model::Model& model, EntityId on, const Vec3& x) {
+  if (on.dim == 2) {
+    model::ClosestPoint c = model.closestPointOnFace(on.tag, x);
+    return {c.point, c.param};
+  }
+  if (on.dim == 1) {
+    model::ClosestPoint c = model.closestPointOnEdge(on.tag, x);
+    return {c.point, c.param};
+  }
+  return {x, Vec2::Zero()};
+}
+
 }  // namespace galm::thin

@@ -3,6 +3,8 @@
 /// The model's geometry seen through the mesh layer's EntityGeometry interface, so that the
 /// local modifications of mesh/Modify.h move vertices along the true CAD edges and faces.
 
+#include <utility>
+
 #include "mesh/Modify.h"
 #include "model/Model.h"
 
@@ -21,5 +23,9 @@ class ModelGeometry : public mesh::EntityGeometry {
  private:
   const model::Model& model_;
 };
+
+/// The point of model entity `on` closest to x and its parameters (u on an edge, (u, v) on a
+/// face); x itself, with zero parameters, on a model vertex or in a region.
+std::pair<Vec3, Vec2> closestOnEntity(const model::Model& model, EntityId on, const Vec3& x);
 
 }  // namespace galm::thin
