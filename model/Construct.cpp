@@ -468,6 +468,25 @@ Model makeBossedBox(double length, double width, double height, double wall, dou
   return wrapShape(solid, "bossed box");
 }
 
+Model makeRibbedBlock(double length, double width, double height, double rib, double ribHeight) {
+  if (!(rib > 0) || !(rib < width) || !(height > 0) || !(ribHeight > 0) || !(length > 0))
+    throwInput("ribbed block: the rib must be thinner than the block is wide, all sizes positive");
+  TopoDS_Shape solid;
+  try {
+    const TopoDS_Shape block = BRepPrimAPI_MakeBox(gp_Pnt(0, 0, 0), gp_Pnt(length, width, height)).Shape();
+    const double y0 = 0.5 * (width - rib);
+    const TopoDS_Shape fin =
+        BRepPrimAPI_MakeBox(gp_Pnt(0, y0, height), gp_Pnt(length, y0 + rib, height + ribHeight)).Shape();
+    // Unified, so that each end is one planar face with the rib's end section in it.
+    ShapeUpgrade_UnifySameDomain unify(BRepAlgoAPI_Fuse(block, fin).Shape(), true, true, false);
+    unify.Build();
+    solid = unify.Shape();
+  } catch (const Standard_Failure& failure) {
+    rethrowOcc(failure, "ribbed block", "making the solid failed");
+  }
+  return wrapShape(solid, "ribbed block");
+}
+
 Model makeBoxOnFloor(double innerHalfWidth, double innerHeight, double halfWidth) {
   if (!(innerHalfWidth > 0) || !(halfWidth > innerHalfWidth) || !(innerHeight > 0) ||
       !(innerHeight < 2 * halfWidth))

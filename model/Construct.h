@@ -138,6 +138,13 @@ Model makeSphereNearWall(double radius, double gap, double halfWidth);
 /// region: thin walls and floor, thick bosses and corners. Throws unless the bosses fit.
 Model makeBossedBox(double length, double width, double height, double wall, double bossRadius);
 
+/// A thick block with a thin rib on top (issue 18's end sections): the block [0, length] x
+/// [0, width] x [0, height] and the rib [0, length] x [(width - rib) / 2, (width + rib) / 2] x
+/// [height, height + ribHeight], fused. The rib ends flush with the block's ends, so each
+/// end is one T-shaped planar face with the rib's end section in it. 1 region. Throws
+/// unless 0 < rib < width and the sizes are positive.
+Model makeRibbedBlock(double length, double width, double height, double rib, double ribHeight);
+
 /// Writes the model's shape as an OCCT BREP file (samples are made this way).
 void writeBrep(const Model& model, const std::string& path);
 

@@ -165,6 +165,40 @@ TEST(GrowthCurveRepair, SmoothingTurnsABoundaryCurveByItsBoundaryNeighboursOnly)
   EXPECT_GT(s.curves[size_t(tilted)].span().normalized().z(), 0.9);
 }
 
+// Two curves of a fan (a blend at one base vertex) whose neighbours elsewhere are the same
+// pull each other with weight |e| = 0: undamped, both would turn to the same mean and their
+// nodes coincide (which the volume fill cannot take). Each keeps its own direction in the
+// mean, so they stay apart, each turned towards the neighbours' mean.
+TEST(GrowthCurveRepair, SmoothingKeepsTheCurvesOfAFanApart) {
+  const attrib::LayerStack layers = geometricLayers(0.1, 1.2, 3);
+  const Vec3 up(0, 0, 1);
+  const Vec3 dx = Vec3(-0.4, 0, 1).normalized(), dy = Vec3(0.4, 0, 1).normalized();
+  auto curve = [&](int id, const Vec3& base, const Vec3& d) {
+    return makeInteriorGrowthCurve(mesh::Entity{mesh::Topo::Vertex, id}, base, EntityId{2, 0}, 0, d, layers,
+                                   EntityId{3, 0});
+  };
+  std::vector<GrowthCurve> curves = {curve(0, Vec3(0, 0, 0), up), curve(1, Vec3(1, 0, 0), dx),
+                                     curve(1, Vec3(1, 0, 0), dy), curve(2, Vec3(2, 0, 0), up),
+                                     curve(3, Vec3(1, 1, 0), up)};
+  // X = 1 and Y = 2 at one base, both beside P = 0, Q = 3 and R = 4.
+  const std::vector<std::vector<Vec3>> normals(5, std::vector<Vec3>{up});
+  const LayeredTriangles topo =
+      makeLayeredTriangles(5, {{0, 1, 4}, {1, 2, 4}, {2, 3, 4}, {0, 2, 1}, {1, 3, 2}}, normals);
+  ASSERT_EQ(topo.adjacent[1], (std::vector<int>{0, 2, 3, 4}));
+  ASSERT_EQ(topo.adjacent[2], (std::vector<int>{0, 1, 3, 4}));
+  SmoothingOptions o;
+  o.onlyNearInvalid = false;
+  o.keepOnlyIfImproved = false;
+  o.passes = 1;
+  smoothGrowthCurves(curves, topo, o);
+  const Vec3 x = curves[1].span().normalized(), y = curves[2].span().normalized();
+  EXPECT_GT((x - y).norm(), 0.1) << "the fan's curves turned to one direction";
+  EXPECT_GT(x.z(), dx.z());  // each turned towards the neighbours' mean (up)
+  EXPECT_GT(y.z(), dy.z());
+  EXPECT_LT(x.x(), 0);       // and kept its side of the fan
+  EXPECT_GT(y.x(), 0);
+}
+
 // Smoothing never takes a direction a face use cannot see (6.3.1 step 4).
 TEST(GrowthCurveRepair, SmoothingKeepsVisibility) {
   const attrib::LayerStack layers = geometricLayers(0.25, 1.5, 4);

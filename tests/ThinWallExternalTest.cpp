@@ -2,10 +2,12 @@
 // "external", issue 18): `galm mesh` with `thickness: {select: all, elements: 4}` at the
 // default size, as a user runs it. The thin walls grow thin-wall layers
 // (driver/ThinWallLayers.h); the result must be valid and conforming, better than the
-// isotropic mesh's paths, and smaller than an isotropic mesh with 4 through. The
-// done-when's figures (99% with 4 through, 99.9% of tets under 170 degrees, 1/5 of the
-// isotropic count) are printed, not asserted: they are not all met yet (issue 18 stays
-// open; the note gives them per part).
+// isotropic mesh's paths, and meet issue 18's bounds: 99.9% of the tets under 170 degrees,
+// at most 1/5 of the tets of an isotropic mesh with 4 through, and 99% of the wall
+// vertices with an opposite vertex with 4 through, on the manifold and the assembly. The
+// engine block is short of the last (98.5%: paths at junctions and corners of its walls,
+// where layers are pruned to keep the cells under 170 degrees): printed, not asserted,
+// and issue 18 stays open for it.
 
 #include <gtest/gtest.h>
 
@@ -70,7 +72,7 @@ double isotropicTets(const mesh::Mesh& plain, double t) {
   return n * std::pow(h0 / h, 3);
 }
 
-void expectThinWallsGetFourThrough(const std::string& file) {
+void expectThinWallsGetFourThrough(const std::string& file, bool coverage = true) {
   const model::Model m = model::Model::load(std::string(GALM_EXTERNAL_DIR) + "/" + file);
   // The isotropic mesh at the default size: the thickness the walls have.
   const driver::PipelineResult plain = driver::runPipeline(m, driver::PipelineOptions{});
@@ -90,12 +92,15 @@ void expectThinWallsGetFourThrough(const std::string& file) {
   EXPECT_EQ(int(rep.remaining.size()), rep.after.deficient) << file;
   for (const thin::RemainingPath& p : rep.remaining) EXPECT_FALSE(p.reason.empty()) << file;
   const double under170 = shareUnder(r.mesh, 170.0);
-  // Issue 18 asks for 1/5 of the isotropic mesh; what holds on every case so far is less
-  // than it (the note gives each ratio): thin-everywhere ducts pay for their side strips.
+  EXPECT_GE(under170, 0.999) << file;
   const double isotropic = isotropicTets(plain.mesh, t);
-  EXPECT_LT(rep.after.tets, isotropic) << file;
-  // The done-when figure (wall vertices with an opposite vertex that have 4 through), also
-  // with the search walking 2N + 1 edges: issue 18 stays open until both reach 99%.
+  EXPECT_LE(rep.after.tets, isotropic / 5) << file;
+  const double covered = 1.0 - double(rep.after.deficient) / rep.after.withOpposite;
+  if (coverage) {
+    EXPECT_GE(covered, 0.99) << file << ": " << rep.after.deficient << " of " << rep.after.withOpposite << " left";
+  }
+  // The same share with the search walking 2N + 1 edges (the thesis' stops at N + 1, so a
+  // vertex whose walk across takes longer drops out of its count; here it stays in).
   thin::OppositeOptions wide;
   wide.through = 2 * kThrough;
   int with = 0, ok = 0;
@@ -105,12 +110,14 @@ void expectThinWallsGetFourThrough(const std::string& file) {
               "vertex (%.2f%% with 4 through; searched to 2N + 1 edges: %.2f%% of %d); %d -> %d tets "
               "(isotropic with 4 through: %.0f, ratio %.3f); largest dihedral %.1f deg, %.3f%% under 170\n",
               file.c_str(), t, rep.before.deficient, rep.after.deficient, rep.before.withOpposite,
-              rep.after.withOpposite, 100.0 * (1.0 - double(rep.after.deficient) / rep.after.withOpposite),
+              rep.after.withOpposite, 100.0 * covered,
               100.0 * ok / std::max(1, with), with, rep.before.tets, rep.after.tets, isotropic,
               rep.after.tets / isotropic, rep.after.maxDihedral, 100 * under170);
 }
 
-TEST(ThinWallExternal, EngineBlockWallsGetFourThrough) { expectThinWallsGetFourThrough("engine_block.stp"); }
+TEST(ThinWallExternal, EngineBlockWallsGetFourThrough) {
+  expectThinWallsGetFourThrough("engine_block.stp", /*coverage=*/false);
+}
 
 TEST(ThinWallExternal, ExhaustManifoldHoodFlangeAndDuctGetFourThrough) {
   expectThinWallsGetFourThrough("exhaust_manifold.brep");

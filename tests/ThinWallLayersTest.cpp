@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <string>
 
 #include "attrib/AttributeSet.h"
 #include "common/Predicates.h"
@@ -56,6 +57,26 @@ TEST(ThinWallStack, AGapLimitScalesAThinWallStackAndKeepsItsCount) {
   const attrib::LayerStack bl = layers::limitTotal(s, 0.6);
   EXPECT_EQ(bl.count, 1);
   EXPECT_NEAR(bl.total, 0.6, 1e-15);
+}
+
+// Every reason a path is left after the thin-wall layers, from what the path runs on and
+// where its vertex lies: each branch of thinWallReason, with the entity it must name.
+TEST(ThinWallReason, NamesWhatTheLeftPathRunsOnOrWhereItsVertexLies) {
+  thin::RemainingPath p;
+  p.face = 7;
+  p.vertexOn = EntityId{2, 7};
+  p.pathOn = EntityId{3, 0};
+  EXPECT_NE(driver::thinWallReason(p, false).find("grows no thin-wall layers"), std::string::npos);
+  EXPECT_NE(driver::thinWallReason(p, true).find("lowered here"), std::string::npos);
+  p.pathOn = EntityId{2, 3};  // along the end face 3
+  EXPECT_NE(driver::thinWallReason(p, true).find("along face 3"), std::string::npos);
+  p.pathOn = EntityId{1, 12};
+  EXPECT_NE(driver::thinWallReason(p, true).find("along model edge 12"), std::string::npos);
+  p.pathOn = EntityId{3, 0};
+  p.vertexOn = EntityId{1, 5};
+  EXPECT_NE(driver::thinWallReason(p, true).find("model edge 5"), std::string::npos);
+  p.vertexOn = EntityId{0, 2};
+  EXPECT_NE(driver::thinWallReason(p, true).find("model vertex 2"), std::string::npos);
 }
 
 driver::PipelineResult meshWithFourThrough(const model::Model& m, double size) {
@@ -139,6 +160,38 @@ TEST(ThinWallLayers, ABossedBoxCastingGetsFourThroughItsWalls) {
               rep.before.deficient, rep.after.deficient, rep.before.withOpposite, rep.after.withOpposite,
               100 * covered, rep.before.tets, rep.after.tets, isotropic, rep.after.maxDihedral,
               100 * shareUnder(r.mesh, 170.0));
+}
+
+// A thick block with a thin rib that ends flush with the block's ends (end sections): the
+// rib 0.3 thick at size 0.4, one edge across. Its walls grow thin-wall layers; the ends
+// are wide T-shaped faces, so they are no side strips, and their triangles would join the
+// rib's two walls with one edge across its end section: they are meshed finer there, a
+// triangle per element across. The bounds are issue 18's (99% with 4 through, 99.9% under
+// 170 degrees), the face counts the model's (the two ends).
+TEST(ThinWallLayers, ARibEndingOnTheBlocksEndsGetsFourThroughItsEndSections) {
+  const double rib = 0.3;
+  const model::Model m = model::makeRibbedBlock(6, 4, 2, rib, 1.5);
+  ASSERT_EQ(m.count(3), 1);
+  const driver::PipelineResult r = meshWithFourThrough(m, 0.4);
+  ASSERT_EQ(r.thickness.size(), 1u);
+  const thin::ThickenReport& rep = r.thickness[0];
+  EXPECT_GE(r.thinWallUses, 2);      // the rib's two walls, and the block's faces near it
+  EXPECT_EQ(r.thinWallEndFaces, 3);  // the block's two ends and the rib's top
+  EXPECT_GT(rep.before.deficient, 0);
+  EXPECT_TRUE(driver::checkAgainstModel(r.mesh, m).empty());
+  EXPECT_TRUE(mesh::verify(r.mesh).ok());
+  EXPECT_GE(shareUnder(r.mesh, 170.0), 0.999);
+  const auto [wide, with] = coveredShare(r.mesh, m, 4);
+  EXPECT_GE(wide, 0.99) << "of " << with;
+  for (const thin::RemainingPath& p : rep.remaining) {
+    EXPECT_FALSE(p.reason.empty());
+    std::printf("  left: face %d at (%.3f %.3f %.3f), %d edges: %s\n", p.face, p.point.x(), p.point.y(),
+                p.point.z(), p.shortest, p.reason.c_str());
+  }
+  std::printf("ribbed block: %d -> %d deficient paths of %d -> %d vertices with an opposite vertex; "
+              "searched to 2N + 1 edges: %.2f%% of %d covered; %d -> %d tets\n",
+              rep.before.deficient, rep.after.deficient, rep.before.withOpposite, rep.after.withOpposite,
+              100 * wide, with, rep.before.tets, rep.after.tets);
 }
 
 // A short ring at a coarse size (issue 18's item 2): 0.3 across its wall and 0.3 high, at

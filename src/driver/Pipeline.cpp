@@ -362,7 +362,7 @@ void runMeshingPass(const model::Model& model, const PipelineOptions& options,
     // The largest dihedral angle, in the layers and in the fill: a flat tet (near 180
     // degrees) is what solvers choke on, so say where it is.
     double worstLayer = 0, worstFill = 0;
-    int flat = 0;
+    int flat = 0, over170Layer = 0, over170Fill = 0;
     for (mesh::Entity t : result.mesh.entities(3)) {
       const auto v = result.mesh.vertices(t);
       double angles[6];
@@ -372,16 +372,17 @@ void runMeshingPass(const model::Model& model, const PipelineOptions& options,
       const bool layer = t.index < int(result.layerOfTet.size()) && result.layerOfTet[t.index] >= 0;
       (layer ? worstLayer : worstFill) = std::max(layer ? worstLayer : worstFill, worst);
       if (worst >= 175.0) ++flat;
+      if (worst > 170.0) ++(layer ? over170Layer : over170Fill);
     }
-    char buf[160];
+    char buf[200];
     if (result.layerOfTet.empty())
-      std::snprintf(buf, sizeof buf, "valid; largest dihedral %.1f deg; %d tets at 175 deg or more",
-                    worstFill, flat);
+      std::snprintf(buf, sizeof buf, "valid; largest dihedral %.1f deg; %d tets over 170 deg, %d at 175 deg or more",
+                    worstFill, over170Fill, flat);
     else
       std::snprintf(buf, sizeof buf,
-                    "valid; largest dihedral %.1f deg in the layers, %.1f deg in the fill; %d "
-                    "tets at 175 deg or more",
-                    worstLayer, worstFill, flat);
+                    "valid; largest dihedral %.1f deg in the layers, %.1f deg in the fill; tets over 170 deg: "
+                    "%d in the layers, %d in the fill; %d at 175 deg or more",
+                    worstLayer, worstFill, over170Layer, over170Fill, flat);
     result.times.check = timer.done(buf);
   }
 }

@@ -1,9 +1,13 @@
 #include "driver/ThinPasses.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <iterator>
+#include <limits>
+#include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -11,6 +15,7 @@
 #include "driver/MeshingPass.h"
 #include "driver/ThinCut.h"
 #include "driver/ThinWallLayers.h"
+#include "layers/FillSizing.h"
 #include "thin/PathSplits.h"
 
 namespace galm::driver {
@@ -82,19 +87,33 @@ bool layThinWalls(const model::Model& model, const PipelineOptions& options, Pip
     for (const auto& [u, stack] : found.stacks) {
       auto [it, fresh] = all.stacks.try_emplace(u, stack);
       if (!fresh && stack.elements > it->second.elements) it->second = stack;
-      all.thickness[u] = found.thickness.at(u);
+      if (auto t = found.thickness.find(u); t != found.thickness.end()) all.thickness[u] = t->second;
     }
     for (auto [f, h] : found.stripSizes) {
       auto [it, fresh] = all.stripSizes.try_emplace(f, h);
       if (!fresh) it->second = std::min(it->second, h);
     }
+    for (const auto& [g, ending] : found.endWalls) all.endWalls[g].insert(ending.begin(), ending.end());
+    for (const auto& [f, samples] : found.endSections) {
+      auto& [points, sizes] = all.endSections[f];
+      points.insert(points.end(), samples.first.begin(), samples.first.end());
+      sizes.insert(sizes.end(), samples.second.begin(), samples.second.end());
+    }
+    all.junctionUses.insert(found.junctionUses.begin(), found.junctionUses.end());
   }
   if (all.stacks.empty()) return false;
-  walls = int(all.stacks.size());
+  walls = int(all.stacks.size() - all.junctionUses.size());
   const std::vector<double> faceSize = meanEdgeLengthOnFaces(result.mesh, model);
   const layers::LayerSpecSource specs = thinWallSpecs(all, faceSize);
   log.info("thin walls: " + std::to_string(walls) + " face use(s) with deficient paths grow thin-wall layers (" +
-           std::to_string(deficient) + " deficient paths): meshing again");
+           std::to_string(deficient) + " deficient paths), and " + std::to_string(all.junctionUses.size()) +
+           " face use(s) beside them grow theirs" + [&] {
+             std::string list;
+             int shown = 0;
+             for (FaceUse u : all.junctionUses)
+               if (shown++ < 8) list += (list.empty() ? " (faces " : ", ") + std::to_string(u.face);
+             return list.empty() ? list : list + (shown > 8 ? ", ...)" : ")");
+           }() + ": meshing again");
   PipelineResult laid;
   laid.surface = result.surface;
   // The side strips meshed finer (what the user's size cannot give across a thin wall).
@@ -108,9 +127,45 @@ bool layThinWalls(const model::Model& model, const PipelineOptions& options, Pip
   if (refinedStrips > 0)
     log.info("thin walls: " + std::to_string(refinedStrips) + " side strip(s) of thin walls meshed finer, with " +
              "a triangle per element through the wall");
+  // The faces where thin walls end, meshed finer at the walls' end sections, graded back to
+  // the mesh size around them.
+  if (!all.endSections.empty()) {
+    const double ceiling = *std::max_element(faceSize.begin(), faceSize.end());
+    struct EndFields {
+      std::map<int, layers::FillSizes> face, wall;  // end face -> its field on it, on the walls
+      std::map<int, std::set<int>> walls;           // wall face -> the end faces it ends on
+    };
+    auto ends = std::make_shared<EndFields>();
+    double smallest = std::numeric_limits<double>::infinity();
+    for (const auto& [f, samples] : all.endSections) {
+      smallest = std::min(smallest, *std::min_element(samples.second.begin(), samples.second.end()));
+      ends->face.emplace(f, layers::FillSizes(samples.first, samples.second, options.thinWalls.endGrading, ceiling));
+      ends->wall.emplace(f, layers::FillSizes(samples.first, samples.second, options.thinWalls.endWallGrading,
+                                              ceiling));
+    }
+    ends->walls = all.endWalls;
+    laid.surface.faceCapAt = [ends](int face, const Vec3& p) {
+      double h = std::numeric_limits<double>::infinity();
+      if (auto it = ends->face.find(face); it != ends->face.end()) h = it->second.at(p);
+      if (auto it = ends->walls.find(face); it != ends->walls.end())
+        for (int f : it->second) h = std::min(h, ends->wall.at(f).at(p));
+      return h;
+    };
+    char line[200];
+    std::snprintf(line, sizeof line,
+                  "thin walls: %d face(s) where thin walls end meshed finer at the walls' end sections, with a "
+                  "triangle per element through the wall (down to %.4g)",
+                  int(all.endSections.size()), smallest);
+    log.info(line);
+  }
   laid.refinements = result.refinements;
   try {
-    runMeshingPass(model, options, laid, log, specs);
+    // The layer cells of this pass are held to the thin sections' dihedral bound (boundary
+    // layers grown in the same pass too: one layer stage grows both).
+    PipelineOptions thinOptions = options;
+    double& bound = thinOptions.layers.prisms.maxDihedralDeg;
+    bound = std::min(bound, options.thinWalls.maxDihedralDeg);
+    runMeshingPass(model, thinOptions, laid, log, specs);
   } catch (const Error& e) {
     log.warn("thin walls: " + std::string(e.what()) + "; keeping the mesh without thin-wall layers");
     return false;
@@ -130,12 +185,11 @@ bool layThinWalls(const model::Model& model, const PipelineOptions& options, Pip
     for (thin::RemainingPath& p : r.remaining) {
       bool grows = false;
       for (int side : {-1, +1}) grows = grows || all.stacks.count(FaceUse{p.face, side});
-      p.reason = grows ? "the thin-wall layers on its face are lowered or end at this vertex (where they meet a "
-                         "face without them, collide or converge: the layer report says where, per face)"
-                       : "its face grows no thin-wall layers (it had no deficient path on the first mesh)";
+      p.reason = thinWallReason(p, grows);
     }
   }
   laid.thinWallUses = walls;
+  laid.thinWallEndFaces = int(all.endSections.size());
   result = std::move(laid);
   return true;
 }
@@ -312,13 +366,24 @@ void meshThinWalls(const model::Model& model, const PipelineOptions& options, Pi
                    const Logger& log) {
   if (!options.attributes || options.attributes->thickness().empty() || deficientPaths(result) == 0) return;
   // Grown as layers, or cut out along model edges where that closes them off; whichever
-  // leaves fewer deficient paths.
+  // leaves fewer deficient paths, and where both leave as many, the one with the smaller
+  // largest dihedral angle (a cut wall is rebuilt as stacked wedges between matched walls,
+  // which the layers' tets at corners and junctions seldom match).
   PipelineResult isotropic = result;
   layThinWalls(model, options, result, log);
-  if (deficientPaths(result) == 0) return;
   cutThinWalls(model, options, isotropic, log);
-  if (isotropic.thinCuts > 0 && deficientPaths(isotropic) < deficientPaths(result)) {
-    log.info("thin walls: the cut leaves fewer deficient paths than the thin-wall layers: keeping the cut");
+  if (isotropic.thinCuts == 0) return;
+  auto largestDihedral = [](const PipelineResult& r) {
+    double worst = 0;
+    for (const thin::ThickenReport& t : r.thickness) worst = std::max(worst, t.after.maxDihedral);
+    return worst;
+  };
+  const int layered = deficientPaths(result), cut = deficientPaths(isotropic);
+  if (cut < layered || (cut == layered && largestDihedral(isotropic) < largestDihedral(result))) {
+    log.info("thin walls: the cut leaves " +
+             std::string(cut < layered ? "fewer deficient paths" : "as many deficient paths and a smaller largest "
+                                                                   "dihedral angle") +
+             " than the thin-wall layers: keeping the cut");
     result = std::move(isotropic);
   }
 }

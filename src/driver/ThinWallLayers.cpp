@@ -1,6 +1,8 @@
 #include "driver/ThinWallLayers.h"
 
 #include <algorithm>
+#include <cmath>
+#include <optional>
 #include <map>
 #include <iterator>
 #include <memory>
@@ -88,6 +90,29 @@ ThinWalls findThinWalls(const mesh::Mesh& mesh, const model::Model& model, const
       across = across || (uses.count(FaceUse{opposite, side}) && model.regionOf(FaceUse{opposite, side}) == region);
     out.stacks[u] = stackFor(through, across, o.spareLayers);
   }
+  // Junctions: a face beside a thin wall (sharing one of its model edges, into the same
+  // region) grows the wall's layers too, graded from the wall's heights (thinWallSpecs), so
+  // that the wall's layers meet layers there instead of ending with Fig. 7.15's slope, one
+  // element short at every junction. Their own ends lie one face further out, where the
+  // heights are the mesh size again.
+  if (o.junctionLayers) {
+    std::map<FaceUse, ThinWallStack> added;
+    for (const auto& [u, stack] : out.stacks) {
+      const std::optional<int> region = model.regionOf(u);
+      for (int e : model.boundary({2, u.face}))
+        for (int f : model.upward({1, e}))
+          for (int side : {-1, +1}) {
+            const FaceUse w{f, side};
+            if (f == u.face || out.stacks.count(w) || model.regionOf(w) != region) continue;
+            auto [it, fresh] = added.try_emplace(w, stack);
+            if (!fresh && stack.elements > it->second.elements) it->second = stack;
+          }
+    }
+    for (const auto& [w, stack] : added) {
+      out.stacks[w] = stack;
+      out.junctionUses.insert(w);
+    }
+  }
   // Side strips: a narrow face that shares a model edge with a thin wall and one with the
   // wall opposite it spans the thickness.
   // A strip that is a thin wall itself grows layers of its own, which meet the walls' at its
@@ -138,6 +163,43 @@ ThinWalls findThinWalls(const mesh::Mesh& mesh, const model::Model& model, const
         if (!fresh) it->second = std::min(it->second, size);
       }
   }
+  // End sections: a deficient path that runs along a face other than the wall and its
+  // opposite (both its ends on that face's edges) crosses the wall's end there. Neither the
+  // layers nor the fill can add elements along a boundary edge, so the face is meshed
+  // finer around the path and along the wall's edges on it, at the size the strips get.
+  for (const thin::OppositeVertex& ov : search.vertices) {
+    if (!ov.deficient(through) || ov.pathEntity.dim != 2 || ov.pathEntity.tag == ov.face ||
+        ov.pathEntity.tag == ov.oppositeFace || ov.path.size() < 2)
+      continue;
+    std::optional<ThinWallStack> stack;
+    for (int side : {-1, +1})
+      if (auto it = out.stacks.find(FaceUse{ov.face, side}); it != out.stacks.end()) stack = it->second;
+    if (!stack) continue;
+    const int f = ov.pathEntity.tag;
+    const Vec3 a = mesh.point(ov.vertex), b = mesh.point(ov.opposite);
+    const double size = (b - a).norm() / (stack->elements * o.stripTrianglesPerElement);
+    if (!(size > 0)) continue;
+    auto& [points, sizes] = out.endSections[f];
+    auto sample = [&](const Vec3& p, const Vec3& q) {
+      const int n = std::max(1, int(std::ceil((q - p).norm() / size)));
+      for (int k = 0; k <= n; ++k) {
+        points.push_back(p + (double(k) / n) * (q - p));
+        sizes.push_back(size);
+      }
+    };
+    sample(a, b);
+    out.endWalls[ov.face].insert(f);
+    out.endWalls[ov.oppositeFace].insert(f);
+    // The wall's edges on the face, from both ends of the path to their neighbours there.
+    const std::vector<int> onFace = model.boundary({2, f});
+    for (mesh::Entity end : {ov.vertex, ov.opposite})
+      for (mesh::Entity e : mesh.up(end)) {
+        const EntityId on = mesh.classification(e);
+        if (on.dim != 1 || std::find(onFace.begin(), onFace.end(), on.tag) == onFace.end()) continue;
+        const mesh::EntityList ev = mesh.vertices(e);
+        sample(mesh.point(end), mesh.point(ev[0] == end ? ev[1] : ev[0]));
+      }
+  }
   return out;
 }
 
@@ -149,29 +211,50 @@ ThinWallStack stackFor(int through, bool bothWalls, int spare) {
   return s;
 }
 
+std::string thinWallReason(const thin::RemainingPath& p, bool grows) {
+  if (!grows) return "its face grows no thin-wall layers (it had no deficient path on the first mesh)";
+  if (p.pathOn.dim == 2 && p.pathOn.tag != p.face)
+    return "its shortest path runs along face " + std::to_string(p.pathOn.tag) +
+           ", where the wall ends: the face is meshed coarser there than a triangle per element across the wall";
+  if (p.pathOn.dim == 1)
+    return "its shortest path runs along model edge " + std::to_string(p.pathOn.tag) + " across the wall";
+  if (p.vertexOn.dim == 0 || p.vertexOn.dim == 1)
+    return std::string("it lies on model ") + (p.vertexOn.dim == 0 ? "vertex " : "edge ") +
+           std::to_string(p.vertexOn.tag) +
+           ", where the layers of the faces that meet there are lowered or end (a junction or corner)";
+  return "the thin-wall layers on its face are lowered here (where they collide with the layers across or "
+         "converge: the layer report says where, per face)";
+}
+
 layers::LayerSpecSource thinWallSpecs(const ThinWalls& walls, const std::vector<double>& faceSize) {
   struct Use {
     ThinWallStack stack;
     double h = 0;
-    std::shared_ptr<layers::FillSizes> thickness;
   };
   auto uses = std::make_shared<std::map<FaceUse, Use>>();
+  // One thickness field over every wall's samples: slope 1 from each, so that a face
+  // beside a thinner wall (a floor at a rib's root, the end of a block where a web ends)
+  // grades its layers from that wall's heights instead of standing on its own thick ones.
+  std::vector<Vec3> points;
+  std::vector<double> thickness;
+  double ceiling = 0;
   for (const auto& [use, stack] : walls.stacks) {
-    auto it = walls.thickness.find(use);
-    if (it == walls.thickness.end() || use.face >= int(faceSize.size()) || !(faceSize[size_t(use.face)] > 0))
-      continue;
+    if (use.face >= int(faceSize.size()) || !(faceSize[size_t(use.face)] > 0)) continue;
     const double h = faceSize[size_t(use.face)];
-    // The thickness field: slope 1 from the samples, asking nothing (the mesh size rules)
-    // where it exceeds `elements` mesh sizes.
-    (*uses)[use] = Use{stack, h,
-                       std::make_shared<layers::FillSizes>(it->second.first, it->second.second, 1.0,
-                                                           stack.elements * h)};
+    (*uses)[use] = Use{stack, h};
+    // It asks nothing (the mesh size rules) where it exceeds `elements` mesh sizes.
+    ceiling = std::max(ceiling, stack.elements * h);
+    if (auto it = walls.thickness.find(use); it != walls.thickness.end()) {
+      points.insert(points.end(), it->second.first.begin(), it->second.first.end());
+      thickness.insert(thickness.end(), it->second.second.begin(), it->second.second.end());
+    }
   }
-  return [uses](FaceUse use, const Vec3& x) -> std::optional<attrib::LayerStack> {
+  auto field = std::make_shared<layers::FillSizes>(std::move(points), std::move(thickness), 1.0, ceiling);
+  return [uses, field](FaceUse use, const Vec3& x) -> std::optional<attrib::LayerStack> {
     auto it = uses->find(use);
     if (it == uses->end()) return std::nullopt;
     const Use& u = it->second;
-    const double h = std::min(u.h, u.thickness->at(x) / u.stack.elements);
+    const double h = std::min(u.h, field->at(x) / u.stack.elements);
     attrib::LayerStack s;
     s.count = u.stack.layers;
     s.first = h;

@@ -24,13 +24,22 @@
 ///    left out), the wall grows N - 1 layers filling (N - 1) / N of the gap. Where the wall
 ///    is thick the layers stay at the local mesh size (aspect 1 prisms, what the isotropic
 ///    mesh would have);
-///  - the zone's border is where the stacks end: at the edge of a thin wall's model face
-///    the layers run on along the face beyond (5.6's boundary curves), or end with the
-///    slope of Fig. 7.15; thin and thick parts are joined by the volume fill, which meshes
-///    everything between the stacks' tops and the faces without layers;
+///  - the zone's border is where the stacks end. A face beside a thin wall (sharing one of
+///    its model edges: a floor at a rib's root, a boss, the end of the block a web runs
+///    into) grows the wall's layers too, so that the wall's layers meet layers there
+///    instead of ending with Fig. 7.15's slope, one element short; every stack's heights
+///    come from one thickness field over all the walls (slope 1 from each sample), so the
+///    layers beside a thin wall are as thin as its own and grade back to the mesh size.
+///    Those faces' own layers end one face further out (5.6, Fig. 7.15), where the heights
+///    are the mesh size again; thin and thick parts are joined by the volume fill, which
+///    meshes everything between the stacks' tops and the faces without layers;
 ///  - where the slab left to the fill is much thinner than the surface mesh (a thin wall
 ///    under a coarse size the user chose), the surface is meshed again finer there
-///    (layers/FillSizing.h), and the report says so.
+///    (layers/FillSizing.h), and the report says so. So are the places the layers cannot
+///    reach: narrow side strips joining a wall to the wall across (a rim, a web's end) are
+///    meshed with a triangle per element through the wall, and so are the end sections of
+///    walls that end on a wider face (the face's triangles there join the two walls along
+///    the boundary, where no layer or fill element can come between them).
 
 #include <map>
 #include <set>
@@ -40,6 +49,7 @@
 #include "layers/LayerGrowth.h"
 #include "mesh/Mesh.h"
 #include "model/Model.h"
+#include "thin/Thicken.h"
 
 namespace galm::driver {
 
@@ -70,6 +80,21 @@ struct ThinWallOptions {
   /// every thin wall, and thins the fill's slab (which the surface may then need refined
   /// for); with 1, N = 4 gets 7 through, past the N + 1 edges the thesis' search walks.
   int spareLayers = 0;
+  /// Largest dihedral angle of a valid layer cell in the pass that grows thin-wall layers
+  /// (degrees): the thin sections' quality bound (99.9% of tets under 170 degrees, issue
+  /// 18), where boundary layers alone allow 174 (6.2.3). A cell over it is repaired
+  /// (smoothed, shrunk, pruned) like an inverted one.
+  double maxDihedralDeg = 170.0;
+  /// Faces beside a thin wall (sharing a model edge with it, into the same region) grow its
+  /// layers too, graded from its heights: its layers then meet layers at the junction
+  /// instead of ending there.
+  bool junctionLayers = true;
+  /// Growth of the end sections' refined size with the distance from the wall's end (a size
+  /// field s + grading * distance, as the fill's refinement beside the layers grades).
+  double endGrading = 0.3;
+  /// The same on the walls' faces next to their end sections (steeper: only the triangles
+  /// at the corner need the end section's size).
+  double endWallGrading = 1.0;
 };
 
 /// The layers of one thin wall use.
@@ -86,11 +111,24 @@ ThinWallStack stackFor(int through, bool bothWalls, int spare = 0);
 /// The thin walls found on a tet mesh.
 struct ThinWalls {
   std::map<FaceUse, ThinWallStack> stacks;  ///< face uses that grow thin-wall layers
+  /// Of those, the faces beside thin walls that grow their layers (junctionLayers).
+  std::set<FaceUse> junctionUses;
   int deficient = 0;               ///< deficient paths on those faces
   /// Surface sizes for the side strips (model face -> size).
   std::map<int, double> stripSizes;
   /// Per thin wall use: where its vertices are and how far their opposite vertices lie.
   std::map<FaceUse, std::pair<std::vector<Vec3>, std::vector<double>>> thickness;
+  /// End sections: where a thin wall ends on another face (a casting's web running into
+  /// the flat end of the block, a rib's top), that face's triangles join a wall vertex to
+  /// its opposite vertex with fewer than N edges along the face, and neither layers nor the
+  /// fill can add elements along a boundary edge. Per such face: points along those paths
+  /// and along the wall's edges on the face, each with the size it asks there (a triangle
+  /// per element across the wall); the face is meshed finer around them.
+  std::map<int, std::pair<std::vector<Vec3>, std::vector<double>>> endSections;
+  /// The walls' faces -> the faces with end sections they end on: meshed finer there too,
+  /// in a narrower band (ThinWallOptions::endWallGrading), so that the layers' prisms at the
+  /// corner stand on triangles of like sizes.
+  std::map<int, std::set<int>> endWalls;
   std::vector<std::string> notes;  ///< faces with deficient paths left out, and why
 };
 
@@ -101,6 +139,13 @@ struct ThinWalls {
 ThinWalls findThinWalls(const mesh::Mesh& mesh, const model::Model& model, const std::vector<int>& faces,
                         int through, const std::set<int>& exclude, const ThinWallOptions& options = {},
                         const std::set<int>& thin = {});
+
+/// Why a deficient path is left after the thin-wall layers (`grows`: its face grows them):
+/// its path runs along another face (an end section meshed too coarsely) or a model edge;
+/// its vertex is on a model edge or vertex, where the layers of the faces meeting there are
+/// lowered or end; or the layers on its face are lowered there (collisions with the layers
+/// across, converging neighbours); or its face grows none.
+std::string thinWallReason(const thin::RemainingPath& path, bool grows);
 
 /// The layer stacks of the thin wall uses of `walls`: each use's layers as thick as the
 /// local surface mesh size `faceSize[face]`, or as 1 / elements of the wall's thickness

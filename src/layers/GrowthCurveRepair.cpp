@@ -260,10 +260,16 @@ SmoothingStats smoothGrowthCurves(Curves& curves, const LayeredTriangles& topo,
       if (weights <= 0) continue;
       // A boundary curve's neighbours on its face form a chain along the junction, on
       // which the undamped average of 6.3.1 swings back and forth between passes: it keeps
-      // its own direction with the neighbours' mean weight.
-      if (curves[i].isBoundary()) {
+      // its own direction with the neighbours' mean weight. So does a curve of a fan (a
+      // blend, or several face-use subsets at one vertex): the curves at its own base pull
+      // with weight |e| = 0, so two curves of a fan with the same neighbours elsewhere
+      // would otherwise turn to the same direction, and their nodes coincide.
+      bool fan = false;
+      for (int j : topo.adjacent[i]) fan = fan || curves[j].nodes.front() == base;
+      if (curves[i].isBoundary() || fan) {
         int n = 0;
-        for (int j : topo.adjacent[i]) n += pulls(curves[i], curves[j]) ? 1 : 0;
+        for (int j : topo.adjacent[i]) n += pulls(curves[i], curves[j]) && curves[j].nodes.front() != base ? 1 : 0;
+        if (n == 0) continue;
         sum += (weights / n) * curves[i].span();
         weights += weights / n;
       }

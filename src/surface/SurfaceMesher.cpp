@@ -84,7 +84,7 @@ class SizeField {
       return global_;
     const int tag = map_.modelOfGmsh[dim][gmshTag];
     if (tag < 0) return global_;
-    return capped(entityAt(dim, tag, p), p);
+    return faceCapped(dim, tag, capped(entityAt(dim, tag, p), p), p);
   }
 
   // Largest and smallest constant sizes (Gmsh clamps the callback to its min/max options).
@@ -101,7 +101,7 @@ class SizeField {
     return h;
   }
   bool varying() const {
-    return bool(opt_.faceSizeAt) || bool(opt_.edgeSizeAt) || bool(opt_.capAt);
+    return bool(opt_.faceSizeAt) || bool(opt_.edgeSizeAt) || bool(opt_.capAt) || bool(opt_.faceCapAt);
   }
 
  private:
@@ -117,6 +117,22 @@ class SizeField {
     if (!opt_.capAt) return h;
     const double cap = opt_.capAt(p);
     return cap > 0 && cap < h ? cap : h;
+  }
+  // The faces' caps (faceCapAt) on an entity: a face's own, an edge's and a vertex's from
+  // the faces around them (their mesh nodes are the faces' boundary nodes).
+  double faceCapped(int dim, int tag, double h, const Vec3& p) const {
+    if (!opt_.faceCapAt) return h;
+    auto cap = [&](int face) {
+      const double c = opt_.faceCapAt(face, p);
+      if (c > 0 && c < h) h = c;
+    };
+    if (dim == 2) cap(tag);
+    else if (dim == 1)
+      for (int f : model_.upward(EntityId{1, tag})) cap(f);
+    else
+      for (int e : model_.upward(EntityId{0, tag}))
+        for (int f : model_.upward(EntityId{1, e})) cap(f);
+    return h;
   }
   // The user's size, but never coarser than the curvature asks for.
   double capFace(int face, double h) const {

@@ -36,6 +36,10 @@ struct SurfaceOptions {
   /// A cap on every size at a point, whatever asked for it (the volume fill's refinement
   /// beside the layers, layers/FillSizing.h); +infinity or <= 0: none there. Empty: none.
   std::function<double(const Vec3& p)> capAt;
+  /// A cap on the size of one model face at a point, and on its edges and vertices there
+  /// (the end sections of thin walls, driver/ThinWallLayers.h); +infinity or <= 0: none
+  /// there. Empty: none.
+  std::function<double(int face, const Vec3& p)> faceCapAt;
   int algorithm = 6;             ///< Gmsh 2D algorithm (6: Frontal-Delaunay, 5: Delaunay, 1: MeshAdapt)
 };
 

@@ -262,6 +262,8 @@ ThickenReport thicken(mesh::Mesh& mesh, const model::Model& model, const Thicken
     r.point = mesh.point(ov.vertex);
     r.face = ov.face;
     r.shortest = ov.shortest;
+    r.vertexOn = mesh.classification(ov.vertex);
+    r.pathOn = ov.pathEntity;
     r.reason = reasonFor(ov, mesh, report);
     if (report.refinement.undone)
       r.reason += " (the column method was undone here: it would have left the mesh worse)";

@@ -51,6 +51,8 @@ struct RemainingPath {
   Vec3 point;           ///< its location
   int face = -1;        ///< reference model face
   int shortest = 0;     ///< edges of its shortest path
+  EntityId vertexOn;    ///< the model entity M_v is classified on
+  EntityId pathOn;      ///< the model entity its shortest path runs on (Def. 11.3)
   std::string reason;   ///< why it was not refined
 };
 

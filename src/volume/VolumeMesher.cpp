@@ -179,8 +179,15 @@ void fillCavity(mesh::Mesh& m, const std::vector<CavityFace>& cavityFaces,
   GALM_CHECK(out.pointCount() >= in.numberofpoints, "TetGen lost input points");
   for (int i = 0; i < in.numberofpoints; ++i)
     for (int k = 0; k < 3; ++k)
-      GALM_CHECK(out.points[3 * i + k] == in.pointlist[3 * i + k],
-                 "TetGen renumbered or moved input points (switch Y)");
+      if (out.points[3 * i + k] != in.pointlist[3 * i + k]) {
+        // TetGen drops input points it finds coincident with others (within its relative
+        // tolerance) and renumbers the rest: two boundary vertices that close are a bug.
+        char where[160];
+        std::snprintf(where, sizeof where, "TetGen renumbered or moved input point %d at (%.9g, %.9g, %.9g) "
+                      "(switch Y; a boundary point coincident with another?)", i, in.pointlist[3 * i],
+                      in.pointlist[3 * i + 1], in.pointlist[3 * i + 2]);
+        GALM_CHECK(false, std::string(where));
+      }
 
   // Region of each tet: seeded where a tet touches a boundary triangle (the side of the
   // triangle it lies on selects the face use, the use gives the region), then flooded
