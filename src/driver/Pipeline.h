@@ -66,7 +66,7 @@ struct PipelineResult {
   int thinCuts = 0;
   /// Face uses grown as thin walls (ThinWallLayers.h); 0: none.
   int thinWallUses = 0;
-  /// Model faces meshed finer where thin walls end on them (ThinWalls::endFaces); 0: none.
+  /// Model faces meshed finer where thin walls end on them (ThinWalls::endSections); 0: none.
   int thinWallEndFaces = 0;
   /// Wall vertices around which the surface was meshed finer for the fill beside the
   /// layers (layers/FillSizing.h), and the smallest size asked (0: none).

@@ -147,12 +147,13 @@ ThinWalls findThinWalls(const mesh::Mesh& mesh, const model::Model& model, const
 /// across, converging neighbours); or its face grows none.
 std::string thinWallReason(const thin::RemainingPath& path, bool grows);
 
-/// The layer stacks of the thin wall uses of `walls`: each use's layers as thick as the
-/// local surface mesh size `faceSize[face]`, or as 1 / elements of the wall's thickness
-/// where that is less (the thickness at a point: the smallest of t_i + |x - x_i| over the
-/// samples x_i, t_i of its use, so it never exceeds what a sample nearby allows). The
-/// layer stage then fits each stack to its share of the gap along its growth direction
-/// (attrib::LayerStack::gapShare).
+/// The layer stacks of the thin wall uses of `walls` (junction uses included): each use's
+/// layers as thick as the local surface mesh size `faceSize[face]`, or as 1 / elements of
+/// the thickness where that is less (the thickness at a point: the smallest of
+/// t_i + |x - x_i| over the samples x_i, t_i of every wall use, so it never exceeds what a
+/// sample nearby allows, and a face beside a thin wall grades from the wall's thickness).
+/// The layer stage then fits each stack to its share of the gap along its growth
+/// direction (attrib::LayerStack::gapShare).
 layers::LayerSpecSource thinWallSpecs(const ThinWalls& walls, const std::vector<double>& faceSize);
 
 }  // namespace galm::driver

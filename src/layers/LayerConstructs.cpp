@@ -74,19 +74,9 @@ class Fans {
         const int like = na <= nb ? a : b;
         for (int k = 1; k < pieces; ++k) {
           const Vec3 d = rotate(da, axis, theta * double(k) / double(pieces)).normalized();
-          // Two fans at one vertex can ask for an extra curve in the same direction (where
-          // two of its curves share a direction): one curve serves both, as two would end
-          // with the same nodes once fitted to the same gap (the fill cannot take
-          // coincident points).
-          int c = -1;
-          for (int other : extraAt_[v.index])
-            if ((direction_[other] - d).norm() < kSameDirection) c = other;
-          if (c < 0) {
-            c = make_(v, d, like);
-            extraAt_[v.index].push_back(c);
-            ++extra_;
-          }
+          const int c = make_(v, d, like);
           fan.push_back(c);
+          ++extra_;
         }
       }
     }
@@ -100,11 +90,7 @@ class Fans {
   const MakeBlendCurve& make_;
   const BlendOptions& options_;
   std::map<std::tuple<int, int, int>, std::vector<int>> fans_;
-  std::map<int, std::vector<int>> extraAt_;  // vertex -> its extra curves
   int extra_ = 0;
-  // Directions closer than this (unit vectors) are one: the nodes they give coincide to
-  // within rounding.
-  static constexpr double kSameDirection = 1e-9;
 };
 
 // Removes repeated neighbours and spikes (x, y, x) from a closed polygon until none is left:
