@@ -15,6 +15,7 @@
 #include "mesh/Quality.h"
 #include "mesh/Verify.h"
 #include "model/Construct.h"
+#include "thin/PathSplits.h"
 #include "thin/QualitySwaps.h"
 #include "thin/Thicken.h"
 #include "thin/ThinTopology.h"
@@ -433,7 +434,7 @@ TEST(ThinPipeline, AThickBlockWithAThinWebGetsFourThroughTheWeb) {
               "%.1f deg, 99.9%% under %.1f deg; %d splits along the cuts\n",
               rep.before.deficient, rep.after.deficient, rep.before.withOpposite, rep.after.withOpposite,
               rep.before.tets, rep.after.tets, isotropicLowerBound(m.measure({3, 0}), web, 4),
-              rep.after.maxDihedral, rep.after.p999Dihedral, rep.outlineSplits);
+              rep.after.maxDihedral, rep.after.p999Dihedral, rep.pathSplits);
 }
 
 }  // namespace
@@ -467,7 +468,72 @@ TEST(ThinPipeline, AnLBracketWithAFilletOnAThickBaseGetsFourThroughItsLeg) {
   std::printf("L-bracket: %d -> %d deficient paths of %d -> %d vertices with an opposite vertex; "
               "%d -> %d tets; largest dihedral %.1f deg; %d splits along the cut\n",
               rep.before.deficient, rep.after.deficient, rep.before.withOpposite, rep.after.withOpposite,
-              rep.before.tets, rep.after.tets, rep.after.maxDihedral, rep.outlineSplits);
+              rep.before.tets, rep.after.tets, rep.after.maxDihedral, rep.pathSplits);
+}
+
+// Splits along deficient paths (PathSplits.h) on a coarse isotropic mesh of a plate, two
+// elements asked through it. A vertex on the plate's outline has its shortest path along
+// a side face: only a split on the face, its new vertex on the CAD face, makes it longer.
+// With boundary splits, fewer paths are left than with interior ones only; the mesh stays
+// valid and conforming, no split passes the dihedral bound (or the worst tet it replaced),
+// every new boundary vertex lies on its face or edge, and the tets' values are carried.
+// The largest dihedral angle of tet e.
+double largestDihedral(const mesh::Mesh& m, mesh::Entity e) {
+  auto v = m.vertices(e);
+  return mesh::tetMaxDihedralAngle(m.point(v[0]), m.point(v[1]), m.point(v[2]), m.point(v[3]));
+}
+
+TEST(PathSplits, SplitsOnTheModelsFacesWhereThePathRunsAlongThem) {
+  const double t = 0.5;
+  model::Model m = model::makeBox(Vec3(0, 0, 0), Vec3(6, 4, t));
+  driver::PipelineOptions opt;
+  opt.surface.size = 1.0;
+  const driver::PipelineResult r = driver::runPipeline(m, opt);
+  thin::OppositeOptions so;
+  so.through = 2;
+  const int before = thin::findOppositeVertices(r.mesh, m, so).deficient;
+  ASSERT_GT(before, 0);
+  double worstBefore = 0;
+  for (mesh::Entity e : r.mesh.entities(3)) worstBefore = std::max(worstBefore, largestDihedral(r.mesh, e));
+
+  mesh::Mesh interior = r.mesh;
+  thin::PathSplitOptions io;
+  io.maxDihedralDeg = 170.0;
+  const thin::PathSplitStats inside = thin::splitDeficientPaths(interior, m, so, io);
+
+  mesh::Mesh split = r.mesh;
+  thin::PathSplitOptions bo = io;
+  bo.onBoundary = true;
+  std::vector<int> values(size_t(split.capacity(mesh::Topo::Tet)), 7);
+  bo.tetValues = &values;
+  const int verticesBefore = split.count(mesh::Topo::Vertex);
+  const thin::PathSplitStats both = thin::splitDeficientPaths(split, m, so, bo);
+  EXPECT_GT(both.splits, 0);
+  EXPECT_LT(both.left, inside.left) << inside.left << " left by interior splits";
+  EXPECT_TRUE(mesh::verify(split).ok());
+  EXPECT_TRUE(driver::checkAgainstModel(split, m).empty());
+  const double tol = 1e-7 * m.boundingBox().diagonal();
+  int onBoundary = 0;
+  for (mesh::Entity v : split.entities(0)) {
+    if (v.index < verticesBefore) continue;
+    const EntityId on = split.classification(v);
+    if (on.dim == 2) {
+      EXPECT_LT(m.closestPointOnFace(on.tag, split.point(v)).distance, tol);
+      ++onBoundary;
+    } else if (on.dim == 1) {
+      EXPECT_LT(m.closestPointOnEdge(on.tag, split.point(v)).distance, tol);
+      ++onBoundary;
+    }
+  }
+  EXPECT_GT(onBoundary, 0);
+  for (mesh::Entity e : split.entities(3)) {
+    EXPECT_LE(largestDihedral(split, e), std::max(170.0, worstBefore) + 1e-9);
+    ASSERT_LT(size_t(e.index), values.size());
+    EXPECT_EQ(values[size_t(e.index)], 7);
+  }
+  std::printf("plate, 2 through: %d deficient paths; %d left by %d interior splits, %d by %d splits with the "
+              "faces' (%d new boundary vertices)\n",
+              before, inside.left, inside.splits, both.left, both.splits, onBoundary);
 }
 
 }  // namespace

@@ -4,10 +4,9 @@
 // (driver/ThinWallLayers.h); the result must be valid and conforming, better than the
 // isotropic mesh's paths, and meet issue 18's bounds: 99.9% of the tets under 170 degrees,
 // at most 1/5 of the tets of an isotropic mesh with 4 through, and 99% of the wall
-// vertices with an opposite vertex with 4 through, on the manifold and the assembly. The
-// engine block is short of the last (98.5%: paths at junctions and corners of its walls,
-// where layers are pruned to keep the cells under 170 degrees): printed, not asserted,
-// and issue 18 stays open for it.
+// vertices with an opposite vertex with 4 through. (At the walls' junctions and corners,
+// where the layers are lowered to keep their cells under 170 degrees, it is the splits
+// along the paths left that reach the last: driver/ThinPasses.cpp.)
 
 #include <gtest/gtest.h>
 
@@ -72,7 +71,7 @@ double isotropicTets(const mesh::Mesh& plain, double t) {
   return n * std::pow(h0 / h, 3);
 }
 
-void expectThinWallsGetFourThrough(const std::string& file, bool coverage = true) {
+void expectThinWallsGetFourThrough(const std::string& file) {
   const model::Model m = model::Model::load(std::string(GALM_EXTERNAL_DIR) + "/" + file);
   // The isotropic mesh at the default size: the thickness the walls have.
   const driver::PipelineResult plain = driver::runPipeline(m, driver::PipelineOptions{});
@@ -96,9 +95,7 @@ void expectThinWallsGetFourThrough(const std::string& file, bool coverage = true
   const double isotropic = isotropicTets(plain.mesh, t);
   EXPECT_LE(rep.after.tets, isotropic / 5) << file;
   const double covered = 1.0 - double(rep.after.deficient) / rep.after.withOpposite;
-  if (coverage) {
-    EXPECT_GE(covered, 0.99) << file << ": " << rep.after.deficient << " of " << rep.after.withOpposite << " left";
-  }
+  EXPECT_GE(covered, 0.99) << file << ": " << rep.after.deficient << " of " << rep.after.withOpposite << " left";
   // The same share with the search walking 2N + 1 edges (the thesis' stops at N + 1, so a
   // vertex whose walk across takes longer drops out of its count; here it stays in).
   thin::OppositeOptions wide;
@@ -116,7 +113,7 @@ void expectThinWallsGetFourThrough(const std::string& file, bool coverage = true
 }
 
 TEST(ThinWallExternal, EngineBlockWallsGetFourThrough) {
-  expectThinWallsGetFourThrough("engine_block.stp", /*coverage=*/false);
+  expectThinWallsGetFourThrough("engine_block.stp");
 }
 
 TEST(ThinWallExternal, ExhaustManifoldHoodFlangeAndDuctGetFourThrough) {

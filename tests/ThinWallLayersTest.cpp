@@ -77,6 +77,17 @@ TEST(ThinWallReason, NamesWhatTheLeftPathRunsOnOrWhereItsVertexLies) {
   EXPECT_NE(driver::thinWallReason(p, true).find("model edge 5"), std::string::npos);
   p.vertexOn = EntityId{0, 2};
   EXPECT_NE(driver::thinWallReason(p, true).find("model vertex 2"), std::string::npos);
+  // After splits along the paths left: why they left this one too.
+  thin::PathSplitStats splits;
+  EXPECT_EQ(driver::thinWallReason(p, true, splits).find("split"), std::string::npos);  // none tried
+  splits.rounds = 3;
+  splits.splits = 20;
+  const std::string refused = driver::thinWallReason(p, true, splits, 170.0);
+  EXPECT_NE(refused.find("model vertex 2"), std::string::npos);
+  EXPECT_NE(refused.find("could be split without a tet over 170 degrees"), std::string::npos);
+  splits.rounds = 8;
+  splits.exhausted = true;
+  EXPECT_NE(driver::thinWallReason(p, true, splits).find("still short after 8 rounds"), std::string::npos);
 }
 
 driver::PipelineResult meshWithFourThrough(const model::Model& m, double size) {

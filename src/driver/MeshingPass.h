@@ -16,4 +16,9 @@ namespace galm::driver {
 void runMeshingPass(const model::Model& model, const PipelineOptions& options, PipelineResult& result,
                     const Logger& log, const layers::LayerSpecSource& thinWalls = {});
 
+/// The check stage of a pass, also run on a mesh changed after it (the splits along the
+/// thin walls' paths): the mesh against the model (throws Error(Meshing) with the first
+/// problems), and the largest dihedral angles in the layers and the fill, logged.
+void checkStage(const model::Model& model, PipelineResult& result, const Logger& log);
+
 }  // namespace galm::driver

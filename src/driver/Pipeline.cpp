@@ -351,40 +351,42 @@ void runMeshingPass(const model::Model& model, const PipelineOptions& options,
         std::to_string(result.mesh.count(mesh::Topo::Vertex) - before) + " interior vertices");
   }
   applyThicknessRequests(model, options, result, log);
-  {
-    StageTimer timer(log, "check");
-    auto problems = checkAgainstModel(result.mesh, model);
-    if (!problems.empty()) {
-      std::string msg = model.sourceName() + ": the mesh failed its checks:";
-      for (size_t i = 0; i < problems.size() && i < 10; ++i) msg += "\n  " + problems[i];
-      throwMeshing(msg);
-    }
-    // The largest dihedral angle, in the layers and in the fill: a flat tet (near 180
-    // degrees) is what solvers choke on, so say where it is.
-    double worstLayer = 0, worstFill = 0;
-    int flat = 0, over170Layer = 0, over170Fill = 0;
-    for (mesh::Entity t : result.mesh.entities(3)) {
-      const auto v = result.mesh.vertices(t);
-      double angles[6];
-      mesh::tetDihedralAngles(result.mesh.point(v[0]), result.mesh.point(v[1]),
-                              result.mesh.point(v[2]), result.mesh.point(v[3]), angles);
-      const double worst = *std::max_element(angles, angles + 6);
-      const bool layer = t.index < int(result.layerOfTet.size()) && result.layerOfTet[t.index] >= 0;
-      (layer ? worstLayer : worstFill) = std::max(layer ? worstLayer : worstFill, worst);
-      if (worst >= 175.0) ++flat;
-      if (worst > 170.0) ++(layer ? over170Layer : over170Fill);
-    }
-    char buf[200];
-    if (result.layerOfTet.empty())
-      std::snprintf(buf, sizeof buf, "valid; largest dihedral %.1f deg; %d tets over 170 deg, %d at 175 deg or more",
-                    worstFill, over170Fill, flat);
-    else
-      std::snprintf(buf, sizeof buf,
-                    "valid; largest dihedral %.1f deg in the layers, %.1f deg in the fill; tets over 170 deg: "
-                    "%d in the layers, %d in the fill; %d at 175 deg or more",
-                    worstLayer, worstFill, over170Layer, over170Fill, flat);
-    result.times.check = timer.done(buf);
+  checkStage(model, result, log);
+}
+
+void checkStage(const model::Model& model, PipelineResult& result, const Logger& log) {
+  StageTimer timer(log, "check");
+  auto problems = checkAgainstModel(result.mesh, model);
+  if (!problems.empty()) {
+    std::string msg = model.sourceName() + ": the mesh failed its checks:";
+    for (size_t i = 0; i < problems.size() && i < 10; ++i) msg += "\n  " + problems[i];
+    throwMeshing(msg);
   }
+  // The largest dihedral angle, in the layers and in the fill: a flat tet (near 180
+  // degrees) is what solvers choke on, so say where it is.
+  double worstLayer = 0, worstFill = 0;
+  int flat = 0, over170Layer = 0, over170Fill = 0;
+  for (mesh::Entity t : result.mesh.entities(3)) {
+    const auto v = result.mesh.vertices(t);
+    double angles[6];
+    mesh::tetDihedralAngles(result.mesh.point(v[0]), result.mesh.point(v[1]),
+                            result.mesh.point(v[2]), result.mesh.point(v[3]), angles);
+    const double worst = *std::max_element(angles, angles + 6);
+    const bool layer = t.index < int(result.layerOfTet.size()) && result.layerOfTet[t.index] >= 0;
+    (layer ? worstLayer : worstFill) = std::max(layer ? worstLayer : worstFill, worst);
+    if (worst >= 175.0) ++flat;
+    if (worst > 170.0) ++(layer ? over170Layer : over170Fill);
+  }
+  char buf[200];
+  if (result.layerOfTet.empty())
+    std::snprintf(buf, sizeof buf, "valid; largest dihedral %.1f deg; %d tets over 170 deg, %d at 175 deg or more",
+                  worstFill, over170Fill, flat);
+  else
+    std::snprintf(buf, sizeof buf,
+                  "valid; largest dihedral %.1f deg in the layers, %.1f deg in the fill; tets over 170 deg: "
+                  "%d in the layers, %d in the fill; %d at 175 deg or more",
+                  worstLayer, worstFill, over170Layer, over170Fill, flat);
+  result.times.check = timer.done(buf);
 }
 
 void applyAttributeSizes(const std::shared_ptr<const attrib::AttributeSet>& attributes,

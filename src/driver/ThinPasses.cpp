@@ -16,6 +16,7 @@
 #include "driver/ThinCut.h"
 #include "driver/ThinWallLayers.h"
 #include "layers/FillSizing.h"
+#include "mesh/Verify.h"
 #include "thin/PathSplits.h"
 
 namespace galm::driver {
@@ -37,6 +38,65 @@ int deficientPaths(const PipelineResult& result) {
 }
 
 namespace {
+
+// Where thin-wall layers meet at junctions and corners, the layer stage lowers them to keep
+// their cells under the dihedral bound, and paths there stay one or two edges short. Splits
+// along those paths (PathSplits.h), through the thin-wall layers' tets and the fill's, on
+// the model's faces and edges too; never through boundary layers the user asked for. Then
+// the measures and the paths left again. Returns what the splits did, per report.
+std::vector<thin::PathSplitStats> splitPathsLeft(const model::Model& model, const PipelineOptions& options,
+                                                 PipelineResult& laid, const Logger& log) {
+  std::set<int> userLayered;  // regions with boundary layers of the attribute file's
+  for (int f = 0; f < model.count(2); ++f)
+    for (int side : {-1, +1})
+      if (options.attributes->layersOf(FaceUse{f, side}))
+        if (auto r = model.regionOf(FaceUse{f, side})) userLayered.insert(*r);
+  const std::map<int, std::set<int>> facesFor = thicknessFaces(*options.attributes, model);
+  std::vector<thin::PathSplitStats> done(laid.thickness.size());
+  for (size_t i = 0; i < laid.thickness.size(); ++i) {
+    thin::ThickenReport& r = laid.thickness[i];
+    if (r.after.deficient == 0 || !facesFor.count(r.through)) continue;
+    thin::ThickenOptions to;
+    to.through = r.through;
+    to.faces.assign(facesFor.at(r.through).begin(), facesFor.at(r.through).end());
+    thin::OppositeOptions so;
+    so.through = to.through;
+    so.faces = to.faces;
+    thin::PathSplitOptions po;
+    po.onBoundary = true;
+    po.maxDihedralDeg = options.thinWalls.maxDihedralDeg;
+    po.tetValues = &laid.layerOfTet;
+    po.isFixed = [&](mesh::Entity t) {
+      return size_t(t.index) < laid.layerOfTet.size() && laid.layerOfTet[size_t(t.index)] >= 0 &&
+             userLayered.count(laid.mesh.classification(t).tag) > 0;
+    };
+    StageTimer timer(log, "path splits");
+    const thin::PathSplitStats splits = thin::splitDeficientPaths(laid.mesh, model, so, po);
+    const mesh::VerifyReport verified = mesh::verify(laid.mesh);
+    if (!verified.ok()) throwMeshing("the splits along deficient paths left an invalid mesh: " + verified.summary());
+    r.pathSplits = splits.splits;
+    thin::OppositeSearch after;
+    r.after = thin::measureThickness(laid.mesh, model, to, &after);
+    r.remaining.clear();
+    for (const thin::OppositeVertex& ov : after.vertices) {
+      if (!ov.deficient(to.through)) continue;
+      thin::RemainingPath p;
+      p.vertex = ov.vertex.index;
+      p.point = laid.mesh.point(ov.vertex);
+      p.face = ov.face;
+      p.shortest = ov.shortest;
+      p.vertexOn = laid.mesh.classification(ov.vertex);
+      p.pathOn = ov.pathEntity;
+      r.remaining.push_back(std::move(p));
+    }
+    done[i] = splits;
+    timer.done(std::to_string(splits.splits) + " edges split along deficient paths in " +
+               std::to_string(splits.rounds) + " rounds, " + std::to_string(r.after.deficient) + " left");
+  }
+  if (std::any_of(done.begin(), done.end(), [](const thin::PathSplitStats& d) { return d.splits > 0; }))
+    checkStage(model, laid, log);
+  return done;
+}
 
 // Thin walls inside thick regions, grown as layers (ThinWallLayers.h): after the passes on
 // the model, the face uses whose paths are still deficient grow thin-wall layers and the
@@ -170,6 +230,13 @@ bool layThinWalls(const model::Model& model, const PipelineOptions& options, Pip
     log.warn("thin walls: " + std::string(e.what()) + "; keeping the mesh without thin-wall layers");
     return false;
   }
+  std::vector<thin::PathSplitStats> splits;
+  try {
+    splits = splitPathsLeft(model, options, laid, log);
+  } catch (const Error& e) {
+    log.warn("thin walls: " + std::string(e.what()) + "; keeping the mesh without thin-wall layers");
+    return false;
+  }
   int left = 0;
   for (const thin::ThickenReport& r : laid.thickness) left += r.after.deficient;
   if (left >= deficient) {
@@ -177,7 +244,8 @@ bool layThinWalls(const model::Model& model, const PipelineOptions& options, Pip
              std::to_string(deficient) + " without: keeping the mesh without them");
     return false;
   }
-  for (thin::ThickenReport& r : laid.thickness) {
+  for (size_t i = 0; i < laid.thickness.size(); ++i) {
+    thin::ThickenReport& r = laid.thickness[i];
     for (const thin::ThickenReport& first : result.thickness)
       if (first.through == r.through) r.before = first.before;
     // Why paths are left: the column method and the body rebuild do not run beside layers,
@@ -185,7 +253,7 @@ bool layThinWalls(const model::Model& model, const PipelineOptions& options, Pip
     for (thin::RemainingPath& p : r.remaining) {
       bool grows = false;
       for (int side : {-1, +1}) grows = grows || all.stacks.count(FaceUse{p.face, side});
-      p.reason = thinWallReason(p, grows);
+      p.reason = thinWallReason(p, grows, splits[i], options.thinWalls.maxDihedralDeg);
     }
   }
   laid.thinWallUses = walls;
@@ -315,9 +383,10 @@ void cutThinWalls(const model::Model& model, const PipelineOptions& options,
     so.faces = to.faces;
     thin::PathSplitOptions po;
     po.include = [&near](mesh::Entity v) { return near.count(v) > 0; };
+    po.onBoundary = true;  // outline paths may run along the model's faces beside the cut
     const thin::PathSplitStats splits =
         near.empty() ? thin::PathSplitStats{} : thin::splitDeficientPaths(cut.mesh, model, so, po);
-    r.outlineSplits = splits.splits;
+    r.pathSplits = splits.splits;
     if (splits.splits > 0 || splits.left > 0)
       log.info("thin walls: " + std::to_string(splits.splits) + " edges split along paths beside the cuts in " +
                std::to_string(splits.rounds) + " rounds, " + std::to_string(splits.left) + " deficient paths left");
@@ -345,6 +414,14 @@ void cutThinWalls(const model::Model& model, const PipelineOptions& options,
     }
     for (thin::ThickenReport& first : result.thickness)
       if (first.through == elements) r.before = first.before;
+  }
+  if (std::any_of(reports.begin(), reports.end(), [](const thin::ThickenReport& r) { return r.pathSplits > 0; })) {
+    try {
+      checkStage(model, cut, log);
+    } catch (const Error& e) {
+      log.warn("thin walls: " + std::string(e.what()) + "; keeping the mesh without the cut");
+      return;
+    }
   }
   // Never worse: the cut stays only if it leaves fewer deficient paths.
   int left = 0;

@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "driver/Pipeline.h"
+#include "attrib/Diagnostics.h"
 #include "layers/FillSizing.h"
 #include "thin/OppositeVertices.h"
 
@@ -211,7 +212,10 @@ ThinWallStack stackFor(int through, bool bothWalls, int spare) {
   return s;
 }
 
-std::string thinWallReason(const thin::RemainingPath& p, bool grows) {
+namespace {
+
+// Where the layers left the path (thinWallReason without the splits).
+std::string whyLayersLeft(const thin::RemainingPath& p, bool grows) {
   if (!grows) return "its face grows no thin-wall layers (it had no deficient path on the first mesh)";
   if (p.pathOn.dim == 2 && p.pathOn.tag != p.face)
     return "its shortest path runs along face " + std::to_string(p.pathOn.tag) +
@@ -224,6 +228,18 @@ std::string thinWallReason(const thin::RemainingPath& p, bool grows) {
            ", where the layers of the faces that meet there are lowered or end (a junction or corner)";
   return "the thin-wall layers on its face are lowered here (where they collide with the layers across or "
          "converge: the layer report says where, per face)";
+}
+
+}  // namespace
+
+std::string thinWallReason(const thin::RemainingPath& p, bool grows, const thin::PathSplitStats& splits,
+                           double boundDeg) {
+  std::string why = whyLayersLeft(p, grows);
+  if (splits.rounds == 0) return why;
+  if (splits.exhausted)
+    return why + "; still short after " + std::to_string(splits.rounds) + " rounds of splits along the paths left";
+  return why + "; no edge of its path could be split without a tet over " + attrib::formatNumber(boundDeg) +
+         " degrees";
 }
 
 layers::LayerSpecSource thinWallSpecs(const ThinWalls& walls, const std::vector<double>& faceSize) {

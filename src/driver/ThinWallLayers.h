@@ -49,6 +49,7 @@
 #include "layers/LayerGrowth.h"
 #include "mesh/Mesh.h"
 #include "model/Model.h"
+#include "thin/PathSplits.h"
 #include "thin/Thicken.h"
 
 namespace galm::driver {
@@ -144,8 +145,11 @@ ThinWalls findThinWalls(const mesh::Mesh& mesh, const model::Model& model, const
 /// its path runs along another face (an end section meshed too coarsely) or a model edge;
 /// its vertex is on a model edge or vertex, where the layers of the faces meeting there are
 /// lowered or end; or the layers on its face are lowered there (collisions with the layers
-/// across, converging neighbours); or its face grows none.
-std::string thinWallReason(const thin::RemainingPath& path, bool grows);
+/// across, converging neighbours); or its face grows none. Where splits along the paths
+/// left were made (`splits`), also why they left this one: a split of any of its path's
+/// edges would make a tet over `boundDeg`, or the rounds ran out.
+std::string thinWallReason(const thin::RemainingPath& path, bool grows, const thin::PathSplitStats& splits = {},
+                           double boundDeg = 170.0);
 
 /// The layer stacks of the thin wall uses of `walls` (junction uses included): each use's
 /// layers as thick as the local surface mesh size `faceSize[face]`, or as 1 / elements of

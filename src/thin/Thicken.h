@@ -65,8 +65,9 @@ struct ThickenReport {
   bool columnsBesideLayers = false;      ///< the column method was not run (boundary layers)
   QualityResult quality;                 ///< the 13.2 quality swaps
   std::vector<RemainingPath> remaining;  ///< deficient paths left
-  /// Edges split along paths beside the thin walls cut out of thick regions (PathSplits.h).
-  int outlineSplits = 0;
+  /// Edges split along deficient paths after the refinement (PathSplits.h): beside the thin
+  /// walls cut out of thick regions, or where thin-wall layers meet at junctions and corners.
+  int pathSplits = 0;
   double seconds = 0;                    ///< wall time
 };
 
