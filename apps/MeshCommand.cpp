@@ -9,6 +9,7 @@
 #include "attrib/AttributeSet.h"
 #include "driver/Pipeline.h"
 #include "io/QualityReport.h"
+#include "io/Su2Writer.h"
 #include "io/VtuWriter.h"
 #include "layers/LayerReport.h"
 #include "surface/MshFile.h"
@@ -38,13 +39,14 @@ struct MeshArgs {
   double gapFraction = 0.45;
   double layerClearance = 0.04;
   double fillSlabAspect = layers::FillSizingOptions{}.maxSlabAspect;
+  std::string elements = "tets";
   bool quiet = false;
 };
 
 std::string formatOf(const MeshArgs& a) {
   std::string ext = std::filesystem::path(a.output).extension().string();
   for (auto& c : ext) c = char(std::tolower(c));
-  std::string fromExt = ext == ".msh" ? "msh" : ext == ".vtu" ? "vtu" : "";
+  std::string fromExt = ext == ".msh" ? "msh" : ext == ".vtu" ? "vtu" : ext == ".su2" ? "su2" : "";
   if (!a.format.empty()) {
     if (!fromExt.empty() && fromExt != a.format)
       throw Error(ErrorKind::Usage, "--format " + a.format + " contradicts the output name '" +
@@ -53,7 +55,7 @@ std::string formatOf(const MeshArgs& a) {
   }
   if (fromExt.empty())
     throw Error(ErrorKind::Usage, "cannot tell the format of '" + a.output +
-                                      "': name it .msh or .vtu, or give --format");
+                                      "': name it .msh, .vtu or .su2, or give --format");
   return fromExt;
 }
 
@@ -64,6 +66,27 @@ std::string addThicknessToJson(const std::string& json,
   nlohmann::json j = nlohmann::json::parse(json);
   j["thickness"] = nlohmann::json::array();
   for (const thin::ThickenReport& r : reports) j["thickness"].push_back(nlohmann::json::parse(thin::toJson(r)));
+  return j.dump(2);
+}
+
+// The hybrid merge's counts under "hybrid" in the quality report's JSON.
+std::string addHybridToJson(const std::string& json, const driver::PipelineResult& result) {
+  if (!result.hybrid) return json;
+  const layers::HybridStats& h = *result.hybrid;
+  nlohmann::json j = nlohmann::json::parse(json);
+  const double cells = double(result.layerCells);
+  j["hybrid"] = {{"layerCells", result.layerCells},
+                 {"layerPrisms", result.layerPrisms.size()},
+                 {"prisms", h.prisms},
+                 {"prismShareOfLayerCells", cells > 0 ? h.prisms / cells : 1.0},
+                 {"pyramids", h.pyramids},
+                 {"centroidSplits", h.centroidSplits},
+                 {"boundaryQuads", h.boundaryQuads},
+                 {"splitPrisms", h.splitPrisms},
+                 {"invalidPrisms", h.invalidPrisms},
+                 {"unmatchedPrisms", h.unmatchedPrisms},
+                 {"changedPrisms", h.changedPrisms},
+                 {"tets", h.tets}};
   return j.dump(2);
 }
 
@@ -100,6 +123,7 @@ int runMesh(const MeshArgs& a) {
   options.layers.proximity.gapFraction = a.gapFraction;
   options.layers.clearance = a.layerClearance;
   options.layers.fillSizing.maxSlabAspect = a.fillSlabAspect;
+  options.hybrid = a.elements == "hybrid";
   driver::PipelineResult result = driver::runPipeline(model, options, log);
 
   StageTimer writeTimer(log, "write");
@@ -109,9 +133,13 @@ int runMesh(const MeshArgs& a) {
     for (int r = 0; r < model.count(3); ++r) names.regions.push_back(model.name(EntityId{3, r}));
     // The model's absolute path goes into the file, for galm thicken to find it.
     surface::writeMsh(result.mesh, names, a.output, result.layerOfTet,
-                      std::filesystem::absolute(a.input).lexically_normal().string());
+                      std::filesystem::absolute(a.input).lexically_normal().string(), result.layerOfPrism);
+  } else if (format == "su2") {
+    std::vector<std::string> names;
+    for (int f = 0; f < model.count(2); ++f) names.push_back(model.name(EntityId{2, f}));
+    io::writeSu2(result.mesh, names, a.output);
   } else {
-    io::writeVtu(result.mesh, a.output, result.layerOfTet);
+    io::writeVtu(result.mesh, a.output, result.layerOfTet, result.layerOfPrism);
   }
   if (!a.report.empty()) {
     io::QualityReport report = io::computeQualityReport(result.mesh);
@@ -120,10 +148,14 @@ int runMesh(const MeshArgs& a) {
     if (result.layerReport) json = layers::addLayersToJson(json, *result.layerReport);
     if (result.layerFailure) json = layers::addLayerFailureToJson(json, *result.layerFailure);
     json = addThicknessToJson(json, result.thickness);
+    json = addHybridToJson(json, result);
     writeTextAtomically(a.report, json);
   }
   writeTimer.done(a.output + (a.report.empty() ? "" : ", " + a.report));
-  total.done(std::to_string(result.mesh.count(mesh::Topo::Tet)) + " tets");
+  total.done(std::to_string(result.mesh.count(mesh::Topo::Tet)) + " tets" +
+             (result.hybrid ? ", " + std::to_string(result.hybrid->prisms) + " prisms, " +
+                                  std::to_string(result.hybrid->pyramids) + " pyramids"
+                            : std::string()));
   // The layer summary is the run's result (stdout), not progress (stderr): -q silences both.
   if (result.layerReport && !a.quiet) std::cout << layers::toText(*result.layerReport) << std::flush;
   if (!a.quiet)
@@ -138,12 +170,12 @@ Command addMeshCommand(CLI::App& app) {
   auto args = std::make_shared<MeshArgs>();
   CLI::App* sub = app.add_subcommand("mesh", "Mesh a STEP, IGES or BREP model into tetrahedra");
   sub->add_option("input", args->input, "Model file (.step/.stp, .iges/.igs, .brep)")->required();
-  sub->add_option("-o,--output", args->output, "Output mesh (.msh: Gmsh MSH 4.1, .vtu: VTK)")
+  sub->add_option("-o,--output", args->output, "Output mesh (.msh: Gmsh MSH 4.1, .vtu: VTK, .su2: SU2 native)")
       ->required();
   sub->add_option("--size", args->size, "Target edge length (default: bounding-box diagonal / 40)")
       ->check(CLI::PositiveNumber);
   sub->add_option("--format", args->format, "Output format (default: from the output name)")
-      ->check(CLI::IsMember({"msh", "vtu"}));
+      ->check(CLI::IsMember({"msh", "vtu", "su2"}));
   sub->add_option("--report", args->report, "Also write the quality report (JSON) here");
   sub->add_option("--attrib", args->attributes,
                   "Attribute file (YAML): sizes, layer specifications, thickness requests "
@@ -192,6 +224,11 @@ Command addMeshCommand(CLI::App& app) {
                 "Where the layers cannot be grown, warn and mesh without them (the report's "
                 "layers section says failed, with the reason) instead of stopping with exit 4")
       ->excludes("--strict-layers");
+  sub->add_option("--elements", args->elements,
+                  "Cells of the boundary layers: tets (each layer prism as 3 tets, the default) or hybrid "
+                  "(prisms, with pyramids where a prism's side quad faces tets)")
+      ->check(CLI::IsMember({"tets", "hybrid"}))
+      ->capture_default_str();
   sub->add_flag("-q,--quiet", args->quiet, "No progress lines");
   return [args] { return runMesh(*args); };
 }

@@ -295,3 +295,34 @@ TEST(Cli, ThinSlabWithLayersIsRefinedForTheFillUnlessTurnedOff) {
   EXPECT_GT(refinedVertices(""), 0);
   EXPECT_EQ(refinedVertices(" --fill-slab-aspect 0"), 0);
 }
+
+// `--elements hybrid` on the bracket sample with its layers: the stage line, the report's
+// "hybrid" counts matching the MSH file's prisms and pyramids (as `galm check` reads them
+// back), and the same mesh written as SU2. A value other than tets or hybrid is a usage error.
+TEST(Cli, HybridLayersAreWrittenAsPrismsAndPyramids) {
+  const std::string attrib = std::string(GALM_SAMPLES_DIR) + "/bracket.yaml";
+  const std::string out = tmp("hybrid.msh"), report = tmp("hybrid.json"), su2 = tmp("hybrid.su2");
+  EXPECT_EQ(run("mesh " + sample() + " --attrib " + attrib + " --elements prisms -o " + out).code, 2);
+  CliRun r = run("mesh " + sample() + " --attrib " + attrib + " --elements hybrid -o " + out + " --report " + report);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("hybrid: "), std::string::npos) << r.output;
+  std::ifstream in(report);
+  const std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::smatch prisms, pyramids;
+  ASSERT_TRUE(std::regex_search(json, prisms, std::regex("\"prisms\":\\s*([0-9]+)"))) << json;
+  ASSERT_TRUE(std::regex_search(json, pyramids, std::regex("\"pyramids\":\\s*([0-9]+)"))) << json;
+  EXPECT_GT(std::stoi(prisms[1]), 0);
+  CliRun c = run("check " + out + " --json");
+  ASSERT_EQ(c.code, 0) << c.output;
+  EXPECT_TRUE(std::regex_search(c.output, std::regex("\"prism\":\\s*" + prisms[1].str() + "[,\\s}]"))) << c.output;
+  EXPECT_TRUE(std::regex_search(c.output, std::regex("\"pyramid\":\\s*" + pyramids[1].str() + "[,\\s}]")))
+      << c.output;
+  EXPECT_TRUE(std::regex_search(c.output, std::regex("\"inverted\":\\s*0[,\\s}]"))) << c.output;
+  CliRun s = run("mesh " + sample() + " --attrib " + attrib + " --elements hybrid -q -o " + su2);
+  ASSERT_EQ(s.code, 0) << s.output;
+  std::ifstream f(su2);
+  std::string first, second;
+  std::getline(f, first);
+  std::getline(f, second);
+  EXPECT_EQ(second, "NDIME= 3");
+}

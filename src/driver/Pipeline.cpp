@@ -240,6 +240,8 @@ void runMeshingPass(const model::Model& model, const PipelineOptions& options,
       return thinWalls(use, x);
     };
   result.layerOfTet.clear();
+  result.layerPrisms.clear();
+  result.layerCells = 0;
   result.prisms = 0;
   result.layerReport.reset();
   result.layerFailure.reset();
@@ -288,6 +290,8 @@ void runMeshingPass(const model::Model& model, const PipelineOptions& options,
     }
     if (grownLayers) {
       result.layerOfTet = grownLayers->layerOfTet;
+      result.layerPrisms = grownLayers->prismCells;
+      result.layerCells = grownLayers->layerCells;
       result.prisms = grownLayers->prisms;
       result.layerReport = layers::makeLayerReport(*grownLayers, result.mesh, model);
       result.layerReport->fillRefinedVertices = result.fillRefinedVertices;
@@ -472,7 +476,26 @@ PipelineResult runPipeline(const model::Model& model, const PipelineOptions& opt
              "): meshing their " + std::to_string(faces.size()) + " faces again at half size");
   }
   meshThinWalls(model, options, result, log);
+  if (options.hybrid) makeHybrid(model, result, log);
   return result;
+}
+
+void makeHybrid(const model::Model& model, PipelineResult& result, const Logger& log) {
+  StageTimer timer(log, "hybrid");
+  result.layerOfPrism.clear();
+  result.hybrid = layers::hybridize(result.mesh, result.layerPrisms, result.layerOfPrism);
+  const std::vector<std::string> problems = checkAgainstModel(result.mesh, model);
+  if (!problems.empty())
+    throwMeshing(model.sourceName() + ": the hybrid mesh failed its checks: " + problems.front());
+  const layers::HybridStats& h = *result.hybrid;
+  char share[32];
+  std::snprintf(share, sizeof share, "%.1f%%", 100.0 * h.prisms / std::max(1, result.layerCells));
+  timer.done(std::to_string(h.prisms) + " prisms of " + std::to_string(result.layerPrisms.size()) +
+             " layer prisms (" + share + " of the " + std::to_string(result.layerCells) + " layer cells), " + std::to_string(h.pyramids) + " pyramids, " + std::to_string(h.tets) +
+             " tets; " + std::to_string(h.splitPrisms) + " layer prisms stay tets (" +
+             std::to_string(h.invalidPrisms) + " with a non-positive decomposition, " +
+             std::to_string(h.unmatchedPrisms) + " with a side quad facing neither a quad nor a pyramid's base, " +
+             std::to_string(h.changedPrisms) + " changed after the layer stage)");
 }
 
 }  // namespace galm::driver

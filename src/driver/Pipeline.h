@@ -13,6 +13,7 @@
 #include "attrib/AttributeSet.h"
 #include "driver/ThinWallLayers.h"
 #include "common/Log.h"
+#include "layers/HybridCells.h"
 #include "layers/LayerGrowth.h"
 #include "layers/LayerReport.h"
 #include "mesh/Mesh.h"
@@ -47,6 +48,9 @@ struct PipelineOptions {
   layers::LayerOptions layers;
   /// Thin walls inside thick regions, grown as layers (ThinWallLayers.h).
   ThinWallOptions thinWalls;
+  /// `--elements hybrid`: the layer prisms become prism cells, with pyramids where their
+  /// side quads face tets (layers/HybridCells.h); false: all tets.
+  bool hybrid = false;
 };
 
 /// Per-stage wall times in seconds (for progress lines and benchmarks).
@@ -86,7 +90,19 @@ struct PipelineResult {
   std::optional<std::string> layerFailure;
   /// One report per thin-section pass asked for by the attribute file's `thickness:`.
   std::vector<thin::ThickenReport> thickness;
+  /// The layer prisms of the final pass by their vertices, with their layer index (the
+  /// hybrid merge's input).
+  std::vector<std::pair<layers::LayerPrism, int>> layerPrisms;
+  int layerCells = 0;  ///< cells of the final pass's layers (prisms, blend and transition cells)
+  /// What the hybrid merge made (PipelineOptions::hybrid); empty without it.
+  std::optional<layers::HybridStats> hybrid;
+  /// Boundary layer index of each prism cell, by prism index (hybrid meshes).
+  std::vector<int> layerOfPrism;
 };
+
+/// The hybrid merge (`--elements hybrid`, layers/HybridCells.h) of the layer prisms of
+/// `result`, checked against the model again (throws Error(Meshing) if it fails) and logged.
+void makeHybrid(const model::Model& model, PipelineResult& result, const Logger& log);
 
 /// Relative difference (tet volume - CAD volume) / CAD volume of every region.
 std::vector<double> volumeDeviations(const mesh::Mesh& mesh, const model::Model& model);

@@ -1,6 +1,7 @@
 #include "io/QualityReport.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -121,11 +122,21 @@ QualityReport computeQualityReport(const mesh::Mesh& m, const QualityOptions& op
 
   // Prisms and pyramids (boundary layers) are only checked for inversion; their shape
   // measures are not defined in Quality.h.
+  // Their volumes (by one decomposition into tets) count in their regions' volumes.
+  auto addVolume = [&](Entity e, std::initializer_list<std::array<int, 4>> tets) {
+    const EntityId on = m.classification(e);
+    if (on.dim != 3) return;
+    const mesh::EntityList v = m.vertices(e);
+    for (const std::array<int, 4>& t : tets)
+      r.regionVolume[on.tag] += tetVolume(m.point(v[t[0]]), m.point(v[t[1]]), m.point(v[t[2]]), m.point(v[t[3]]));
+  };
   forLive(m, Topo::Prism, [&](Entity e) {
     if (anyCornerInverted(m, e, kPrismCorners)) ++r.inverted;
+    addVolume(e, {{0, 1, 2, 5}, {0, 1, 5, 4}, {0, 4, 5, 3}});
   });
   forLive(m, Topo::Pyramid, [&](Entity e) {
     if (anyCornerInverted(m, e, kPyramidCorners)) ++r.inverted;
+    addVolume(e, {{0, 1, 2, 4}, {0, 2, 3, 4}});
   });
 
   if (tets > 0) {

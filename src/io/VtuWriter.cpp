@@ -7,6 +7,7 @@
 
 #include "common/AtomicFile.h"
 #include "common/Error.h"
+#include "io/VtkCells.h"
 #include "mesh/Topology.h"
 
 namespace galm::io {
@@ -16,47 +17,9 @@ namespace {
 using mesh::Entity;
 using mesh::Topo;
 
-// VTK cell types (vtkCellType.h).
-constexpr int kVtkTriangle = 5;
-constexpr int kVtkQuad = 9;
-constexpr int kVtkTetra = 10;
-constexpr int kVtkWedge = 13;
-constexpr int kVtkPyramid = 14;
-
-// galm local vertex -> VTK local vertex, per topology (VTK node k = galm node map[k]).
-//
-// Tet: identity. VTK's tetra is positive when det[x1-x0, x2-x0, x3-x0] > 0, as galm's.
-// Pyramid: identity. vtkPyramid's base (0,1,2,3) has its right-hand normal toward the
-//   apex 4, as galm's (galm lists the base face as (0,3,2,1), outward).
-// Prism: kPrismToVtkWedge = (0,2,1,3,5,4). vtkWedge documents (0,1,2) as the face whose
-//   right-hand normal points away from (3,4,5), and its face table {0,1,2},{3,5,4},
-//   {0,3,4,1},... and its triangulation (first tet {0,2,1,3}) assume exactly that. galm's
-//   (0,1,2) has its normal toward (3,4,5) (Topology.h lists the outward bottom face as
-//   (0,2,1)), so each triangle's winding is reversed. With this map every face VTK derives
-//   is outward and VTK's triangulated volume of a positive galm prism is positive.
-//   (Verdict's own wedge, used unreordered by older vtkMeshQuality, follows the Exodus
-//   order, i.e. galm's: there the sign of a wedge volume depends on the VTK version.)
-constexpr int kTetToVtk[4] = {0, 1, 2, 3};
-constexpr const int* kPrismToVtk = kPrismToVtkWedge.data();
-constexpr int kPyramidToVtk[5] = {0, 1, 2, 3, 4};
-constexpr int kTriangleToVtk[3] = {0, 1, 2};
-constexpr int kQuadToVtk[4] = {0, 1, 2, 3};
-
-struct CellKind {
-  Topo topo;
-  int vtkType;
-  const int* order;
-  int nodes;
-};
-
-// Volume elements first, then the boundary faces, each in index order: the cell order is
-// deterministic, so two runs on the same input write byte-identical files. Quads on model
-// faces are written too, so that boundary-layer meshes show their whole boundary.
-constexpr CellKind kVolumeKinds[] = {{Topo::Tet, kVtkTetra, kTetToVtk, 4},
-                                     {Topo::Prism, kVtkWedge, kPrismToVtk, 6},
-                                     {Topo::Pyramid, kVtkPyramid, kPyramidToVtk, 5}};
-constexpr CellKind kFaceKinds[] = {{Topo::Triangle, kVtkTriangle, kTriangleToVtk, 3},
-                                   {Topo::Quad, kVtkQuad, kQuadToVtk, 4}};
+using io::kVolumeKinds;
+using io::kFaceKinds;
+using io::CellKind;
 
 struct Cell {
   Entity e;
@@ -65,7 +28,8 @@ struct Cell {
 
 }  // namespace
 
-void writeVtu(const mesh::Mesh& m, const std::string& path, const std::vector<int>& layerOfTet) {
+void writeVtu(const mesh::Mesh& m, const std::string& path, const std::vector<int>& layerOfTet,
+              const std::vector<int>& layerOfPrism) {
   // Throws Error(Input) naming the path when the folder is missing or read-only.
   AtomicFile file(path);
 
@@ -155,10 +119,11 @@ void writeVtu(const mesh::Mesh& m, const std::string& path, const std::vector<in
     return c.e.dim() == 2 && on.dim == 2 ? on.tag : -1;
   });
   intArray("dim", [&](const Cell& c) { return c.e.dim(); });
-  if (!layerOfTet.empty())
+  if (!layerOfTet.empty() || !layerOfPrism.empty())
     intArray("layer", [&](const Cell& c) {
-      return c.e.topo == Topo::Tet && size_t(c.e.index) < layerOfTet.size() ? layerOfTet[c.e.index]
-                                                                              : -1;
+      const std::vector<int>& of = c.e.topo == Topo::Prism ? layerOfPrism : layerOfTet;
+      return (c.e.topo == Topo::Tet || c.e.topo == Topo::Prism) && size_t(c.e.index) < of.size() ? of[c.e.index]
+                                                                                                : -1;
     });
   out << "      </CellData>\n"
          "    </Piece>\n"

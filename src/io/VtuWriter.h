@@ -23,8 +23,9 @@ inline constexpr std::array<int, 6> kPrismToVtkWedge = {0, 2, 1, 3, 5, 4};
 /// triangles), "face" (model face tag, -1 for volume elements) and "dim". Writes to a
 /// temporary file and renames it on success (common/AtomicFile.h).
 /// With `layerOfTet` (by tet index, as the layer stage gives it), a further cell array
-/// "layer" holds each tet's boundary layer index (0 at the wall; -1 for other cells).
+/// "layer" holds each tet's boundary layer index (0 at the wall; -1 for other cells), and
+/// with `layerOfPrism` (by prism index: a hybrid mesh's prism cells) each prism's.
 void writeVtu(const mesh::Mesh& mesh, const std::string& path,
-              const std::vector<int>& layerOfTet = {});
+              const std::vector<int>& layerOfTet = {}, const std::vector<int>& layerOfPrism = {});
 
 }  // namespace galm::io

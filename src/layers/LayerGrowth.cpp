@@ -552,6 +552,23 @@ LayerResult growLayers(mesh::Mesh& m, const model::Model& model, const LayerSpec
         ++result.layerTets;
       }
       if (t.kind == ConstructKind::Prism && isFullPrism(curves, t.curves, l)) ++result.prisms;
+      if (!tets.empty()) ++result.layerCells;
+      if (tets.size() == 3) {
+        std::array<NodeKey, 6> keys;
+        bool rising = true;
+        for (int i = 0; i < 3; ++i) {
+          keys[size_t(i)] = nodeKeyOf(curves, t.curves[size_t(i)], l);
+          keys[size_t(3 + i)] = nodeKeyOf(curves, t.curves[size_t(i)], l + 1);
+          rising = rising && curves[size_t(t.curves[size_t(i)])].layerCount() > l;
+        }
+        std::array<NodeKey, 6> sorted = keys;
+        std::sort(sorted.begin(), sorted.end());
+        if (rising && std::adjacent_find(sorted.begin(), sorted.end()) == sorted.end()) {
+          std::array<Entity, 6> cell;
+          for (int i = 0; i < 6; ++i) cell[size_t(i)] = vertexOf(keys[size_t(i)]);
+          result.prismCells.emplace_back(cell, l);
+        }
+      }
       bool clamped = false;  // a curve already at its top: a transition cell (7.8)
       for (int c : t.curves) clamped = clamped || curves[c].layerCount() <= l;
       if (clamped && !tets.empty()) ++result.counts.transitionCells;

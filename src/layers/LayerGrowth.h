@@ -142,10 +142,16 @@ struct LayerResult {
   int layeredTriangles = 0;  ///< mesh face uses layers were grown from
   int prisms = 0;            ///< full boundary layer prisms on face uses (3 tets each)
   int layerTets = 0;         ///< all tets made by the layer stage
+  int layerCells = 0;        ///< cells with tets: prisms, blend and transition cells
   LayerCounts counts;        ///< blends, transitions and repairs
   CollisionRepairStats collisions;  ///< what the collision check and repair did (8.3)
   /// Layer index (0 = at the wall) of each tet, by tet index; -1 for tets not made here.
   std::vector<int> layerOfTet;
+  /// Every layer cell that is a prism (three tets on six distinct nodes, all three curves
+  /// rising: the face uses' prisms, and blend cells above their base), by its vertices in
+  /// Topology.h's prism order (bottom counter-clockwise seen from the layers, then the top
+  /// above it), with its layer index. The hybrid merge's input (HybridCells.h).
+  std::vector<std::pair<std::array<mesh::Entity, 6>, int>> prismCells;
   std::vector<ExposedFace> exposed;  ///< faces left on top of the layers for the volume fill
   /// Model face uses that got layers (sorted): their triangles are not cavity faces.
   std::vector<FaceUse> layeredUses;

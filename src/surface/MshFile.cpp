@@ -44,7 +44,8 @@ std::string nameOr(const std::vector<std::string>& names, int tag, const char* p
 }  // namespace
 
 void writeMsh(const mesh::Mesh& m, const PhysicalNames& names, const std::string& path,
-              const std::vector<int>& layerOfTet, const std::string& modelPath) {
+              const std::vector<int>& layerOfTet, const std::string& modelPath,
+              const std::vector<int>& layerOfPrism) {
   using mesh::Entity;
   AtomicFile file(path);
   GmshSession session;
@@ -104,10 +105,11 @@ void writeMsh(const mesh::Mesh& m, const PhysicalNames& names, const std::string
     for (size_t i = 0; i < tags.size(); ++i) {
       tags[i] = nextElement++;
       const Entity e = block.elements[i];
-      if (layerOfTet.empty() || e.dim() != 3) continue;
+      if ((layerOfTet.empty() && layerOfPrism.empty()) || e.dim() != 3) continue;
       layerTags.push_back(tags[i]);
-      layerValues.push_back(e.topo == mesh::Topo::Tet && e.index < int32_t(layerOfTet.size())
-                                ? double(layerOfTet[e.index])
+      const std::vector<int>& of = e.topo == mesh::Topo::Prism ? layerOfPrism : layerOfTet;
+      layerValues.push_back((e.topo == mesh::Topo::Tet || e.topo == mesh::Topo::Prism) && e.index < int32_t(of.size())
+                                ? double(of[e.index])
                                 : -1.0);
     }
     gmsh::model::mesh::addElementsByType(key.first.tag + 1, type, tags, block.nodes);
@@ -205,7 +207,7 @@ MshContents readMsh(const std::string& path) {
   out.modelPath = recordedModel(path);
   mesh::Mesh& m = out.mesh;
   std::vector<mesh::Entity> vertexOfNode;
-  std::map<size_t, mesh::Entity> tetOfElement;  // element tag -> tet (for element data)
+  std::map<size_t, mesh::Entity> cellOfElement;  // element tag -> tet or prism (for element data)
   for (int dim = 0; dim <= 3; ++dim) {
     gmsh::vectorpair ents;
     gmsh::model::getEntities(ents, dim);
@@ -225,12 +227,13 @@ MshContents readMsh(const std::string& path) {
           case 1: topo = mesh::Topo::Edge, n = 2; break;
           case 15: continue;  // points on model vertices: the nodes already say it
           case 2: topo = mesh::Topo::Triangle, n = 3; break;
+          case 3: topo = mesh::Topo::Quad, n = 4; break;
           case 4: topo = mesh::Topo::Tet, n = 4; break;
           case 6: topo = mesh::Topo::Prism, n = 6; break;
           case 7: topo = mesh::Topo::Pyramid, n = 5; break;
           default:
             throwInput(path + ": element type " + std::to_string(types[k]) +
-                       " is not supported (linear triangles, tets, prisms, pyramids only)");
+                       " is not supported (linear triangles, quads, tets, prisms, pyramids only)");
         }
         for (size_t i = 0; i + n <= nodes[k].size(); i += n) {
           mesh::Entity vs[6];
@@ -242,7 +245,7 @@ MshContents readMsh(const std::string& path) {
           }
           const mesh::Entity e =
               m.buildEntity(topo, EntityId{d, tag - 1}, std::span<const mesh::Entity>(vs, n));
-          if (topo == mesh::Topo::Tet) tetOfElement[elems[k][i / n]] = e;
+          if (topo == mesh::Topo::Tet || topo == mesh::Topo::Prism) cellOfElement[elems[k][i / n]] = e;
         }
       }
     }
@@ -276,10 +279,12 @@ MshContents readMsh(const std::string& path) {
     gmsh::view::getModelData(view, 0, type, tags, data, time, components);
     if (type != "ElementData") continue;
     out.layerOfTet.assign(m.capacity(mesh::Topo::Tet), -1);
+    if (m.count(mesh::Topo::Prism) > 0) out.layerOfPrism.assign(m.capacity(mesh::Topo::Prism), -1);
     for (size_t i = 0; i < tags.size() && i < data.size(); ++i) {
-      auto it = tetOfElement.find(tags[i]);
-      if (it != tetOfElement.end() && !data[i].empty())
-        out.layerOfTet[it->second.index] = int(std::lround(data[i][0]));
+      auto it = cellOfElement.find(tags[i]);
+      if (it != cellOfElement.end() && !data[i].empty())
+        (it->second.topo == mesh::Topo::Prism ? out.layerOfPrism : out.layerOfTet)[it->second.index] =
+            int(std::lround(data[i][0]));
     }
     break;
   }

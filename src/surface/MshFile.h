@@ -26,8 +26,10 @@ struct PhysicalNames {
 /// no layer). A non-empty `modelPath` (the CAD file the mesh was made from) is recorded in
 /// a $GalmModel section at the end, which other MSH readers skip as the format allows for
 /// unknown sections. Throws Error on failure.
+/// `layerOfPrism` (by prism index: a hybrid mesh's prism cells) adds the prisms' layers.
 void writeMsh(const mesh::Mesh& mesh, const PhysicalNames& names, const std::string& path,
-              const std::vector<int>& layerOfTet = {}, const std::string& modelPath = {});
+              const std::vector<int>& layerOfTet = {}, const std::string& modelPath = {},
+              const std::vector<int>& layerOfPrism = {});
 
 /// A mesh read back from an MSH file, with its physical group names.
 struct MshContents {
@@ -36,12 +38,14 @@ struct MshContents {
   /// The file's "layer" element data by tet index of `mesh` (-1 for tets without a value);
   /// empty if the file has no such data.
   std::vector<int> layerOfTet;
+  /// The same for the prism cells of a hybrid mesh, by prism index (empty without prisms).
+  std::vector<int> layerOfPrism;
   /// The CAD file recorded by writeMsh (empty if the file records none).
   std::string modelPath;
 };
 
-/// Reads an MSH file (any version Gmsh reads) into a mesh: vertices, triangles, tets, prisms,
-/// pyramids. Throws Error(Input) naming the file if it is missing or cannot be read.
+/// Reads an MSH file (any version Gmsh reads) into a mesh: vertices, triangles, quads, tets,
+/// prisms, pyramids. Throws Error(Input) naming the file if it is missing or cannot be read.
 MshContents readMsh(const std::string& path);
 
 }  // namespace galm::surface

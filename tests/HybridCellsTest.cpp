@@ -1,0 +1,195 @@
+// Hybrid layers (layers/HybridCells.h, `galm mesh --elements hybrid`): the validity rules of
+// a prism and a pyramid, and the merge on models built in code. Each merged mesh must be
+// valid and conforming (every quad between two cells with quad faces there or on a model
+// face), hold the volume of its tet mesh, and read back through Gmsh with the same counts.
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <set>
+#include <string>
+
+#include "attrib/AttributeSet.h"
+#include "common/Predicates.h"
+#include "driver/Pipeline.h"
+#include "layers/HybridCells.h"
+#include "mesh/Verify.h"
+#include "model/Construct.h"
+#include "surface/MshFile.h"
+
+namespace galm {
+namespace {
+
+using mesh::Entity;
+using mesh::Topo;
+
+// A right prism over the counter-clockwise triangle (0,0,0) (1,0,0) (0,1,0), height h.
+std::array<Vec3, 6> rightPrism(double h) {
+  return {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, h), Vec3(1, 0, h), Vec3(0, 1, h)};
+}
+
+TEST(HybridCells, ARightPrismHasAllSixDecompositionsPositive) {
+  EXPECT_TRUE(layers::prismDecompositionsPositive(rightPrism(1.0)));
+  EXPECT_TRUE(layers::prismDecompositionsPositive(rightPrism(1e-5)));  // a first layer, aspect 1e5
+  std::array<Vec3, 6> flipped = rightPrism(1.0);
+  std::swap(flipped[1], flipped[2]);  // the bottom clockwise: every tet inverted
+  std::swap(flipped[4], flipped[5]);
+  EXPECT_FALSE(layers::prismDecompositionsPositive(flipped));
+}
+
+TEST(HybridCells, ATwistedPrismFailsADecompositionThatItsTemplateMayPass) {
+  // The top turned by 50 degrees about the prism's axis through vertex 0's corner: the quads
+  // fold, so that some of the six splits have a negative tet.
+  std::array<Vec3, 6> p = rightPrism(0.3);
+  const double a = 50.0 * M_PI / 180.0;
+  const Vec3 c(1.0 / 3, 1.0 / 3, 0);
+  for (int k = 3; k < 6; ++k) {
+    const Vec3 d = p[size_t(k)] - c;
+    p[size_t(k)] = c + Vec3(std::cos(a) * d.x() - std::sin(a) * d.y(), std::sin(a) * d.x() + std::cos(a) * d.y(), d.z());
+  }
+  EXPECT_FALSE(layers::prismDecompositionsPositive(p));
+  int positiveSplits = 0;  // but at least one split of it is positive
+  std::array<int, 3> ids{0, 1, 2};
+  do {
+    bool ok = true;
+    for (const auto& t : layers::splitPrism(ids))
+      ok = ok && orient3d(p[size_t(t[0])], p[size_t(t[1])], p[size_t(t[2])], p[size_t(t[3])]) > 0;
+    positiveSplits += ok;
+  } while (std::next_permutation(ids.begin(), ids.end()));
+  EXPECT_GT(positiveSplits, 0);
+}
+
+TEST(HybridCells, APyramidNeedsBothDiagonalSplitsPositive) {
+  std::array<Vec3, 5> y{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0), Vec3(0.5, 0.5, 0.7)};
+  EXPECT_TRUE(layers::pyramidDecompositionsPositive(y));
+  y[4] = Vec3(0.5, 0.5, -0.7);  // apex below the base
+  EXPECT_FALSE(layers::pyramidDecompositionsPositive(y));
+  // A base folded along 0-2: the split by 0-2 stays positive, the one by 1-3 does not.
+  y = {Vec3(0, 0, 0), Vec3(1, 0, 0.6), Vec3(1, 1, 0), Vec3(0, 1, 0.6), Vec3(0.5, 0.5, 0.4)};
+  EXPECT_FALSE(layers::pyramidDecompositionsPositive(y));
+}
+
+double cellVolume(const mesh::Mesh& m, Entity e) {
+  const mesh::EntityList v = m.vertices(e);
+  auto tet = [&](int a, int b, int c, int d) {
+    return tetVolume(m.point(v[a]), m.point(v[b]), m.point(v[c]), m.point(v[d]));
+  };
+  if (e.topo == Topo::Tet) return tet(0, 1, 2, 3);
+  if (e.topo == Topo::Pyramid) return tet(0, 1, 2, 4) + tet(0, 2, 3, 4);
+  return tet(0, 1, 2, 5) + tet(0, 1, 5, 4) + tet(0, 4, 5, 3);  // Prism: template A
+}
+
+double meshVolume(const mesh::Mesh& m) {
+  double v = 0;
+  for (Entity e : m.entities(3)) v += cellVolume(m, e);
+  return v;
+}
+
+std::map<Topo, int> cellCounts(const mesh::Mesh& m) {
+  return {{Topo::Tet, m.count(Topo::Tet)}, {Topo::Prism, m.count(Topo::Prism)},
+          {Topo::Pyramid, m.count(Topo::Pyramid)}, {Topo::Quad, m.count(Topo::Quad)}};
+}
+
+// Meshes `m` with `yaml` as tets and as hybrid, and checks the hybrid mesh against the tets.
+driver::PipelineResult expectHybrid(const model::Model& m, const std::string& yaml, double size) {
+  driver::PipelineOptions opt;
+  opt.surface.size = size;
+  opt.attributes = std::make_shared<const attrib::AttributeSet>(attrib::parseAttributes(yaml, "case.yaml", m));
+  const driver::PipelineResult tets = driver::runPipeline(m, opt);
+  opt.hybrid = true;
+  driver::PipelineResult r = driver::runPipeline(m, opt);
+  EXPECT_TRUE(r.hybrid.has_value());
+  if (!r.hybrid) return r;
+  const layers::HybridStats& h = *r.hybrid;
+  EXPECT_EQ(int(r.layerPrisms.size()), h.prisms + h.splitPrisms);
+  EXPECT_EQ(r.mesh.count(Topo::Prism), h.prisms);
+  EXPECT_EQ(r.mesh.count(Topo::Pyramid), h.pyramids);
+  EXPECT_TRUE(mesh::verify(r.mesh).ok()) << mesh::verify(r.mesh).summary();
+  const std::vector<std::string> problems = driver::checkAgainstModel(r.mesh, m);
+  EXPECT_TRUE(problems.empty()) << problems.front();
+  // Every prism and pyramid: all its decompositions positive.
+  for (Entity e : r.mesh.entities(3)) {
+    const mesh::EntityList v = r.mesh.vertices(e);
+    if (e.topo == Topo::Prism) {
+      std::array<Vec3, 6> x;
+      for (int k = 0; k < 6; ++k) x[size_t(k)] = r.mesh.point(v[k]);
+      EXPECT_TRUE(layers::prismDecompositionsPositive(x));
+    } else if (e.topo == Topo::Pyramid) {
+      std::array<Vec3, 5> x;
+      for (int k = 0; k < 5; ++k) x[size_t(k)] = r.mesh.point(v[k]);
+      EXPECT_TRUE(layers::pyramidDecompositionsPositive(x));
+    }
+  }
+  // Conforming: a quad inside a region between two cells, a quad on a model face on the
+  // cells of the face's region uses, and never a quad with a tet on it.
+  for (Entity q : r.mesh.entities(2)) {
+    if (q.topo != Topo::Quad) continue;
+    const EntityId on = r.mesh.classification(q);
+    const std::span<const Entity> up = r.mesh.up(q);
+    for (Entity c : up) EXPECT_NE(c.topo, Topo::Tet);
+    if (on.dim == 3) EXPECT_EQ(up.size(), 2u);
+    else {
+      int uses = 0;
+      for (int side : {-1, +1}) uses += m.regionOf(FaceUse{on.tag, side}).has_value();
+      EXPECT_EQ(int(up.size()), uses);
+    }
+  }
+  // The same volume as the tet mesh of the same options.
+  const double vt = meshVolume(tets.mesh), vh = meshVolume(r.mesh);
+  EXPECT_NEAR(vh, vt, 1e-9 * vt);
+  // Gmsh reads the MSH file back with the same counts.
+  const std::string path = (std::filesystem::temp_directory_path() / "galm_hybrid_test.msh").string();
+  surface::writeMsh(r.mesh, surface::PhysicalNames{}, path, r.layerOfTet, {}, r.layerOfPrism);
+  const surface::MshContents back = surface::readMsh(path);
+  std::filesystem::remove(path);
+  EXPECT_EQ(cellCounts(back.mesh), cellCounts(r.mesh));
+  int layered = 0;  // every prism read back with its layer
+  for (Entity e : back.mesh.entities(3))
+    if (e.topo == Topo::Prism) layered += size_t(e.index) < back.layerOfPrism.size() && back.layerOfPrism[size_t(e.index)] >= 0;
+  EXPECT_EQ(layered, h.prisms);
+  std::printf("%d layer prisms: %d prisms (%.2f%%), %d pyramids, %d centroid splits, %d tets, %d boundary quads; "
+              "%d invalid, %d unmatched, %d changed\n",
+              int(r.layerPrisms.size()), h.prisms, 100.0 * h.prisms / std::max<size_t>(1, r.layerPrisms.size()),
+              h.pyramids, h.centroidSplits, h.tets, h.boundaryQuads, h.invalidPrisms, h.unmatchedPrisms,
+              h.changedPrisms);
+  return r;
+}
+
+// A cube in a box, layers on the cube: edge and vertex blends at its convex edges and
+// corners. Their cells above the base are prisms too.
+TEST(HybridCells, ACubesLayersWithBlendsBecomePrisms) {
+  const model::Model m = model::makeCubeInBox(1.0, 3.0);
+  const driver::PipelineResult r = expectHybrid(
+      m, "faces:\n  - select: {inside: [-1.01, -1.01, -1.01, 1.01, 1.01, 1.01]}\n"
+         "    layers: {first: 0.01, ratio: 1.3, count: 5}\n",
+      0.3);
+  ASSERT_TRUE(r.hybrid);
+  EXPECT_GT(r.layerReport->counts.blendTriangles, 0);
+  EXPECT_GE(r.hybrid->prisms, 0.95 * double(r.layerPrisms.size()));
+}
+
+// A box on a floor without layers: the layers run onto the floor (7.6), so the side quads
+// of the prisms there lie on the floor: boundary quads.
+TEST(HybridCells, LayersRunningOntoAFaceWithoutLayersEndInBoundaryQuads) {
+  const double h = 3.0;
+  const model::Model m = model::makeBoxOnFloor(1.0, 0.8, h);
+  const driver::PipelineResult r = expectHybrid(
+      m, "faces:\n  - select: {inside: [-1.01, -1.01, -3.01, 1.01, 1.01, -2.19]}\n"
+         "    layers: {first: 0.01, ratio: 1.3, count: 4}\n",
+      0.3);
+  ASSERT_TRUE(r.hybrid);
+  EXPECT_GT(r.hybrid->boundaryQuads, 0);
+  EXPECT_GE(r.hybrid->prisms, 0.95 * double(r.layerPrisms.size()));
+  int onFaces = 0;
+  for (Entity q : r.mesh.entities(2))
+    if (q.topo == Topo::Quad && r.mesh.classification(q).dim == 2) ++onFaces;
+  EXPECT_EQ(onFaces, r.hybrid->boundaryQuads);
+}
+
+}  // namespace
+}  // namespace galm

@@ -1,0 +1,153 @@
+// The SU2 writer (io/Su2Writer.h), read back by a parser of the test's own (not the
+// writer's code): counts per VTK type, points, markers and their names, and each element
+// kind positive by VTK's documented convention, which SU2 uses.
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "common/Error.h"
+#include "io/Su2Writer.h"
+#include "mesh/Mesh.h"
+
+using namespace galm;
+using mesh::Entity;
+using mesh::Topo;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Su2File {
+  int dim = 0;
+  std::vector<std::vector<long>> elements;  // type, nodes...
+  std::vector<Vec3> points;
+  std::map<std::string, std::vector<std::vector<long>>> markers;
+};
+
+// A reader after SU2's documentation of the native format: "KEY= value" lines, then the
+// rows they announce.
+Su2File readSu2(const fs::path& path) {
+  std::ifstream in(path);
+  Su2File f;
+  std::string line;
+  auto value = [](const std::string& l) { return l.substr(l.find('=') + 1); };
+  auto row = [](const std::string& l) {
+    std::istringstream s(l);
+    std::vector<long> v;
+    for (long x; s >> x;) v.push_back(x);
+    return v;
+  };
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '%') continue;
+    if (line.rfind("NDIME=", 0) == 0) f.dim = std::stoi(value(line));
+    if (line.rfind("NELEM=", 0) == 0)
+      for (long n = std::stol(value(line)); n > 0 && std::getline(in, line); --n) f.elements.push_back(row(line));
+    if (line.rfind("NPOIN=", 0) == 0)
+      for (long n = std::stol(value(line)); n > 0 && std::getline(in, line); --n) {
+        std::istringstream s(line);
+        Vec3 x;
+        s >> x.x() >> x.y() >> x.z();
+        f.points.push_back(x);
+      }
+    if (line.rfind("MARKER_TAG=", 0) == 0) {
+      std::string name = value(line);
+      name.erase(0, name.find_first_not_of(' '));
+      std::getline(in, line);
+      auto& rows = f.markers[name];
+      for (long n = std::stol(value(line)); n > 0 && std::getline(in, line); --n) rows.push_back(row(line));
+    }
+  }
+  return f;
+}
+
+double det(const Vec3& a, const Vec3& b, const Vec3& c) { return a.dot(b.cross(c)); }
+
+// Positive by VTK's conventions (vtkCellType.h and the cells' documentation): a tetra with
+// det[x1-x0, x2-x0, x3-x0] > 0; a wedge whose face (0,1,2) has its right-hand normal
+// pointing away from (3,4,5); a pyramid whose base (0,1,2,3) has it toward the apex 4.
+bool vtkPositive(const std::vector<long>& e, const std::vector<Vec3>& p) {
+  auto x = [&](int k) { return p[size_t(e[size_t(k + 1)])]; };
+  switch (e[0]) {
+    case 10: return det(x(1) - x(0), x(2) - x(0), x(3) - x(0)) > 0;
+    case 13: return (x(1) - x(0)).cross(x(2) - x(0)).dot(x(3) - x(0)) < 0;
+    case 14: return (x(2) - x(0)).cross(x(3) - x(1)).dot(x(4) - x(0)) > 0;
+  }
+  return false;
+}
+
+// One cell of each kind, its faces on model faces 0.. in order.
+mesh::Mesh oneCell(Topo t, const std::vector<Vec3>& corners) {
+  mesh::Mesh m;
+  std::vector<Entity> v;
+  for (const Vec3& x : corners) v.push_back(m.createVertex(x, EntityId{3, 0}));
+  const Entity c = m.buildEntity(t, EntityId{3, 0}, v);
+  int tag = 0;
+  for (Entity f : m.downs(c)) m.reclassify(f, EntityId{2, tag++});
+  return m;
+}
+
+void expectPositiveCell(Topo t, const std::vector<Vec3>& corners, long vtkType, int faces) {
+  const mesh::Mesh m = oneCell(t, corners);
+  const fs::path file = fs::path(GALM_BINARY_DIR) / ("su2_" + std::to_string(vtkType) + ".su2");
+  io::writeSu2(m, {"wall", "in let"}, file.string());
+  const Su2File f = readSu2(file);
+  EXPECT_EQ(f.dim, 3);
+  ASSERT_EQ(f.elements.size(), 1u);
+  EXPECT_EQ(f.elements[0][0], vtkType);
+  EXPECT_EQ(f.elements[0].size(), corners.size() + 2);  // type, nodes, index
+  EXPECT_EQ(f.points.size(), corners.size());
+  EXPECT_TRUE(vtkPositive(f.elements[0], f.points)) << "VTK type " << vtkType;
+  EXPECT_EQ(int(f.markers.size()), faces);
+  EXPECT_TRUE(f.markers.count("wall"));
+  EXPECT_TRUE(f.markers.count("in_let"));  // one word: blanks become '_'
+  EXPECT_TRUE(f.markers.count("face_2"));
+  fs::remove(file);
+}
+
+TEST(Su2Writer, ATetIsPositiveInVtkOrderWithAMarkerPerFace) {
+  expectPositiveCell(Topo::Tet, {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)}, 10, 4);
+}
+
+TEST(Su2Writer, APrismIsAPositiveVtkWedge) {
+  expectPositiveCell(Topo::Prism,
+                     {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1), Vec3(1, 0, 1), Vec3(0, 1, 1)}, 13, 5);
+}
+
+TEST(Su2Writer, APyramidIsAPositiveVtkPyramid) {
+  expectPositiveCell(Topo::Pyramid,
+                     {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0), Vec3(0.5, 0.5, 1)}, 14, 5);
+}
+
+TEST(Su2Writer, FacesBetweenTwoRegionsHaveNoMarker) {
+  mesh::Mesh m;
+  std::vector<Entity> v;
+  for (Vec3 x : {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1), Vec3(0, 0, -1)})
+    v.push_back(m.createVertex(x, EntityId{3, 0}));
+  m.buildEntity(Topo::Tet, EntityId{3, 0}, std::vector<Entity>{v[0], v[1], v[2], v[3]});
+  m.buildEntity(Topo::Tet, EntityId{3, 1}, std::vector<Entity>{v[0], v[2], v[1], v[4]});
+  for (Entity f : m.entities(2)) m.reclassify(f, EntityId{2, m.up(f).size() == 2 ? 9 : 0});
+  const fs::path file = fs::path(GALM_BINARY_DIR) / "su2_two.su2";
+  io::writeSu2(m, {}, file.string());
+  const Su2File f = readSu2(file);
+  EXPECT_EQ(f.elements.size(), 2u);
+  ASSERT_EQ(f.markers.size(), 1u);
+  EXPECT_EQ(f.markers.begin()->first, "face_0");
+  EXPECT_EQ(f.markers.begin()->second.size(), 6u);
+  for (const auto& e : f.elements) EXPECT_TRUE(vtkPositive(e, f.points));
+  fs::remove(file);
+}
+
+TEST(Su2Writer, AMissingFolderThrowsAndWritesNothing) {
+  const mesh::Mesh m = oneCell(Topo::Tet, {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)});
+  const fs::path file = fs::path(GALM_BINARY_DIR) / "no_such_folder" / "x.su2";
+  EXPECT_THROW(io::writeSu2(m, {}, file.string()), Error);
+  EXPECT_FALSE(fs::exists(file));
+}
+
+}  // namespace
