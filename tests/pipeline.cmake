@@ -5,3 +5,13 @@ galm_test(cli_tests CliTest.cpp LIBS model common)
 target_compile_definitions(cli_tests PRIVATE GALM_EXECUTABLE="$<TARGET_FILE:galm>")
 add_dependencies(cli_tests galm)
 galm_test(external_mesh_tests ExternalMeshTest.cpp LIBS driver io surface EXTERNAL TIMEOUT 1200)
+# The OpenFOAM writer, checked by OpenFOAM's checkMesh where Debian's openfoam is installed.
+find_program(GALM_CHECKMESH checkMesh)
+find_file(GALM_FOAM_BASHRC bashrc PATHS /usr/share/openfoam/etc /usr/lib/openfoam/etc NO_DEFAULT_PATH)
+if(GALM_CHECKMESH AND GALM_FOAM_BASHRC)
+  galm_test(foam_tests FoamWriterTest.cpp LIBS driver io attrib model mesh)
+  target_compile_definitions(foam_tests PRIVATE GALM_CHECKMESH="${GALM_CHECKMESH}"
+                             GALM_FOAM_BASHRC="${GALM_FOAM_BASHRC}")
+else()
+  message(STATUS "checkMesh (Debian openfoam) not found: the OpenFOAM writer's checkMesh tests are not built")
+endif()

@@ -1,12 +1,13 @@
 #include "io/Su2Writer.h"
 
-#include <cctype>
+#include <algorithm>
 #include <fstream>
 #include <iomanip>
 #include <map>
 
 #include "common/AtomicFile.h"
 #include "common/Error.h"
+#include "io/BoundaryNames.h"
 #include "io/VtkCells.h"
 
 namespace galm::io {
@@ -47,15 +48,11 @@ void writeSu2(const mesh::Mesh& m, const std::vector<std::string>& faceNames, co
   for (Entity f : m.entities(2))
     if (m.classification(f).dim == 2 && m.up(f).size() == 1) onFace[m.classification(f).tag].push_back(f);
   out << "NMARK= " << onFace.size() << "\n";
-  std::map<std::string, int> used;  // marker names already given
+  int faceCount = int(faceNames.size());
+  for (const auto& [tag, faces] : onFace) faceCount = std::max(faceCount, tag + 1);
+  const std::vector<std::string> names = boundaryNames(faceNames, faceCount);
   for (const auto& [tag, faces] : onFace) {
-    // A marker tag is one word (SU2's config names it): blanks become '_', and a CAD name
-    // given to several faces gets the face tag appended.
-    std::string name =
-        size_t(tag) < faceNames.size() && !faceNames[size_t(tag)].empty() ? faceNames[size_t(tag)] : "face_" + std::to_string(tag);
-    for (char& c : name)
-      if (std::isspace(static_cast<unsigned char>(c)) || c == '=' || c == ',') c = '_';
-    if (used[name]++ > 0) name += "_" + std::to_string(tag);
+    const std::string& name = names[size_t(tag)];
     out << "MARKER_TAG= " << name << "\nMARKER_ELEMS= " << faces.size() << "\n";
     for (Entity f : faces)
       for (const CellKind& k : kFaceKinds)
