@@ -1,6 +1,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <set>
 
 #include "apps/Commands.h"
 #include "common/AtomicFile.h"
@@ -9,6 +10,7 @@
 #include "attrib/AttributeSet.h"
 #include "driver/Pipeline.h"
 #include "io/QualityReport.h"
+#include "io/CgnsWriter.h"
 #include "io/FoamWriter.h"
 #include "io/Su2Writer.h"
 #include "io/VtuWriter.h"
@@ -47,7 +49,7 @@ struct MeshArgs {
 std::string formatOf(const MeshArgs& a) {
   std::string ext = std::filesystem::path(a.output).extension().string();
   for (auto& c : ext) c = char(std::tolower(c));
-  std::string fromExt = ext == ".msh" ? "msh" : ext == ".vtu" ? "vtu" : ext == ".su2" ? "su2" : "";
+  std::string fromExt = ext == ".msh" ? "msh" : ext == ".vtu" ? "vtu" : ext == ".su2" ? "su2" : ext == ".cgns" ? "cgns" : "";
   if (!a.format.empty()) {
     if (!fromExt.empty() && fromExt != a.format)
       throw Error(ErrorKind::Usage, "--format " + a.format + " contradicts the output name '" +
@@ -135,16 +137,18 @@ int runMesh(const MeshArgs& a) {
     // The model's absolute path goes into the file, for galm thicken to find it.
     surface::writeMsh(result.mesh, names, a.output, result.layerOfTet,
                       std::filesystem::absolute(a.input).lexically_normal().string(), result.layerOfPrism);
-  } else if (format == "foam") {
-    io::FoamPatches patches;
-    for (int f = 0; f < model.count(2); ++f) patches.faceNames.push_back(model.name(EntityId{2, f}));
-    for (int r = 0; r < model.count(3); ++r) patches.regionNames.push_back(model.name(EntityId{3, r}));
-    // Faces with layers are walls (until the attribute file says otherwise).
+  } else if (format == "foam" || format == "cgns") {
+    std::vector<std::string> faceNames, regionNames;
+    for (int f = 0; f < model.count(2); ++f) faceNames.push_back(model.name(EntityId{2, f}));
+    for (int r = 0; r < model.count(3); ++r) regionNames.push_back(model.name(EntityId{3, r}));
+    // Faces with layers are walls.
+    std::set<int> walls;
     if (options.attributes)
       for (int f = 0; f < model.count(2); ++f)
         for (int side : {-1, +1})
-          if (options.attributes->layersOf(FaceUse{f, side})) patches.walls.insert(f);
-    io::writeFoam(result.mesh, patches, a.output);
+          if (options.attributes->layersOf(FaceUse{f, side})) walls.insert(f);
+    if (format == "foam") io::writeFoam(result.mesh, io::FoamPatches{faceNames, regionNames, walls}, a.output);
+    else io::writeCgns(result.mesh, io::CgnsNames{faceNames, regionNames, walls}, a.output);
   } else if (format == "su2") {
     std::vector<std::string> names;
     for (int f = 0; f < model.count(2); ++f) names.push_back(model.name(EntityId{2, f}));
@@ -181,12 +185,12 @@ Command addMeshCommand(CLI::App& app) {
   auto args = std::make_shared<MeshArgs>();
   CLI::App* sub = app.add_subcommand("mesh", "Mesh a STEP, IGES or BREP model into tetrahedra");
   sub->add_option("input", args->input, "Model file (.step/.stp, .iges/.igs, .brep)")->required();
-  sub->add_option("-o,--output", args->output, "Output mesh (.msh: Gmsh MSH 4.1, .vtu: VTK, .su2: SU2 native; with --format foam: an OpenFOAM case folder)")
+  sub->add_option("-o,--output", args->output, "Output mesh (.msh: Gmsh MSH 4.1, .vtu: VTK, .su2: SU2 native, .cgns: CGNS; with --format foam: an OpenFOAM case folder)")
       ->required();
   sub->add_option("--size", args->size, "Target edge length (default: bounding-box diagonal / 40)")
       ->check(CLI::PositiveNumber);
   sub->add_option("--format", args->format, "Output format (default: from the output name)")
-      ->check(CLI::IsMember({"msh", "vtu", "su2", "foam"}));
+      ->check(CLI::IsMember({"msh", "vtu", "su2", "cgns", "foam"}));
   sub->add_option("--report", args->report, "Also write the quality report (JSON) here");
   sub->add_option("--attrib", args->attributes,
                   "Attribute file (YAML): sizes, layer specifications, thickness requests "

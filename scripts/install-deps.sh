@@ -8,7 +8,9 @@ packages=(
   libocct-data-exchange-dev libocct-ocaf-dev libtbb-dev
   libgmsh-dev libtet1.5-dev libeigen3-dev libgtest-dev
   libcli11-dev nlohmann-json3-dev libyaml-cpp-dev libmuparser-dev libcgal-dev libboost-dev
-  openfoam  # checkMesh, for the tests of the OpenFOAM writer
+  libcgns-dev   # the CGNS writer
+  cgns-convert  # cgnscheck, for the tests of the CGNS writer
+  openfoam      # checkMesh, for the tests of the OpenFOAM writer
 )
 missing=()
 for p in "${packages[@]}"; do
