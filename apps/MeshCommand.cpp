@@ -1,6 +1,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <set>
 
 #include "apps/Commands.h"
@@ -72,6 +73,28 @@ std::string addThicknessToJson(const std::string& json,
   return j.dump(2);
 }
 
+// The boundary kind of each model face: the attribute file's `bc:`, else a wall where the
+// face grows layers, else none.
+std::map<int, io::BoundaryKind> boundaryKinds(const model::Model& model, const attrib::AttributeSet* attributes) {
+  std::map<int, io::BoundaryKind> kinds;
+  if (!attributes) return kinds;
+  for (int f = 0; f < model.count(2); ++f) {
+    if (const std::optional<attrib::BoundaryType> bc = attributes->boundaryTypeOf(f)) {
+      switch (*bc) {
+        case attrib::BoundaryType::Wall: kinds[f] = io::BoundaryKind::Wall; break;
+        case attrib::BoundaryType::Symmetry: kinds[f] = io::BoundaryKind::Symmetry; break;
+        case attrib::BoundaryType::Inflow: kinds[f] = io::BoundaryKind::Inflow; break;
+        case attrib::BoundaryType::Outflow: kinds[f] = io::BoundaryKind::Outflow; break;
+        case attrib::BoundaryType::Farfield: kinds[f] = io::BoundaryKind::Farfield; break;
+      }
+      continue;
+    }
+    for (int side : {-1, +1})
+      if (attributes->layersOf(FaceUse{f, side})) kinds[f] = io::BoundaryKind::Wall;
+  }
+  return kinds;
+}
+
 // The hybrid merge's counts under "hybrid" in the quality report's JSON.
 std::string addHybridToJson(const std::string& json, const driver::PipelineResult& result) {
   if (!result.hybrid) return json;
@@ -141,14 +164,9 @@ int runMesh(const MeshArgs& a) {
     std::vector<std::string> faceNames, regionNames;
     for (int f = 0; f < model.count(2); ++f) faceNames.push_back(model.name(EntityId{2, f}));
     for (int r = 0; r < model.count(3); ++r) regionNames.push_back(model.name(EntityId{3, r}));
-    // Faces with layers are walls.
-    std::set<int> walls;
-    if (options.attributes)
-      for (int f = 0; f < model.count(2); ++f)
-        for (int side : {-1, +1})
-          if (options.attributes->layersOf(FaceUse{f, side})) walls.insert(f);
-    if (format == "foam") io::writeFoam(result.mesh, io::FoamPatches{faceNames, regionNames, walls}, a.output);
-    else io::writeCgns(result.mesh, io::CgnsNames{faceNames, regionNames, walls}, a.output);
+    const std::map<int, io::BoundaryKind> kinds = boundaryKinds(model, options.attributes.get());
+    if (format == "foam") io::writeFoam(result.mesh, io::FoamPatches{faceNames, regionNames, kinds}, a.output);
+    else io::writeCgns(result.mesh, io::CgnsNames{faceNames, regionNames, kinds}, a.output);
   } else if (format == "su2") {
     std::vector<std::string> names;
     for (int f = 0; f < model.count(2); ++f) names.push_back(model.name(EntityId{2, f}));

@@ -298,22 +298,35 @@ class Reader {
     return spec;
   }
 
+  // `bc:` one of the boundary types' words.
+  std::optional<BoundaryType> boundaryType(const YAML::Node& n) {
+    static constexpr BoundaryType kAll[] = {BoundaryType::Wall, BoundaryType::Symmetry, BoundaryType::Inflow,
+                                            BoundaryType::Outflow, BoundaryType::Farfield};
+    if (n.IsScalar())
+      for (BoundaryType t : kAll)
+        if (n.Scalar() == nameOf(t)) return t;
+    error(n, "bc must be one of wall, symmetry, inflow, outflow, farfield, got " +
+                 (n.IsScalar() ? "'" + n.Scalar() + "'" : kindOf(n)));
+    return std::nullopt;
+  }
+
   void faceRule(const YAML::Node& n, int index, AttributeFile& out) {
     const size_t before = diag_.errors().size();
     if (!n.IsMap()) {
-      error(n, "a face rule must be a map {select, layers, size}, got " + kindOf(n));
+      error(n, "a face rule must be a map {select, layers, size, bc}, got " + kindOf(n));
       return;
     }
     FaceRule rule;
     rule.index = index;
     rule.mark = markOf(n);
-    checkKeys(n, {"select", "layers", "size"}, "a face rule");
+    checkKeys(n, {"select", "layers", "size", "bc"}, "a face rule");
     std::optional<Selection> sel;
     if (!n["select"]) error(n, "a face rule needs 'select'");
     else sel = selection(n["select"], 2);
     if (n["layers"]) rule.layers = layers(n["layers"]);
     if (n["size"]) rule.size = number(n["size"], "size");
-    if (!n["layers"] && !n["size"]) error(n, "a face rule sets nothing: give layers or size");
+    if (n["bc"]) rule.bc = boundaryType(n["bc"]);
+    if (!n["layers"] && !n["size"] && !n["bc"]) error(n, "a face rule sets nothing: give layers, size or bc");
     if (diag_.errors().size() != before || !sel) return;
     rule.select = *sel;
     out.faces.push_back(std::move(rule));
@@ -440,6 +453,17 @@ AttributeFile AttributeFile::read(const std::string& path, Diagnostics& diag) {
   if (text.find_first_not_of(" \t\r\n") == std::string::npos)
     throwInput(path + ": the attribute file is empty");
   return parse(text, path, diag);
+}
+
+const char* nameOf(BoundaryType type) {
+  switch (type) {
+    case BoundaryType::Wall: return "wall";
+    case BoundaryType::Symmetry: return "symmetry";
+    case BoundaryType::Inflow: return "inflow";
+    case BoundaryType::Outflow: return "outflow";
+    case BoundaryType::Farfield: return "farfield";
+  }
+  return "";
 }
 
 }  // namespace galm::attrib

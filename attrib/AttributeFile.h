@@ -46,6 +46,13 @@ struct LayerRuleSpec {
   SourceMark intoMark;                ///< where `into:` was written
 };
 
+/// The boundary type a face rule's `bc:` gives its faces (what solvers call the boundary
+/// condition's kind; the values themselves are set in the solver).
+enum class BoundaryType { Wall, Symmetry, Inflow, Outflow, Farfield };
+
+/// The `bc:` word of a boundary type.
+const char* nameOf(BoundaryType type);
+
 /// One entry of `faces:`.
 struct FaceRule {
   int index = 0;                       ///< position in `faces:` (0-based)
@@ -53,6 +60,7 @@ struct FaceRule {
   Selection select;                    ///< the faces
   std::optional<LayerRuleSpec> layers; ///< layers, if the rule sets them
   std::optional<Expression> size;      ///< mesh size on the faces, if the rule sets it
+  std::optional<BoundaryType> bc;      ///< boundary type of the faces, if the rule sets it
 };
 
 /// One entry of `edges:` or `regions:` (a size on the selected entities).

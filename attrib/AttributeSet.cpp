@@ -89,6 +89,11 @@ LayerStack AttributeSet::stackAt(const UseLayers& l, const Vec3& p) const {
   return resolveLayers(paramsAt(l, p), localSizeAt(l.use.face, p), alpha);
 }
 
+std::optional<BoundaryType> AttributeSet::boundaryTypeOf(int face) const {
+  if (face < 0 || size_t(face) >= bcRule_.size() || bcRule_[size_t(face)] < 0) return std::nullopt;
+  return file_.faces[size_t(bcRule_[size_t(face)])].bc;
+}
+
 const UseLayers* AttributeSet::layersOf(FaceUse use) const {
   auto it = std::lower_bound(layers_.begin(), layers_.end(), use,
                              [](const UseLayers& a, const FaceUse& b) { return a.use < b; });
@@ -193,6 +198,7 @@ AttributeSet AttributeSet::resolve(const AttributeFile& file, const model::Model
       if (auto r = model.regionOf(FaceUse{f, s})) set.faceRegions_[f][sideIndex(s)] = *r;
   set.layerRule_.assign(nf, {-1, -1});
   set.faceSizes_.assign(nf, std::nullopt);
+  set.bcRule_.assign(nf, -1);
   set.edgeSizes_.assign(ne, std::nullopt);
   set.regionSizes_.assign(nr, std::nullopt);
   Validator check(diag);
@@ -230,6 +236,7 @@ AttributeSet AttributeSet::resolve(const AttributeFile& file, const model::Model
         for (int s : sides) set.layerRule_[f][sideIndex(s)] = int(i);
       }
       if (rule.size) set.faceSizes_[f] = SizeSource{int(i), *rule.size};
+      if (rule.bc) set.bcRule_[f] = int(i);
     }
   }
   for (int f = 0; f < nf; ++f)
@@ -243,7 +250,7 @@ AttributeSet AttributeSet::resolve(const AttributeFile& file, const model::Model
     const FaceRule& rule = file.faces[i];
     bool owns = false;
     for (int f : selected[i]) {
-      owns = owns || (rule.size && set.faceSizes_[f]->rule == int(i)) ||
+      owns = owns || (rule.size && set.faceSizes_[f]->rule == int(i)) || set.bcRule_[f] == int(i) ||
              set.layerRule_[f][0] == int(i) || set.layerRule_[f][1] == int(i);
     }
     if (selected[i].empty())

@@ -57,6 +57,9 @@ class AttributeSet {
   /// none`), -1 if no rule selected it.
   int layerRuleOf(FaceUse use) const;
 
+  /// The boundary type `bc:` gives `face` (the last rule that sets it), if any.
+  std::optional<BoundaryType> boundaryTypeOf(int face) const;
+
   /// The file's global size, if it gives one.
   std::optional<double> globalSize() const;
   /// The face rule size of each face (nullopt: no face rule sets it).
@@ -97,6 +100,7 @@ class AttributeSet {
   std::vector<std::array<int, 2>> layerRule_;  // [face][side -1, +1] -> rule, -1 none
   std::vector<std::optional<SizeSource>> faceSizes_, edgeSizes_, regionSizes_;
   std::vector<std::array<int, 2>> faceRegions_;  // [face][side -1, +1] -> region, -1 none
+  std::vector<int> bcRule_;                       // [face] -> the rule that set its bc, -1 none
   std::vector<ThicknessRequest> thickness_;
   std::vector<std::string> warnings_;
   double fallbackSize_ = 0;

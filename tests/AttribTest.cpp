@@ -229,7 +229,7 @@ TEST(AttributeSet, SyntaxErrorAndTypeErrors) {
   model::Model m = unitBox();
   EXPECT_EQ(errorsOf("faces:\n  - select: all\n    size: [0.1\n", m).rfind("t.yaml:4:1: YAML: ", 0), 0u);
   EXPECT_EQ(errorsOf("faces: 3\n", m), "t.yaml:1:8: faces must be a list of rules (each starting with '- '), got '3'");
-  EXPECT_EQ(errorsOf("faces:\n  - select: all\n", m), "t.yaml:2:5: a face rule sets nothing: give layers or size");
+  EXPECT_EQ(errorsOf("faces:\n  - select: all\n", m), "t.yaml:2:5: a face rule sets nothing: give layers, size or bc");
   EXPECT_EQ(errorsOf("faces:\n  - size: 1\n", m), "t.yaml:2:5: a face rule needs 'select'");
   EXPECT_EQ(errorsOf("size: \"x\"\n", m),
             "t.yaml:1:7: the global size must be a number (use face, edge or region rules for sizes that vary in space)");
@@ -261,4 +261,26 @@ TEST(AttributeSet, MissingFileNamesIt) {
     EXPECT_EQ(e.kind(), ErrorKind::Input);
     EXPECT_NE(std::string(e.what()).find("/nonexistent/attr.yaml"), std::string::npos);
   }
+}
+
+// `bc:` on face rules: each of the five words, the last rule that sets a face's type wins,
+// a face no rule types has none, and a wrong word is an error naming the line and the words.
+TEST(AttributeSet, BoundaryTypesOfFaceRules) {
+  model::Model m = unitBox();
+  const AttributeSet set = parseAttributes(
+      "faces:\n  - select: all\n    bc: wall\n  - select: [1]\n    bc: symmetry\n  - select: [2]\n    bc: inflow\n"
+      "  - select: [3]\n    bc: outflow\n  - select: [4]\n    bc: farfield\n  - select: [5]\n    size: 0.1\n",
+      "t.yaml", m);
+  EXPECT_EQ(set.boundaryTypeOf(0), BoundaryType::Wall);
+  EXPECT_EQ(set.boundaryTypeOf(1), BoundaryType::Symmetry);
+  EXPECT_EQ(set.boundaryTypeOf(2), BoundaryType::Inflow);
+  EXPECT_EQ(set.boundaryTypeOf(3), BoundaryType::Outflow);
+  EXPECT_EQ(set.boundaryTypeOf(4), BoundaryType::Farfield);
+  EXPECT_EQ(set.boundaryTypeOf(5), BoundaryType::Wall);  // a size rule leaves the type alone
+  const AttributeSet untyped = parseAttributes("faces:\n  - select: all\n    size: 0.1\n", "t.yaml", m);
+  EXPECT_FALSE(untyped.boundaryTypeOf(0).has_value());
+  EXPECT_EQ(errorsOf("faces:\n  - select: all\n    bc: slip\n", m),
+            "t.yaml:3:9: bc must be one of wall, symmetry, inflow, outflow, farfield, got 'slip'");
+  EXPECT_EQ(errorsOf("faces:\n  - select: all\n    bc: [wall]\n", m),
+            "t.yaml:3:9: bc must be one of wall, symmetry, inflow, outflow, farfield, got a list");
 }

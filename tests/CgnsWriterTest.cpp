@@ -123,13 +123,16 @@ void expectOneCell(Topo t, const std::vector<Vec3>& corners, int type) {
   int tag = 0;
   for (Entity f : m.downs(c)) m.reclassify(f, EntityId{2, tag++});
   const fs::path path = file(std::to_string(type));
-  io::writeCgns(m, io::CgnsNames{{"wall"}, {"fluid"}, {0}}, path.string());
+  io::writeCgns(m, io::CgnsNames{{"wall", "in"}, {"fluid"}, {{0, io::BoundaryKind::Wall}, {1, io::BoundaryKind::Inflow}}},
+                path.string());
   const CgnsFile f = readCgns(path);
   ASSERT_EQ(f.elements.count(type), 1u);
   ASSERT_EQ(f.elements.at(type).size(), 1u);
   EXPECT_TRUE(sidsPositive(type, f.elements.at(type)[0], f.points));
   EXPECT_EQ(int(f.bcs.size()), int(m.downs(c).size()));
   EXPECT_EQ(f.familyBc.at("wall"), int(CGNS_ENUMV(BCWall)));
+  EXPECT_EQ(f.familyBc.at("in"), int(CGNS_ENUMV(BCInflow)));
+  EXPECT_EQ(f.familyBc.at("face_2"), int(CGNS_ENUMV(BCTypeNull)));
   const std::string out = run(GALM_CGNSCHECK " " + path.string());
   EXPECT_NE(out.find("checking complete"), std::string::npos) << out;
   EXPECT_EQ(out.find("ERROR"), std::string::npos) << out;

@@ -9,6 +9,7 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <regex>
 #include <string>
@@ -81,6 +82,35 @@ TEST(FoamWriter, APyramidPassesCheckMesh) {
                   "pyramids");
 }
 
+// The kinds of the boundary: wall and symmetry patches, an inflow a patch in group inflow,
+// a face without a kind a plain patch; checkMesh takes all four.
+TEST(FoamWriter, BoundaryKindsBecomePatchTypesAndGroups) {
+  mesh::Mesh m;
+  std::vector<Entity> v;
+  for (Vec3 x : {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)}) v.push_back(m.createVertex(x, EntityId{3, 0}));
+  const Entity c = m.buildEntity(Topo::Tet, EntityId{3, 0}, v);
+  int tag = 0;
+  for (Entity f : m.downs(c)) m.reclassify(f, EntityId{2, tag++});
+  io::FoamPatches patches;
+  patches.faceNames = {"hull", "mid plane", "inlet"};
+  patches.kinds = {{0, io::BoundaryKind::Wall}, {1, io::BoundaryKind::Symmetry}, {2, io::BoundaryKind::Inflow}};
+  const fs::path dir = caseDir("kinds");
+  io::writeFoam(m, patches, dir.string());
+  std::ifstream in(dir / "constant" / "polyMesh" / "boundary");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto patch = [&](const std::string& name) {
+    const size_t at = text.find("    " + name + "\n");
+    return at == std::string::npos ? std::string() : text.substr(at, text.find('}', at) - at);
+  };
+  EXPECT_NE(patch("hull").find("type            wall;"), std::string::npos) << text;
+  EXPECT_NE(patch("mid_plane").find("type            symmetry;"), std::string::npos) << text;
+  EXPECT_NE(patch("inlet").find("type            patch;"), std::string::npos) << text;
+  EXPECT_NE(patch("inlet").find("List<word> 2(patch inflow);"), std::string::npos) << text;
+  EXPECT_NE(patch("face_3").find("type            patch;"), std::string::npos) << text;
+  const std::string out = checkMesh(dir);
+  EXPECT_NE(out.find("Mesh OK."), std::string::npos) << out;
+}
+
 // Layers on a cube in a box, as hybrid cells: checkMesh counts the prisms, pyramids and
 // tets galm made, the patches are the boundary faces (the cube's walls), and the mesh is OK.
 TEST(FoamWriter, AHybridLayerMeshPassesCheckMeshWithItsCounts) {
@@ -96,7 +126,7 @@ TEST(FoamWriter, AHybridLayerMeshPassesCheckMeshWithItsCounts) {
   ASSERT_TRUE(r.hybrid);
   io::FoamPatches patches;
   for (int f = 0; f < m.count(2); ++f)
-    if (m.centroid(EntityId{2, f}).cwiseAbs().maxCoeff() < 1.01) patches.walls.insert(f);
+    if (m.centroid(EntityId{2, f}).cwiseAbs().maxCoeff() < 1.01) patches.kinds[f] = io::BoundaryKind::Wall;
   const fs::path dir = caseDir("cube");
   io::writeFoam(r.mesh, patches, dir.string());
   const std::string out = checkMesh(dir);

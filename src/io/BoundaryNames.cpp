@@ -5,6 +5,18 @@
 
 namespace galm::io {
 
+const char* nameOf(BoundaryKind kind) {
+  switch (kind) {
+    case BoundaryKind::None: return "";
+    case BoundaryKind::Wall: return "wall";
+    case BoundaryKind::Symmetry: return "symmetry";
+    case BoundaryKind::Inflow: return "inflow";
+    case BoundaryKind::Outflow: return "outflow";
+    case BoundaryKind::Farfield: return "farfield";
+  }
+  return "";
+}
+
 std::vector<std::string> boundaryNames(const std::vector<std::string>& faceNames, int count) {
   std::vector<std::string> out;
   std::set<std::string> used;

@@ -31,6 +31,18 @@ CGNS_ENUMT(ElementType_t) cgnsType(Topo t) {
   }
 }
 
+CGNS_ENUMT(BCType_t) bcType(BoundaryKind kind) {
+  switch (kind) {
+    case BoundaryKind::Wall: return CGNS_ENUMV(BCWall);
+    case BoundaryKind::Symmetry: return CGNS_ENUMV(BCSymmetryPlane);
+    case BoundaryKind::Inflow: return CGNS_ENUMV(BCInflow);
+    case BoundaryKind::Outflow: return CGNS_ENUMV(BCOutflow);
+    case BoundaryKind::Farfield: return CGNS_ENUMV(BCFarfield);
+    case BoundaryKind::None: break;
+  }
+  return CGNS_ENUMV(BCTypeNull);
+}
+
 // CGNS node names hold at most 32 characters: a longer one keeps its start and gets the
 // tag, so that names stay unique.
 std::string fit(const std::string& name, int tag) {
@@ -118,8 +130,9 @@ void writeCgns(const mesh::Mesh& m, const CgnsNames& names, const std::string& p
       const std::string name = fit(faceName[size_t(tag)], tag);
       int family = 0, fambc = 0, bc = 0;
       check(cg_family_write(fn, base, name.c_str(), &family), path, "family");
-      check(cg_fambc_write(fn, base, family, "FamBC",
-                           names.walls.count(tag) ? CGNS_ENUMV(BCWall) : CGNS_ENUMV(BCTypeNull), &fambc),
+      const auto kind = names.kinds.find(tag);
+      check(cg_fambc_write(fn, base, family, "FamBC", bcType(kind == names.kinds.end() ? BoundaryKind::None : kind->second),
+                           &fambc),
             path, "family boundary condition");
       check(cg_boco_write(fn, base, zone, name.c_str(), CGNS_ENUMV(FamilySpecified), CGNS_ENUMV(PointList),
                           cgsize_t(elements.size()), elements.data(), &bc),

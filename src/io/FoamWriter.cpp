@@ -177,10 +177,14 @@ void writeFoam(const mesh::Mesh& m, const FoamPatches& patches, const std::strin
     header(out, "polyBoundaryMesh", "boundary");
     out << ranges.size() << "\n(\n";
     for (const auto& [patch, range] : ranges) {
-      const bool wall = patches.walls.count(patch) > 0;
-      out << "    " << names[size_t(patch)] << "\n    {\n        type            " << (wall ? "wall" : "patch")
-          << ";\n        inGroups        List<word> 1(" << (wall ? "wall" : "patch") << ");\n        nFaces          "
-          << range.second << ";\n        startFace       " << range.first << ";\n    }\n";
+      const auto it = patches.kinds.find(patch);
+      const BoundaryKind kind = it == patches.kinds.end() ? BoundaryKind::None : it->second;
+      const std::string type = kind == BoundaryKind::Wall ? "wall" : kind == BoundaryKind::Symmetry ? "symmetry" : "patch";
+      const std::string groups = kind == BoundaryKind::None || type != "patch" ? "1(" + type + ")"
+                                                                                : "2(patch " + std::string(nameOf(kind)) + ")";
+      out << "    " << names[size_t(patch)] << "\n    {\n        type            " << type
+          << ";\n        inGroups        List<word> " << groups << ";\n        nFaces          " << range.second
+          << ";\n        startFace       " << range.first << ";\n    }\n";
     }
     out << ")\n";
     close(out, temp / "boundary");

@@ -7,10 +7,11 @@
 /// model face on the domain's boundary. Faces between two regions are internal; each
 /// region's cells are a cell zone (`cellZones`, named after the region).
 
-#include <set>
+#include <map>
 #include <string>
 #include <vector>
 
+#include "io/BoundaryNames.h"
 #include "mesh/Mesh.h"
 
 namespace galm::io {
@@ -19,7 +20,9 @@ namespace galm::io {
 struct FoamPatches {
   std::vector<std::string> faceNames;    ///< by model face tag (missing or empty: face_<tag>)
   std::vector<std::string> regionNames;  ///< by model region tag (missing or empty: region_<tag>)
-  std::set<int> walls;                   ///< model faces whose patch type is `wall` (else `patch`)
+  /// Kinds by model face: `wall` and `symmetry` patches; the others (and faces not listed)
+  /// are `patch`es, in the group of their kind's word (inflow, outflow, farfield).
+  std::map<int, BoundaryKind> kinds;
 };
 
 /// Writes `mesh` as the polyMesh of the case folder `caseDir` (made if missing, with a
