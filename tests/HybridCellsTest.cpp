@@ -14,6 +14,7 @@
 #include <set>
 #include <string>
 
+#include "CellFaces.h"
 #include "attrib/AttributeSet.h"
 #include "common/Predicates.h"
 #include "driver/Pipeline.h"
@@ -139,6 +140,7 @@ driver::PipelineResult expectHybrid(const model::Model& m, const std::string& ya
       EXPECT_EQ(int(up.size()), uses);
     }
   }
+  EXPECT_EQ(galm::testing::facesUsedTheSameWay(r.mesh), 0);  // no overlapping cells
   // The same volume as the tet mesh of the same options.
   const double vt = meshVolume(tets.mesh), vh = meshVolume(r.mesh);
   EXPECT_NEAR(vh, vt, 1e-9 * vt);

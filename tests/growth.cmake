@@ -2,3 +2,5 @@
 galm_test(growth_tests GrowthDirectionTest.cpp PrismTemplatesTest.cpp LIBS layers)
 # Hybrid layers: layer prisms merged into prism cells, with pyramids (layers/HybridCells.h).
 galm_test(hybrid_tests HybridCellsTest.cpp LIBS driver layers surface attrib model mesh)
+galm_test(hybrid_external_tests HybridExternalTest.cpp LIBS driver layers surface attrib model mesh EXTERNAL
+          TIMEOUT 1200)

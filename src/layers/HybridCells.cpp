@@ -200,33 +200,48 @@ class Hybridizer {
   std::optional<std::vector<std::vector<Entity>>> centroidCells(size_t i, const std::vector<int>& sides,
                                                                const Vec3& centre) const {
     const LayerPrism& p = prisms_[i].first;
+    const Candidate& c = cands_[i];
     std::vector<std::vector<Entity>> cells;
-    auto point = [&](Entity v) { return v.valid() ? m_.point(v) : centre; };
-    auto tetTo = [&](std::array<Entity, 3> t) -> bool {  // a positive tet on t with apex the centre
-      for (int turn = 0; turn < 2; ++turn) {
-        if (orient3d(point(t[0]), point(t[1]), point(t[2]), centre) > 0) {
-          cells.push_back({t[0], t[1], t[2], Entity{}});
-          return true;
-        }
-        std::swap(t[1], t[2]);
+    // The vertex of the prism's tet on face `f` off it: the prism's inner side of f.
+    auto innerApex = [&](const std::vector<Entity>& f) {
+      for (Entity t : c.tets) {
+        Entity off;
+        int on = 0;
+        for (Entity w : m_.vertices(t))
+          if (std::find(f.begin(), f.end(), w) != f.end()) ++on;
+          else off = w;
+        if (on == 3) return off;
       }
-      return false;
+      return Entity{};
+    };
+    // The tet on triangle t with apex the centre, which must lie on the prism's inner side
+    // of t (where its own tet on t is): a prism that is not convex may have its centroid
+    // outside a face, and the tet there would overlap the cell across.
+    auto tetTo = [&](std::array<Entity, 3> t) -> bool {
+      const Entity inner = innerApex({t[0], t[1], t[2]});
+      if (!inner.valid()) return false;
+      if (!(orient3d(m_.point(t[0]), m_.point(t[1]), m_.point(t[2]), m_.point(inner)) > 0)) std::swap(t[1], t[2]);
+      if (!(orient3d(m_.point(t[0]), m_.point(t[1]), m_.point(t[2]), centre) > 0)) return false;
+      cells.push_back({t[0], t[1], t[2], Entity{}});
+      return true;
     };
     if (!tetTo({p[0], p[1], p[2]}) || !tetTo({p[3], p[4], p[5]})) return std::nullopt;
     for (int s = 0; s < 3; ++s) {
       const std::array<Entity, 4> quad = quadOf(p, s);
       if (std::count(sides.begin(), sides.end(), s)) {
-        bool ok = false;
-        for (const std::array<Entity, 4>& base : {quad, std::array<Entity, 4>{quad[0], quad[3], quad[2], quad[1]}}) {
-          const std::array<Vec3, 5> x{point(base[0]), point(base[1]), point(base[2]), point(base[3]), centre};
-          if (!pyramidDecompositionsPositive(x)) continue;
-          cells.push_back({base[0], base[1], base[2], base[3], Entity{}});
-          ok = true;
-          break;
-        }
-        if (!ok) return std::nullopt;
+        // The base turned toward the prism's inside (where its own tets on the quad are).
+        const std::array<Entity, 2> own = ownTetsOn(i, s);
+        const Entity inner = own[0].valid() ? apexOf(own[0], quad) : Entity{};
+        if (!inner.valid()) return std::nullopt;
+        std::array<Entity, 4> base = quad;
+        const Vec3 n = (m_.point(base[2]) - m_.point(base[0])).cross(m_.point(base[3]) - m_.point(base[1]));
+        const Vec3 mid = 0.25 * (m_.point(base[0]) + m_.point(base[1]) + m_.point(base[2]) + m_.point(base[3]));
+        if (n.dot(m_.point(inner) - mid) < 0) base = {quad[0], quad[3], quad[2], quad[1]};
+        const std::array<Vec3, 5> x{m_.point(base[0]), m_.point(base[1]), m_.point(base[2]), m_.point(base[3]), centre};
+        if (!pyramidDecompositionsPositive(x)) return std::nullopt;
+        cells.push_back({base[0], base[1], base[2], base[3], Entity{}});
       } else {
-        for (Entity t : cands_[i].quads[size_t(s)].triangles) {
+        for (Entity t : c.quads[size_t(s)].triangles) {
           const mesh::EntityList v = m_.vertices(t);
           if (!tetTo({v[0], v[1], v[2]})) return std::nullopt;
         }

@@ -1,0 +1,117 @@
+// Hybrid layers on real CAD (label external, issue 19): the cylinder head and the DLR-F6 in
+// its box, with the layers of LayerExternalTest.cpp, merged by `--elements hybrid`
+// (layers/HybridCells.h). At least 95% of the layer prisms must stay prisms, no cell may
+// have a non-positive decomposition, the mesh must be valid and conforming, its volume must
+// be the tet mesh's within 1e-9 (the same run before the merge), and the MSH file must read
+// back through Gmsh with the same counts per kind.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include "CellFaces.h"
+#include "attrib/AttributeSet.h"
+#include "common/Predicates.h"
+#include "driver/Pipeline.h"
+#include "layers/HybridCells.h"
+#include "mesh/Topology.h"
+#include "mesh/Verify.h"
+#include "model/Model.h"
+#include "surface/MshFile.h"
+
+using namespace galm;
+using mesh::Entity;
+using mesh::Topo;
+
+namespace {
+
+struct Case {
+  const char* file;
+  const char* attributes;
+};
+
+const Case kCases[] = {
+    {"cylinder_head.stp", "faces:\n  - select: all\n    layers: {first: 0.01, count: 5, total: 0.15}\n"},
+    {"dlr_f6_box_domain.brep",
+     "faces:\n  - select: {inside: [-499, -699, -299, 999, 0.01, 299]}\n"
+     "    layers: {first: 0.05, count: 10, total: 5}\n"},
+};
+
+// The volume of every cell by the divergence theorem, each face a fan of triangles about
+// its centroid (as OpenFOAM and most finite-volume codes take a quad): a face shared by two
+// cells is the same surface for both, so the sum is the volume inside the boundary faces.
+double meshVolume(const mesh::Mesh& m) {
+  double v = 0;
+  for (Entity c : m.entities(3)) {
+    const mesh::EntityList cv = m.vertices(c);
+    Vec3 cc = Vec3::Zero();
+    for (Entity w : cv) cc += m.point(w);
+    cc /= double(cv.size());
+    for (int i = 0; i < mesh::downCountOf(c.topo); ++i) {
+      // Face i in the element's local order, whose right-hand normal points out (Topology.h).
+      const std::span<const int8_t> local = mesh::downVerticesOf(c.topo, i);
+      Vec3 fc = Vec3::Zero();
+      for (int8_t k : local) fc += m.point(cv[k]);
+      fc /= double(local.size());
+      for (size_t k = 0; k < local.size(); ++k)
+        v += tetVolume(cc, m.point(cv[local[k]]), m.point(cv[local[(k + 1) % local.size()]]), fc);
+    }
+  }
+  return v;
+}
+
+class HybridExternal : public ::testing::TestWithParam<Case> {};
+
+}  // namespace
+
+TEST_P(HybridExternal, LayerPrismsStayPrismsAndTheMeshKeepsItsVolume) {
+  const Case& c = GetParam();
+  const model::Model model = model::Model::load(std::string(GALM_EXTERNAL_DIR) + "/" + c.file);
+  driver::PipelineOptions opt;
+  opt.attributes = std::make_shared<const attrib::AttributeSet>(
+      attrib::parseAttributes(c.attributes, std::string(c.file) + ".yaml", model));
+  driver::PipelineResult r = driver::runPipeline(model, opt);
+  const double tets = meshVolume(r.mesh);
+  driver::makeHybrid(model, r, Logger());
+  ASSERT_TRUE(r.hybrid);
+  const layers::HybridStats& h = *r.hybrid;
+  EXPECT_GE(h.prisms, 0.95 * double(r.layerPrisms.size())) << c.file;
+  EXPECT_TRUE(mesh::verify(r.mesh).ok()) << c.file;
+  EXPECT_TRUE(driver::checkAgainstModel(r.mesh, model).empty()) << c.file;
+  int bad = 0;
+  for (Entity e : r.mesh.entities(3)) {
+    const mesh::EntityList v = r.mesh.vertices(e);
+    if (e.topo == Topo::Prism) {
+      std::array<Vec3, 6> x;
+      for (int k = 0; k < 6; ++k) x[size_t(k)] = r.mesh.point(v[k]);
+      bad += !layers::prismDecompositionsPositive(x);
+    } else if (e.topo == Topo::Pyramid) {
+      std::array<Vec3, 5> x;
+      for (int k = 0; k < 5; ++k) x[size_t(k)] = r.mesh.point(v[k]);
+      bad += !layers::pyramidDecompositionsPositive(x);
+    } else {
+      bad += !(orient3d(r.mesh.point(v[0]), r.mesh.point(v[1]), r.mesh.point(v[2]), r.mesh.point(v[3])) > 0);
+    }
+  }
+  EXPECT_EQ(bad, 0) << c.file;
+  EXPECT_EQ(galm::testing::facesUsedTheSameWay(r.mesh), 0) << c.file;
+  EXPECT_NEAR(meshVolume(r.mesh), tets, 1e-9 * tets) << c.file;
+  const std::string path = (std::filesystem::temp_directory_path() / "galm_hybrid_external.msh").string();
+  surface::writeMsh(r.mesh, surface::PhysicalNames{}, path, r.layerOfTet, {}, r.layerOfPrism);
+  const surface::MshContents back = surface::readMsh(path);
+  std::filesystem::remove(path);
+  for (Topo t : {Topo::Tet, Topo::Prism, Topo::Pyramid, Topo::Quad})
+    EXPECT_EQ(back.mesh.count(t), r.mesh.count(t)) << c.file << " " << mesh::nameOf(t);
+  std::printf("%s: %d of %d layer prisms kept as prisms (%.2f%%; %.2f%% of all %d layer cells), %d pyramids, %d "
+              "centroid splits, %d tets; %d invalid, %d unmatched\n",
+              c.file, h.prisms, int(r.layerPrisms.size()), 100.0 * h.prisms / double(r.layerPrisms.size()),
+              100.0 * h.prisms / double(r.layerCells), r.layerCells, h.pyramids, h.centroidSplits, h.tets,
+              h.invalidPrisms, h.unmatchedPrisms);
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, HybridExternal, ::testing::ValuesIn(kCases));
