@@ -16,10 +16,9 @@
 
 #include <cgnslib.h>
 
-#include "attrib/AttributeSet.h"
-#include "driver/Pipeline.h"
+#include "HybridCube.h"
+#include "MixedMeshes.h"
 #include "io/CgnsWriter.h"
-#include "model/Construct.h"
 
 using namespace galm;
 using mesh::Entity;
@@ -116,12 +115,7 @@ bool sidsPositive(int type, const std::vector<cgsize_t>& e, const std::vector<Ve
 fs::path file(const std::string& name) { return fs::path(GALM_BINARY_DIR) / ("cgns_" + name + ".cgns"); }
 
 void expectOneCell(Topo t, const std::vector<Vec3>& corners, int type) {
-  mesh::Mesh m;
-  std::vector<Entity> v;
-  for (const Vec3& x : corners) v.push_back(m.createVertex(x, EntityId{3, 0}));
-  const Entity c = m.buildEntity(t, EntityId{3, 0}, v);
-  int tag = 0;
-  for (Entity f : m.downs(c)) m.reclassify(f, EntityId{2, tag++});
+  const mesh::Mesh m = galm::testing::oneCell(t, corners);
   const fs::path path = file(std::to_string(type));
   io::writeCgns(m, io::CgnsNames{{"wall", "in"}, {"fluid"}, {{0, io::BoundaryKind::Wall}, {1, io::BoundaryKind::Inflow}}},
                 path.string());
@@ -129,7 +123,7 @@ void expectOneCell(Topo t, const std::vector<Vec3>& corners, int type) {
   ASSERT_EQ(f.elements.count(type), 1u);
   ASSERT_EQ(f.elements.at(type).size(), 1u);
   EXPECT_TRUE(sidsPositive(type, f.elements.at(type)[0], f.points));
-  EXPECT_EQ(int(f.bcs.size()), int(m.downs(c).size()));
+  EXPECT_EQ(int(f.bcs.size()), m.countDim(2));
   EXPECT_EQ(f.familyBc.at("wall"), int(CGNS_ENUMV(BCWall)));
   EXPECT_EQ(f.familyBc.at("in"), int(CGNS_ENUMV(BCInflow)));
   EXPECT_EQ(f.familyBc.at("face_2"), int(CGNS_ENUMV(BCTypeNull)));
@@ -157,15 +151,7 @@ TEST(CgnsWriter, APyramidIsAPositivePyra5) {
 // Layers on a cube in a box, as hybrid cells: the sections hold galm's counts per kind,
 // every boundary face element is in its face's boundary condition, and cgnscheck passes it.
 TEST(CgnsWriter, AHybridLayerMeshKeepsItsCountsAndPassesCgnscheck) {
-  const model::Model m = model::makeCubeInBox(1.0, 3.0);
-  driver::PipelineOptions opt;
-  opt.surface.size = 0.3;
-  opt.hybrid = true;
-  opt.attributes = std::make_shared<const attrib::AttributeSet>(attrib::parseAttributes(
-      "faces:\n  - select: {inside: [-1.01, -1.01, -1.01, 1.01, 1.01, 1.01]}\n"
-      "    layers: {first: 0.01, ratio: 1.3, count: 5}\n",
-      "case.yaml", m));
-  const driver::PipelineResult r = driver::runPipeline(m, opt);
+  const driver::PipelineResult r = galm::testing::hybridCubeInBox();
   ASSERT_TRUE(r.hybrid);
   const fs::path path = file("cube");
   io::writeCgns(r.mesh, io::CgnsNames{}, path.string());

@@ -14,8 +14,8 @@
 #include <regex>
 #include <string>
 
-#include "attrib/AttributeSet.h"
-#include "driver/Pipeline.h"
+#include "HybridCube.h"
+#include "MixedMeshes.h"
 #include "io/FoamWriter.h"
 #include "model/Construct.h"
 
@@ -54,12 +54,7 @@ fs::path caseDir(const std::string& name) {
 }
 
 void expectOneCellOk(Topo t, const std::vector<Vec3>& corners, const std::string& kind) {
-  mesh::Mesh m;
-  std::vector<Entity> v;
-  for (const Vec3& x : corners) v.push_back(m.createVertex(x, EntityId{3, 0}));
-  const Entity c = m.buildEntity(t, EntityId{3, 0}, v);
-  int tag = 0;
-  for (Entity f : m.downs(c)) m.reclassify(f, EntityId{2, tag++});
+  const mesh::Mesh m = galm::testing::oneCell(t, corners);
   const fs::path dir = caseDir(kind);
   io::writeFoam(m, io::FoamPatches{}, dir.string());
   const std::string out = checkMesh(dir);
@@ -85,12 +80,7 @@ TEST(FoamWriter, APyramidPassesCheckMesh) {
 // The kinds of the boundary: wall and symmetry patches, an inflow a patch in group inflow,
 // a face without a kind a plain patch; checkMesh takes all four.
 TEST(FoamWriter, BoundaryKindsBecomePatchTypesAndGroups) {
-  mesh::Mesh m;
-  std::vector<Entity> v;
-  for (Vec3 x : {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)}) v.push_back(m.createVertex(x, EntityId{3, 0}));
-  const Entity c = m.buildEntity(Topo::Tet, EntityId{3, 0}, v);
-  int tag = 0;
-  for (Entity f : m.downs(c)) m.reclassify(f, EntityId{2, tag++});
+  const mesh::Mesh m = galm::testing::oneCell(Topo::Tet, {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)});
   io::FoamPatches patches;
   patches.faceNames = {"hull", "mid plane", "inlet"};
   patches.kinds = {{0, io::BoundaryKind::Wall}, {1, io::BoundaryKind::Symmetry}, {2, io::BoundaryKind::Inflow}};
@@ -114,17 +104,10 @@ TEST(FoamWriter, BoundaryKindsBecomePatchTypesAndGroups) {
 // Layers on a cube in a box, as hybrid cells: checkMesh counts the prisms, pyramids and
 // tets galm made, the patches are the boundary faces (the cube's walls), and the mesh is OK.
 TEST(FoamWriter, AHybridLayerMeshPassesCheckMeshWithItsCounts) {
-  const model::Model m = model::makeCubeInBox(1.0, 3.0);
-  driver::PipelineOptions opt;
-  opt.surface.size = 0.3;
-  opt.hybrid = true;
-  opt.attributes = std::make_shared<const attrib::AttributeSet>(attrib::parseAttributes(
-      "faces:\n  - select: {inside: [-1.01, -1.01, -1.01, 1.01, 1.01, 1.01]}\n"
-      "    layers: {first: 0.01, ratio: 1.3, count: 5}\n",
-      "case.yaml", m));
-  const driver::PipelineResult r = driver::runPipeline(m, opt);
+  const driver::PipelineResult r = galm::testing::hybridCubeInBox();
   ASSERT_TRUE(r.hybrid);
   io::FoamPatches patches;
+  const model::Model m = model::makeCubeInBox(1.0, 3.0);
   for (int f = 0; f < m.count(2); ++f)
     if (m.centroid(EntityId{2, f}).cwiseAbs().maxCoeff() < 1.01) patches.kinds[f] = io::BoundaryKind::Wall;
   const fs::path dir = caseDir("cube");

@@ -14,7 +14,7 @@
 #include <set>
 #include <string>
 
-#include "CellFaces.h"
+#include "MixedMeshes.h"
 #include "attrib/AttributeSet.h"
 #include "common/Predicates.h"
 #include "driver/Pipeline.h"

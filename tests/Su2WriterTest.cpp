@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "MixedMeshes.h"
 #include "common/Error.h"
 #include "io/Su2Writer.h"
 #include "mesh/Mesh.h"
@@ -81,19 +82,8 @@ bool vtkPositive(const std::vector<long>& e, const std::vector<Vec3>& p) {
   return false;
 }
 
-// One cell of each kind, its faces on model faces 0.. in order.
-mesh::Mesh oneCell(Topo t, const std::vector<Vec3>& corners) {
-  mesh::Mesh m;
-  std::vector<Entity> v;
-  for (const Vec3& x : corners) v.push_back(m.createVertex(x, EntityId{3, 0}));
-  const Entity c = m.buildEntity(t, EntityId{3, 0}, v);
-  int tag = 0;
-  for (Entity f : m.downs(c)) m.reclassify(f, EntityId{2, tag++});
-  return m;
-}
-
 void expectPositiveCell(Topo t, const std::vector<Vec3>& corners, long vtkType, int faces) {
-  const mesh::Mesh m = oneCell(t, corners);
+  const mesh::Mesh m = galm::testing::oneCell(t, corners);
   const fs::path file = fs::path(GALM_BINARY_DIR) / ("su2_" + std::to_string(vtkType) + ".su2");
   io::writeSu2(m, {"wall", "in let"}, file.string());
   const Su2File f = readSu2(file);
@@ -144,7 +134,7 @@ TEST(Su2Writer, FacesBetweenTwoRegionsHaveNoMarker) {
 }
 
 TEST(Su2Writer, AMissingFolderThrowsAndWritesNothing) {
-  const mesh::Mesh m = oneCell(Topo::Tet, {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)});
+  const mesh::Mesh m = galm::testing::oneCell(Topo::Tet, {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)});
   const fs::path file = fs::path(GALM_BINARY_DIR) / "no_such_folder" / "x.su2";
   EXPECT_THROW(io::writeSu2(m, {}, file.string()), Error);
   EXPECT_FALSE(fs::exists(file));

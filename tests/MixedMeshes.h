@@ -1,12 +1,26 @@
 #pragma once
-// A check of volume meshes with mixed cells for the tests: overlapping cells.
+// Meshes with mixed cells for the tests of the hybrid layers and the solver writers: one
+// cell of a kind, and a check for overlapping cells (HybridCube.h: a hybrid layer mesh).
 #include <map>
 #include <span>
+#include <vector>
 
 #include "mesh/Mesh.h"
 #include "mesh/Topology.h"
 
 namespace galm::testing {
+
+// One cell of topology t on `corners` (in region 0), its faces on model faces 0, 1, ... in
+// the cell's face order.
+inline mesh::Mesh oneCell(mesh::Topo t, const std::vector<Vec3>& corners) {
+  mesh::Mesh m;
+  std::vector<mesh::Entity> v;
+  for (const Vec3& x : corners) v.push_back(m.createVertex(x, EntityId{3, 0}));
+  const mesh::Entity c = m.buildEntity(t, EntityId{3, 0}, v);
+  int tag = 0;
+  for (mesh::Entity f : m.downs(c)) m.reclassify(f, EntityId{2, tag++});
+  return m;
+}
 
 // Interior faces that both their cells traverse the same way (in their local, outward
 // face order): cells overlapping there. verify() sees positive cells and faces shared by
