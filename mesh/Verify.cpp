@@ -135,6 +135,22 @@ void checkClassification(const Mesh& mesh, Entity e, Collector& out) {
   }
 }
 
+// +1 if region r lists face f (one of its faces) in f's own vertex direction in its
+// outward local face order (Topology.h), -1 if the other way.
+int sideOf(const Mesh& mesh, Entity f, Entity r) {
+  const EntityList rv = mesh.vertices(r), fv = mesh.vertices(f);
+  const EntityList downs = mesh.downs(r);
+  for (int i = 0; i < downs.size(); ++i) {
+    if (downs[i] != f) continue;
+    const std::span<const int8_t> local = downVerticesOf(r.topo, i);
+    const int n = int(local.size());
+    int at = 0;
+    while (at < n && fv[at] != rv[local[0]]) ++at;
+    return fv[(at + 1) % n] == rv[local[1]] ? 1 : -1;
+  }
+  return 0;
+}
+
 void checkCompatibility(const Mesh& mesh, Entity e, bool volumeMesh, Collector& out) {
   const EntityId on = mesh.classification(e);
   const auto up = mesh.up(e);
@@ -144,6 +160,10 @@ void checkCompatibility(const Mesh& mesh, Entity e, bool volumeMesh, Collector& 
     else if (on.dim == 3 && up.size() != 2)
       out.add(describe(mesh, e) + " inside " + toString(on) + ": " +
               std::to_string(up.size()) + " regions (must be 2)");
+    // The two regions of a face lie on its two sides: their outward orders run it opposite
+    // ways. Both the same way means they overlap there (each is positive on its own).
+    if (up.size() == 2 && sideOf(mesh, e, up[0]) + sideOf(mesh, e, up[1]) != 0)
+      out.add(describe(mesh, e) + ": its two regions are on the same side of it (they overlap)");
   } else if (e.dim() == 1) {
     if (on.dim == 2) {
       int n = 0;

@@ -46,6 +46,19 @@ TEST(Verify, InvertedTet) {
   EXPECT_TRUE(verify(mesh).ok()) << verify(mesh).summary();
 }
 
+// Two positive tets on the same side of their shared face overlap: verify says so, and
+// the two on its two sides pass.
+TEST(Verify, RegionsOnTheSameSideOfAFaceOverlap) {
+  Mesh mesh;
+  auto v = makeVertices(mesh, {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0.2, 0.2, 0.5}, {0, 0, -1}}, kF0);
+  buildClosedTets(mesh, v, {{0, 1, 2, 3}, {0, 1, 2, 4}});
+  EXPECT_TRUE(reports(verify(mesh), "same side of it (they overlap)")) << verify(mesh).summary();
+  Mesh apart;
+  auto w = makeVertices(apart, {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0, 0, -1}}, kF0);
+  buildClosedTets(apart, w, {{0, 1, 2, 3}, {0, 2, 1, 4}});
+  EXPECT_TRUE(verify(apart).ok()) << verify(apart).summary();
+}
+
 TEST(Verify, FaceWithThreeRegions) {
   Mesh mesh;
   auto v = makeVertices(mesh,
