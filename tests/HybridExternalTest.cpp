@@ -1,9 +1,11 @@
 // Hybrid layers on real CAD (label external, issue 19): the cylinder head and the DLR-F6 in
 // its box, with the layers of LayerExternalTest.cpp, merged by `--elements hybrid`
 // (layers/HybridCells.h). At least 95% of the layer prisms must stay prisms, no cell may
-// have a non-positive decomposition, the mesh must be valid and conforming, its volume must
-// be the tet mesh's within 1e-9 (the same run before the merge), and the MSH file must read
-// back through Gmsh with the same counts per kind.
+// have a non-positive decomposition, no two cells may overlap, the mesh must be valid and
+// conforming, the MSH file must read back through Gmsh with the same counts per kind, and
+// in the SU2, CGNS and OpenFOAM files, read back by the tests' own readers, every cell must
+// be positive and the volumes must sum to the tet mesh's (the same run before the merge)
+// within 1e-9.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -14,10 +16,15 @@
 #include <memory>
 #include <string>
 
+#include "CgnsFile.h"
 #include "MixedMeshes.h"
+#include "SolverFiles.h"
 #include "attrib/AttributeSet.h"
 #include "common/Predicates.h"
 #include "driver/Pipeline.h"
+#include "io/CgnsWriter.h"
+#include "io/FoamWriter.h"
+#include "io/Su2Writer.h"
 #include "layers/HybridCells.h"
 #include "mesh/Topology.h"
 #include "mesh/Verify.h"
@@ -107,6 +114,53 @@ TEST_P(HybridExternal, LayerPrismsStayPrismsAndTheMeshKeepsItsVolume) {
   std::filesystem::remove(path);
   for (Topo t : {Topo::Tet, Topo::Prism, Topo::Pyramid, Topo::Quad})
     EXPECT_EQ(back.mesh.count(t), r.mesh.count(t)) << c.file << " " << mesh::nameOf(t);
+  // Each solver format read back by the test's own readers: every cell positive, and the
+  // cells' volumes summing to the tet mesh's.
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "galm_hybrid_external";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  auto expectVolumes = [&](const std::vector<double>& cells, const char* format) {
+    double sum = 0;
+    int nonPositive = 0;
+    for (double v : cells) sum += v, nonPositive += !(v > 0);
+    EXPECT_EQ(nonPositive, 0) << c.file << " " << format;
+    EXPECT_EQ(int(cells.size()), r.mesh.countDim(3)) << c.file << " " << format;
+    EXPECT_NEAR(sum, tets, 1e-9 * tets) << c.file << " " << format;
+  };
+  {
+    io::writeSu2(r.mesh, {}, (dir / "m.su2").string());
+    const galm::testing::Su2File f = galm::testing::readSu2(dir / "m.su2");
+    std::vector<double> cells;
+    for (const std::vector<long>& e : f.elements) {
+      std::vector<Vec3> x;
+      for (size_t k = 1; k + 1 < e.size(); ++k) x.push_back(f.points[size_t(e[k])]);
+      // VTK's wedge runs each triangle the other way (VtkCells.h): back to galm's order.
+      if (e[0] == 13) x = {x[0], x[2], x[1], x[3], x[5], x[4]};
+      cells.push_back(galm::testing::fanVolume(e[0] == 10 ? Topo::Tet : e[0] == 13 ? Topo::Prism : Topo::Pyramid, x));
+    }
+    expectVolumes(cells, "SU2");
+  }
+  {
+    io::writeCgns(r.mesh, io::CgnsNames{}, (dir / "m.cgns").string());
+    const galm::testing::CgnsFile f = galm::testing::readCgns((dir / "m.cgns").string());
+    std::vector<double> cells;
+    for (const auto& [type, list] : f.elements) {
+      const Topo t = type == CGNS_ENUMV(TETRA_4)   ? Topo::Tet
+                     : type == CGNS_ENUMV(PENTA_6) ? Topo::Prism
+                     : type == CGNS_ENUMV(PYRA_5)  ? Topo::Pyramid
+                                                   : Topo::Vertex;
+      if (t == Topo::Vertex) continue;  // the boundary sections
+      for (const auto& e : list) {
+        std::vector<Vec3> x;
+        for (cgsize_t k : e) x.push_back(f.points[size_t(k - 1)]);
+        cells.push_back(galm::testing::fanVolume(t, x));
+      }
+    }
+    expectVolumes(cells, "CGNS");
+  }
+  io::writeFoam(r.mesh, io::FoamPatches{}, (dir / "case").string());
+  expectVolumes(galm::testing::foamCellVolumes(dir / "case"), "OpenFOAM");
+  std::filesystem::remove_all(dir);
   std::printf("%s: %d of %d layer prisms kept as prisms (%.2f%%; %.2f%% of all %d layer cells), %d pyramids, %d "
               "centroid splits, %d tets; %d invalid, %d unmatched\n",
               c.file, h.prisms, int(r.layerPrisms.size()), 100.0 * h.prisms / double(r.layerPrisms.size()),

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "MixedMeshes.h"
+#include "SolverFiles.h"
 #include "common/Error.h"
 #include "io/Su2Writer.h"
 #include "mesh/Mesh.h"
@@ -23,49 +24,6 @@ using mesh::Topo;
 namespace fs = std::filesystem;
 
 namespace {
-
-struct Su2File {
-  int dim = 0;
-  std::vector<std::vector<long>> elements;  // type, nodes...
-  std::vector<Vec3> points;
-  std::map<std::string, std::vector<std::vector<long>>> markers;
-};
-
-// A reader after SU2's documentation of the native format: "KEY= value" lines, then the
-// rows they announce.
-Su2File readSu2(const fs::path& path) {
-  std::ifstream in(path);
-  Su2File f;
-  std::string line;
-  auto value = [](const std::string& l) { return l.substr(l.find('=') + 1); };
-  auto row = [](const std::string& l) {
-    std::istringstream s(l);
-    std::vector<long> v;
-    for (long x; s >> x;) v.push_back(x);
-    return v;
-  };
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '%') continue;
-    if (line.rfind("NDIME=", 0) == 0) f.dim = std::stoi(value(line));
-    if (line.rfind("NELEM=", 0) == 0)
-      for (long n = std::stol(value(line)); n > 0 && std::getline(in, line); --n) f.elements.push_back(row(line));
-    if (line.rfind("NPOIN=", 0) == 0)
-      for (long n = std::stol(value(line)); n > 0 && std::getline(in, line); --n) {
-        std::istringstream s(line);
-        Vec3 x;
-        s >> x.x() >> x.y() >> x.z();
-        f.points.push_back(x);
-      }
-    if (line.rfind("MARKER_TAG=", 0) == 0) {
-      std::string name = value(line);
-      name.erase(0, name.find_first_not_of(' '));
-      std::getline(in, line);
-      auto& rows = f.markers[name];
-      for (long n = std::stol(value(line)); n > 0 && std::getline(in, line); --n) rows.push_back(row(line));
-    }
-  }
-  return f;
-}
 
 double det(const Vec3& a, const Vec3& b, const Vec3& c) { return a.dot(b.cross(c)); }
 
@@ -86,7 +44,7 @@ void expectPositiveCell(Topo t, const std::vector<Vec3>& corners, long vtkType, 
   const mesh::Mesh m = galm::testing::oneCell(t, corners);
   const fs::path file = fs::path(GALM_BINARY_DIR) / ("su2_" + std::to_string(vtkType) + ".su2");
   io::writeSu2(m, {"wall", "in let"}, file.string());
-  const Su2File f = readSu2(file);
+  const galm::testing::Su2File f = galm::testing::readSu2(file);
   EXPECT_EQ(f.dim, 3);
   ASSERT_EQ(f.elements.size(), 1u);
   EXPECT_EQ(f.elements[0][0], vtkType);
@@ -124,7 +82,7 @@ TEST(Su2Writer, FacesBetweenTwoRegionsHaveNoMarker) {
   for (Entity f : m.entities(2)) m.reclassify(f, EntityId{2, m.up(f).size() == 2 ? 9 : 0});
   const fs::path file = fs::path(GALM_BINARY_DIR) / "su2_two.su2";
   io::writeSu2(m, {}, file.string());
-  const Su2File f = readSu2(file);
+  const galm::testing::Su2File f = galm::testing::readSu2(file);
   EXPECT_EQ(f.elements.size(), 2u);
   ASSERT_EQ(f.markers.size(), 1u);
   EXPECT_EQ(f.markers.begin()->first, "face_0");
