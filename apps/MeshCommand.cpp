@@ -108,6 +108,7 @@ std::string addHybridToJson(const std::string& json, const driver::PipelineResul
                  {"pyramids", h.pyramids},
                  {"centroidSplits", h.centroidSplits},
                  {"boundaryQuads", h.boundaryQuads},
+                 {"shellPyramids", h.shellPyramids},
                  {"splitPrisms", h.splitPrisms},
                  {"invalidPrisms", h.invalidPrisms},
                  {"unmatchedPrisms", h.unmatchedPrisms},

@@ -19,6 +19,7 @@
 #include "common/Predicates.h"
 #include "driver/Pipeline.h"
 #include "layers/HybridCells.h"
+#include "layers/StarKernel.h"
 #include "mesh/Verify.h"
 #include "model/Construct.h"
 #include "surface/MshFile.h"
@@ -89,6 +90,90 @@ double meshVolume(const mesh::Mesh& m) {
   double v = 0;
   for (Entity e : m.entities(3)) v += cellVolume(m, e);
   return v;
+}
+
+TEST(StarKernel, TheDeepestPointOfACubeIsItsCentreAndDisjointHalfSpacesHaveNone) {
+  std::vector<layers::HalfSpace> cube;
+  for (int i = 0; i < 3; ++i) {
+    Vec3 n = Vec3::Zero();
+    n[i] = 1;
+    cube.push_back({n, Vec3::Zero()});
+    cube.push_back({-n, Vec3::Ones()});
+  }
+  const std::optional<Vec3> c = layers::kernelCentre(cube, Vec3(0.9, 0.1, 0.2), 2.0);
+  ASSERT_TRUE(c.has_value());
+  EXPECT_NEAR((*c - Vec3(0.5, 0.5, 0.5)).norm(), 0, 1e-12);
+  // x > 1 and x < 0: empty.
+  const std::vector<layers::HalfSpace> none{{Vec3(1, 0, 0), Vec3(1, 0, 0)}, {Vec3(-1, 0, 0), Vec3::Zero()}};
+  EXPECT_FALSE(layers::kernelCentre(none, Vec3::Zero(), 2.0).has_value());
+}
+
+// Prism 0 1 2 / 3 4 5 (a right prism, height 0.2) as its three tets, with three tets on the
+// far side of its quad at y = 0 fanned around that quad's diagonal 0-4: the two on the quad's
+// triangles have different apexes (q, p), so no pyramid of two of them covers the quad.
+// Every other boundary triangle lies on model face 0.
+mesh::Mesh prismFacingAFan() {
+  mesh::Mesh m;
+  const EntityId region{3, 0};
+  std::vector<Entity> v;
+  for (const Vec3& x : rightPrism(0.2)) v.push_back(m.createVertex(x, region));
+  const Entity q = m.createVertex(Vec3(0.75, -0.4, 0.1), region), p = m.createVertex(Vec3(0.25, -0.4, 0.1), region);
+  auto tet = [&](std::array<Entity, 4> t) {
+    std::array<Vec3, 4> x;
+    for (int k = 0; k < 4; ++k) x[size_t(k)] = m.point(t[size_t(k)]);
+    if (!(orient3d(x[0], x[1], x[2], x[3]) > 0)) std::swap(t[2], t[3]);
+    m.buildEntity(Topo::Tet, region, t);
+  };
+  for (const auto& t : layers::splitPrism(std::array<int, 3>{0, 1, 2}))
+    tet({v[size_t(t[0])], v[size_t(t[1])], v[size_t(t[2])], v[size_t(t[3])]});
+  EXPECT_TRUE(m.findEdge(v[0], v[4]).valid()) << "the vertex-ID split takes the quad's diagonal from vertex 0";
+  tet({v[0], v[4], v[1], q});
+  tet({v[0], v[4], q, p});
+  tet({v[0], v[4], p, v[3]});
+  for (Entity f : m.entities(2))
+    if (m.up(f).size() == 1) m.reclassify(f, EntityId{2, 0});
+  for (Entity e : m.entities(1)) {
+    bool onFace = false;
+    for (Entity f : m.up(e)) onFace = onFace || m.classification(f).dim == 2;
+    if (onFace) m.reclassify(e, EntityId{2, 0});
+  }
+  for (Entity w : m.entities(0)) m.reclassify(w, EntityId{2, 0});
+  return m;
+}
+
+TEST(HybridCells, AQuadFacingTetsWithDifferentApexesGetsAPyramidWithANewApex) {
+  mesh::Mesh m = prismFacingAFan();
+  const double volume = [&] {
+    double v = 0;
+    for (Entity e : m.entities(3)) {
+      const mesh::EntityList w = m.vertices(e);
+      v += tetVolume(m.point(w[0]), m.point(w[1]), m.point(w[2]), m.point(w[3]));
+    }
+    return v;
+  }();
+  std::vector<Entity> corners;
+  for (Entity w : m.entities(0)) corners.push_back(w);
+  layers::LayerPrism prism;
+  for (int k = 0; k < 6; ++k) prism[size_t(k)] = corners[size_t(k)];
+  std::vector<int> layerOfPrism, layerOfTet(size_t(m.capacity(Topo::Tet)), -1);
+  const layers::HybridStats h = layers::hybridize(m, {{prism, 0}}, layerOfPrism, layerOfTet);
+  EXPECT_EQ(h.prisms, 1);
+  EXPECT_EQ(h.shellPyramids, 1);
+  EXPECT_EQ(m.count(Topo::Prism), 1);
+  EXPECT_EQ(m.count(Topo::Pyramid), 1);
+  EXPECT_EQ(m.count(Topo::Tet), 6);  // each of the fan's three tets, with either end of the diagonal moved to the apex
+  EXPECT_EQ(m.count(Topo::Vertex), 9);
+  EXPECT_FALSE(m.findEdge(corners[0], corners[4]).valid()) << "the diagonal is gone with the quad";
+  for (Entity e : m.entities(3)) {
+    const mesh::EntityList w = m.vertices(e);
+    if (e.topo == Topo::Tet) EXPECT_GT(orient3d(m.point(w[0]), m.point(w[1]), m.point(w[2]), m.point(w[3])), 0);
+    if (e.topo == Topo::Pyramid)
+      EXPECT_TRUE(layers::pyramidDecompositionsPositive(
+          {m.point(w[0]), m.point(w[1]), m.point(w[2]), m.point(w[3]), m.point(w[4])}));
+  }
+  EXPECT_NEAR(meshVolume(m), volume, 1e-12 * volume);
+  EXPECT_TRUE(mesh::verify(m).ok()) << mesh::verify(m).summary();
+  EXPECT_EQ(testing::facesUsedTheSameWay(m), 0);
 }
 
 std::map<Topo, int> cellCounts(const mesh::Mesh& m) {

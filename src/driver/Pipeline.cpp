@@ -483,7 +483,7 @@ PipelineResult runPipeline(const model::Model& model, const PipelineOptions& opt
 void makeHybrid(const model::Model& model, PipelineResult& result, const Logger& log) {
   StageTimer timer(log, "hybrid");
   result.layerOfPrism.clear();
-  result.hybrid = layers::hybridize(result.mesh, result.layerPrisms, result.layerOfPrism);
+  result.hybrid = layers::hybridize(result.mesh, result.layerPrisms, result.layerOfPrism, result.layerOfTet);
   const std::vector<std::string> problems = checkAgainstModel(result.mesh, model);
   if (!problems.empty())
     throwMeshing(model.sourceName() + ": the hybrid mesh failed its checks: " + problems.front());
@@ -491,7 +491,7 @@ void makeHybrid(const model::Model& model, PipelineResult& result, const Logger&
   char share[32];
   std::snprintf(share, sizeof share, "%.1f%%", 100.0 * h.prisms / std::max(1, result.layerCells));
   timer.done(std::to_string(h.prisms) + " prisms of " + std::to_string(result.layerPrisms.size()) +
-             " layer prisms (" + share + " of the " + std::to_string(result.layerCells) + " layer cells), " + std::to_string(h.pyramids) + " pyramids, " + std::to_string(h.tets) +
+             " layer prisms (" + share + " of the " + std::to_string(result.layerCells) + " layer cells), " + std::to_string(h.pyramids) + " pyramids (" + std::to_string(h.shellPyramids) + " with a new apex), " + std::to_string(h.tets) +
              " tets; " + std::to_string(h.splitPrisms) + " layer prisms stay tets (" +
              std::to_string(h.invalidPrisms) + " with a non-positive decomposition, " +
              std::to_string(h.unmatchedPrisms) + " with a side quad facing neither a quad nor a pyramid's base, " +

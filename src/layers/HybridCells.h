@@ -13,12 +13,25 @@
 ///  - both triangles shared with two tets that are no prism's and have the same fourth
 ///    vertex (the fill's tets at a layer top that ends, a transition, a blend): those two
 ///    tets become a pyramid on the quad;
-///  - anything else (two tets with different apexes): the prism stays three tets.
+///  - two such tets with different apexes (or no positive pyramid on their apex): the tets
+///    around the quad's diagonal on that side, all no prism's, are replaced by a pyramid on
+///    the quad with a new vertex as its apex and tets from that vertex to the shell's outer
+///    triangles, if every new cell is positive (the vertex is tried at a few heights above
+///    the quad, the one with the smallest worst dihedral kept);
+///  - one triangle on another prism's tet and the other on a tet that is no prism's (two
+///    blends' prisms sharing a triangle where a vertex has one growth curve): a shell
+///    pyramid as above, taking that prism's tets too; of the two, the lower index keeps its
+///    prism and the other stays split;
+///  - anything else: the prism stays three tets.
 /// A layer prism that stays split (not valid) meets its merged neighbours with quads too,
 /// so that one bad prism does not split the whole layer around it: with one merged
 /// neighbour, the two of its tets on that quad (which share their apex) become a pyramid;
 /// with two or three, a vertex at its centroid makes a pyramid on each of their quads and
-/// tets on its other triangles. Round after round, a prism that cannot merge is taken out
+/// tets on its other triangles (where the centroid does not see every face, the deepest point
+/// of the kernel, StarKernel.h). A split prism whose tets a shell takes makes one star of
+/// its tets and the shell's, with a pyramid on each of those quads. Where no such vertex
+/// exists, each merged neighbour's quad gets a shell pyramid from its tets instead, as long
+/// as the shells do not overlap. Round after round, a prism that cannot merge is taken out
 /// (and the merged neighbours of a split prism none of whose plans is positive), until
 /// every merged prism's quads hold; each fill tet joins at most one pyramid (the first
 /// prism in index order takes it).
@@ -48,6 +61,9 @@ struct HybridStats {
   /// centroid, a pyramid on each of those quads, tets on the other triangles.
   int centroidSplits = 0;
   int boundaryQuads = 0;   ///< quads on model faces (prisms' side quads there)
+  /// Pyramids on quads whose two tets across had different apexes: a vertex in the shell of
+  /// the quad's diagonal, joined to the shell's outer triangles by tets.
+  int shellPyramids = 0;
   int splitPrisms = 0;     ///< layer prisms left as tets (total of the three below)
   int invalidPrisms = 0;   ///< ... because a decomposition was not positive
   int changedPrisms = 0;   ///< ... because their three tets are no longer in the mesh
@@ -57,9 +73,11 @@ struct HybridStats {
 
 /// Merges the prisms of `prisms` in `mesh` (a valid tet mesh) into prism cells, with
 /// pyramids on their side quads where the rule above allows. `layerOfPrism` gets each prism
-/// cell's layer index, by prism index (tets that stay keep their indices).
+/// cell's layer index, by prism index; `layerOfTet` (by tet index, -1 for the fill's) is
+/// kept up to date: the tets taken out get -1, a split prism's new tets its layer, a shell's
+/// new tets the layer of the tet each replaces.
 HybridStats hybridize(mesh::Mesh& mesh, const std::vector<std::pair<LayerPrism, int>>& prisms,
-                      std::vector<int>& layerOfPrism);
+                      std::vector<int>& layerOfPrism, std::vector<int>& layerOfTet);
 
 /// True if all six decompositions of the prism with corners p (Topology.h's order) into
 /// three tets are positive.
