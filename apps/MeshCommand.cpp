@@ -104,6 +104,7 @@ std::string addHybridToJson(const std::string& json, const driver::PipelineResul
   j["hybrid"] = {{"layerCells", result.layerCells},
                  {"layerPrisms", result.layerPrisms.size()},
                  {"prisms", h.prisms},
+                 {"prismShareOfLayerPrisms", result.layerPrisms.empty() ? 1.0 : h.prisms / double(result.layerPrisms.size())},
                  {"prismShareOfLayerCells", cells > 0 ? h.prisms / cells : 1.0},
                  {"pyramids", h.pyramids},
                  {"centroidSplits", h.centroidSplits},

@@ -1,5 +1,5 @@
-// Hybrid layers on real CAD (label external, issue 19): the cylinder head and the DLR-F6 in
-// its box, with the layers of LayerExternalTest.cpp, merged by `--elements hybrid`
+// Hybrid layers on real CAD (label external, issue 19): the cylinder head, the DLR-F6 in
+// its box and the ONERA M6 wing in its far field, with the layers of LayerExternalTest.cpp, merged by `--elements hybrid`
 // (layers/HybridCells.h). At least 95% of the layer prisms must stay prisms, no cell may
 // have a non-positive decomposition, no two cells may overlap, the mesh must be valid and
 // conforming, the MSH file must read back through Gmsh with the same counts per kind, and
@@ -47,6 +47,11 @@ const Case kCases[] = {
     {"dlr_f6_box_domain.brep",
      "faces:\n  - select: {inside: [-499, -699, -299, 999, 0.01, 299]}\n"
      "    layers: {first: 0.05, count: 10, total: 5}\n"},
+    // The ONERA M6 wing (chord 1) in its half-sphere far field: every face near the wing;
+    // the sharp trailing edge and the tip give wide blend fans.
+    {"onera_m6_halfsphere_domain.igs",
+     "size: 10\nfaces:\n  - select: {inside: [-3, -3, -3, 3, 3, 3]}\n    size: 0.04\n"
+     "    layers: {first: 0.0005, count: 8, total: 0.02}\n"},
 };
 
 // The volume of every cell by the divergence theorem, each face a fan of triangles about

@@ -488,10 +488,13 @@ void makeHybrid(const model::Model& model, PipelineResult& result, const Logger&
   if (!problems.empty())
     throwMeshing(model.sourceName() + ": the hybrid mesh failed its checks: " + problems.front());
   const layers::HybridStats& h = *result.hybrid;
-  char share[32];
-  std::snprintf(share, sizeof share, "%.1f%%", 100.0 * h.prisms / std::max(1, result.layerCells));
+  char share[96];
+  std::snprintf(share, sizeof share, "%.2f%%; %.2f%% of all the ",
+                100.0 * h.prisms / double(std::max<size_t>(1, result.layerPrisms.size())),
+                100.0 * h.prisms / std::max(1, result.layerCells));
   timer.done(std::to_string(h.prisms) + " prisms of " + std::to_string(result.layerPrisms.size()) +
-             " layer prisms (" + share + " of the " + std::to_string(result.layerCells) + " layer cells), " + std::to_string(h.pyramids) + " pyramids (" + std::to_string(h.shellPyramids) + " with a new apex), " + std::to_string(h.tets) +
+             " layer prisms (" + share + std::to_string(result.layerCells) +
+             " layer cells, with the transition and blend base cells), " + std::to_string(h.pyramids) + " pyramids (" + std::to_string(h.shellPyramids) + " with a new apex), " + std::to_string(h.tets) +
              " tets; " + std::to_string(h.splitPrisms) + " layer prisms stay tets (" +
              std::to_string(h.invalidPrisms) + " with a non-positive decomposition, " +
              std::to_string(h.unmatchedPrisms) + " with a side quad facing neither a quad nor a pyramid's base, " +

@@ -143,17 +143,30 @@ class Hybridizer {
     for (size_t i = 0; i < prisms_.size(); ++i) {
       const LayerPrism& p = prisms_[i].first;
       Candidate& c = cands_[i];
+      // Any split of a prism into tets without a new vertex has its bottom triangle as a
+      // face: from the tet on it, across the faces with all three vertices in the prism.
       std::set<Entity> found;
       bool alive = true;
       for (Entity v : p) alive = alive && v.valid() && m_.alive(v);
-      if (alive)
-        for (int k = 0; k < 3; ++k)
-          for (Entity t : m_.computeAdjacent(p[size_t(k)], 3)) {
-            if (t.topo != Topo::Tet) continue;
-            bool inside = true;
-            for (Entity w : m_.vertices(t)) inside = inside && std::find(p.begin(), p.end(), w) != p.end();
-            if (inside) found.insert(t);
-          }
+      auto inPrism = [&](Entity w) { return std::find(p.begin(), p.end(), w) != p.end(); };
+      const Entity bottom = alive ? m_.findEntity(Topo::Triangle, std::array<Entity, 3>{p[0], p[1], p[2]}) : Entity{};
+      std::vector<Entity> front;
+      auto reach = [&](Entity f) {
+        for (Entity t : m_.up(f)) {
+          if (t.topo != Topo::Tet || found.count(t)) continue;
+          const mesh::EntityList w = m_.vertices(t);
+          if (std::all_of(w.begin(), w.end(), inPrism)) found.insert(t), front.push_back(t);
+        }
+      };
+      if (bottom.valid()) reach(bottom);
+      while (!front.empty() && found.size() <= 3) {
+        const Entity t = front.back();
+        front.pop_back();
+        for (Entity f : m_.downs(t)) {
+          const mesh::EntityList w = m_.vertices(f);
+          if (std::all_of(w.begin(), w.end(), inPrism)) reach(f);
+        }
+      }
       if (found.size() != 3) continue;
       c.found = true;
       std::copy(found.begin(), found.end(), c.tets.begin());
