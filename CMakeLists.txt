@@ -71,6 +71,7 @@ add_subdirectory(src/io)
 add_subdirectory(src/layers)
 add_subdirectory(src/thin)
 add_subdirectory(src/driver)
+add_subdirectory(src/batch)
 add_subdirectory(apps)
 add_subdirectory(bench)
 

@@ -21,6 +21,9 @@ Command addAttribCommand(CLI::App& app);
 /// `galm check MESH [--json]`.
 Command addCheckCommand(CLI::App& app);
 
+/// `galm batch JOBS.yaml [-o RUN_DIR] [-j N] [--force] [--shard I/N]`, `--merge RUN`, `--slurm N`.
+Command addBatchCommand(CLI::App& app);
+
 /// `galm thicken MESH --model CAD --through N -o OUT [--report R]`.
 Command addThickenCommand(CLI::App& app);
 
