@@ -9,6 +9,7 @@ packages=(
   libgmsh-dev libtet1.5-dev libeigen3-dev libgtest-dev
   libcli11-dev nlohmann-json3-dev libyaml-cpp-dev libmuparser-dev libcgal-dev libboost-dev
   libcgns-dev   # the CGNS writer
+  libssl-dev    # SHA-256 (libcrypto) for the batch ledger
   cgns-convert  # cgnscheck, for the tests of the CGNS writer
   openfoam      # checkMesh, for the tests of the OpenFOAM writer
 )
