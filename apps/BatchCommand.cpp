@@ -6,6 +6,7 @@
 #include "apps/Commands.h"
 #include "batch/Batch.h"
 #include "batch/JobFile.h"
+#include "batch/MpiFarm.h"
 #include "common/AtomicFile.h"
 #include "common/Error.h"
 
@@ -77,6 +78,7 @@ int runBatchCommand(const BatchArgs& a) {
   o.jobs = a.jobs > 0 ? a.jobs : batch::defaultParallelJobs(jobs);
   o.force = a.force;
   std::tie(o.shardIndex, o.shardCount) = shardOf(a.shard);
+  if (batch::underMpi()) return batch::runBatchMpi(jobs, o, std::cout);
   return batch::runBatch(jobs, o, std::cout);
 }
 

@@ -10,6 +10,7 @@ packages=(
   libcli11-dev nlohmann-json3-dev libyaml-cpp-dev libmuparser-dev libcgal-dev libboost-dev
   libcgns-dev   # the CGNS writer
   libssl-dev    # SHA-256 (libcrypto) for the batch ledger
+  libopenmpi-dev openmpi-bin  # galm batch as an MPI task farm (mpirun), and its test
   cgns-convert  # cgnscheck, for the tests of the CGNS writer
   openfoam      # checkMesh, for the tests of the OpenFOAM writer
 )

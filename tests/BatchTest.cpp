@@ -311,3 +311,29 @@ TEST(Batch, ShardsMergeIntoTheSerialSummaryWithTheSameMeshes) {
   EXPECT_NE(script.find("--shard \"${SLURM_ARRAY_TASK_ID}/4\""), std::string::npos) << script;
   EXPECT_NE(script.find("batch --merge"), std::string::npos) << script;
 }
+
+#ifdef GALM_MPIEXEC
+TEST(Batch, AnMpiTaskFarmGivesTheSerialRunsMeshes) {
+  const fs::path dir = folder();
+  writeVariants(dir / "variants");
+  write(dir / "jobs.yaml", "defaults:\n  size: 1\njobs:\n  - model: \"variants/*.step\"\n");
+  const std::string jobs = (dir / "jobs.yaml").string();
+  EXPECT_EQ(galm::testing::runGalm("batch '" + jobs + "' -o '" + (dir / "serial").string() + "' -j 2").code, 0);
+  // Rank 0 hands the jobs out, ranks 1 and 2 run them.
+  const std::string cmd = std::string(GALM_MPIEXEC) + " --oversubscribe " + (getuid() == 0 ? "--allow-run-as-root " : "") +
+                          "-n 3 " + GALM_EXECUTABLE + " batch '" + jobs + "' -o '" + (dir / "mpi").string() + "' 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string output;
+  char buffer[4096];
+  for (size_t n; (n = fread(buffer, 1, sizeof buffer, p)) > 0;) output.append(buffer, n);
+  const int status = pclose(p);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << output;
+  const nlohmann::json serial = summaryOf(dir / "serial"), mpi = summaryOf(dir / "mpi");
+  EXPECT_EQ(statusByJob(mpi), statusByJob(serial)) << output;
+  EXPECT_EQ(statusByJob(mpi).size(), 12u) << output;
+  for (const auto& [name, s] : statusByJob(serial)) {
+    EXPECT_EQ(s, "ok") << name;
+    EXPECT_EQ(read(dir / "serial" / name / "mesh.msh"), read(dir / "mpi" / name / "mesh.msh")) << name << ": same bytes";
+  }
+}
+#endif

@@ -4,3 +4,10 @@ target_compile_definitions(batch_tests PRIVATE GALM_EXECUTABLE="$<TARGET_FILE:ga
 add_dependencies(batch_tests galm)
 find_package(nlohmann_json REQUIRED)
 target_link_libraries(batch_tests PRIVATE nlohmann_json::nlohmann_json)
+# The MPI task farm's test, where mpirun is installed (Debian openmpi-bin).
+find_package(MPI COMPONENTS CXX)
+if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
+  target_compile_definitions(batch_tests PRIVATE GALM_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+else()
+  message(STATUS "mpirun not found: the batch's MPI test is not built")
+endif()

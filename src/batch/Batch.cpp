@@ -12,7 +12,9 @@
 #include <sstream>
 #include <thread>
 
+#include "batch/BatchPlan.h"
 #include "batch/ChildRun.h"
+#include "batch/JobRun.h"
 #include "batch/Ledger.h"
 #include "batch/Summary.h"
 #include "common/Error.h"
@@ -49,8 +51,6 @@ class StopSignals {
   struct sigaction oldInt_ {}, oldTerm_ {};
 };
 
-// How long the poll loop sleeps between looks at its children.
-constexpr std::chrono::milliseconds kPollInterval{20};
 // How long an interrupted child has after SIGTERM before SIGKILL.
 constexpr std::chrono::seconds kStopGrace{2};
 
@@ -73,22 +73,6 @@ std::map<std::string, Entry> readLedgers(const std::string& runDir) {
     for (auto& [name, e] : readLedger(f.string())) all[name] = e;
   return all;
 }
-
-// Removes what a job that did not succeed left in its folder, but its log.
-void keepOnlyLog(const fs::path& folder) {
-  std::error_code ec;
-  for (const auto& f : fs::directory_iterator(folder, ec))
-    if (f.path().filename() != "log.txt") fs::remove_all(f.path(), ec);
-}
-
-struct Running {
-  size_t job;
-  std::unique_ptr<Child> child;
-  Clock::time_point start;
-  bool reaped = false;  // ended while the batch was being interrupted
-  std::string hash;     // its inputs when it started
-  std::int64_t inputsTime = 0;
-};
 
 Row rowOf(const Job& job, const Entry& e, bool skipped, const std::string& runDir) {
   Row r;
@@ -128,105 +112,42 @@ int defaultParallelJobs(const std::vector<Job>& jobs) {
   return int(std::clamp<std::uint64_t>(physical / largest, 1, std::uint64_t(cores)));
 }
 
-int runBatch(const std::vector<Job>& jobs, const BatchOptions& options, std::ostream& out) {
+BatchPlan planBatch(const std::vector<Job>& jobs, const BatchOptions& options, std::ostream& out) {
   std::error_code ec;
   fs::create_directories(options.runDir, ec);
   if (ec) throwInput(options.runDir + ": cannot create the run folder (" + ec.message() + ")");
-  const std::string ledger = (fs::path(options.runDir) / ledgerName(options)).string();
+  BatchPlan plan;
+  plan.ledger = (fs::path(options.runDir) / ledgerName(options)).string();
   const std::map<std::string, Entry> done = readLedgers(options.runDir);
-
-  std::vector<size_t> mine;  // this shard's jobs, in file order
-  for (size_t k = 0; k < jobs.size(); ++k)
-    if (int(k % size_t(options.shardCount)) == options.shardIndex - 1) mine.push_back(k);
-  std::vector<Row> rows(jobs.size());
-  std::vector<bool> finished(jobs.size(), false);
-  std::vector<size_t> queue;
+  plan.rows.resize(jobs.size());
+  plan.finished.assign(jobs.size(), false);
   out << tableHeader() << "\n" << std::flush;
-  for (size_t k : mine) {
-    const std::string hash = inputHash(jobs[k]);
-    if (!options.force && isDone(jobs[k], hash, done)) {
-      rows[k] = rowOf(jobs[k], done.at(jobs[k].name), true, options.runDir);
-      finished[k] = true;
-      out << tableRow(rows[k]) << "\n" << std::flush;
+  for (size_t k = 0; k < jobs.size(); ++k) {
+    if (int(k % size_t(options.shardCount)) != options.shardIndex - 1) continue;
+    plan.mine.push_back(k);
+    if (!options.force && isDone(jobs[k], inputHash(jobs[k]), done)) {
+      plan.rows[k] = rowOf(jobs[k], done.at(jobs[k].name), true, options.runDir);
+      plan.finished[k] = true;
+      out << tableRow(plan.rows[k]) << "\n" << std::flush;
     } else {
-      queue.push_back(k);
+      plan.toRun.push_back(k);
     }
   }
-  std::reverse(queue.begin(), queue.end());  // taken from the back: file order
+  return plan;
+}
 
-  StopSignals signals;
-  std::vector<Running> running;
-  while ((!queue.empty() || !running.empty()) && !g_stop) {
-    while (int(running.size()) < std::max(1, options.jobs) && !queue.empty() && !g_stop) {
-      const size_t k = queue.back();
-      queue.pop_back();
-      const Job& job = jobs[k];
-      const fs::path folder = fs::path(options.runDir) / job.name;
-      fs::remove_all(folder, ec);  // nothing of an earlier run may pass for this one's
-      fs::create_directories(folder, ec);
-      if (ec) throwInput(folder.string() + ": cannot create the job's folder (" + ec.message() + ")");
-      std::vector<std::string> argv = {options.executable, "mesh", job.model, "-o", (folder / outputName(job)).string(),
-                                       "--report", (folder / "report.json").string()};
-      if (!job.attrib.empty()) argv.insert(argv.end(), {"--attrib", job.attrib});
-      for (const std::string& a : meshArguments(job)) argv.push_back(a);
-      // The inputs as they are when it starts: an edit during the run redoes it next time.
-      const std::string hash = inputHash(job);
-      const std::int64_t time = inputsTime(job);
-      running.push_back(Running{k, std::make_unique<Child>(argv, (folder / "log.txt").string(), job.memoryBytes),
-                                Clock::now(), false, hash, time});
-    }
-    std::this_thread::sleep_for(kPollInterval);
-    for (size_t i = 0; i < running.size();) {
-      Running& r = running[i];
-      const Job& job = jobs[r.job];
-      const double seconds = std::chrono::duration<double>(Clock::now() - r.start).count();
-      if (job.timeoutSeconds > 0 && seconds > job.timeoutSeconds && !r.child->timedOut()) {
-        r.child->markTimedOut(job.timeoutSeconds);
-        r.child->kill(SIGKILL);
-      }
-      const std::optional<ChildOutcome> o = r.child->poll();
-      if (!o || g_stop) {  // a job ended by the interrupt runs again next time
-        r.reaped = r.reaped || o.has_value();
-        ++i;
-        continue;
-      }
-      Entry e;
-      e.name = job.name;
-      e.hash = r.hash;
-      e.status = o->status;
-      e.exitCode = o->exitCode;
-      e.reason = o->reason;
-      e.seconds = seconds;
-      e.peakMemoryBytes = o->peakMemoryBytes;
-      e.timeoutSeconds = job.timeoutSeconds;
-      e.memoryBytes = job.memoryBytes;
-      e.inputsTime = r.inputsTime;
-      if (e.status != Status::Ok) keepOnlyLog(fs::path(options.runDir) / job.name);
-      appendLedger(ledger, e);
-      rows[r.job] = rowOf(job, e, false, options.runDir);
-      finished[r.job] = true;
-      out << tableRow(rows[r.job]) << "\n" << std::flush;
-      running.erase(running.begin() + std::ptrdiff_t(i));
-    }
-  }
-  if (g_stop) {
-    // Stop every child, wait for it, and take its folder out: no partial output.
-    for (Running& r : running) r.child->kill(SIGTERM);
-    const Clock::time_point deadline = Clock::now() + kStopGrace;
-    for (Running& r : running) {
-      while (!r.reaped && !r.child->poll()) {
-        if (Clock::now() > deadline) r.child->kill(SIGKILL);
-        std::this_thread::sleep_for(kPollInterval);
-      }
-      fs::remove_all(fs::path(options.runDir) / jobs[r.job].name, ec);
-    }
-    out << "interrupted: " << running.size() << " running job(s) stopped, " << queue.size()
-        << " not started; run the batch again to finish it\n" << std::flush;
-    return 128 + int(g_stop);
-  }
+void recordJob(BatchPlan& plan, const std::vector<Job>& jobs, size_t k, const Entry& e, const BatchOptions& options,
+               std::ostream& out) {
+  appendLedger(plan.ledger, e);
+  plan.rows[k] = rowOf(jobs[k], e, false, options.runDir);
+  plan.finished[k] = true;
+  out << tableRow(plan.rows[k]) << "\n" << std::flush;
+}
+
+int finishBatch(const BatchPlan& plan, const BatchOptions& options, std::ostream& out) {
   std::vector<Row> shown;
-  for (size_t k : mine)
-    if (finished[k]) shown.push_back(rows[k]);
+  for (size_t k : plan.mine)
+    if (plan.finished[k]) shown.push_back(plan.rows[k]);
   if (options.shardCount == 1) writeSummary(options.runDir, shown);
   out << totals(shown)
       << (options.shardCount == 1 ? " (" + (fs::path(options.runDir) / "summary.json").string() + ")"
@@ -234,6 +155,47 @@ int runBatch(const std::vector<Job>& jobs, const BatchOptions& options, std::ost
                                         std::to_string(options.shardCount) + "; galm batch --merge joins them)")
       << "\n" << std::flush;
   return exitCodeOf(shown);
+}
+
+int runBatch(const std::vector<Job>& jobs, const BatchOptions& options, std::ostream& out) {
+  BatchPlan plan = planBatch(jobs, options, out);
+  std::vector<size_t> queue(plan.toRun.rbegin(), plan.toRun.rend());  // taken from the back: file order
+  StopSignals signals;
+  std::vector<std::pair<size_t, std::unique_ptr<JobRun>>> running;
+  while ((!queue.empty() || !running.empty()) && !g_stop) {
+    while (int(running.size()) < std::max(1, options.jobs) && !queue.empty() && !g_stop) {
+      const size_t k = queue.back();
+      queue.pop_back();
+      running.emplace_back(k, std::make_unique<JobRun>(jobs[k], options.runDir, options.executable));
+    }
+    std::this_thread::sleep_for(kPollInterval);
+    for (size_t i = 0; i < running.size();) {
+      const std::optional<Entry> e = running[i].second->poll();
+      if (!e || g_stop) {  // a job ended by the interrupt runs again next time
+        ++i;
+        continue;
+      }
+      recordJob(plan, jobs, running[i].first, *e, options, out);
+      running.erase(running.begin() + std::ptrdiff_t(i));
+    }
+  }
+  if (g_stop) {
+    // Stop every child, wait for it, and take its folder out: no partial output.
+    for (auto& [k, r] : running) r->kill(SIGTERM);
+    const Clock::time_point deadline = Clock::now() + kStopGrace;
+    for (auto& [k, r] : running) {
+      while (!r->ended() && !r->poll()) {
+        if (Clock::now() > deadline) r->kill(SIGKILL);
+        std::this_thread::sleep_for(kPollInterval);
+      }
+      std::error_code ec;
+      fs::remove_all(fs::path(options.runDir) / jobs[k].name, ec);
+    }
+    out << "interrupted: " << running.size() << " running job(s) stopped, " << queue.size()
+        << " not started; run the batch again to finish it\n" << std::flush;
+    return 128 + int(g_stop);
+  }
+  return finishBatch(plan, options, out);
 }
 
 int mergeRun(const std::string& runDir, std::ostream& out) {

@@ -67,37 +67,44 @@ std::string inputHash(const Job& job) {
   return hex;
 }
 
-std::map<std::string, Entry> readLedger(const std::string& path) {
-  std::map<std::string, Entry> out;
-  std::ifstream in(path);
-  std::string line;
-  while (std::getline(in, line)) {
-    const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
-    if (j.is_discarded() || !j.is_object() || !j.contains("name") || !j.contains("hash")) continue;
-    Entry e;
-    e.name = j.value("name", "");
-    e.hash = j.value("hash", "");
-    e.status = statusOf(j.value("status", "failed"));
-    e.exitCode = j.value("exit_code", 0);
-    e.reason = j.value("reason", "");
-    e.seconds = j.value("seconds", 0.0);
-    e.peakMemoryBytes = j.value("peak_memory_bytes", std::uint64_t(0));
-    e.timeoutSeconds = j.value("timeout", 0.0);
-    e.memoryBytes = j.value("memory", std::uint64_t(0));
-    e.inputsTime = j.value("inputs_time", std::int64_t(0));
-    out[e.name] = e;
-  }
-  return out;
+std::optional<Entry> entryOfJson(const std::string& line) {
+  const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
+  if (j.is_discarded() || !j.is_object() || !j.contains("name") || !j.contains("hash")) return std::nullopt;
+  Entry e;
+  e.name = j.value("name", "");
+  e.hash = j.value("hash", "");
+  e.status = statusOf(j.value("status", "failed"));
+  e.exitCode = j.value("exit_code", 0);
+  e.reason = j.value("reason", "");
+  e.seconds = j.value("seconds", 0.0);
+  e.peakMemoryBytes = j.value("peak_memory_bytes", std::uint64_t(0));
+  e.timeoutSeconds = j.value("timeout", 0.0);
+  e.memoryBytes = j.value("memory", std::uint64_t(0));
+  e.inputsTime = j.value("inputs_time", std::int64_t(0));
+  return e;
 }
 
-void appendLedger(const std::string& path, const Entry& e) {
+std::string toJsonLine(const Entry& e) {
   const nlohmann::json j = {{"name", e.name},         {"hash", e.hash},
                             {"status", nameOf(e.status)}, {"exit_code", e.exitCode},
                             {"reason", e.reason},     {"seconds", e.seconds},
                             {"peak_memory_bytes", e.peakMemoryBytes},
                             {"timeout", e.timeoutSeconds}, {"memory", e.memoryBytes},
                             {"inputs_time", e.inputsTime}};
-  const std::string line = j.dump() + "\n";
+  return j.dump();
+}
+
+std::map<std::string, Entry> readLedger(const std::string& path) {
+  std::map<std::string, Entry> out;
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line))
+    if (std::optional<Entry> e = entryOfJson(line)) out[e->name] = *e;
+  return out;
+}
+
+void appendLedger(const std::string& path, const Entry& e) {
+  const std::string line = toJsonLine(e) + "\n";
   // One write(2) of the whole line to a file opened for appending: a line is never split
   // between two writers, and fsync keeps it through a crash of the machine.
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -48,6 +49,12 @@ std::string inputHash(const Job& job);
 /// The entries of a ledger file by job name (a later line wins); empty if it does not exist.
 /// Lines that do not parse (a run killed while writing one) are ignored.
 std::map<std::string, Entry> readLedger(const std::string& path);
+
+/// `e` as one line of JSON (the ledger's format, also an MPI worker's report).
+std::string toJsonLine(const Entry& e);
+
+/// The entry of one line of JSON; nothing if it does not parse.
+std::optional<Entry> entryOfJson(const std::string& line);
 
 /// Appends `e` as one line to the ledger at `path` and syncs it to disk.
 void appendLedger(const std::string& path, const Entry& e);
