@@ -10,7 +10,10 @@
 #include "common/Log.h"
 #include "attrib/AttributeSet.h"
 #include "driver/Pipeline.h"
+#include "io/HtmlReport.h"
+#include "io/MeshSlice.h"
 #include "io/QualityReport.h"
+#include "mesh/Quality.h"
 #include "io/CgnsWriter.h"
 #include "io/FoamWriter.h"
 #include "io/Su2Writer.h"
@@ -30,6 +33,7 @@ struct MeshArgs {
   std::string output;
   std::string format;
   std::string report;
+  std::string reportHtml;
   std::string attributes;
   bool strictLayers = false;   // accepted for old scripts: strict is the default
   bool allowNoLayers = false;
@@ -118,6 +122,34 @@ std::string addHybridToJson(const std::string& json, const driver::PipelineResul
   return j.dump(2);
 }
 
+// The report page's slices: at the thinnest layers (the layer report's worst place) and at
+// the tet with the largest dihedral angle, each across the nearest wall.
+std::vector<std::string> reportSlices(const driver::PipelineResult& result) {
+  std::vector<std::string> out;
+  const mesh::Mesh& m = result.mesh;
+  if (result.layerReport && !result.layerReport->worst.empty()) {
+    const layers::ThinnedPlace& w = result.layerReport->worst.front();
+    char title[160];
+    std::snprintf(title, sizeof title, "the thinnest layers: %d of %d layers, total %.4g of %.4g", w.count, w.requestedCount,
+                  w.total, w.targetTotal);
+    out.push_back(io::sliceSvg(m, result.layerOfTet, result.layerOfPrism, io::sliceAcrossWall(m, w.point, 12, title)));
+  }
+  double worst = -1;
+  Vec3 at = Vec3::Zero();
+  for (mesh::Entity t : m.entities(3)) {
+    if (t.topo != mesh::Topo::Tet) continue;
+    const mesh::EntityList v = m.vertices(t);
+    const double d = mesh::tetMaxDihedralAngle(m.point(v[0]), m.point(v[1]), m.point(v[2]), m.point(v[3]));
+    if (d > worst) worst = d, at = 0.25 * (m.point(v[0]) + m.point(v[1]) + m.point(v[2]) + m.point(v[3]));
+  }
+  if (worst >= 0) {
+    char title[96];
+    std::snprintf(title, sizeof title, "the worst tet: largest dihedral angle %.2f degrees", worst);
+    out.push_back(io::sliceSvg(m, result.layerOfTet, result.layerOfPrism, io::sliceAcrossWall(m, at, 8, title)));
+  }
+  return out;
+}
+
 int runMesh(const MeshArgs& a) {
   const std::string format = formatOf(a);
   std::error_code ec;
@@ -176,7 +208,7 @@ int runMesh(const MeshArgs& a) {
   } else {
     io::writeVtu(result.mesh, a.output, result.layerOfTet, result.layerOfPrism);
   }
-  if (!a.report.empty()) {
+  if (!a.report.empty() || !a.reportHtml.empty()) {
     io::QualityReport report = io::computeQualityReport(result.mesh);
     for (int r = 0; r < model.count(3); ++r) report.regionCadVolume[r] = model.measure(EntityId{3, r});
     std::string json = io::toJson(report);
@@ -184,9 +216,12 @@ int runMesh(const MeshArgs& a) {
     if (result.layerFailure) json = layers::addLayerFailureToJson(json, *result.layerFailure);
     json = addThicknessToJson(json, result.thickness);
     json = addHybridToJson(json, result);
-    writeTextAtomically(a.report, json);
+    if (!a.report.empty()) writeTextAtomically(a.report, json);
+    if (!a.reportHtml.empty())
+      writeTextAtomically(a.reportHtml, io::htmlReport(std::filesystem::path(a.input).filename().string(), json,
+                                                       reportSlices(result)));
   }
-  writeTimer.done(a.output + (a.report.empty() ? "" : ", " + a.report));
+  writeTimer.done(a.output + (a.report.empty() ? "" : ", " + a.report) + (a.reportHtml.empty() ? "" : ", " + a.reportHtml));
   total.done(std::to_string(result.mesh.count(mesh::Topo::Tet)) + " tets" +
              (result.hybrid ? ", " + std::to_string(result.hybrid->prisms) + " prisms, " +
                                   std::to_string(result.hybrid->pyramids) + " pyramids"
@@ -212,6 +247,9 @@ Command addMeshCommand(CLI::App& app) {
   sub->add_option("--format", args->format, "Output format (default: from the output name)")
       ->check(CLI::IsMember({"msh", "vtu", "su2", "cgns", "foam"}));
   sub->add_option("--report", args->report, "Also write the quality report (JSON) here");
+  sub->add_option("--report-html", args->reportHtml,
+                  "Also write the report as one self-contained HTML page here: the layers per face, the "
+                  "dihedral histogram, slices through the mesh at the thinnest layers and the worst tet");
   sub->add_option("--attrib", args->attributes,
                   "Attribute file (YAML): sizes, layer specifications, thickness requests "
                   "(docs/attributes.md); --size overrides its global size");

@@ -11,6 +11,7 @@ packages=(
   libcgns-dev   # the CGNS writer
   libssl-dev    # SHA-256 (libcrypto) for the batch ledger
   libopenmpi-dev openmpi-bin  # galm batch as an MPI task farm (mpirun), and its test
+  chromium      # headless, for the test of the HTML report
   cgns-convert  # cgnscheck, for the tests of the CGNS writer
   openfoam      # checkMesh, for the tests of the OpenFOAM writer
 )

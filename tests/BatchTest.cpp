@@ -337,3 +337,47 @@ TEST(Batch, AnMpiTaskFarmGivesTheSerialRunsMeshes) {
   }
 }
 #endif
+
+#ifdef GALM_CHROMIUM
+// The DOM of `page` as a headless browser renders it.
+std::string renderedDom(const fs::path& page) {
+  const std::string cmd = std::string(GALM_CHROMIUM) + " --headless --no-sandbox --disable-gpu --dump-dom 'file://" +
+                          fs::absolute(page).string() + "' 2>/dev/null";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string dom;
+  char buffer[4096];
+  for (size_t n; (n = fread(buffer, 1, sizeof buffer, p)) > 0;) dom.append(buffer, n);
+  pclose(p);
+  return dom;
+}
+
+size_t occurrences(const std::string& text, const std::string& what) {
+  size_t n = 0;
+  for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+TEST(Batch, TheHtmlReportRendersInABrowserWithItsRowsAndPictures) {
+  const fs::path dir = folder();
+  const std::string samples = fs::path(GALM_SAMPLES_DIR).string();
+  write(dir / "corrupt.step", "ISO-10303-21;\nnot really\n");
+  write(dir / "jobs.yaml", "jobs:\n  - name: bracket\n    model: " + samples + "/bracket.step\n    attrib: " + samples +
+                               "/bracket.yaml\n    options: {size: 8}\n  - model: " + samples +
+                               "/washer.step\n  - model: corrupt.step\n");
+  const galm::testing::CliRun run = galm::testing::runGalm("batch '" + (dir / "jobs.yaml").string() + "' -o '" + (dir / "run").string() + "'");
+  EXPECT_EQ(run.code, 1) << run.output;
+  // The run's page: a row per job, the finished ones linking to their pages.
+  const std::string index = renderedDom(dir / "run" / "report.html");
+  EXPECT_EQ(occurrences(index, "class=\"job-row\""), 3u) << index.substr(0, 2000);
+  EXPECT_NE(index.find("href=\"bracket/report.html\""), std::string::npos);
+  EXPECT_NE(index.find(">failed<"), std::string::npos);
+  // A job's page: a row per layered face use, the histogram and the two slices, drawn.
+  const nlohmann::json report = nlohmann::json::parse(read(dir / "run" / "bracket" / "report.json"));
+  const std::string page = renderedDom(dir / "run" / "bracket" / "report.html");
+  EXPECT_EQ(occurrences(page, "class=\"face-row\""), report["layers"]["faces"].size()) << page.substr(0, 2000);
+  EXPECT_EQ(occurrences(page, "<svg class=\"histogram\""), 1u);
+  EXPECT_EQ(occurrences(page, "<svg class=\"slice\""), 2u);
+  EXPECT_GT(occurrences(page, "<polygon class=\"layer-0\""), 0u) << "the slices show the first layer";
+  EXPECT_GT(occurrences(page, "<polygon class=\"fill\""), 0u) << "and the fill";
+}
+#endif

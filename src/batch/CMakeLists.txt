@@ -2,7 +2,7 @@
 # with its limits, and the run's summary. One folder, one target.
 galm_library(batch)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
-target_link_libraries(batch PUBLIC attrib common PRIVATE yaml-cpp nlohmann_json::nlohmann_json OpenSSL::Crypto)
+target_link_libraries(batch PUBLIC attrib common PRIVATE io yaml-cpp nlohmann_json::nlohmann_json OpenSSL::Crypto)
 # The MPI task farm (`mpirun -n K galm batch`), where CMake finds MPI (Debian libopenmpi-dev).
 find_package(MPI COMPONENTS CXX)
 if(MPI_CXX_FOUND)

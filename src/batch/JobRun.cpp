@@ -30,7 +30,8 @@ JobRun::JobRun(const Job& job, const std::string& runDir, const std::string& exe
   if (ec) throwInput(folder_ + ": cannot create the job's folder (" + ec.message() + ")");
   const fs::path folder(folder_);
   std::vector<std::string> argv = {executable, "mesh", job.model, "-o", (folder / outputName(job)).string(),
-                                   "--report", (folder / "report.json").string()};
+                                   "--report", (folder / "report.json").string(),
+                                   "--report-html", (folder / "report.html").string()};
   if (!job.attrib.empty()) argv.insert(argv.end(), {"--attrib", job.attrib});
   for (const std::string& a : meshArguments(job)) argv.push_back(a);
   hash_ = inputHash(job);

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "common/AtomicFile.h"
+#include "io/HtmlReport.h"
 
 namespace galm::batch {
 
@@ -36,6 +37,33 @@ std::string csv(const std::string& s) {
 template <class T>
 nlohmann::json orNull(const std::optional<T>& v) {
   return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+// The run's page: a row per job, its name linking to the job's own report page.
+std::string indexHtml(const std::vector<Row>& rows) {
+  std::ostringstream h;
+  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>galm batch</title>\n"
+       "<style>body{font-family:sans-serif;margin:1.5em}table{border-collapse:collapse}td,th{border:1px solid #bbb;"
+       "padding:2px 6px;text-align:right}th{background:#eee}td:first-child,td.status,td.reason{text-align:left}"
+       ".ok{color:#060}.bad{color:#b00}td{white-space:nowrap}td.reason{white-space:normal;max-width:28em}</style></head><body>\n<h1>galm batch: "
+    << rows.size() << " jobs</h1>\n<table class=\"jobs\"><tr><th>job</th><th>status</th><th>tets</th><th>prisms</th>"
+       "<th>layer coverage</th><th>first height</th><th>deficient paths</th><th>largest dihedral</th><th>time</th>"
+       "<th>peak memory</th><th>reason</th></tr>\n";
+  for (const Row& r : rows) {
+    const Figures& f = r.figures;
+    const bool ok = r.entry.status == Status::Ok;
+    const std::string page = r.entry.name + "/report.html";
+    h << "<tr class=\"job-row\"><td>"
+      << (ok ? "<a href=\"" + io::escapeHtml(page) + "\">" + io::escapeHtml(r.entry.name) + "</a>" : io::escapeHtml(r.entry.name))
+      << "</td><td class=\"status " << (ok ? "ok" : "bad") << "\">" << nameOf(shownStatus(r)) << "</td><td>"
+      << text(f.tets, "%.0f") << "</td><td>" << text(f.prisms, "%.0f") << "</td><td>" << text(f.layerCoverage, "%.1f%%", 100)
+      << "</td><td>" << text(f.firstHeightShare, "%.1f%%", 100) << "</td><td>" << text(f.deficientPaths, "%.0f")
+      << "</td><td>" << text(f.maxDihedralDeg, "%.2f") << "</td><td>" << text(std::optional<double>(r.entry.seconds), "%.1f s")
+      << "</td><td>" << memoryText(r.entry.peakMemoryBytes) << "</td><td class=\"reason\">" << io::escapeHtml(r.entry.reason)
+      << "</td></tr>\n";
+  }
+  h << "</table>\n</body></html>\n";
+  return h.str();
 }
 
 }  // namespace
@@ -123,6 +151,7 @@ void writeSummary(const std::string& runDir, const std::vector<Row>& rows) {
              std::to_string(r.entry.peakMemoryBytes) + "," + csv(r.output) + "\n";
   }
   writeTextAtomically(runDir + "/summary.json", nlohmann::json{{"jobs", jobs}}.dump(2) + "\n");
+  writeTextAtomically(runDir + "/report.html", indexHtml(rows));
   writeTextAtomically(runDir + "/summary.csv", table);
 }
 

@@ -39,7 +39,8 @@ std::string tableHeader();
 /// The row of one job (one line).
 std::string tableRow(const Row& row);
 
-/// Writes RUN_DIR/summary.json ({"jobs": [...]}) and summary.csv, atomically.
+/// Writes RUN_DIR/summary.json ({"jobs": [...]}), summary.csv and report.html (a row per
+/// job, linking to the job's own page), atomically.
 void writeSummary(const std::string& runDir, const std::vector<Row>& rows);
 
 /// The status the summary shows: skipped for a job done earlier, else how it ended.
