@@ -615,11 +615,10 @@ class Hybridizer {
           SideQuad& q = c.quads[size_t(s)];
           q.absorbed = false;
           if (q.kind == SideQuad::Fails) ok = false;
-          // A shell taking a merged prism's tets: the lower index keeps its prism.
-          if (q.kind == SideQuad::Shell && q.donor >= 0 && cands_[size_t(q.donor)].merge) {
-            if (size_t(q.donor) < i) ok = false;
-            else unmerge(size_t(q.donor));
-          }
+          // A shell taking a merged prism's tets: the lower index keeps its prism (the
+          // other is taken out below, once this one is sure to stay).
+          if (q.kind == SideQuad::Shell && q.donor >= 0 && cands_[size_t(q.donor)].merge && size_t(q.donor) < i)
+            ok = false;
           if (q.kind == SideQuad::Pyramid || q.kind == SideQuad::Shell)
             for (Entity t : q.kind == SideQuad::Pyramid ? std::vector<Entity>(q.tets.begin(), q.tets.end()) : q.shell) {
               for (const auto& [u, side] : mine) ok = ok && u != t;
@@ -636,8 +635,10 @@ class Hybridizer {
           claimedBy_[t] = {i, side};
         }
         for (int s = 0; s < 3; ++s)
-          if (c.quads[size_t(s)].kind == SideQuad::Shell && c.quads[size_t(s)].donor >= 0)
+          if (c.quads[size_t(s)].kind == SideQuad::Shell && c.quads[size_t(s)].donor >= 0) {
+            unmerge(size_t(c.quads[size_t(s)].donor));
             donated_[size_t(c.quads[size_t(s)].donor)].emplace_back(i, s);
+          }
       }
       // The split prisms' plans; where none works, their merged neighbours are taken out.
       for (size_t i = 0; i < cands_.size(); ++i) {
