@@ -8,6 +8,7 @@
 #include "common/AtomicFile.h"
 #include "common/Error.h"
 #include "common/Log.h"
+#include "common/Parallel.h"
 #include "attrib/AttributeSet.h"
 #include "driver/Pipeline.h"
 #include "io/HtmlReport.h"
@@ -48,6 +49,8 @@ struct MeshArgs {
   double layerClearance = 0.04;
   double fillSlabAspect = layers::FillSizingOptions{}.maxSlabAspect;
   std::string elements = "tets";
+  bool ascii = false;
+  int threads = 0;  // 0: every core
   bool quiet = false;
 };
 
@@ -157,6 +160,7 @@ int runMesh(const MeshArgs& a) {
       !std::filesystem::is_directory(std::filesystem::path(a.output).parent_path(), ec))
     throwInput(a.output + ": output folder does not exist");
 
+  setThreadCount(a.threads);
   Logger log(a.quiet ? nullptr : &std::cerr);
   StageTimer total(log, "total");
   StageTimer modelTimer(log, "model");
@@ -193,7 +197,8 @@ int runMesh(const MeshArgs& a) {
     for (int r = 0; r < model.count(3); ++r) names.regions.push_back(model.name(EntityId{3, r}));
     // The model's absolute path goes into the file, for galm thicken to find it.
     surface::writeMsh(result.mesh, names, a.output, result.layerOfTet,
-                      std::filesystem::absolute(a.input).lexically_normal().string(), result.layerOfPrism);
+                      std::filesystem::absolute(a.input).lexically_normal().string(), result.layerOfPrism,
+                      a.ascii ? surface::MshEncoding::Ascii : surface::MshEncoding::Binary);
   } else if (format == "foam" || format == "cgns") {
     std::vector<std::string> faceNames, regionNames;
     for (int f = 0; f < model.count(2); ++f) faceNames.push_back(model.name(EntityId{2, f}));
@@ -206,7 +211,8 @@ int runMesh(const MeshArgs& a) {
     for (int f = 0; f < model.count(2); ++f) names.push_back(model.name(EntityId{2, f}));
     io::writeSu2(result.mesh, names, a.output);
   } else {
-    io::writeVtu(result.mesh, a.output, result.layerOfTet, result.layerOfPrism);
+    io::writeVtu(result.mesh, a.output, result.layerOfTet, result.layerOfPrism,
+                 a.ascii ? io::VtuEncoding::Ascii : io::VtuEncoding::Binary);
   }
   if (!a.report.empty() || !a.reportHtml.empty()) {
     io::QualityReport report = io::computeQualityReport(result.mesh);
@@ -301,6 +307,12 @@ Command addMeshCommand(CLI::App& app) {
                   "Cells of the boundary layers: tets (each layer prism as 3 tets, the default) or hybrid "
                   "(prisms, with pyramids where a prism's side quad faces tets)")
       ->check(CLI::IsMember({"tets", "hybrid"}))
+      ->capture_default_str();
+  sub->add_flag("--ascii", args->ascii, "Write MSH and VTU files as text (default: binary MSH 4.1 and appended raw VTU, smaller and faster)");
+  sub->add_option("--threads", args->threads,
+                  "Threads for the parallel parts of the run (0: every core); the mesh is the same "
+                  "whatever the count")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   sub->add_flag("-q,--quiet", args->quiet, "No progress lines");
   return [args] { return runMesh(*args); };

@@ -154,3 +154,58 @@ TEST(MshFile, LayerDataRoundTrips) {
   surface::writeMsh(r.mesh, {}, path);
   EXPECT_TRUE(surface::readMsh(path).layerOfTet.empty());
 }
+
+// The text and binary encodings are the same file to a reader: the same vertices (exactly:
+// both are exact, text through the shortest round-trip form), classification, parameters,
+// elements and layer data.
+TEST(MshFile, AsciiAndBinaryReadBackToTheSameMesh) {
+  model::Model two = model::makeTwoBoxes();
+  driver::PipelineOptions opt;
+  opt.surface.size = 0.3;
+  auto r = driver::runPipeline(two, opt);
+  std::vector<int> layerOfTet(r.mesh.capacity(mesh::Topo::Tet), -1);
+  for (auto t : r.mesh.entities(3)) layerOfTet[t.index] = t.index % 3;
+  const std::string dir = std::string(GALM_BINARY_DIR) + "/msh_encodings";
+  std::filesystem::create_directories(dir);
+  const std::string bin = dir + "/binary.msh", text = dir + "/ascii.msh";
+  surface::writeMsh(r.mesh, {}, bin, layerOfTet, "/model.step", {}, surface::MshEncoding::Binary);
+  surface::writeMsh(r.mesh, {}, text, layerOfTet, "/model.step", {}, surface::MshEncoding::Ascii);
+  {
+    std::ifstream in(text);
+    std::string head(18, '\0');
+    in.read(head.data(), 18);
+    EXPECT_EQ(head, "$MeshFormat\n4.1 0 ");
+    std::ifstream inb(bin);
+    inb.read(head.data(), 18);
+    EXPECT_EQ(head, "$MeshFormat\n4.1 1 ");
+  }
+  const surface::MshContents a = surface::readMsh(bin), b = surface::readMsh(text);
+  EXPECT_EQ(a.modelPath, "/model.step");
+  EXPECT_EQ(b.modelPath, "/model.step");
+  ASSERT_EQ(a.mesh.count(mesh::Topo::Vertex), r.mesh.count(mesh::Topo::Vertex));
+  for (int dim = 0; dim <= 3; ++dim) {
+    const auto ea = a.mesh.entities(dim), eb = b.mesh.entities(dim);
+    ASSERT_EQ(ea.size(), eb.size()) << "dimension " << dim;
+    for (size_t i = 0; i < ea.size(); ++i) {
+      ASSERT_EQ(a.mesh.classification(ea[i]), b.mesh.classification(eb[i]));
+      const auto va = a.mesh.vertices(ea[i]), vb = b.mesh.vertices(eb[i]);
+      ASSERT_EQ(va.size(), vb.size());
+      for (int k = 0; k < va.size(); ++k) {
+        ASSERT_EQ(a.mesh.point(va[k]), b.mesh.point(vb[k]));
+        ASSERT_EQ(a.mesh.param(va[k]), b.mesh.param(vb[k]));
+      }
+    }
+  }
+  EXPECT_EQ(a.layerOfTet, b.layerOfTet);
+  // Every vertex of the original is in the file exactly, parameters included.
+  std::map<std::array<double, 3>, Vec2> params;
+  for (auto v : r.mesh.entities(0)) params[{r.mesh.point(v)[0], r.mesh.point(v)[1], r.mesh.point(v)[2]}] = r.mesh.param(v);
+  for (auto v : a.mesh.entities(0)) {
+    auto it = params.find({a.mesh.point(v)[0], a.mesh.point(v)[1], a.mesh.point(v)[2]});
+    ASSERT_NE(it, params.end());
+    if (a.mesh.classification(v).dim == 1 || a.mesh.classification(v).dim == 2) {
+      EXPECT_EQ(it->second[0], a.mesh.param(v)[0]);
+      if (a.mesh.classification(v).dim == 2) EXPECT_EQ(it->second[1], a.mesh.param(v)[1]);
+    }
+  }
+}

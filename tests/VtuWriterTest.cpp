@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -42,16 +44,47 @@ long attribute(const std::string& xml, const std::string& name) {
   return std::stol(xml.substr(at + key.size()));
 }
 
-// The body of the DataArray called `name`, split into whitespace-separated words.
-std::vector<std::string> words(const std::string& xml, const std::string& name) {
-  const size_t tag = xml.find("Name=\"" + name + "\"");
-  if (tag == std::string::npos) return {};
-  const size_t begin = xml.find('>', tag) + 1;
-  const size_t end = xml.find("</DataArray>", begin);
-  std::istringstream in(xml.substr(begin, end - begin));
+// The values of the DataArray whose opening tag starts at `tag`, as text words: the body of
+// an ASCII array, or an appended raw array decoded by its type and UInt64 byte count.
+std::vector<std::string> arrayWords(const std::string& xml, size_t tag) {
+  const size_t close = xml.find('>', tag);
+  const std::string head = xml.substr(tag, close - tag);
   std::vector<std::string> out;
-  for (std::string w; in >> w;) out.push_back(w);
+  if (head.find("format=\"appended\"") == std::string::npos) {
+    const size_t end = xml.find("</DataArray>", close);
+    std::istringstream in(xml.substr(close + 1, end - close - 1));
+    for (std::string w; in >> w;) out.push_back(w);
+    return out;
+  }
+  const size_t at = head.find("offset=\"");
+  const size_t offset = std::stoul(head.substr(at + 8));
+  const size_t data = xml.find('_', xml.find("<AppendedData encoding=\"raw\">")) + 1 + offset;
+  uint64_t bytes = 0;
+  std::memcpy(&bytes, xml.data() + data, sizeof bytes);
+  const char* p = xml.data() + data + sizeof bytes;
+  auto decode = [&](auto zero) {
+    using T = decltype(zero);
+    for (size_t i = 0; i < bytes / sizeof(T); ++i) {
+      T v;
+      std::memcpy(&v, p + i * sizeof(T), sizeof(T));
+      std::ostringstream w;
+      w.precision(17);
+      w << +v;
+      out.push_back(w.str());
+    }
+  };
+  if (head.find("\"Float64\"") != std::string::npos) decode(double{});
+  else if (head.find("\"Int64\"") != std::string::npos) decode(int64_t{});
+  else if (head.find("\"Int32\"") != std::string::npos) decode(int32_t{});
+  else if (head.find("\"UInt8\"") != std::string::npos) decode(uint8_t{});
   return out;
+}
+
+// The values of the DataArray called `name`, as text words.
+std::vector<std::string> words(const std::string& xml, const std::string& name) {
+  const size_t named = xml.find("Name=\"" + name + "\"");
+  if (named == std::string::npos) return {};
+  return arrayWords(xml, xml.rfind("<DataArray", named));
 }
 
 std::vector<long> ints(const std::string& xml, const std::string& name) {
@@ -60,14 +93,10 @@ std::vector<long> ints(const std::string& xml, const std::string& name) {
   return out;
 }
 
-// The Points DataArray has no Name: its body, as doubles.
+// The Points DataArray has no Name: its values, as doubles.
 std::vector<double> points(const std::string& xml) {
-  const size_t tag = xml.find("<Points>");
-  const size_t begin = xml.find('>', xml.find("<DataArray", tag)) + 1;
-  const size_t end = xml.find("</DataArray>", begin);
-  std::istringstream in(xml.substr(begin, end - begin));
   std::vector<double> out;
-  for (double x; in >> x;) out.push_back(x);
+  for (const auto& w : arrayWords(xml, xml.find("<DataArray", xml.find("<Points>")))) out.push_back(std::stod(w));
   return out;
 }
 
@@ -116,15 +145,22 @@ double vtkVolume(const std::vector<double>& xyz, const std::vector<long>& conn, 
 
 }  // namespace
 
-TEST(VtuWriter, TwoTetsWithBoundary) {
+// Both encodings, each read back by its own rules: the same arrays.
+TEST(VtuWriter, TwoTetsWithBoundaryInBothEncodings) {
+  for (io::VtuEncoding encoding : {io::VtuEncoding::Binary, io::VtuEncoding::Ascii}) {
+  const bool binary = encoding == io::VtuEncoding::Binary;
+  SCOPED_TRACE(binary ? "binary" : "ascii");
   const fs::path file = testDir("two_tets") / "mesh.vtu";
-  io::writeVtu(twoTets(), file.string());
+  io::writeVtu(twoTets(), file.string(), {}, {}, encoding);
   ASSERT_TRUE(fs::exists(file));
   const std::string xml = readFile(file);
 
-  EXPECT_NE(xml.find("<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" "
-                     "byte_order=\"LittleEndian\">"),
+  EXPECT_NE(xml.find(std::string("<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" "
+                                 "byte_order=\"LittleEndian\"") +
+                     (binary ? " header_type=\"UInt64\">" : ">")),
             std::string::npos);
+  EXPECT_EQ(xml.find("<AppendedData encoding=\"raw\">") != std::string::npos, binary);
+  EXPECT_EQ(xml.find("format=\"ascii\"") != std::string::npos, !binary);
   EXPECT_EQ(attribute(xml, "NumberOfPoints"), 5);
   EXPECT_EQ(attribute(xml, "NumberOfCells"), 8);  // 2 tets + 6 boundary triangles
 
@@ -150,21 +186,25 @@ TEST(VtuWriter, TwoTetsWithBoundary) {
   for (long id : conn) EXPECT_TRUE(id >= 0 && id < 5) << id;
   EXPECT_GT(vtkVolume(xyz, conn, 0, 10), 0);
   EXPECT_GT(vtkVolume(xyz, conn, 4, 10), 0);
+  }
 }
 
-TEST(VtuWriter, FullPrecisionCoordinates) {
+TEST(VtuWriter, FullPrecisionCoordinatesInBothEncodings) {
+  for (io::VtuEncoding encoding : {io::VtuEncoding::Binary, io::VtuEncoding::Ascii}) {
   mesh::Mesh m;
   m.createVertex(Vec3(0.1, 1.0 / 3.0, -2e-300), EntityId{0, 0});
   const fs::path file = testDir("precision") / "p.vtu";
-  io::writeVtu(m, file.string());
+  io::writeVtu(m, file.string(), {}, {}, encoding);
   const std::string xml = readFile(file);
-  EXPECT_NE(xml.find("0.10000000000000001"), std::string::npos);
+  // Text has each coordinate's shortest form that reads back exactly.
+  if (encoding == io::VtuEncoding::Ascii) EXPECT_NE(xml.find("0.1 0.3333333333333333 -2e-300"), std::string::npos);
   const std::vector<double> xyz = points(xml);
   ASSERT_EQ(xyz.size(), 3u);
   EXPECT_EQ(xyz[0], 0.1);  // exact round trip
   EXPECT_EQ(xyz[1], 1.0 / 3.0);
   EXPECT_EQ(xyz[2], -2e-300);
   EXPECT_EQ(attribute(xml, "NumberOfCells"), 0);  // a vertex alone is no cell
+  }
 }
 
 TEST(VtuWriter, PrismAndPyramidArePositiveInVtkOrder) {

@@ -1,8 +1,11 @@
 #include "io/VtuWriter.h"
 
+#include <bit>
+#include <charconv>
 #include <cstdint>
+#include <cstring>
+#include <type_traits>
 #include <fstream>
-#include <iomanip>
 #include <vector>
 
 #include "common/AtomicFile.h"
@@ -26,10 +29,35 @@ struct Cell {
   const CellKind* kind;
 };
 
+// One DataArray's values: text (numbers separated by spaces, exact) or raw bytes in the
+// machine's byte order (little-endian on every machine galm builds for; the header says so).
+struct DataArray {
+  std::string name;  // empty for the points
+  const char* type;  // VTK's type name
+  int components;
+  bool binary;
+  std::string data;
+
+  template <class T>
+  void put(T v) {
+    if (binary) {
+      char bytes[sizeof(T)];
+      std::memcpy(bytes, &v, sizeof(T));
+      data.append(bytes, sizeof(T));
+      return;
+    }
+    char buf[32];
+    if (!data.empty()) data.push_back(' ');
+    if constexpr (std::is_same_v<T, uint8_t>) data.append(buf, std::to_chars(buf, buf + sizeof buf, int(v)).ptr);
+    else data.append(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);  // shortest exact form
+  }
+};
+
 }  // namespace
 
 void writeVtu(const mesh::Mesh& m, const std::string& path, const std::vector<int>& layerOfTet,
-              const std::vector<int>& layerOfPrism) {
+              const std::vector<int>& layerOfPrism, VtuEncoding encoding) {
+  static_assert(std::endian::native == std::endian::little, "VTU files say LittleEndian");
   // Throws Error(Input) naming the path when the folder is missing or read-only.
   AtomicFile file(path);
 
@@ -54,62 +82,38 @@ void writeVtu(const mesh::Mesh& m, const std::string& path, const std::vector<in
     }
   }
 
-  std::ofstream out(file.tempPath(), std::ios::binary | std::ios::trunc);
-  if (!out) throwInput(path + ": cannot open '" + file.tempPath() + "' for writing");
-  out << std::setprecision(17);
-
-  out << "<?xml version=\"1.0\"?>\n"
-         "<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
-         "  <UnstructuredGrid>\n"
-      << "    <Piece NumberOfPoints=\"" << points << "\" NumberOfCells=\"" << cells.size()
-      << "\">\n";
-
-  out << "      <Points>\n"
-         "        <DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
-  for (int32_t i = 0; i < vertexSlots; ++i) {
-    if (pointId[i] < 0) continue;
-    const Vec3& x = m.point(Entity{Topo::Vertex, i});
-    out << "          " << x.x() << ' ' << x.y() << ' ' << x.z() << '\n';
+  // The arrays, in file order: each one's values, as text or as raw little-endian bytes.
+  const bool binary = encoding == VtuEncoding::Binary;
+  std::vector<DataArray> arrays;
+  auto add = [&](DataArray a) { arrays.push_back(std::move(a)); };
+  {
+    DataArray xyz{"", "Float64", 3, binary};
+    for (int32_t i = 0; i < vertexSlots; ++i)
+      if (pointId[i] >= 0)
+        for (int k = 0; k < 3; ++k) xyz.put(m.point(Entity{Topo::Vertex, i})[k]);
+    add(std::move(xyz));
   }
-  out << "        </DataArray>\n"
-         "      </Points>\n";
-
-  out << "      <Cells>\n"
-         "        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
-  for (const Cell& c : cells) {
-    const mesh::EntityList v = m.vertices(c.e);
-    out << "         ";
-    for (int k = 0; k < c.kind->nodes; ++k) out << ' ' << pointId[v[c.kind->order[k]].index];
-    out << '\n';
+  {
+    DataArray connectivity{"connectivity", "Int64", 1, binary}, offsets{"offsets", "Int64", 1, binary},
+        types{"types", "UInt8", 1, binary};
+    int64_t offset = 0;
+    for (const Cell& c : cells) {
+      const mesh::EntityList v = m.vertices(c.e);
+      for (int k = 0; k < c.kind->nodes; ++k) connectivity.put(pointId[v[c.kind->order[k]].index]);
+      offsets.put(offset += c.kind->nodes);
+      types.put(uint8_t(c.kind->vtkType));
+    }
+    add(std::move(connectivity));
+    add(std::move(offsets));
+    add(std::move(types));
   }
-  out << "        </DataArray>\n"
-         "        <DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
-  int64_t offset = 0;
-  for (size_t i = 0; i < cells.size(); ++i) {
-    offset += cells[i].kind->nodes;
-    out << (i % 16 == 0 ? "          " : " ") << offset << (i % 16 == 15 ? "\n" : "");
-  }
-  if (cells.size() % 16 != 0) out << '\n';
-  out << "        </DataArray>\n"
-         "        <DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
-  for (size_t i = 0; i < cells.size(); ++i)
-    out << (i % 16 == 0 ? "          " : " ") << cells[i].kind->vtkType
-        << (i % 16 == 15 ? "\n" : "");
-  if (cells.size() % 16 != 0) out << '\n';
-  out << "        </DataArray>\n"
-         "      </Cells>\n";
-
   // Cell data: the model entity each cell lies in, for thresholding and colouring in
   // ParaView. "dim" is the element's dimension (3 for volume elements, 2 for faces).
   auto intArray = [&](const char* name, auto value) {
-    out << "        <DataArray type=\"Int32\" Name=\"" << name << "\" format=\"ascii\">\n";
-    for (size_t i = 0; i < cells.size(); ++i)
-      out << (i % 16 == 0 ? "          " : " ") << value(cells[i])
-          << (i % 16 == 15 ? "\n" : "");
-    if (cells.size() % 16 != 0) out << '\n';
-    out << "        </DataArray>\n";
+    DataArray a{name, "Int32", 1, binary};
+    for (const Cell& c : cells) a.put(int32_t(value(c)));
+    add(std::move(a));
   };
-  out << "      <CellData Scalars=\"region\">\n";
   intArray("region", [&](const Cell& c) {
     const EntityId on = m.classification(c.e);
     return c.e.dim() == 3 && on.dim == 3 ? on.tag : -1;
@@ -125,10 +129,47 @@ void writeVtu(const mesh::Mesh& m, const std::string& path, const std::vector<in
       return (c.e.topo == Topo::Tet || c.e.topo == Topo::Prism) && size_t(c.e.index) < of.size() ? of[c.e.index]
                                                                                                 : -1;
     });
+
+  std::ofstream out(file.tempPath(), std::ios::binary | std::ios::trunc);
+  if (!out) throwInput(path + ": cannot open '" + file.tempPath() + "' for writing");
+  // Appended arrays: each one's offset into the appended block, which holds per array a
+  // UInt64 byte count and the bytes.
+  uint64_t appendedOffset = 0;
+  auto writeArray = [&](const DataArray& a) {
+    out << "        <DataArray type=\"" << a.type << "\"";
+    if (!a.name.empty()) out << " Name=\"" << a.name << "\"";
+    if (a.components != 1) out << " NumberOfComponents=\"" << a.components << "\"";
+    if (binary) {
+      out << " format=\"appended\" offset=\"" << appendedOffset << "\"/>\n";
+      appendedOffset += sizeof(uint64_t) + a.data.size();
+    } else {
+      out << " format=\"ascii\">\n" << a.data << "\n        </DataArray>\n";
+    }
+  };
+  out << "<?xml version=\"1.0\"?>\n"
+         "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\""
+      << (binary ? " header_type=\"UInt64\"" : "") << ">\n"
+      << "  <UnstructuredGrid>\n"
+      << "    <Piece NumberOfPoints=\"" << points << "\" NumberOfCells=\"" << cells.size() << "\">\n";
+  out << "      <Points>\n";
+  writeArray(arrays[0]);
+  out << "      </Points>\n      <Cells>\n";
+  for (int i = 1; i <= 3; ++i) writeArray(arrays[i]);
+  out << "      </Cells>\n      <CellData Scalars=\"region\">\n";
+  for (size_t i = 4; i < arrays.size(); ++i) writeArray(arrays[i]);
   out << "      </CellData>\n"
          "    </Piece>\n"
-         "  </UnstructuredGrid>\n"
-         "</VTKFile>\n";
+         "  </UnstructuredGrid>\n";
+  if (binary) {
+    out << "  <AppendedData encoding=\"raw\">\n_";
+    for (const DataArray& a : arrays) {
+      const uint64_t bytes = a.data.size();
+      out.write(reinterpret_cast<const char*>(&bytes), sizeof bytes);
+      out.write(a.data.data(), std::streamsize(a.data.size()));
+    }
+    out << "\n  </AppendedData>\n";
+  }
+  out << "</VTKFile>\n";
 
   out.flush();
   out.close();

@@ -18,7 +18,11 @@ namespace galm::io {
 /// one to one.
 inline constexpr std::array<int, 6> kPrismToVtkWedge = {0, 2, 1, 3, 5, 4};
 
-/// Writes `mesh` to `path` as ASCII VTU: points, the volume elements and every triangle
+/// How writeVtu stores the arrays: raw binary in an appended block (the default: what
+/// ParaView reads fastest) or text.
+enum class VtuEncoding { Binary, Ascii };
+
+/// Writes `mesh` to `path` as VTU (VTK XML, version 1.0, UInt64 headers): points, the volume elements and every triangle
 /// classified on a model face, with cell data "region" (model region tag, -1 for
 /// triangles), "face" (model face tag, -1 for volume elements) and "dim". Writes to a
 /// temporary file and renames it on success (common/AtomicFile.h).
@@ -26,6 +30,7 @@ inline constexpr std::array<int, 6> kPrismToVtkWedge = {0, 2, 1, 3, 5, 4};
 /// "layer" holds each tet's boundary layer index (0 at the wall; -1 for other cells), and
 /// with `layerOfPrism` (by prism index: a hybrid mesh's prism cells) each prism's.
 void writeVtu(const mesh::Mesh& mesh, const std::string& path,
-              const std::vector<int>& layerOfTet = {}, const std::vector<int>& layerOfPrism = {});
+              const std::vector<int>& layerOfTet = {}, const std::vector<int>& layerOfPrism = {},
+              VtuEncoding encoding = VtuEncoding::Binary);
 
 }  // namespace galm::io

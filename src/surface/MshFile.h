@@ -1,8 +1,9 @@
 #pragma once
 /// \file MshFile.h
-/// Gmsh MSH 4.1 files, written and read through the Gmsh API itself (no hand-written MSH
-/// code): one discrete entity per model entity used by the mesh (tag = model tag + 1), and
-/// one physical group per model face and per model region, named after the CAD names.
+/// Gmsh MSH 4.1 files: written by galm (MshWriter.cpp), read through the Gmsh API (any
+/// version Gmsh reads). One discrete entity per model entity used by the mesh (tag = model
+/// tag + 1), and one physical group per model face and per model region, named after the
+/// CAD names.
 
 #include <string>
 #include <vector>
@@ -18,18 +19,26 @@ struct PhysicalNames {
   std::vector<std::string> regions;  ///< by model region tag
 };
 
-/// Writes `mesh` as MSH 4.1 (ASCII) to `path` via a temporary file renamed on success:
-/// nodes with their classification and parameters, triangles on model faces, tets (prisms,
-/// pyramids) in model regions, with physical groups. With a non-empty `layerOfTet` (the
-/// boundary layer index of each tet, by tet index, -1 for others) the file also has an
-/// $ElementData block named "layer" with one value per volume element (-1 where there is
-/// no layer). A non-empty `modelPath` (the CAD file the mesh was made from) is recorded in
-/// a $GalmModel section at the end, which other MSH readers skip as the format allows for
-/// unknown sections. Throws Error on failure.
-/// `layerOfPrism` (by prism index: a hybrid mesh's prism cells) adds the prisms' layers.
+/// How writeMsh encodes numbers: binary (the default: fast and exact) or text.
+enum class MshEncoding { Binary, Ascii };
+
+/// Writes `mesh` as MSH 4.1 to `path` via a temporary file renamed on success: the
+/// $Entities section (one discrete entity per model entity used by the mesh, tag = model
+/// tag + 1, with its bounding box and physical group), nodes with their classification and
+/// parameters, points on model vertices, edges on model edges, triangles on model faces,
+/// tets (prisms, pyramids) in model regions, and the physical groups' names. With a
+/// non-empty `layerOfTet` (the boundary layer index of each tet, by tet index, -1 for
+/// others) the file also has an $ElementData block named "layer" with one value per volume
+/// element (-1 where there is no layer); `layerOfPrism` (by prism index: a hybrid mesh's
+/// prism cells) adds the prisms' layers. A non-empty `modelPath` (the CAD file the mesh was
+/// made from) is recorded in a $GalmModel section at the end, which other MSH readers skip
+/// as the format allows for unknown sections. Written by galm itself (Gmsh's writer would
+/// need a copy of the mesh in Gmsh and rebuilds its node cache per entity), in parallel
+/// chunks joined in order, so the bytes do not depend on the thread count. Throws Error on
+/// failure.
 void writeMsh(const mesh::Mesh& mesh, const PhysicalNames& names, const std::string& path,
               const std::vector<int>& layerOfTet = {}, const std::string& modelPath = {},
-              const std::vector<int>& layerOfPrism = {});
+              const std::vector<int>& layerOfPrism = {}, MshEncoding encoding = MshEncoding::Binary);
 
 /// A mesh read back from an MSH file, with its physical group names.
 struct MshContents {
