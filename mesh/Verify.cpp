@@ -4,6 +4,7 @@
 #include <array>
 #include <sstream>
 
+#include "common/Parallel.h"
 #include "common/Predicates.h"
 
 namespace galm::mesh {
@@ -89,30 +90,22 @@ void checkAdjacency(const Mesh& mesh, Entity e, Collector& out) {
   }
 }
 
-void checkDuplicates(const Mesh& mesh, Collector& out) {
-  for (int t = 1; t < kTopoCount && !out.full(); ++t) {
-    const Topo topo = Topo(t);
-    const int nv = vertexCountOf(topo);
-    std::vector<std::pair<std::array<int32_t, 8>, int32_t>> keys;
-    keys.reserve(mesh.count(topo));
-    for (int32_t i = 0; i < mesh.capacity(topo); ++i) {
-      Entity e{topo, i};
-      if (!mesh.alive(e)) continue;
-      std::array<int32_t, 8> k;
-      k.fill(-1);
-      EntityList vs = mesh.vertices(e);
-      for (int j = 0; j < nv; ++j) k[j] = vs[j].index;
-      // Insertion sort: at most 6 keys, and GCC's bounds analysis misreads std::sort here.
-      for (int a = 1; a < nv; ++a)
-        for (int b = a; b > 0 && k[b - 1] > k[b]; --b) std::swap(k[b - 1], k[b]);
-      keys.emplace_back(k, i);
-    }
-    std::sort(keys.begin(), keys.end());
-    for (size_t i = 1; i < keys.size(); ++i)
-      if (keys[i].first == keys[i - 1].first)
-        out.add(describe(mesh, Entity{topo, keys[i].second}) + ": same vertices as " +
-                describe(mesh, Entity{topo, keys[i - 1].second}));
+// An entity of the same topology and vertex set with a smaller index, found where such a
+// twin must be listed once adjacency holds (checked before): an edge's twin is upward of
+// its first vertex, a face's or region's upward of its first down entity (a twin of a face
+// over different edges has a twin edge, reported itself). No global sort: no memory per
+// entity, and the work is local.
+Entity duplicateOf(const Mesh& mesh, Entity e) {
+  const Entity below = mesh.down(e, 0);
+  if (!mesh.alive(below)) return {};
+  const std::span<const Entity> candidates = mesh.up(below);
+  const EntityList verts = mesh.vertices(e);
+  Entity first;
+  for (Entity c : candidates) {
+    if (c.topo != e.topo || c.index >= e.index || !mesh.alive(c)) continue;
+    if (sameVertexSet(mesh.vertices(c), verts) && (!first.valid() || c.index < first.index)) first = c;
   }
+  return first;
 }
 
 void checkClassification(const Mesh& mesh, Entity e, Collector& out) {
@@ -211,24 +204,39 @@ void checkGeometry(const Mesh& mesh, Entity e, Collector& out) {
   if (!ok) out.add(describe(mesh, e) + ": non-positive volume (inverted or flat)");
 }
 
+// Entities per parallel chunk of the checks.
+constexpr size_t kVerifyChunk = 16384;
+
 }  // namespace
 
 VerifyReport verify(const Mesh& mesh, const VerifyOptions& options) {
   VerifyReport report;
-  Collector out(report, options.maxProblems);
   const bool volumeMesh = mesh.countDim(3) > 0;
-  for (int t = 0; t < kTopoCount && !out.full(); ++t) {
+  // Each chunk of indices collects its own problems; joined in chunk order and cut at the
+  // limit they are the first problems in index order, whatever the thread count.
+  for (int t = 0; t < kTopoCount && int(report.problems.size()) < options.maxProblems; ++t) {
     const Topo topo = Topo(t);
-    for (int32_t i = 0; i < mesh.capacity(topo) && !out.full(); ++i) {
-      Entity e{topo, i};
-      if (!mesh.alive(e)) continue;
-      checkAdjacency(mesh, e, out);
-      checkClassification(mesh, e, out);
-      checkCompatibility(mesh, e, volumeMesh, out);
-      if (options.checkGeometry && e.dim() == 3) checkGeometry(mesh, e, out);
-    }
+    const size_t n = size_t(mesh.capacity(topo));
+    std::vector<VerifyReport> chunks((n + kVerifyChunk - 1) / kVerifyChunk);
+    parallelChunks(n, kVerifyChunk, [&](size_t begin, size_t end) {
+      VerifyReport& mine = chunks[begin / kVerifyChunk];
+      Collector out(mine, options.maxProblems);
+      for (size_t i = begin; i < end && !out.full(); ++i) {
+        const Entity e{topo, int32_t(i)};
+        if (!mesh.alive(e)) continue;
+        checkAdjacency(mesh, e, out);
+        checkClassification(mesh, e, out);
+        checkCompatibility(mesh, e, volumeMesh, out);
+        if (options.checkGeometry && e.dim() == 3) checkGeometry(mesh, e, out);
+        if (e.topo != Topo::Vertex)
+          if (const Entity twin = duplicateOf(mesh, e); twin.valid())
+            out.add(describe(mesh, e) + ": same vertices as " + describe(mesh, twin));
+      }
+    });
+    for (VerifyReport& c : chunks)
+      for (std::string& p : c.problems)
+        if (int(report.problems.size()) < options.maxProblems) report.problems.push_back(std::move(p));
   }
-  if (!out.full()) checkDuplicates(mesh, out);
   return report;
 }
 

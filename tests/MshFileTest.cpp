@@ -205,7 +205,9 @@ TEST(MshFile, AsciiAndBinaryReadBackToTheSameMesh) {
     ASSERT_NE(it, params.end());
     if (a.mesh.classification(v).dim == 1 || a.mesh.classification(v).dim == 2) {
       EXPECT_EQ(it->second[0], a.mesh.param(v)[0]);
-      if (a.mesh.classification(v).dim == 2) EXPECT_EQ(it->second[1], a.mesh.param(v)[1]);
+      if (a.mesh.classification(v).dim == 2) {
+        EXPECT_EQ(it->second[1], a.mesh.param(v)[1]);
+      }
     }
   }
 }

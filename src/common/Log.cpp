@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <ostream>
 
+#include "common/Memory.h"
+
 namespace galm {
 
 void Logger::info(const std::string& line) const {
@@ -22,8 +24,8 @@ double StageTimer::seconds() const {
 
 double StageTimer::done(const std::string& summary) {
   double s = seconds();
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.2f s", s);
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.2f s, peak %.0f MB", s, double(peakResidentBytes()) / 1e6);
   log_.info(name_ + ": " + summary + " (" + buf + ")");
   return s;
 }

@@ -25,7 +25,8 @@ class Logger {
   std::ostream* out_;
 };
 
-/// Times one stage; `done(summary)` prints "stage: summary (1.23 s)". Its destructor prints
+/// Times one stage; `done(summary)` prints "stage: summary (1.23 s, peak 456 MB)", the peak
+/// being the process's largest resident size so far (so the stage where it grows shows). Its destructor prints
 /// nothing, so a failed stage reports only its error.
 class StageTimer {
  public:

@@ -5,8 +5,10 @@
 /// only its own slots or its own buffer, and results are joined in chunk order. TBB
 /// (already in the process through OCCT) runs the chunks.
 
+#include <algorithm>
 #include <cstddef>
 #include <functional>
+#include <vector>
 
 namespace galm {
 
@@ -28,6 +30,20 @@ void parallelFor(size_t n, size_t grain, const Body& body) {
   parallelChunks(n, grain, [&](size_t begin, size_t end) {
     for (size_t i = begin; i < end; ++i) body(i);
   });
+}
+
+/// Sorts v by `less`, chunks at once then merged pairwise. The chunk bounds depend only on
+/// v's size, so equal elements end in the same order whatever the thread count.
+template <class T, class Less = std::less<>>
+void parallelSort(std::vector<T>& v, Less less = {}) {
+  constexpr size_t kGrain = size_t(1) << 16;
+  const size_t n = v.size();
+  parallelChunks(n, kGrain, [&](size_t begin, size_t end) { std::sort(v.begin() + begin, v.begin() + end, less); });
+  for (size_t width = kGrain; width < n; width *= 2)
+    parallelFor((n + 2 * width - 1) / (2 * width), 1, [&](size_t pair) {
+      const size_t begin = pair * 2 * width, mid = std::min(n, begin + width), end = std::min(n, begin + 2 * width);
+      std::inplace_merge(v.begin() + begin, v.begin() + mid, v.begin() + end, less);
+    });
 }
 
 }  // namespace galm

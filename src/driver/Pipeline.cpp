@@ -14,6 +14,7 @@
 
 #include "common/Check.h"
 #include "common/Error.h"
+#include "common/Parallel.h"
 #include "common/Predicates.h"
 #include "driver/SurfaceCheck.h"
 #include "driver/MeshingPass.h"
@@ -138,22 +139,45 @@ std::vector<std::string> checkAgainstModel(const mesh::Mesh& m, const model::Mod
   auto add = [&](std::string p) {
     if (problems.size() < 50) problems.push_back(std::move(p));
   };
-  for (mesh::Entity t : m.entities(2)) {
-    EntityId on = m.classification(t);
-    if (on.dim != 2) {
-      if (volumeMesh && m.up(t).size() != 2) add("an interior face has " + std::to_string(m.up(t).size()) + " tets");
-      continue;
+  // Faces in parallel chunks, each with its own problems, joined in chunk order.
+  const std::vector<mesh::Entity> faces = m.entities(2);
+  constexpr size_t kChunk = 16384;
+  struct FaceChunk {
+    std::vector<std::string> problems;
+    std::vector<int> trianglesOnFace;
+  };
+  std::vector<FaceChunk> chunks((faces.size() + kChunk - 1) / kChunk);
+  parallelChunks(faces.size(), kChunk, [&](size_t begin, size_t end) {
+    FaceChunk& c = chunks[begin / kChunk];
+    c.trianglesOnFace.assign(size_t(model.count(2)), 0);
+    for (size_t i = begin; i < end && c.problems.size() < 50; ++i) {
+      const mesh::Entity t = faces[i];
+      const EntityId on = m.classification(t);
+      const auto up = m.up(t);
+      if (on.dim != 2) {
+        if (volumeMesh && up.size() != 2) c.problems.push_back("an interior face has " + std::to_string(up.size()) + " tets");
+        continue;
+      }
+      ++c.trianglesOnFace[size_t(on.tag)];
+      if (!volumeMesh) continue;
+      // The regions on its two sides, as sorted lists of at most two.
+      std::array<int, 2> want{-1, -1}, got{-1, -1};
+      int nWant = 0, nGot = 0;
+      for (int s = 0; s < 2; ++s)
+        if (regions[on.tag][s] >= 0) want[nWant++] = regions[on.tag][s];
+      for (mesh::Entity r : up)
+        if (nGot < 2) got[nGot++] = m.classification(r).tag;
+      if (want[0] > want[1] && nWant == 2) std::swap(want[0], want[1]);
+      if (got[0] > got[1] && nGot == 2) std::swap(got[0], got[1]);
+      if (size_t(nWant) != up.size() || want != got)
+        c.problems.push_back("a triangle on model face " + std::to_string(on.tag) + " has " +
+                             std::to_string(up.size()) + " tets in the wrong regions (expected " +
+                             std::to_string(nWant) + ")");
     }
-    ++trianglesOnFace[on.tag];
-    if (!volumeMesh) continue;
-    std::multiset<int> want, got;
-    for (int s = 0; s < 2; ++s)
-      if (regions[on.tag][s] >= 0) want.insert(regions[on.tag][s]);
-    for (mesh::Entity r : m.up(t)) got.insert(m.classification(r).tag);
-    if (want != got)
-      add("a triangle on model face " + std::to_string(on.tag) + " has " +
-          std::to_string(got.size()) + " tets in the wrong regions (expected " +
-          std::to_string(want.size()) + ")");
+  });
+  for (FaceChunk& c : chunks) {
+    for (std::string& p : c.problems) add(std::move(p));
+    for (size_t f = 0; f < c.trianglesOnFace.size(); ++f) trianglesOnFace[f] += c.trianglesOnFace[f];
   }
   for (int f = 0; f < model.count(2); ++f)
     if (trianglesOnFace[f] == 0) add("model face " + std::to_string(f) + " has no triangles");
@@ -368,18 +392,36 @@ void checkStage(const model::Model& model, PipelineResult& result, const Logger&
   }
   // The largest dihedral angle, in the layers and in the fill: a flat tet (near 180
   // degrees) is what solvers choke on, so say where it is.
+  // Tallied per chunk of cells and joined (maxima and counts: the same whatever the order).
+  struct Tally {
+    double worstLayer = 0, worstFill = 0;
+    int flat = 0, over170Layer = 0, over170Fill = 0;
+  };
+  const std::vector<mesh::Entity> cells = result.mesh.entities(3);
+  constexpr size_t kChunk = 16384;
+  std::vector<Tally> tallies((cells.size() + kChunk - 1) / kChunk);
+  parallelChunks(cells.size(), kChunk, [&](size_t begin, size_t end) {
+    Tally& t = tallies[begin / kChunk];
+    for (size_t i = begin; i < end; ++i) {
+      const mesh::Entity c = cells[i];
+      if (c.topo != mesh::Topo::Tet) continue;
+      const auto v = result.mesh.vertices(c);
+      double angles[6];
+      mesh::tetDihedralAngles(result.mesh.point(v[0]), result.mesh.point(v[1]), result.mesh.point(v[2]),
+                              result.mesh.point(v[3]), angles);
+      const double worst = *std::max_element(angles, angles + 6);
+      const bool layer = c.index < int(result.layerOfTet.size()) && result.layerOfTet[c.index] >= 0;
+      double& into = layer ? t.worstLayer : t.worstFill;
+      into = std::max(into, worst);
+      if (worst >= 175.0) ++t.flat;
+      if (worst > 170.0) ++(layer ? t.over170Layer : t.over170Fill);
+    }
+  });
   double worstLayer = 0, worstFill = 0;
   int flat = 0, over170Layer = 0, over170Fill = 0;
-  for (mesh::Entity t : result.mesh.entities(3)) {
-    const auto v = result.mesh.vertices(t);
-    double angles[6];
-    mesh::tetDihedralAngles(result.mesh.point(v[0]), result.mesh.point(v[1]),
-                            result.mesh.point(v[2]), result.mesh.point(v[3]), angles);
-    const double worst = *std::max_element(angles, angles + 6);
-    const bool layer = t.index < int(result.layerOfTet.size()) && result.layerOfTet[t.index] >= 0;
-    (layer ? worstLayer : worstFill) = std::max(layer ? worstLayer : worstFill, worst);
-    if (worst >= 175.0) ++flat;
-    if (worst > 170.0) ++(layer ? over170Layer : over170Fill);
+  for (const Tally& t : tallies) {
+    worstLayer = std::max(worstLayer, t.worstLayer), worstFill = std::max(worstFill, t.worstFill);
+    flat += t.flat, over170Layer += t.over170Layer, over170Fill += t.over170Fill;
   }
   char buf[200];
   if (result.layerOfTet.empty())

@@ -66,9 +66,7 @@ class Encoder {
   void i32(int v) { binary_ ? raw(v) : integer(v); }
   void f64(double v) {
     if (binary_) return raw(v);
-    char buf[32];
-    out_.append(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);  // shortest exact form
-    out_.push_back(' ');
+    token(v);  // the shortest form that reads back exactly
   }
   void endLine() {
     if (binary_) return;
@@ -85,9 +83,16 @@ class Encoder {
   }
   template <class T>
   void integer(T v) {
-    char buf[24];
-    out_.append(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);
-    out_.push_back(' ');
+    token(v);
+  }
+  // Formats straight into the output (no temporary buffer), then a space.
+  template <class T>
+  void token(T v) {
+    const size_t at = out_.size();
+    out_.resize(at + 32);
+    char* end = std::to_chars(out_.data() + at, out_.data() + at + 31, v).ptr;
+    *end++ = ' ';
+    out_.resize(size_t(end - out_.data()));
   }
   std::string& out_;
   bool binary_;
