@@ -249,10 +249,7 @@ void Mesh::destroy(Entity e) {
   const int nd = downCountOf(e.topo);
   for (int i = 0; i < nd; ++i) {
     Entity d = down(e, i);
-    auto& up = store(d.topo).up[d.index];
-    auto it = std::find(up.begin(), up.end(), e);
-    GALM_CHECK(it != up.end(), "upward adjacency out of sync");
-    up.erase(it);
+    GALM_CHECK(store(d.topo).up[d.index].erase(e), "upward adjacency out of sync");
   }
   s.alive[e.index] = 0;
   s.on[e.index] = EntityId{};
@@ -261,18 +258,10 @@ void Mesh::destroy(Entity e) {
     const int nv = vertexCountOf(e.topo);
     std::fill_n(s.verts.begin() + size_t(e.index) * nv, nv, -1);
   }
-  s.up[e.index].shrink_to_fit();
+  s.up[e.index].release();
   s.freeList.push_back(e.index);
   --s.live;
 }
-
-bool Mesh::alive(Entity e) const {
-  if (!e.valid()) return false;
-  const Store& s = store(e.topo);
-  return size_t(e.index) < s.alive.size() && s.alive[e.index];
-}
-
-int Mesh::count(Topo t) const { return store(t).live; }
 
 int Mesh::countDim(int dim) const {
   int n = 0;
@@ -280,8 +269,6 @@ int Mesh::countDim(int dim) const {
     if (dimOf(Topo(t)) == dim) n += stores_[t].live;
   return n;
 }
-
-int Mesh::capacity(Topo t) const { return int(store(t).alive.size()); }
 
 std::vector<Entity> Mesh::entities(int dim) const {
   std::vector<Entity> out;
@@ -295,38 +282,12 @@ std::vector<Entity> Mesh::entities(int dim) const {
   return out;
 }
 
-Entity Mesh::down(Entity e, int i) const {
-  const int nd = downCountOf(e.topo);
-  GALM_DEBUG_CHECK(i >= 0 && i < nd, "down index out of range");
-  return Entity{downTopoOf(e.topo, i), store(e.topo).down[size_t(e.index) * nd + i]};
-}
-
 EntityList Mesh::downs(Entity e) const {
   EntityList out;
   const int nd = downCountOf(e.topo);
   for (int i = 0; i < nd; ++i) out.push(down(e, i));
   return out;
 }
-
-EntityList Mesh::vertices(Entity e) const {
-  EntityList out;
-  if (e.topo == Topo::Vertex) {
-    out.push(e);
-    return out;
-  }
-  const int nv = vertexCountOf(e.topo);
-  const int32_t* v = store(e.topo).verts.data() + size_t(e.index) * nv;
-  for (int i = 0; i < nv; ++i) out.push(Entity{Topo::Vertex, v[i]});
-  return out;
-}
-
-std::span<const Entity> Mesh::up(Entity e) const { return store(e.topo).up[e.index]; }
-
-EntityId Mesh::classification(Entity e) const { return store(e.topo).on[e.index]; }
-
-const Vec3& Mesh::point(Entity vertex) const { return points_[vertex.index]; }
-
-const Vec2& Mesh::param(Entity vertex) const { return params_[vertex.index]; }
 
 void Mesh::setPoint(Entity vertex, const Vec3& x, const Vec2& param) {
   GALM_DEBUG_CHECK(vertex.topo == Topo::Vertex && alive(vertex), "setPoint on a non-vertex");

@@ -14,6 +14,7 @@
 #include "common/EntityId.h"
 #include "common/Vec.h"
 #include "mesh/Topology.h"
+#include "mesh/UpList.h"
 
 namespace galm::mesh {
 
@@ -111,7 +112,7 @@ class Mesh {
     std::vector<int32_t> down;            // downCountOf(t) per entity (vertex: none)
     std::vector<int32_t> verts;           // vertexCountOf(t) per entity (vertex: none)
     std::vector<EntityId> on;             // classification
-    std::vector<std::vector<Entity>> up;  // upward adjacency
+    std::vector<UpList<Entity>> up;       // upward adjacency
     std::vector<uint8_t> alive;
     std::vector<int32_t> freeList;        // reused LIFO
     int live = 0;
@@ -125,5 +126,42 @@ class Mesh {
   std::vector<Vec3> points_;
   std::vector<Vec2> params_;
 };
+
+// ---- inline accessors (on every query's path) ----------------------------------------
+
+inline bool Mesh::alive(Entity e) const {
+  if (!e.valid()) return false;
+  const Store& s = store(e.topo);
+  return size_t(e.index) < s.alive.size() && s.alive[size_t(e.index)];
+}
+
+inline int Mesh::count(Topo t) const { return store(t).live; }
+
+inline int Mesh::capacity(Topo t) const { return int(store(t).alive.size()); }
+
+inline Entity Mesh::down(Entity e, int i) const {
+  const int nd = downCountOf(e.topo);
+  return Entity{downTopoOf(e.topo, i), store(e.topo).down[size_t(e.index) * size_t(nd) + size_t(i)]};
+}
+
+inline EntityList Mesh::vertices(Entity e) const {
+  EntityList out;
+  if (e.topo == Topo::Vertex) {
+    out.push(e);
+    return out;
+  }
+  const int nv = vertexCountOf(e.topo);
+  const int32_t* v = store(e.topo).verts.data() + size_t(e.index) * size_t(nv);
+  for (int i = 0; i < nv; ++i) out.push(Entity{Topo::Vertex, v[i]});
+  return out;
+}
+
+inline std::span<const Entity> Mesh::up(Entity e) const { return store(e.topo).up[size_t(e.index)].span(); }
+
+inline EntityId Mesh::classification(Entity e) const { return store(e.topo).on[size_t(e.index)]; }
+
+inline const Vec3& Mesh::point(Entity vertex) const { return points_[size_t(vertex.index)]; }
+
+inline const Vec2& Mesh::param(Entity vertex) const { return params_[size_t(vertex.index)]; }
 
 }  // namespace galm::mesh

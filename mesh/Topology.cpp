@@ -64,16 +64,19 @@ const Table& tableOf(Topo t) { return kTables[int(t)]; }
 
 }  // namespace
 
-int dimOf(Topo t) { return tableOf(t).dim; }
-int vertexCountOf(Topo t) { return tableOf(t).vertexCount; }
-int downCountOf(Topo t) { return tableOf(t).downCount; }
+// The inline tables of Topology.h must agree with these.
+static_assert([] {
+  for (int t = 0; t < kTopoCount; ++t) {
+    if (kTables[t].dim != kDimOf[t] || kTables[t].vertexCount != kVertexCountOf[t] ||
+        kTables[t].downCount != kDownCountOf[t])
+      return false;
+    for (int i = 0; i < kTables[t].downCount; ++i)
+      if (kTables[t].downTopo[i] != kDownTopoOf[t][i]) return false;
+  }
+  return true;
+}());
 const char* nameOf(Topo t) { return tableOf(t).name; }
 
-Topo downTopoOf(Topo t, int i) {
-  const Table& tab = tableOf(t);
-  GALM_DEBUG_CHECK(i >= 0 && i < tab.downCount, "down index out of range");
-  return tab.downTopo[i];
-}
 
 std::span<const int8_t> downVerticesOf(Topo t, int i) {
   const Table& tab = tableOf(t);

@@ -35,17 +35,32 @@ enum class Topo : uint8_t { Vertex, Edge, Triangle, Quad, Tet, Prism, Pyramid };
 /// Number of topologies.
 inline constexpr int kTopoCount = 7;
 
+// Per topology, in enum order (inline: these are on every mesh query's path).
+inline constexpr int8_t kDimOf[kTopoCount] = {0, 1, 2, 2, 3, 3, 3};
+inline constexpr int8_t kVertexCountOf[kTopoCount] = {1, 2, 3, 4, 4, 6, 5};
+inline constexpr int8_t kDownCountOf[kTopoCount] = {0, 2, 3, 4, 4, 5, 5};
+
 /// Dimension of a topology (0..3).
-int dimOf(Topo t);
+inline int dimOf(Topo t) { return kDimOf[int(t)]; }
 /// Number of vertices of a topology.
-int vertexCountOf(Topo t);
+inline int vertexCountOf(Topo t) { return kVertexCountOf[int(t)]; }
 /// Number of one-level-down entities (edge: 2 vertices, tri: 3 edges, tet: 4 tris, ...).
-int downCountOf(Topo t);
+inline int downCountOf(Topo t) { return kDownCountOf[int(t)]; }
 /// Name ("vertex", "edge", "triangle", ...).
 const char* nameOf(Topo t);
 
+// The topology of each one-level-down entity, per topology (unused slots: Vertex).
+inline constexpr Topo kDownTopoOf[kTopoCount][5] = {
+    {},
+    {Topo::Vertex, Topo::Vertex},
+    {Topo::Edge, Topo::Edge, Topo::Edge},
+    {Topo::Edge, Topo::Edge, Topo::Edge, Topo::Edge},
+    {Topo::Triangle, Topo::Triangle, Topo::Triangle, Topo::Triangle},
+    {Topo::Triangle, Topo::Quad, Topo::Quad, Topo::Quad, Topo::Triangle},
+    {Topo::Quad, Topo::Triangle, Topo::Triangle, Topo::Triangle, Topo::Triangle}};
+
 /// Topology of the i-th one-level-down entity of t (e.g. prism face 1 is a Quad).
-Topo downTopoOf(Topo t, int i);
+inline Topo downTopoOf(Topo t, int i) { return kDownTopoOf[int(t)][i]; }
 /// Local vertices of the i-th one-level-down entity of t, in the order given above
 /// (for an edge of a face, for a face of an element; for an edge: its vertex i).
 std::span<const int8_t> downVerticesOf(Topo t, int i);

@@ -197,7 +197,9 @@ TEST(VtuWriter, FullPrecisionCoordinatesInBothEncodings) {
   io::writeVtu(m, file.string(), {}, {}, encoding);
   const std::string xml = readFile(file);
   // Text has each coordinate's shortest form that reads back exactly.
-  if (encoding == io::VtuEncoding::Ascii) EXPECT_NE(xml.find("0.1 0.3333333333333333 -2e-300"), std::string::npos);
+  if (encoding == io::VtuEncoding::Ascii) {
+    EXPECT_NE(xml.find("0.1 0.3333333333333333 -2e-300"), std::string::npos);
+  }
   const std::vector<double> xyz = points(xml);
   ASSERT_EQ(xyz.size(), 3u);
   EXPECT_EQ(xyz[0], 0.1);  // exact round trip

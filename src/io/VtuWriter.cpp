@@ -87,15 +87,15 @@ void writeVtu(const mesh::Mesh& m, const std::string& path, const std::vector<in
   std::vector<DataArray> arrays;
   auto add = [&](DataArray a) { arrays.push_back(std::move(a)); };
   {
-    DataArray xyz{"", "Float64", 3, binary};
+    DataArray xyz{"", "Float64", 3, binary, {}};
     for (int32_t i = 0; i < vertexSlots; ++i)
       if (pointId[i] >= 0)
         for (int k = 0; k < 3; ++k) xyz.put(m.point(Entity{Topo::Vertex, i})[k]);
     add(std::move(xyz));
   }
   {
-    DataArray connectivity{"connectivity", "Int64", 1, binary}, offsets{"offsets", "Int64", 1, binary},
-        types{"types", "UInt8", 1, binary};
+    DataArray connectivity{"connectivity", "Int64", 1, binary, {}}, offsets{"offsets", "Int64", 1, binary, {}},
+        types{"types", "UInt8", 1, binary, {}};
     int64_t offset = 0;
     for (const Cell& c : cells) {
       const mesh::EntityList v = m.vertices(c.e);
@@ -110,7 +110,7 @@ void writeVtu(const mesh::Mesh& m, const std::string& path, const std::vector<in
   // Cell data: the model entity each cell lies in, for thresholding and colouring in
   // ParaView. "dim" is the element's dimension (3 for volume elements, 2 for faces).
   auto intArray = [&](const char* name, auto value) {
-    DataArray a{name, "Int32", 1, binary};
+    DataArray a{name, "Int32", 1, binary, {}};
     for (const Cell& c : cells) a.put(int32_t(value(c)));
     add(std::move(a));
   };
