@@ -206,8 +206,15 @@ Entity Mesh::buildEntity(Topo t, EntityId on, std::span<const Entity> vertices) 
              std::string("wrong number of vertices for a ") + nameOf(t));
   for (Entity v : vertices)
     GALM_CHECK(v.topo == Topo::Vertex && alive(v), "buildEntity needs live vertices");
+  return buildChecked(t, on, vertices);
+}
+
+Entity Mesh::buildChecked(Topo t, EntityId on, std::span<const Entity> vertices) {
+  const int d = dimOf(t);
   std::array<Entity, 8> down{};
   const int nd = downCountOf(t);
+  // An entity with a down entity made just now cannot exist yet: no search for it then.
+  bool madeDown = false;
   if (d > 1) {
     for (int i = 0; i < nd; ++i) {
       auto local = downVerticesOf(t, i);
@@ -216,7 +223,8 @@ Entity Mesh::buildEntity(Topo t, EntityId on, std::span<const Entity> vertices) 
       std::span<const Entity> subSpan(sub.data(), local.size());
       Topo st = downTopoOf(t, i);
       Entity found = findEntity(st, subSpan);
-      down[i] = found.valid() ? found : buildEntity(st, on, subSpan);
+      if (!found.valid()) found = buildChecked(st, on, subSpan), madeDown = true;
+      down[i] = found;
     }
   } else {
     down[0] = vertices[0];
@@ -230,8 +238,11 @@ Entity Mesh::buildEntity(Topo t, EntityId on, std::span<const Entity> vertices) 
   for (int i = 0; i < nv; ++i)
     for (int j = i + 1; j < nv; ++j)
       GALM_CHECK(vertices[i] != vertices[j], std::string("a ") + nameOf(t) + " repeats a vertex");
-  GALM_CHECK(!findEntity(t, vertices).valid(),
-             std::string("a ") + nameOf(t) + " with these vertices already exists");
+  // Every down entity found: a twin would be upward of the first one.
+  if (!madeDown)
+    for (Entity u : up(down[0]))
+      GALM_CHECK(u.topo != t || !sameSet(vertices, this->vertices(u)),
+                 std::string("a ") + nameOf(t) + " with these vertices already exists");
   Entity e{t, allocate(t)};
   Store& s = store(t);
   s.on[e.index] = on;
@@ -316,9 +327,16 @@ Entity Mesh::findEntity(Topo t, std::span<const Entity> verts) const {
     if (v.topo != Topo::Vertex || !alive(v)) return Entity{};
   if (d == 0) return verts[0];
   if (d == 1) return findEdge(verts[0], verts[1]);
-  // Walk up from the first vertex, only through edges whose ends are both in the set.
-  for (Entity e : up(verts[0])) {
-    if (!containsAll(verts, vertices(e))) continue;
+  // The entity has an edge from the first vertex to one of the others; its faces (and, for a
+  // region, its faces' regions) are upward of that edge. With the vertices of a triangle or
+  // a tet, any two are an edge of it: the first pair decides.
+  const bool simplex = t == Topo::Triangle || t == Topo::Tet;
+  for (size_t k = 1; k < verts.size(); ++k) {
+    const Entity e = findEdge(verts[0], verts[k]);
+    if (!e.valid()) {
+      if (simplex) return Entity{};
+      continue;
+    }
     for (Entity f : up(e)) {
       if (d == 2) {
         if (f.topo == t && sameSet(verts, vertices(f))) return f;
@@ -328,6 +346,7 @@ Entity Mesh::findEntity(Topo t, std::span<const Entity> verts) const {
       for (Entity r : up(f))
         if (r.topo == t && sameSet(verts, vertices(r))) return r;
     }
+    if (simplex) return Entity{};
   }
   return Entity{};
 }

@@ -118,6 +118,8 @@ class Mesh {
     int live = 0;
   };
   int32_t allocate(Topo t);
+  // buildEntity after its argument checks (recursion on the sub-entities skips them).
+  Entity buildChecked(Topo t, EntityId on, std::span<const Entity> vertices);
   void linkUp(Entity e);
   Store& store(Topo t) { return stores_[int(t)]; }
   const Store& store(Topo t) const { return stores_[int(t)]; }
