@@ -51,6 +51,8 @@ struct MeshArgs {
   std::string elements = "tets";
   bool ascii = false;
   int threads = 0;  // 0: every core
+  std::string dumpSurface;
+  std::string dumpTetgen;
   bool quiet = false;
 };
 
@@ -188,6 +190,8 @@ int runMesh(const MeshArgs& a) {
   options.layers.clearance = a.layerClearance;
   options.layers.fillSizing.maxSlabAspect = a.fillSlabAspect;
   options.hybrid = a.elements == "hybrid";
+  options.dumpSurface = a.dumpSurface;
+  options.volume.dumpInput = a.dumpTetgen;
   driver::PipelineResult result = driver::runPipeline(model, options, log);
 
   StageTimer writeTimer(log, "write");
@@ -314,6 +318,13 @@ Command addMeshCommand(CLI::App& app) {
                   "whatever the count")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  sub->add_option("--dump-surface", args->dumpSurface,
+                  "Diagnostics: also write the surface mesh the layers grow from here (MSH)")
+      ->group("Diagnostics");
+  sub->add_option("--dump-tetgen", args->dumpTetgen,
+                  "Diagnostics: also write the volume fill's TetGen input as BASE.node and BASE.poly "
+                  "(the progress line gives the switches)")
+      ->group("Diagnostics");
   sub->add_flag("-q,--quiet", args->quiet, "No progress lines");
   return [args] { return runMesh(*args); };
 }

@@ -14,3 +14,11 @@ target_link_libraries(galm-bench-collisions PRIVATE layers surface model attrib)
 add_executable(galm-bench-thin ThinBench.cpp)
 galm_executable(galm-bench-thin)
 target_link_libraries(galm-bench-thin PRIVATE driver thin attrib model)
+
+# Stage times, tets/s and peak memory of whole galm runs against TetGen alone and Gmsh's
+# extrusion on the same inputs (bench/PerfBench.cpp; README "Performance").
+add_executable(galm-bench-perf PerfBench.cpp)
+galm_executable(galm-bench-perf)
+target_link_libraries(galm-bench-perf PRIVATE surface model attrib galm_tetgen)
+target_compile_definitions(galm-bench-perf PRIVATE GALM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(galm-bench-perf galm)

@@ -35,7 +35,7 @@ int32_t Mesh::allocate(Topo t) {
     index = int32_t(s.alive.size());
     s.down.resize(s.down.size() + downCountOf(t), -1);
     s.verts.resize(s.verts.size() + (t == Topo::Vertex ? 0 : vertexCountOf(t)), -1);
-    s.on.emplace_back();
+    s.on.push_back(packOn(EntityId{}));
     s.up.emplace_back();
     s.alive.push_back(0);
     if (t == Topo::Vertex) {
@@ -59,7 +59,7 @@ void Mesh::linkUp(Entity e) {
 Entity Mesh::createVertex(const Vec3& x, EntityId on, const Vec2& param) {
   GALM_CHECK(on.valid(), "a vertex must be classified");
   Entity v{Topo::Vertex, allocate(Topo::Vertex)};
-  store(Topo::Vertex).on[v.index] = on;
+  store(Topo::Vertex).on[v.index] = packOn(on);
   points_[v.index] = x;
   params_[v.index] = param;
   return v;
@@ -192,7 +192,7 @@ Entity Mesh::createEntity(Topo t, EntityId on, std::span<const Entity> down) {
              std::string("a ") + nameOf(t) + " with these vertices already exists");
   Entity e{t, allocate(t)};
   Store& s = store(t);
-  s.on[e.index] = on;
+  s.on[e.index] = packOn(on);
   for (int i = 0; i < int(down.size()); ++i) s.down[size_t(e.index) * down.size() + i] = down[i].index;
   for (int i = 0; i < nv; ++i) s.verts[size_t(e.index) * nv + i] = verts[i].index;
   linkUp(e);
@@ -245,7 +245,7 @@ Entity Mesh::buildChecked(Topo t, EntityId on, std::span<const Entity> vertices)
                  std::string("a ") + nameOf(t) + " with these vertices already exists");
   Entity e{t, allocate(t)};
   Store& s = store(t);
-  s.on[e.index] = on;
+  s.on[e.index] = packOn(on);
   for (int i = 0; i < nd; ++i) s.down[size_t(e.index) * nd + i] = down[i].index;
   for (int i = 0; i < nv; ++i) s.verts[size_t(e.index) * nv + i] = vertices[i].index;
   linkUp(e);
@@ -263,7 +263,7 @@ void Mesh::destroy(Entity e) {
     GALM_CHECK(store(d.topo).up[d.index].erase(e), "upward adjacency out of sync");
   }
   s.alive[e.index] = 0;
-  s.on[e.index] = EntityId{};
+  s.on[e.index] = packOn(EntityId{});
   std::fill_n(s.down.begin() + size_t(e.index) * nd, nd, -1);
   if (e.topo != Topo::Vertex) {
     const int nv = vertexCountOf(e.topo);
@@ -308,7 +308,7 @@ void Mesh::setPoint(Entity vertex, const Vec3& x, const Vec2& param) {
 
 void Mesh::reclassify(Entity e, EntityId on) {
   GALM_CHECK(alive(e) && on.valid(), "reclassify needs a live entity and a model entity");
-  store(e.topo).on[e.index] = on;
+  store(e.topo).on[e.index] = packOn(on);
 }
 
 Entity Mesh::findEdge(Entity a, Entity b) const {

@@ -11,6 +11,7 @@
 #include <span>
 #include <vector>
 
+#include "common/Check.h"
 #include "common/EntityId.h"
 #include "common/Vec.h"
 #include "mesh/Topology.h"
@@ -111,12 +112,22 @@ class Mesh {
   struct Store {
     std::vector<int32_t> down;            // downCountOf(t) per entity (vertex: none)
     std::vector<int32_t> verts;           // vertexCountOf(t) per entity (vertex: none)
-    std::vector<EntityId> on;             // classification
+    std::vector<uint32_t> on;             // classification, packed (packOn)
     std::vector<UpList<Entity>> up;       // upward adjacency
     std::vector<uint8_t> alive;
     std::vector<int32_t> freeList;        // reused LIFO
     int live = 0;
   };
+  // A classification in 4 bytes: dimension in the top two bits, tag below (the model's tags
+  // are far below 2^30); all ones for none.
+  static uint32_t packOn(EntityId on) {
+    if (!on.valid()) return ~uint32_t(0);
+    GALM_CHECK(on.dim <= 3 && on.tag < (1 << 30), "a model entity tag beyond the mesh's 30 bits");
+    return (uint32_t(on.dim) << 30) | uint32_t(on.tag);
+  }
+  static EntityId unpackOn(uint32_t on) {
+    return on == ~uint32_t(0) ? EntityId{} : EntityId{int(on >> 30), int(on & 0x3FFFFFFFu)};
+  }
   int32_t allocate(Topo t);
   // buildEntity after its argument checks (recursion on the sub-entities skips them).
   Entity buildChecked(Topo t, EntityId on, std::span<const Entity> vertices);
@@ -160,7 +171,7 @@ inline EntityList Mesh::vertices(Entity e) const {
 
 inline std::span<const Entity> Mesh::up(Entity e) const { return store(e.topo).up[size_t(e.index)].span(); }
 
-inline EntityId Mesh::classification(Entity e) const { return store(e.topo).on[size_t(e.index)]; }
+inline EntityId Mesh::classification(Entity e) const { return unpackOn(store(e.topo).on[size_t(e.index)]); }
 
 inline const Vec3& Mesh::point(Entity vertex) const { return points_[size_t(vertex.index)]; }
 

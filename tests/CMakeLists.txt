@@ -38,7 +38,7 @@ function(galm_test name)
   endif()
 endfunction()
 
-foreach(area common mesh model io pipeline laws attrib manifolds growth slice repair report blends volume proximity thin batch)
+foreach(area common mesh model io pipeline laws attrib manifolds growth slice repair report blends volume proximity thin batch threads)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${area}.cmake")
     include("${CMAKE_CURRENT_SOURCE_DIR}/${area}.cmake")
   endif()

@@ -22,6 +22,7 @@
 #include "layers/LayerGrowth.h"
 #include "mesh/Quality.h"
 #include "mesh/Verify.h"
+#include "surface/MshFile.h"
 
 namespace galm::driver {
 
@@ -302,6 +303,7 @@ void runMeshingPass(const model::Model& model, const PipelineOptions& options,
     // change them any more.
     volume::repairFlatSurfaceTriangles(result.mesh, faceRegionsOf(model),
                                        volumeOptionsFor(model, options.volume), log);
+    if (!options.dumpSurface.empty()) surface::writeMsh(result.mesh, {}, options.dumpSurface);
     StageTimer timer(log, "layers");
     try {
       grownLayers = layers::growLayers(result.mesh, model, specs, options.layers);

@@ -51,6 +51,9 @@ struct PipelineOptions {
   /// `--elements hybrid`: the layer prisms become prism cells, with pyramids where their
   /// side quads face tets (layers/HybridCells.h); false: all tets.
   bool hybrid = false;
+  /// Non-empty: the surface mesh the layers grow from (after its flat triangles are
+  /// repaired) is also written here as MSH, for benchmarks against other layer meshers.
+  std::string dumpSurface;
 };
 
 /// Per-stage wall times in seconds (for progress lines and benchmarks).

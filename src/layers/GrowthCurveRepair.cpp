@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/Parallel.h"
 #include "layers/GrowthDirection.h"
 #include "layers/LayerCells.h"
 
@@ -25,6 +26,18 @@ StackStatus stackStatus(const Curves& curves, const std::array<int, 3>& t,
   const int n = cellCount(curves, t);
   StackStatus status(size_t(std::max(n, 0)), 1);
   for (int k = 0; k < n; ++k) status[k] = checkCell(curves, t, k, prism).valid ? 1 : 0;
+  return status;
+}
+
+// Triangles per parallel chunk of the validity sweeps.
+constexpr size_t kCheckChunk = 2048;
+
+// The status of every triangle's stack, checked in parallel (each triangle's own slot).
+std::vector<StackStatus> allStatuses(const Curves& curves, const LayeredTriangles& topo,
+                                     const PrismCheckOptions& prism) {
+  std::vector<StackStatus> status(topo.triangles.size());
+  parallelFor(status.size(), kCheckChunk,
+              [&](size_t t) { status[t] = stackStatus(curves, topo.triangles[t], prism); });
   return status;
 }
 
@@ -189,11 +202,10 @@ int prismCount(const Curves& curves, const std::array<int, 3>& t) {
 std::vector<PrismRef> invalidPrisms(const Curves& curves, const LayeredTriangles& topo,
                                     const PrismCheckOptions& prism) {
   std::vector<PrismRef> out;
-  for (size_t t = 0; t < topo.triangles.size(); ++t) {
-    const StackStatus s = stackStatus(curves, topo.triangles[t], prism);
-    for (size_t k = 0; k < s.size(); ++k)
-      if (!s[k]) out.push_back({int(t), int(k)});
-  }
+  const std::vector<StackStatus> status = allStatuses(curves, topo, prism);
+  for (size_t t = 0; t < status.size(); ++t)
+    for (size_t k = 0; k < status[t].size(); ++k)
+      if (!status[t][k]) out.push_back({int(t), int(k)});
   return out;
 }
 
@@ -309,9 +321,7 @@ SmoothingStats smoothGrowthCurves(Curves& curves, const LayeredTriangles& topo,
 ShrinkStats shrinkGrowthCurves(Curves& curves, const LayeredTriangles& topo,
                                const ShrinkOptions& o, const PrismCheckOptions& prism) {
   ShrinkStats stats;
-  std::vector<StackStatus> status(topo.triangles.size());
-  for (size_t t = 0; t < topo.triangles.size(); ++t)
-    status[t] = stackStatus(curves, topo.triangles[t], prism);
+  std::vector<StackStatus> status = allStatuses(curves, topo, prism);
   auto invalidCount = [&] {
     int n = 0;
     for (const auto& s : status) n += int(std::count(s.begin(), s.end(), 0));

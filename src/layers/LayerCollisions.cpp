@@ -11,6 +11,7 @@
 #include <CGAL/intersections.h>
 
 #include "common/Check.h"
+#include "common/Parallel.h"
 
 namespace galm::layers {
 
@@ -218,14 +219,22 @@ std::vector<std::pair<int, int>> findIntersectingTriangles(
     }
     boxes.emplace_back(lo, hi, int(i));
   }
-  std::vector<std::pair<int, int>> pairs;
+  // The candidate pairs in the order the box intersection reports them, then the exact
+  // tests in parallel; the first maxPairs colliding candidates, as one thread would take.
+  std::vector<std::pair<int, int>> candidates;
   auto report = [&](const Box& a, const Box& b) {
-    if (int(pairs.size()) >= maxPairs) return;
     const int i = a.info(), j = b.info();
-    if (collide(triangles[i], triangles[j])) pairs.emplace_back(std::min(i, j), std::max(i, j));
+    candidates.emplace_back(std::min(i, j), std::max(i, j));
   };
   // Closed boxes: triangles that only touch are still tested (exactly) rather than missed.
   CGAL::box_self_intersection_d(boxes.begin(), boxes.end(), report);
+  std::vector<char> hit(candidates.size(), 0);
+  parallelFor(candidates.size(), 4096, [&](size_t k) {
+    hit[k] = collide(triangles[size_t(candidates[k].first)], triangles[size_t(candidates[k].second)]) ? 1 : 0;
+  });
+  std::vector<std::pair<int, int>> pairs;
+  for (size_t k = 0; k < candidates.size() && int(pairs.size()) < maxPairs; ++k)
+    if (hit[k]) pairs.push_back(candidates[k]);
   std::sort(pairs.begin(), pairs.end());
   return pairs;
 }

@@ -10,6 +10,7 @@
 
 #include "common/Check.h"
 #include "common/Error.h"
+#include "common/Parallel.h"
 #include "common/Predicates.h"
 #include "layers/LayerCells.h"
 #include "layers/LayerCollisionRepair.h"
@@ -187,6 +188,17 @@ LayerResult growLayers(mesh::Mesh& m, const model::Model& model, const LayerSpec
     std::vector<int> curveRegion;                // model region each curve grows into
     std::vector<std::vector<int>> junctionFaces; // faces without layers each curve borders
     std::map<std::pair<int, MeshFaceUse>, int> curveAt;
+    // The growth directions (4.2), each from its subset's normals alone: in parallel, in
+    // the order of the loop below.
+    std::vector<const FaceUseSubset*> ordered;
+    for (const auto& [vi, list] : subsetsOfVertex) ordered.insert(ordered.end(), list.begin(), list.end());
+    std::vector<std::vector<Vec3>> normalsOf(ordered.size());
+    std::vector<GrowthDirection> directionOf(ordered.size());
+    parallelFor(ordered.size(), 1024, [&](size_t i) {
+      for (MeshFaceUse u : ordered[i]->uses) normalsOf[i].push_back(normalOf(m, u));
+      directionOf[i] = growthDirection(normalsOf[i], options.direction);
+    });
+    size_t nextSubset = 0;
     for (const auto& [vi, list] : subsetsOfVertex) {
       const Entity v{Topo::Vertex, vi};
       const Vec3& x = m.point(v);
@@ -196,9 +208,8 @@ LayerResult growLayers(mesh::Mesh& m, const model::Model& model, const LayerSpec
         for (MeshFaceUse u : subset.uses)
           GALM_CHECK(*model.regionOf(modelUseOf(m, u)) == region,
                      "a face-use subset spans two regions");
-        std::vector<Vec3> normals;
-        for (MeshFaceUse u : subset.uses) normals.push_back(normalOf(m, u));
-        const GrowthDirection dir = growthDirection(normals, options.direction);
+        const std::vector<Vec3>& normals = normalsOf[nextSubset];
+        const GrowthDirection& dir = directionOf[nextSubset++];
         const attrib::LayerStack stack = subsetStack(m, subset, specs, x);
         Vec3 d = dir.direction;
         if (!(d.norm() > 0)) d = normals.front();
@@ -468,8 +479,15 @@ LayerResult growLayers(mesh::Mesh& m, const model::Model& model, const LayerSpec
     // is an error.
     std::set<int> invalidOn;
     std::set<std::pair<int, int>> invalidCurves;
+    // Every cell checked in parallel (a flag per triangle: all its cells valid), then the
+    // invalid ones taken in order.
+    std::vector<char> allValid(triangles.size(), 1);
+    parallelFor(triangles.size(), 2048, [&](size_t t) {
+      for (int l = 0; l < cellCount(curves, triangles[t].curves) && allValid[t]; ++l)
+        allValid[t] = checkCell(curves, triangles[t].curves, l, options.prisms).valid ? 1 : 0;
+    });
     for (size_t t = 0; t < triangles.size(); ++t)
-      for (int l = 0; l < cellCount(curves, triangles[t].curves); ++l) {
+      for (int l = 0; !allValid[t] && l < cellCount(curves, triangles[t].curves); ++l) {
         const PrismCheck check = checkCell(curves, triangles[t].curves, l, options.prisms);
         if (check.valid) continue;
         std::set<int> faces;
@@ -538,10 +556,23 @@ LayerResult growLayers(mesh::Mesh& m, const model::Model& model, const LayerSpec
   result.counts.retriangulatedFaces = int(plans.plans.size());
   result.counts.footprintTriangles = int(result.footprint.size());
   std::vector<Entity> madeTets;
-  for (const CurveTriangle& t : triangles) {
-    const int n = cellCount(curves, t.curves);
+  // The cells' tets from their templates in parallel, a block of triangles at a time (to
+  // bound the memory); the mesh takes them in order.
+  constexpr size_t kTemplateBlock = 16384;
+  std::vector<std::vector<std::vector<CellTet>>> tetsOfCell;
+  for (size_t ti = 0; ti < triangles.size(); ++ti) {
+    if (ti % kTemplateBlock == 0) {
+      tetsOfCell.assign(std::min(kTemplateBlock, triangles.size() - ti), {});
+      parallelFor(tetsOfCell.size(), 1024, [&](size_t k) {
+        const std::array<int, 3>& tc = triangles[ti + k].curves;
+        for (int l = 0; l < cellCount(curves, tc); ++l) tetsOfCell[k].push_back(cellTets(curves, tc, l));
+      });
+    }
+    const CurveTriangle& t = triangles[ti];
+    const std::vector<std::vector<CellTet>>& cells = tetsOfCell[ti % kTemplateBlock];
+    const int n = int(cells.size());
     for (int l = 0; l < n; ++l) {
-      const std::vector<CellTet> tets = cellTets(curves, t.curves, l);
+      const std::vector<CellTet>& tets = cells[size_t(l)];
       for (const CellTet& ct : tets) {
         const Entity vs[4] = {vertexOf(ct.keys[0]), vertexOf(ct.keys[1]), vertexOf(ct.keys[2]),
                               vertexOf(ct.keys[3])};
@@ -578,10 +609,11 @@ LayerResult growLayers(mesh::Mesh& m, const model::Model& model, const LayerSpec
   // on the model (layer tops, and the faces of empty cells passed through to them), and the
   // triangles of layered face uses whose columns carry no tets at all. Taken from the tets
   // themselves, so that however cells collapse nothing is missed.
-  std::set<Entity> seen;
+  std::vector<char> seen(size_t(m.capacity(Topo::Triangle)), 0);  // by triangle index: a byte, not a tree node
   for (const Entity tet : madeTets) {
     for (const Entity f : m.downs(tet)) {
-      if (!seen.insert(f).second) continue;
+      if (seen[size_t(f.index)]) continue;
+      seen[size_t(f.index)] = 1;
       if (m.classification(f).dim == 2) continue;
       std::vector<Entity> tets;
       for (const Entity r : m.up(f))

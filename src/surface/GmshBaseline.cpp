@@ -167,7 +167,7 @@ BaselineResult meshWithGmshAlone(const model::Model& model, double size) {
 }
 
 LayerBaselineResult layersWithGmsh(const mesh::Mesh& mesh, const std::set<int>& wallFaces,
-                                   const std::vector<double>& heights) {
+                                   const std::vector<double>& heights, bool withFill) {
   if (heights.empty()) throwMeshing("Gmsh layer baseline: no layer heights");
   std::vector<Triangle> wall, rest;
   for (mesh::Entity t : mesh.entities(2)) {
@@ -221,7 +221,7 @@ LayerBaselineResult layersWithGmsh(const mesh::Mesh& mesh, const std::set<int>& 
     if (r.layerElements == 0) throwMeshing("Gmsh layer baseline: the layer volume has no elements");
 
     // The volume between the layer top and the other faces, Gmsh's default 3D mesher.
-    if (!rest.empty()) {
+    if (!rest.empty() && withFill) {
       t0 = std::chrono::steady_clock::now();
       const int outer = gmsh::model::geo::addSurfaceLoop({kRest});
       const int inner = gmsh::model::geo::addSurfaceLoop({top});

@@ -42,7 +42,8 @@ struct LayerBaselineResult {
 /// heights of the layer tops above the wall, in model units) along Gmsh's averaged vertex
 /// normals; then Gmsh's Delaunay mesher fills the volume between the layer top and the other
 /// faces. Throws Error(Meshing) with Gmsh's message if Gmsh fails.
+/// With `withFill` false, only the layers are made (fillSeconds and fillTets stay 0).
 LayerBaselineResult layersWithGmsh(const mesh::Mesh& mesh, const std::set<int>& wallFaces,
-                                   const std::vector<double>& heights);
+                                   const std::vector<double>& heights, bool withFill = true);
 
 }  // namespace galm::surface

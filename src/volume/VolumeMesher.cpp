@@ -174,6 +174,13 @@ void fillCavity(mesh::Mesh& m, const std::vector<CavityFace>& cavityFaces,
   }
   if (opt.maxSteinerPoints >= 0) sw += "S" + std::to_string(opt.maxSteinerPoints);
   sw += opt.verbose ? "V" : "Q";
+  if (!opt.dumpInput.empty()) {
+    std::vector<char> base(opt.dumpInput.begin(), opt.dumpInput.end());
+    base.push_back('\0');
+    in.save_nodes(base.data());
+    in.save_poly(base.data());
+    log.info("volume: TetGen's input written to " + opt.dumpInput + ".node and .poly (switches " + sw + ")");
+  }
   const TetGenOutput out = runTetGen(sw, in);
   if (out.tetCount() == 0) throwMeshing("volume: TetGen made no tetrahedra");
   GALM_CHECK(out.pointCount() >= in.numberofpoints, "TetGen lost input points");

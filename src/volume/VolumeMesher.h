@@ -28,6 +28,9 @@ struct VolumeOptions {
   FlatTriangleOptions flatTriangles;  ///< repair of flat boundary triangles before TetGen
   SliverOptions slivers;            ///< local reconnection around bad tets after TetGen
   VertexImprovementOptions vertices;  ///< interior vertices moved and inserted at folded tets
+  /// Non-empty: also write TetGen's input here, in TetGen's own files `<base>.node` and
+  /// `<base>.poly` (for benchmarks and bug reports: `tetgen -pYnzq1.5/10 <base>.poly`).
+  std::string dumpInput;
 };
 
 /// For each model face tag, the region bounded by its -1 use (index 0) and by its +1 use
