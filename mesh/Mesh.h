@@ -63,6 +63,12 @@ class Mesh {
   /// Creates an entity of topology t (dim >= 1) from its vertices in canonical order,
   /// finding its sub-entities or creating the missing ones classified on `on`.
   Entity buildEntity(Topo t, EntityId on, std::span<const Entity> vertices);
+  /// Creates tets from their vertices in canonical order (tets[i] classified on on[i]),
+  /// with their missing faces and edges: exactly what buildEntity on each in turn makes
+  /// (the same indices, orders and classifications), with the faces and edges found by
+  /// sorting (mesh/BulkBuild.cpp) instead of walking upward lists one tet at a time.
+  /// Returns the tets in input order. Throws an internal Error as buildEntity would.
+  std::vector<Entity> buildTets(std::span<const std::array<Entity, 4>> tets, std::span<const EntityId> on);
   /// Deletes an entity; it must have no upward adjacency (delete elements before faces).
   void destroy(Entity e);
 
@@ -129,6 +135,8 @@ class Mesh {
     return on == ~uint32_t(0) ? EntityId{} : EntityId{int(on >> 30), int(on & 0x3FFFFFFFu)};
   }
   int32_t allocate(Topo t);
+  // One batch of buildTets; the tets made go to made[0 .. tets.size()).
+  void buildTetBatch(std::span<const std::array<Entity, 4>> tets, std::span<const EntityId> on, Entity* made);
   // buildEntity after its argument checks (recursion on the sub-entities skips them).
   Entity buildChecked(Topo t, EntityId on, std::span<const Entity> vertices);
   void linkUp(Entity e);

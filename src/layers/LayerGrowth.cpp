@@ -555,7 +555,10 @@ LayerResult growLayers(mesh::Mesh& m, const model::Model& model, const LayerSpec
   result.footprint = applyFacePlans(m, plans, vertexOf);
   result.counts.retriangulatedFaces = int(plans.plans.size());
   result.counts.footprintTriangles = int(result.footprint.size());
-  std::vector<Entity> madeTets;
+  // The tets of every cell, made all at once after this loop (Mesh::buildTets).
+  std::vector<std::array<Entity, 4>> tetVertices;
+  std::vector<EntityId> tetRegion;
+  std::vector<int> tetLayer;
   // The cells' tets from their templates in parallel, a block of triangles at a time (to
   // bound the memory); the mesh takes them in order.
   constexpr size_t kTemplateBlock = 16384;
@@ -576,11 +579,9 @@ LayerResult growLayers(mesh::Mesh& m, const model::Model& model, const LayerSpec
       for (const CellTet& ct : tets) {
         const Entity vs[4] = {vertexOf(ct.keys[0]), vertexOf(ct.keys[1]), vertexOf(ct.keys[2]),
                               vertexOf(ct.keys[3])};
-        const Entity r = m.buildEntity(Topo::Tet, EntityId{3, t.region}, vs);
-        madeTets.push_back(r);
-        if (int(result.layerOfTet.size()) <= r.index) result.layerOfTet.resize(r.index + 1, -1);
-        result.layerOfTet[r.index] = l;
-        ++result.layerTets;
+        tetVertices.push_back({vs[0], vs[1], vs[2], vs[3]});
+        tetRegion.push_back(EntityId{3, t.region});
+        tetLayer.push_back(l);
       }
       if (t.kind == ConstructKind::Prism && isFullPrism(curves, t.curves, l)) ++result.prisms;
       if (!tets.empty()) ++result.layerCells;
@@ -605,6 +606,14 @@ LayerResult growLayers(mesh::Mesh& m, const model::Model& model, const LayerSpec
       if (clamped && !tets.empty()) ++result.counts.transitionCells;
     }
   }
+  const std::vector<Entity> madeTets = m.buildTets(tetVertices, tetRegion);
+  for (size_t i = 0; i < madeTets.size(); ++i) {
+    const Entity r = madeTets[i];
+    if (int(result.layerOfTet.size()) <= r.index) result.layerOfTet.resize(size_t(r.index) + 1, -1);
+    result.layerOfTet[size_t(r.index)] = tetLayer[i];
+    ++result.layerTets;
+  }
+  tetVertices = {}, tetRegion = {}, tetLayer = {};
   // The faces left for the volume fill: faces of layer tets with no second tet that are not
   // on the model (layer tops, and the faces of empty cells passed through to them), and the
   // triangles of layered face uses whose columns carry no tets at all. Taken from the tets

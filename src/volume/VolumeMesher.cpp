@@ -10,6 +10,7 @@
 
 #include "common/Check.h"
 #include "common/Error.h"
+#include "common/Parallel.h"
 #include "volume/TetGenRun.h"
 #include "common/Predicates.h"
 
@@ -270,16 +271,22 @@ void fillCavity(mesh::Mesh& m, const std::vector<CavityFace>& cavityFaces,
   for (int p = in.numberofpoints; p < out.pointCount(); ++p)
     if (regionOfPoint[p] >= 0)
       vertexOf[p] = m.createVertex(pointAt(p), EntityId{3, regionOfPoint[p]});
-  size_t kept = 0;
-  for (int t = 0; t < nt; ++t) {
-    if (region[t] < 0) continue;
-    Entity vs[4] = {vertexOf[tv[4 * t]], vertexOf[tv[4 * t + 1]], vertexOf[tv[4 * t + 2]],
-                    vertexOf[tv[4 * t + 3]]};
-    if (orient3d(m.point(vs[0]), m.point(vs[1]), m.point(vs[2]), m.point(vs[3])) < 0)
-      std::swap(vs[1], vs[2]);
-    m.buildEntity(Topo::Tet, EntityId{3, region[t]}, vs);
-    ++kept;
-  }
+  // The tets inside regions, positively ordered (in parallel), then made all at once.
+  std::vector<int> keptTets;
+  for (int t = 0; t < nt; ++t)
+    if (region[t] >= 0) keptTets.push_back(t);
+  std::vector<std::array<Entity, 4>> tetVertices(keptTets.size());
+  std::vector<EntityId> tetRegion(keptTets.size());
+  parallelFor(keptTets.size(), 8192, [&](size_t i) {
+    const int t = keptTets[i];
+    std::array<Entity, 4> vs = {vertexOf[tv[4 * t]], vertexOf[tv[4 * t + 1]], vertexOf[tv[4 * t + 2]],
+                                vertexOf[tv[4 * t + 3]]};
+    if (orient3d(m.point(vs[0]), m.point(vs[1]), m.point(vs[2]), m.point(vs[3])) < 0) std::swap(vs[1], vs[2]);
+    tetVertices[i] = vs;
+    tetRegion[i] = EntityId{3, region[t]};
+  });
+  m.buildTets(tetVertices, tetRegion);
+  const size_t kept = keptTets.size();
   if (kept == 0) throwMeshing("volume: no tetrahedron lies inside a model region");
   // Tets that existed before the fill (boundary layers: thin by design) are kept as they
   // are; none is deleted before this point, so they are exactly the indices below

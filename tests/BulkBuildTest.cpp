@@ -1,0 +1,117 @@
+// Mesh::buildTets gives exactly the mesh that buildEntity on each tet in turn gives.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <vector>
+
+#include "common/Error.h"
+#include "common/Parallel.h"
+#include "driver/Pipeline.h"
+#include "mesh/Mesh.h"
+#include "mesh/Verify.h"
+#include "model/Construct.h"
+
+using namespace galm;
+using mesh::Entity;
+using mesh::Topo;
+
+namespace {
+
+// Every stored fact of both meshes, topology by topology and slot by slot.
+void expectSameMesh(const mesh::Mesh& a, const mesh::Mesh& b) {
+  for (int t = 0; t < mesh::kTopoCount; ++t) {
+    const Topo topo = Topo(t);
+    ASSERT_EQ(a.capacity(topo), b.capacity(topo)) << mesh::nameOf(topo);
+    for (int32_t i = 0; i < a.capacity(topo); ++i) {
+      const Entity e{topo, i};
+      ASSERT_EQ(a.alive(e), b.alive(e));
+      if (!a.alive(e)) continue;
+      ASSERT_EQ(a.classification(e), b.classification(e)) << mesh::nameOf(topo) << " " << i;
+      const auto va = a.vertices(e), vb = b.vertices(e);
+      ASSERT_TRUE(std::equal(va.begin(), va.end(), vb.begin(), vb.end())) << mesh::nameOf(topo) << " " << i;
+      const auto da = a.downs(e), db = b.downs(e);
+      ASSERT_TRUE(std::equal(da.begin(), da.end(), db.begin(), db.end())) << mesh::nameOf(topo) << " " << i;
+      const auto ua = a.up(e), ub = b.up(e);
+      ASSERT_TRUE(std::equal(ua.begin(), ua.end(), ub.begin(), ub.end())) << mesh::nameOf(topo) << " " << i;
+    }
+  }
+}
+
+struct Rebuild {
+  mesh::Mesh surface;  // the vertices and boundary triangles of a meshed model
+  std::vector<std::array<Entity, 4>> tets;
+  std::vector<EntityId> on;
+};
+
+// The two boxes meshed by the pipeline, taken apart: its vertices and boundary triangles
+// in a new mesh, its tets as vertex lists in an order that shares faces and edges in
+// every way (half of them reversed, so that faces are met from both sides first).
+Rebuild twoBoxesApart() {
+  model::Model two = model::makeTwoBoxes();
+  driver::PipelineOptions opt;
+  opt.surface.size = 0.05;
+  const driver::PipelineResult r = driver::runPipeline(two, opt);
+  Rebuild out;
+  std::vector<Entity> vertexOf(size_t(r.mesh.capacity(Topo::Vertex)));
+  for (Entity v : r.mesh.entities(0))
+    vertexOf[size_t(v.index)] = out.surface.createVertex(r.mesh.point(v), r.mesh.classification(v), r.mesh.param(v));
+  for (Entity f : r.mesh.entities(2)) {
+    if (r.mesh.classification(f).dim != 2) continue;
+    const auto v = r.mesh.vertices(f);
+    const Entity tri[3] = {vertexOf[size_t(v[0].index)], vertexOf[size_t(v[1].index)], vertexOf[size_t(v[2].index)]};
+    out.surface.buildEntity(Topo::Triangle, r.mesh.classification(f), tri);
+  }
+  // Edges on model edges keep their classification (buildEntity gave them the face's).
+  for (Entity e : r.mesh.entities(1)) {
+    if (r.mesh.classification(e).dim != 1) continue;
+    const auto v = r.mesh.vertices(e);
+    out.surface.reclassify(out.surface.findEdge(vertexOf[size_t(v[0].index)], vertexOf[size_t(v[1].index)]),
+                           r.mesh.classification(e));
+  }
+  std::vector<Entity> cells = r.mesh.entities(3);
+  std::reverse(cells.begin() + cells.size() / 2, cells.end());
+  for (Entity t : cells) {
+    const auto v = r.mesh.vertices(t);
+    out.tets.push_back({vertexOf[size_t(v[0].index)], vertexOf[size_t(v[1].index)], vertexOf[size_t(v[2].index)],
+                        vertexOf[size_t(v[3].index)]});
+    out.on.push_back(r.mesh.classification(t));
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(BulkBuild, BuildTetsMakesTheMeshBuildEntityMakesWhateverTheThreadCount) {
+  const Rebuild parts = twoBoxesApart();
+  // Enough tets that the face sort runs in several chunks and merges (common/Parallel.h).
+  ASSERT_GT(parts.tets.size(), 20000u);
+  mesh::Mesh oneByOne = parts.surface;
+  for (size_t t = 0; t < parts.tets.size(); ++t) oneByOne.buildEntity(Topo::Tet, parts.on[t], parts.tets[t]);
+  ASSERT_TRUE(mesh::verify(oneByOne).ok()) << mesh::verify(oneByOne).summary();
+  for (int threads : {1, 2, 4}) {
+    SCOPED_TRACE(std::to_string(threads) + " threads");
+    setThreadCount(threads);
+    mesh::Mesh bulk = parts.surface;
+    // In two calls: the second sees the first's faces and edges, as buildEntity would.
+    const size_t half = parts.tets.size() / 2;
+    const std::vector<Entity> a = bulk.buildTets(std::span(parts.tets).first(half), std::span(parts.on).first(half));
+    const std::vector<Entity> b = bulk.buildTets(std::span(parts.tets).subspan(half), std::span(parts.on).subspan(half));
+    EXPECT_EQ(a.size() + b.size(), parts.tets.size());
+    expectSameMesh(oneByOne, bulk);
+  }
+  setThreadCount(0);
+}
+
+TEST(BulkBuild, ATetTwiceIsRefusedAsBuildEntityRefusesIt) {
+  mesh::Mesh m;
+  std::array<Entity, 4> v;
+  const Vec3 p[4] = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)};
+  for (int i = 0; i < 4; ++i) v[size_t(i)] = m.createVertex(p[i], EntityId{3, 0});
+  const std::vector<std::array<Entity, 4>> twice = {v, {v[1], v[2], v[0], v[3]}};
+  const std::vector<EntityId> on(2, EntityId{3, 0});
+  EXPECT_THROW(m.buildTets(twice, on), Error);
+  mesh::Mesh fresh;
+  for (int i = 0; i < 4; ++i) fresh.createVertex(p[i], EntityId{3, 0});
+  const std::vector<std::array<Entity, 4>> repeated = {{v[0], v[1], v[1], v[3]}};
+  EXPECT_THROW(fresh.buildTets(repeated, std::vector<EntityId>{EntityId{3, 0}}), Error);
+}
