@@ -33,7 +33,11 @@ template <int N>
 struct Occurrence {
   std::array<int32_t, N> key;
   uint32_t slot;
-  bool operator<(const Occurrence& o) const { return key < o.key || (key == o.key && slot < o.slot); }
+  bool operator<(const Occurrence& o) const {
+    for (int i = 0; i < N; ++i)
+      if (key[i] != o.key[i]) return key[i] < o.key[i];
+    return slot < o.slot;
+  }
 };
 
 template <int N>
@@ -50,7 +54,7 @@ std::vector<uint32_t> firstSlots(const std::vector<Occurrence<N>>& occurrences) 
   std::vector<uint32_t> first(occurrences.size());
   size_t group = 0;
   for (size_t i = 0; i < occurrences.size(); ++i) {
-    if (occurrences[i].key != occurrences[group].key) group = i;
+    if (!std::equal(occurrences[i].key.begin(), occurrences[i].key.end(), occurrences[group].key.begin())) group = i;
     first[occurrences[i].slot] = occurrences[group].slot;
   }
   return first;
@@ -62,7 +66,7 @@ std::vector<Entity> Mesh::buildTets(std::span<const std::array<Entity, 4>> tets,
   GALM_CHECK(on.size() == tets.size(), "buildTets needs one classification per tet");
   // Batches in order are the same as one: each sees the mesh its predecessors left. They
   // bound the working arrays (about 120 bytes per tet of a batch).
-  constexpr size_t kBatch = size_t(1) << 18;
+  constexpr size_t kBatch = size_t(1) << 16;
   std::vector<Entity> made(tets.size());
   for (size_t first = 0; first < tets.size(); first += kBatch) {
     const size_t count = std::min(kBatch, tets.size() - first);
