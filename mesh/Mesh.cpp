@@ -313,6 +313,8 @@ void Mesh::reclassify(Entity e, EntityId on) {
 
 Entity Mesh::findEdge(Entity a, Entity b) const {
   if (!alive(a) || !alive(b)) return Entity{};
+  // The edge is upward of both: walk the shorter list.
+  if (up(b).size() < up(a).size()) std::swap(a, b);
   for (Entity e : up(a)) {
     const int32_t* v = store(Topo::Edge).verts.data() + size_t(e.index) * 2;
     if ((v[0] == a.index && v[1] == b.index) || (v[0] == b.index && v[1] == a.index)) return e;

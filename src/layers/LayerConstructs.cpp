@@ -5,6 +5,7 @@
 #include <numbers>
 #include <set>
 #include <tuple>
+#include <unordered_map>
 
 #include "layers/MeshManifolds.h"
 
@@ -158,14 +159,30 @@ std::vector<std::array<int, 3>> triangulateCurvePolygon(const std::vector<int>& 
   return out;
 }
 
+namespace {
+
+struct UseHash {
+  size_t operator()(const MeshFaceUse& u) const { return std::hash<int64_t>()(int64_t(u.face.index) * 4 + u.side + 1); }
+};
+struct VertexUseHash {
+  size_t operator()(const std::pair<int, MeshFaceUse>& k) const {
+    return std::hash<int64_t>()((int64_t(k.first) << 32) ^ (int64_t(k.second.face.index) * 4 + k.second.side + 1));
+  }
+};
+
+}  // namespace
+
 BlendResult buildBlends(const mesh::Mesh& mesh, const std::vector<UseColumn>& uses,
                         const std::vector<GrowthCurve>& curves, std::vector<Vec3>& direction,
                         const MakeBlendCurve& make, const BlendOptions& options) {
   BlendResult result;
   // The curve of each layered use at each of its vertices, and the mean length of the
   // layered surface's edges at each vertex (h_ave of eq. 7.2).
-  std::map<std::pair<int, MeshFaceUse>, int> curveAt;
-  std::map<MeshFaceUse, int> columnOf;
+  // Hash maps: only looked up, never walked, so their order cannot show in the result.
+  std::unordered_map<std::pair<int, MeshFaceUse>, int, VertexUseHash> curveAt;
+  std::unordered_map<MeshFaceUse, int, UseHash> columnOf;
+  curveAt.reserve(3 * uses.size());
+  columnOf.reserve(uses.size());
   std::vector<double> meshSize(size_t(mesh.capacity(mesh::Topo::Vertex)), 0.0);
   std::vector<int> edgeCount(meshSize.size(), 0);
   for (size_t k = 0; k < uses.size(); ++k) {

@@ -1,9 +1,12 @@
 #include "volume/VolumeMesher.h"
 
+#include <fcntl.h>
 #include <tetgen.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <deque>
 #include <string>
 #include <unordered_map>
@@ -178,8 +181,16 @@ void fillCavity(mesh::Mesh& m, const std::vector<CavityFace>& cavityFaces,
   if (!opt.dumpInput.empty()) {
     std::vector<char> base(opt.dumpInput.begin(), opt.dumpInput.end());
     base.push_back('\0');
+    // TetGen's savers print "Saving ..." on stdout, which is galm's result stream: silenced.
+    std::fflush(stdout);
+    const int savedStdout = dup(1), devNull = open("/dev/null", O_WRONLY);
+    if (devNull >= 0) dup2(devNull, 1);
     in.save_nodes(base.data());
     in.save_poly(base.data());
+    std::fflush(stdout);
+    if (savedStdout >= 0) dup2(savedStdout, 1), close(savedStdout);
+    if (devNull >= 0) close(devNull);
+    if (!std::filesystem::exists(opt.dumpInput + ".poly")) throwInput(opt.dumpInput + ".poly: cannot write TetGen's input");
     log.info("volume: TetGen's input written to " + opt.dumpInput + ".node and .poly (switches " + sw + ")");
   }
   const TetGenOutput out = runTetGen(sw, in);
