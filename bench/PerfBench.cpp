@@ -278,9 +278,9 @@ int main(int argc, char** argv) {
   std::printf("stage columns: seconds (and tets/s: layer tets for layers, fill tets for volume, all tets for "
               "check and write); tetgen: TetGen alone on galm's fill input with galm's switches; gmsh: "
               "extrudeBoundaryLayer on galm's surface mesh, same heights\n\n");
-  std::printf("%-12s %7s %8s %8s %7s %15s %15s %14s %14s %7s %8s %6s %8s %6s %8s %6s\n", "case", "wall tr", "tets",
-              "layer t", "surf s", "layers s (t/s)", "volume s (t/s)", "check s (t/s)", "write s (t/s)", "total s",
-              "peak MB", "B/tet", "tetgen s", "vol/tg", "gmsh x s", "lay/gx");
+  std::printf("%-12s %7s %8s %8s %7s %15s %15s %14s %14s %7s %8s %6s %8s %6s %6s %8s %6s %6s\n", "case", "wall tr",
+              "tets", "layer t", "surf s", "layers s (t/s)", "volume s (t/s)", "check s (t/s)", "write s (t/s)",
+              "total s", "peak MB", "B/tet", "tetgen s", "vol/tg", "tg B/t", "gmsh x s", "lay/gx", "gx B/e");
   std::fflush(stdout);
   int status = 0;
   for (const std::string& name : caseNames) {
@@ -318,7 +318,7 @@ int main(int argc, char** argv) {
     const double fillTets = countBefore(st["volume"].summary, "tets");
     const double wallTriangles = countBefore(g.output, "triangles, [0-9]+ prisms");
 
-    double tetgenSeconds = 0, gmshSeconds = 0;
+    double tetgenSeconds = 0, gmshSeconds = 0, tetgenBytes = 0, gmshBytes = 0;  // bytes per tet / element
     std::string notes;
     if (!plain) {
       std::smatch m;
@@ -326,14 +326,19 @@ int main(int argc, char** argv) {
       if (std::regex_search(g.output, m, std::regex(R"(\(switches ([A-Za-z0-9./]+)\))"))) switches = m[1];
       std::fprintf(stderr, "[%s] tetgen alone (%s)\n", name.c_str(), switches.c_str());
       const Run t = runChild({self.string(), "--tetgen-alone", cavity.string(), switches}, work / (name + ".tetgen.log"));
-      if (t.status == 0 && std::regex_search(t.output, m, std::regex(R"(tets \(([0-9.]+) s\))"))) tetgenSeconds = std::stod(m[1]);
+      if (t.status == 0 && std::regex_search(t.output, m, std::regex(R"(([0-9]+) tets \(([0-9.]+) s\))"))) {
+        tetgenSeconds = std::stod(m[2]);
+        tetgenBytes = t.peakMB * 1.048576e6 / std::max(1.0, std::stod(m[1]));
+      }
       else notes += " tetgen alone failed (" + (work / (name + ".tetgen.log")).string() + ");";
       if (!c->wallFaces.empty()) {
         std::fprintf(stderr, "[%s] gmsh extrusion\n", name.c_str());
         const Run x = runChild({self.string(), "--gmsh-extrusion", surface.string(), join(c->wallFaces), join(c->heights)},
                                work / (name + ".gmsh.log"));
-        if (x.status == 0 && std::regex_search(x.output, m, std::regex(R"(elements \(([0-9.]+) s\))")))
-          gmshSeconds = std::stod(m[1]);
+        if (x.status == 0 && std::regex_search(x.output, m, std::regex(R"(([0-9]+) layer elements \(([0-9.]+) s\))"))) {
+          gmshSeconds = std::stod(m[2]);
+          gmshBytes = x.peakMB * 1.048576e6 / std::max(1.0, std::stod(m[1]));
+        }
         else notes += " gmsh extrusion failed (" + (work / (name + ".gmsh.log")).string() + ");";
       } else {
         notes += " no gmsh: " + c->noGmsh + ";";
@@ -343,14 +348,16 @@ int main(int argc, char** argv) {
       const double sec = st[s].seconds;
       return sec > 0 ? fmt("%.2f", sec) + " (" + (n > 0 ? fmt("%.0fk", n / sec / 1e3) : "-") + ")" : "-";
     };
-    std::printf("%-12s %7.0f %8.0f %8.0f %7s %15s %15s %14s %14s %7s %8.0f %6.0f %8s %6s %8s %6s%s\n", name.c_str(),
+    std::printf("%-12s %7.0f %8.0f %8.0f %7s %15s %15s %14s %14s %7s %8.0f %6.0f %8s %6s %6s %8s %6s %6s%s\n",
+                name.c_str(),
                 wallTriangles, tets, layerTets, cell(st["surface"].seconds).c_str(),
                 stageCell("layers", layerTets).c_str(), stageCell("volume", fillTets).c_str(),
                 stageCell("check", tets).c_str(), stageCell("write", tets).c_str(), cell(st["total"].seconds).c_str(),
                 g.peakMB, tets > 0 ? g.peakMB * 1.048576e6 / tets : 0.0, cell(tetgenSeconds).c_str(),
                 tetgenSeconds > 0 ? fmt("%.2f", st["volume"].seconds / tetgenSeconds).c_str() : "-",
-                cell(gmshSeconds).c_str(),
+                tetgenBytes > 0 ? fmt("%.0f", tetgenBytes).c_str() : "-", cell(gmshSeconds).c_str(),
                 gmshSeconds > 0 ? fmt("%.2f", st["layers"].seconds / gmshSeconds).c_str() : "-",
+                gmshBytes > 0 ? fmt("%.0f", gmshBytes).c_str() : "-",
                 notes.empty() ? "" : ("  #" + notes).c_str());
     std::fflush(stdout);
   }

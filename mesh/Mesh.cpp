@@ -33,6 +33,7 @@ int32_t Mesh::allocate(Topo t) {
     s.freeList.pop_back();
   } else {
     index = int32_t(s.alive.size());
+    GALM_CHECK(index < (int32_t(1) << kPackedIndexBits), "a mesh beyond 2^29 entities of one topology");
     s.down.resize(s.down.size() + downCountOf(t), -1);
     s.verts.resize(s.verts.size() + (t == Topo::Vertex ? 0 : vertexCountOf(t)), -1);
     s.on.push_back(packOn(EntityId{}));
@@ -52,7 +53,7 @@ void Mesh::linkUp(Entity e) {
   const int n = downCountOf(e.topo);
   for (int i = 0; i < n; ++i) {
     Entity d = down(e, i);
-    store(d.topo).up[d.index].push_back(e);
+    store(d.topo).up[d.index].push_back(packEntity(e));
   }
 }
 
@@ -260,7 +261,7 @@ void Mesh::destroy(Entity e) {
   const int nd = downCountOf(e.topo);
   for (int i = 0; i < nd; ++i) {
     Entity d = down(e, i);
-    GALM_CHECK(store(d.topo).up[d.index].erase(e), "upward adjacency out of sync");
+    GALM_CHECK(store(d.topo).up[d.index].erase(packEntity(e)), "upward adjacency out of sync");
   }
   s.alive[e.index] = 0;
   s.on[e.index] = packOn(EntityId{});

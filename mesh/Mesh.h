@@ -7,7 +7,9 @@
 /// deterministic (LIFO) order. The local modifications of Appendix A live in Modify.h.
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
+#include <iterator>
 #include <span>
 #include <vector>
 
@@ -29,6 +31,64 @@ struct Entity {
   /// Dimension of the entity.
   int dim() const { return dimOf(topo); }
   auto operator<=>(const Entity&) const = default;
+};
+
+/// An entity handle in 4 bytes, as the upward lists keep it: the topology in the top three
+/// bits, the index in the 29 below (a mesh of half a billion entities per topology).
+inline constexpr int kPackedIndexBits = 29;
+/// Packs a live handle (index below 2^29; Mesh::allocate checks it).
+inline uint32_t packEntity(Entity e) { return (uint32_t(e.topo) << kPackedIndexBits) | uint32_t(e.index); }
+/// Unpacks what packEntity made.
+inline Entity unpackEntity(uint32_t h) {
+  return Entity{Topo(h >> kPackedIndexBits), int32_t(h & ((uint32_t(1) << kPackedIndexBits) - 1))};
+}
+
+/// The upward adjacency of an entity as a read-only range of handles (unpacked on the fly).
+class UpRange {
+ public:
+  /// A random-access iterator yielding handles by value.
+  class iterator {
+   public:
+    using iterator_category = std::random_access_iterator_tag;
+    using value_type = Entity;
+    using difference_type = std::ptrdiff_t;
+    using reference = Entity;
+    using pointer = void;
+    iterator() = default;
+    /// An iterator at a packed handle.
+    explicit iterator(const uint32_t* p) : p_(p) {}
+    Entity operator*() const { return unpackEntity(*p_); }
+    Entity operator[](difference_type i) const { return unpackEntity(p_[i]); }
+    iterator& operator++() { return ++p_, *this; }
+    iterator operator++(int) { return iterator(p_++); }
+    iterator& operator--() { return --p_, *this; }
+    iterator operator--(int) { return iterator(p_--); }
+    iterator& operator+=(difference_type n) { return p_ += n, *this; }
+    iterator& operator-=(difference_type n) { return p_ -= n, *this; }
+    friend iterator operator+(iterator a, difference_type n) { return iterator(a.p_ + n); }
+    friend iterator operator+(difference_type n, iterator a) { return iterator(a.p_ + n); }
+    friend iterator operator-(iterator a, difference_type n) { return iterator(a.p_ - n); }
+    friend difference_type operator-(iterator a, iterator b) { return a.p_ - b.p_; }
+    auto operator<=>(const iterator&) const = default;
+
+   private:
+    const uint32_t* p_ = nullptr;
+  };
+  UpRange() = default;
+  /// The range over a list's handles.
+  explicit UpRange(const UpList& list) : data_(list.data()), size_(list.size()) {}
+  iterator begin() const { return iterator(data_); }
+  iterator end() const { return iterator(data_ + size_); }
+  /// Number of handles.
+  size_t size() const { return size_; }
+  /// True without handles.
+  bool empty() const { return size_ == 0; }
+  /// The i-th handle.
+  Entity operator[](size_t i) const { return unpackEntity(data_[i]); }
+
+ private:
+  const uint32_t* data_ = nullptr;
+  size_t size_ = 0;
 };
 
 /// A short fixed-capacity list of handles (no allocation): vertices or down entities.
@@ -90,7 +150,7 @@ class Mesh {
   /// The vertices in canonical order (for a vertex: itself).
   EntityList vertices(Entity e) const;
   /// One-level-up entities (vertex -> edges, edge -> faces, face -> regions), unordered.
-  std::span<const Entity> up(Entity e) const;
+  UpRange up(Entity e) const;
   /// The model entity e is classified on.
   EntityId classification(Entity e) const;
   /// Coordinates of a vertex.
@@ -119,7 +179,7 @@ class Mesh {
     std::vector<int32_t> down;            // downCountOf(t) per entity (vertex: none)
     std::vector<int32_t> verts;           // vertexCountOf(t) per entity (vertex: none)
     std::vector<uint32_t> on;             // classification, packed (packOn)
-    std::vector<UpList<Entity>> up;       // upward adjacency
+    std::vector<UpList> up;               // upward adjacency, packed (packEntity)
     std::vector<uint8_t> alive;
     std::vector<int32_t> freeList;        // reused LIFO
     int live = 0;
@@ -177,7 +237,7 @@ inline EntityList Mesh::vertices(Entity e) const {
   return out;
 }
 
-inline std::span<const Entity> Mesh::up(Entity e) const { return store(e.topo).up[size_t(e.index)].span(); }
+inline UpRange Mesh::up(Entity e) const { return UpRange(store(e.topo).up[size_t(e.index)]); }
 
 inline EntityId Mesh::classification(Entity e) const { return unpackOn(store(e.topo).on[size_t(e.index)]); }
 

@@ -1,18 +1,17 @@
 #pragma once
 /// \file UpList.h
-/// The upward adjacency of one mesh entity: up to two handles inline (a face's two regions,
-/// the common case by far), more on the heap. Same size as a std::vector, without a heap
-/// block for every face: that is most of the mesh database's memory per tet.
+/// The upward adjacency of one mesh entity, in 16 bytes: handles packed in 4 bytes each (the
+/// topology in the top bits, the index below), up to two inline (a face's two regions, the
+/// common case by far), more on the heap. The upward lists are most of the mesh database's
+/// memory per tet, so their size is measured, not guessed: see the heap growth below.
 
 #include <algorithm>
 #include <cstdint>
 #include <cstring>
-#include <span>
 
 namespace galm::mesh {
 
-/// A short list of handles, in insertion order (erase keeps the order of the rest).
-template <class Handle>
+/// A short list of packed 4-byte handles, in insertion order (erase keeps the others' order).
 class UpList {
  public:
   UpList() = default;
@@ -29,23 +28,21 @@ class UpList {
   ~UpList() { release(); }
 
   /// Number of handles.
-  size_t size() const { return size_; }
+  uint32_t size() const { return size_; }
   /// True without handles.
   bool empty() const { return size_ == 0; }
   /// The handles, contiguous.
-  const Handle* data() const { return onHeap() ? s_.heap : s_.local; }
-  /// The handles as a span.
-  std::span<const Handle> span() const { return {data(), size_}; }
+  const uint32_t* data() const { return onHeap() ? s_.heap : s_.local; }
 
   /// Appends a handle.
-  void push_back(Handle h) {
+  void push_back(uint32_t h) {
     if (size_ == cap_) grow();
     mutableData()[size_++] = h;
   }
   /// Removes the first occurrence of h, keeping the others' order; false if absent.
-  bool erase(Handle h) {
-    Handle* d = mutableData();
-    Handle* it = std::find(d, d + size_, h);
+  bool erase(uint32_t h) {
+    uint32_t* d = mutableData();
+    uint32_t* it = std::find(d, d + size_, h);
     if (it == d + size_) return false;
     std::copy(it + 1, d + size_, it);
     --size_;
@@ -62,10 +59,12 @@ class UpList {
  private:
   static constexpr uint32_t kInline = 2;
   bool onHeap() const { return cap_ > kInline; }
-  Handle* mutableData() { return onHeap() ? s_.heap : s_.local; }
+  uint32_t* mutableData() { return onHeap() ? s_.heap : s_.local; }
+  // Capacities 6, 14, 30, ...: 4·cap bytes fill a malloc chunk of 32, 64, 128, ... bytes
+  // exactly (glibc adds an 8-byte header), so an edge's five or six faces take 32 bytes.
   void grow() {
-    const uint32_t cap = cap_ * 2;
-    Handle* heap = new Handle[cap];
+    const uint32_t cap = 2 * cap_ + 2;
+    uint32_t* heap = new uint32_t[cap];
     std::copy(data(), data() + size_, heap);
     if (onHeap()) delete[] s_.heap;
     s_.heap = heap;
@@ -73,7 +72,7 @@ class UpList {
   }
   void assign(const UpList& o) {
     if (o.onHeap()) {
-      s_.heap = new Handle[o.cap_];
+      s_.heap = new uint32_t[o.cap_];
       std::copy(o.s_.heap, o.s_.heap + o.size_, s_.heap);
     } else {
       std::copy(o.s_.local, o.s_.local + o.size_, s_.local);
@@ -91,12 +90,14 @@ class UpList {
     o.cap_ = kInline;
   }
   union Storage {
-    Handle* heap;
-    Handle local[kInline];
+    uint32_t* heap;
+    uint32_t local[kInline];
     Storage() : heap(nullptr) {}
   } s_;
   uint32_t size_ = 0;
   uint32_t cap_ = kInline;
 };
+
+static_assert(sizeof(UpList) == 16, "an upward list is 16 bytes");
 
 }  // namespace galm::mesh

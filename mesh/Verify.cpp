@@ -98,7 +98,7 @@ void checkAdjacency(const Mesh& mesh, Entity e, Collector& out) {
 Entity duplicateOf(const Mesh& mesh, Entity e) {
   const Entity below = mesh.down(e, 0);
   if (!mesh.alive(below)) return {};
-  const std::span<const Entity> candidates = mesh.up(below);
+  const UpRange candidates = mesh.up(below);
   const EntityList verts = mesh.vertices(e);
   Entity first;
   for (Entity c : candidates) {

@@ -216,7 +216,7 @@ driver::PipelineResult expectHybrid(const model::Model& m, const std::string& ya
   for (Entity q : r.mesh.entities(2)) {
     if (q.topo != Topo::Quad) continue;
     const EntityId on = r.mesh.classification(q);
-    const std::span<const Entity> up = r.mesh.up(q);
+    const auto up = r.mesh.up(q);
     for (Entity c : up) EXPECT_NE(c.topo, Topo::Tet);
     if (on.dim == 3) EXPECT_EQ(up.size(), 2u);
     else {

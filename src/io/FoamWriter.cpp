@@ -67,7 +67,7 @@ void writeFoam(const mesh::Mesh& m, const FoamPatches& patches, const std::strin
   }
   std::vector<Face> internal, boundary;
   for (Entity f : m.entities(2)) {
-    const std::span<const Entity> up = m.up(f);
+    const mesh::UpRange up = m.up(f);
     if (up.empty()) continue;  // (a surface mesh's faces: no cell)
     Face face{f};
     face.owner = cellId.at(up[0]);

@@ -100,7 +100,7 @@ struct Candidate {
 };
 
 // The tet of `up` that is not in `own`, or an invalid handle.
-Entity across(std::span<const Entity> up, const std::array<Entity, 3>& own) {
+Entity across(mesh::UpRange up, const std::array<Entity, 3>& own) {
   for (Entity t : up)
     if (std::find(own.begin(), own.end(), t) == own.end()) return t;
   return Entity{};
