@@ -19,6 +19,7 @@ struct AttribArgs {
 // against the model exactly as `galm mesh --attrib` does, so an error here is an error there.
 int runAttrib(const AttribArgs& a) {
   model::Model model = model::Model::load(a.model);
+  for (const std::string& w : model.warnings()) std::cerr << "galm: warning: " << w << "\n";
   attrib::AttributeSet set = attrib::loadAttributes(a.attributes, model);
   if (a.json) {
     std::cout << attrib::reportJson(set, model);

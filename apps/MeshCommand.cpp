@@ -167,6 +167,7 @@ int runMesh(const MeshArgs& a) {
   StageTimer total(log, "total");
   StageTimer modelTimer(log, "model");
   model::Model model = model::Model::load(a.input);
+  for (const std::string& w : model.warnings()) log.warn(w);
   modelTimer.done(std::to_string(model.count(3)) + " regions, " + std::to_string(model.count(2)) +
                   " faces, " + std::to_string(model.count(1)) + " edges, " +
                   std::to_string(model.count(0)) + " vertices");

@@ -73,6 +73,7 @@ int runThicken(const ThickenArgs& a) {
     args.model = contents.modelPath;
   }
   model::Model model = model::Model::load(args.model);
+  for (const std::string& w : model.warnings()) log.warn(w);
   checkMatches(contents.mesh, model, args);
   if (!mesh::verify(contents.mesh).ok())
     throwInput(a.input + ": the mesh is not valid (galm check " + a.input + " tells why)");

@@ -367,7 +367,7 @@ ConformResult conformShape(const TopoDS_Shape& input, NameList names, const Load
   } catch (const Standard_Failure& failure) {
     rethrowOcc(failure, source, stage + " failed");
   }
-  return ConformResult{shape, std::move(names)};
+  return ConformResult{shape, std::move(names), {}};
 }
 
 }  // namespace galm::model

@@ -1,5 +1,7 @@
 // Model construction (load, fromNativeShape) and identification queries.
 
+#include <cstdlib>
+
 #include <TopoDS_Shape.hxx>
 
 #include "model/ModelImpl.h"
@@ -22,8 +24,10 @@ Model& Model::operator=(Model&&) noexcept = default;
 Model::~Model() = default;
 
 Model Model::load(const std::string& path, const LoadOptions& options) {
-  ReadResult read = readShapeFile(path);
-  return ModelImpl::build(conformShape(read.shape, std::move(read.names), options, path), path);
+  // GALM_READ_IN_PROCESS=1 reads in this process, for a debugger to see the reader.
+  const char* inProcess = std::getenv("GALM_READ_IN_PROCESS");
+  const bool child = options.readInChild && !(inProcess && std::string(inProcess) == "1");
+  return ModelImpl::build(readAndConformInChild(path, options, child), path);
 }
 
 Model Model::fromNativeShape(const void* topoDsShape, const LoadOptions& options,
@@ -35,6 +39,8 @@ Model Model::fromNativeShape(const void* topoDsShape, const LoadOptions& options
 }
 
 const std::string& Model::sourceName() const { return impl_->source; }
+
+const std::vector<std::string>& Model::warnings() const { return impl_->warnings; }
 
 int Model::count(int dim) const {
   GALM_CHECK(dim >= 0 && dim <= 3, "Model::count: dimension " + std::to_string(dim));

@@ -67,6 +67,9 @@ struct LoadOptions {
   double sewTolerance = 0.0;       ///< sewing tolerance; 0: 1e-6 of the bounding-box diagonal
   bool makeConformal = true;       ///< general fuse of several solids so shared faces merge
   bool heal = true;                ///< ShapeFix the input before anything else
+  /// Read (and heal, sew, fuse) in a child process, so that a crash of OCCT's readers on a
+  /// corrupt file is an input error, not a crash of galm; false only to debug the reader.
+  bool readInChild = true;
 };
 
 /// One entry of the radial order of face uses around a model edge.
@@ -97,6 +100,9 @@ class Model {
   // ---- identification -------------------------------------------------------------
   /// The file (or name) the model came from.
   const std::string& sourceName() const;
+  /// What loading could not keep, one line each (a STEP or IGES file read without its
+  /// names, say), for the caller to print as warnings.
+  const std::vector<std::string>& warnings() const;
   /// Number of entities of dimension dim (0..3).
   int count(int dim) const;
   /// Name from the CAD file (STEP/IGES product or entity names); empty where there is none.

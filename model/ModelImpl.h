@@ -38,6 +38,7 @@ using NameList = std::vector<NamedShape>;
 struct ReadResult {
   TopoDS_Shape shape;  ///< everything the file holds, as one shape (usually a compound)
   NameList names;      ///< names of solids, faces, ... from the file
+  std::vector<std::string> warnings;  ///< what the reader could not keep (names without XCAF)
 };
 
 /// Reads a STEP, IGES or BREP file by extension; throws Error(Input) "<path>: <cause>".
@@ -48,11 +49,21 @@ ReadResult readShapeFile(const std::string& path);
 struct ConformResult {
   TopoDS_Shape shape;  ///< final shape
   NameList names;      ///< names on the final shape
+  std::vector<std::string> warnings;  ///< the reader's warnings, for Model::warnings
 };
 
 /// Heals, sews, builds solids and makes the solids conformal (Conform.cpp).
 ConformResult conformShape(const TopoDS_Shape& shape, NameList names,
                            const LoadOptions& options, const std::string& source);
+
+/// Reads and conforms a file in this process (readShapeFile, then conformShape).
+ConformResult readAndConform(const std::string& path, const LoadOptions& options);
+
+/// readAndConform in a forked child process (IsolatedRead.cpp): a crash of OCCT's readers on
+/// a corrupt file becomes an Error(Input) naming the file and the signal. The shape comes
+/// back through OCCT's binary format; fork = false makes the same model in this process (to
+/// debug the reader).
+ConformResult readAndConformInChild(const std::string& path, const LoadOptions& options, bool fork = true);
 
 /// Rethrows a caught OCCT failure as Error(Input) with "<source>: <what>: <OCCT message>".
 [[noreturn]] void rethrowOcc(const Standard_Failure& failure, const std::string& source,
@@ -101,6 +112,7 @@ class ModelImpl {
   Vec2 wrapUV(int face, const Vec2& uv) const;
 
   std::string source;                               ///< file or name
+  std::vector<std::string> warnings;                ///< what loading could not keep
   TopoDS_Shape shape;                               ///< final shape (nativeShape)
   std::array<TopTools_IndexedMapOfShape, 4> maps;   ///< per dimension, 1-based in OCCT
   std::array<std::vector<std::string>, 4> names;    ///< per dimension, per tag

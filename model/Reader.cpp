@@ -205,6 +205,7 @@ ReadResult readStep(const std::string& path) {
   plain.TransferRoots();
   out.shape = plain.OneShape();
   if (!hasFaces(out.shape)) throwInput(path + ": STEP file holds no surface or solid");
+  out.warnings.push_back(path + ": read without XCAF (its product and face names are lost), so name selectors in attribute files match nothing");
   return out;
 }
 
@@ -234,14 +235,23 @@ ReadResult readIges(const std::string& path) {
   plain.TransferRoots();
   out.shape = plain.OneShape();
   if (!hasFaces(out.shape)) throwInput(path + ": IGES file holds no surface or solid");
+  out.warnings.push_back(path + ": read without XCAF (its entity names are lost), so name selectors in attribute files match nothing");
   return out;
 }
 
 ReadResult readBrep(const std::string& path) {
   ReadResult out;
   BRep_Builder builder;
-  if (!BRepTools::Read(out.shape, path.c_str(), builder) || out.shape.IsNull())
-    throwInput(path + ": not a readable BREP file (corrupt or truncated?)");
+  // OCCT's BREP reader does not check its stream: on a truncated file it loops for ever on
+  // failed reads. A stream that throws on the first failed read stops it there.
+  std::ifstream in(path, std::ios::binary);
+  in.exceptions(std::ios::failbit | std::ios::badbit);
+  try {
+    BRepTools::Read(out.shape, in, builder);
+  } catch (const std::ios_base::failure&) {
+    throwInput(path + ": not a readable BREP file (it ends early or holds a malformed entry)");
+  }
+  if (out.shape.IsNull()) throwInput(path + ": not a readable BREP file (corrupt or truncated?)");
   if (!hasFaces(out.shape)) throwInput(path + ": BREP file holds no surface or solid");
   return out;
 }

@@ -126,7 +126,7 @@ SplitModel splitByRuledFaces(const Model& model, const std::vector<RuledCut>& cu
       throwMeshing(source + ": cutting the thin walls out of their regions failed: " +
                    (f.GetMessageString() ? f.GetMessageString() : "OCCT failure"));
     }
-    made.emplace(ModelImpl::build(ConformResult{shape, {}}, source));
+    made.emplace(ModelImpl::build(ConformResult{shape, {}, {}}, source));
     const ModelImpl& trial = ModelImpl::of(*made);
     std::vector<TopoDS_Face> kept;
     std::vector<int> keptCut;

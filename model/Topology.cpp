@@ -41,6 +41,7 @@ Model ModelImpl::build(ConformResult conformed, const std::string& source) {
   auto impl = std::make_unique<ModelImpl>();
   impl->source = source;
   impl->shape = conformed.shape;
+  impl->warnings = std::move(conformed.warnings);
   try {
     impl->number();
     impl->buildAdjacency();

@@ -15,10 +15,16 @@ struct CliRun {
   std::string output;  ///< stdout and stderr, interleaved
 };
 
-/// Runs `galm ARGS` through the shell and collects its output.
-inline CliRun runGalm(const std::string& args) {
+/// The exit code of a run that timeout(1) stopped at its time limit.
+inline constexpr int kTimedOut = 124;
+
+/// Runs `galm ARGS` through the shell and collects its output; with a time limit (seconds),
+/// a run still going then is stopped and gives kTimedOut.
+inline CliRun runGalm(const std::string& args, int timeLimitSeconds = 0) {
   CliRun r;
-  std::string cmd = std::string(GALM_EXECUTABLE) + " " + args + " 2>&1";
+  const std::string limit =
+      timeLimitSeconds > 0 ? "timeout -k 10 " + std::to_string(timeLimitSeconds) + " " : std::string();
+  std::string cmd = limit + std::string(GALM_EXECUTABLE) + " " + args + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   std::array<char, 4096> buf;
   size_t n;
