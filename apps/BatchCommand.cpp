@@ -48,7 +48,7 @@ std::pair<int, int> shardOf(const std::string& text) {
   const size_t slash = s.find('/');
   int i = 0, n = 0;
   try {
-    if (slash == std::string::npos) throw std::invalid_argument(s);
+    if (slash == std::string::npos) throw Error(ErrorKind::Usage, "--shard " + s + ": expected I/N, as 2/8");
     i = std::stoi(s.substr(0, slash));
     n = std::stoi(s.substr(slash + 1));
   } catch (const std::exception&) {

@@ -327,7 +327,17 @@ Command addMeshCommand(CLI::App& app) {
                   "(the progress line gives the switches)")
       ->group("Diagnostics");
   sub->add_flag("-q,--quiet", args->quiet, "No progress lines");
-  return [args] { return runMesh(*args); };
+  return [args] {
+    // Every error names the model it came from: a stage's message ("volume: TetGen ...")
+    // alone does not say which of a batch's files failed.
+    try {
+      return runMesh(*args);
+    } catch (const Error& e) {
+      const std::string what = e.what();
+      if (e.kind() == ErrorKind::Usage || what.find(args->input) != std::string::npos) throw;
+      throw Error(e.kind(), args->input + ": " + what);
+    }
+  };
 }
 
 }  // namespace galm::apps

@@ -177,7 +177,7 @@ bool validateLayersAt(const AttributeSet& set, const UseLayers& l, const Vec3& p
     LayerStack stack = set.stackAt(l, p);
     (void)stack;
   } catch (const std::exception& e) {
-    // resolveLayers says why the combination does not work (std::invalid_argument).
+    // resolveLayers says why the combination does not work (an input error of the spacing laws).
     check.report(s.mark, where + ": " + e.what());
     return false;
   }

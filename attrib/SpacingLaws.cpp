@@ -10,6 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include "common/Error.h"
 
 namespace galm::attrib {
 
@@ -41,7 +42,8 @@ std::string num(double v) {
   return os.str();
 }
 
-[[noreturn]] void fail(const std::string& why) { throw std::invalid_argument(why); }
+// The laws' arguments come from an attribute file: a bad combination is an input error.
+[[noreturn]] void fail(const std::string& why) { throw Error(ErrorKind::Input, why); }
 
 bool close(double a, double b, double rel) { return std::abs(a - b) <= rel * std::abs(b); }
 

@@ -33,7 +33,7 @@ inline constexpr int kMaxLayerCount = 100000;
 inline constexpr double kConsistencyTolerance = 1e-6;
 
 /// Eq. 5.3 forwards: T = t0 (r^n - 1) / (r - 1), = n t0 for r = 1 (summed without
-/// cancellation near r = 1). Throws std::invalid_argument for invalid arguments.
+/// cancellation near r = 1). Throws Error(Input) for invalid arguments.
 double geometricTotal(double first, double ratio, int count);
 
 /// What a user gave for the layers of one face use, evaluated at one point. Any consistent
@@ -63,7 +63,7 @@ struct LayerStack {
 };
 
 /// Solves eq. 5.3, T = t0 (r^n - 1) / (r - 1), for r >= 1 by Newton's method (r = 1 when
-/// T = n t0). Throws std::invalid_argument if T < n t0 (no ratio >= 1 exists).
+/// T = n t0). Throws Error(Input) if T < n t0 (no ratio >= 1 exists).
 double solveGeometricRatio(double first, double total, int count);
 
 /// Solves eq. 5.3 for n given t0, T and r > 1 (rounded to the nearest integer >= 1).
@@ -71,7 +71,7 @@ int solveGeometricCount(double first, double total, double ratio);
 
 /// Resolves the parameters into layer thicknesses. `localMeshSize` is the average mesh size
 /// at the base vertex (adaptive law only); alpha is the adaptive law's fraction (0.5 in the
-/// thesis). Throws std::invalid_argument with a one-line reason for an inconsistent,
+/// thesis). Throws Error(Input) with a one-line reason for an inconsistent,
 /// insufficient or impossible combination (first > total, count < 1, ratio < 1, ...).
 LayerStack resolveLayers(const LayerParams& params, double localMeshSize = 0.0,
                          double alpha = 0.5);

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <regex>
 #include <sys/wait.h>
+#include "ScratchDir.h"
 
 namespace {
 
@@ -17,7 +18,7 @@ using galm::testing::CliRun;
 CliRun run(const std::string& args) { return galm::testing::runGalm(args); }
 
 std::string samples(const std::string& name) { return std::string(GALM_SAMPLES_DIR) + "/" + name; }
-std::string tmp(const std::string& name) { return std::string(GALM_BINARY_DIR) + "/attrib_cli_" + name; }
+std::string tmp(const std::string& name) { return galm::testing::scratch().file("attrib_cli_" + name); }
 
 }  // namespace
 

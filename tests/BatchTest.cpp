@@ -24,6 +24,7 @@
 #include "batch/JobFile.h"
 #include "common/Error.h"
 #include "model/Construct.h"
+#include "ScratchDir.h"
 
 namespace fs = std::filesystem;
 using namespace galm;
@@ -33,7 +34,7 @@ namespace {
 // A fresh folder of this test's own (tests may run side by side).
 fs::path folder() {
   const ::testing::TestInfo* t = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path p = fs::path(GALM_BINARY_DIR) / "batch_tests" / (std::string(t->test_suite_name()) + "." + t->name());
+  const fs::path p = galm::testing::scratch().path() / "batch_tests" / (std::string(t->test_suite_name()) + "." + t->name());
   fs::remove_all(p);
   fs::create_directories(p);
   return p;

@@ -27,8 +27,8 @@ namespace {
 
 #ifdef GALM_FUZZ_EXTERNAL
 const fs::path kFolder = GALM_EXTERNAL_DIR;
-constexpr int kTruncations = 2;  // per file: the external parts are large, each run costs
-constexpr int kFlipSets = 3;
+constexpr int kTruncations = 6;  // per file: the external parts are large, each run costs
+constexpr int kFlipSets = 10;
 constexpr int kTimeLimitSeconds = 600;
 #else
 const fs::path kFolder = GALM_SAMPLES_DIR;

@@ -20,6 +20,7 @@
 #include "MixedMeshes.h"
 #include "CgnsFile.h"
 #include "io/CgnsWriter.h"
+#include "ScratchDir.h"
 
 using namespace galm;
 using mesh::Entity;
@@ -51,7 +52,7 @@ bool sidsPositive(int type, const std::vector<cgsize_t>& e, const std::vector<Ve
   return false;
 }
 
-fs::path file(const std::string& name) { return fs::path(GALM_BINARY_DIR) / ("cgns_" + name + ".cgns"); }
+fs::path file(const std::string& name) { return galm::testing::scratch().path() / ("cgns_" + name + ".cgns"); }
 
 void expectOneCell(Topo t, const std::vector<Vec3>& corners, int type) {
   const mesh::Mesh m = galm::testing::oneCell(t, corners);

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <regex>
 #include <sys/wait.h>
+#include "ScratchDir.h"
 
 namespace fs = std::filesystem;
 
@@ -22,7 +23,7 @@ using galm::testing::CliRun;
 
 CliRun run(const std::string& args) { return galm::testing::runGalm(args); }
 
-std::string tmp(const std::string& name) { return std::string(GALM_BINARY_DIR) + "/cli_" + name; }
+std::string tmp(const std::string& name) { return galm::testing::scratch().file("cli_" + name); }
 
 void write(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 
@@ -38,7 +39,7 @@ void expectInputError(const std::string& input, const std::string& cause) {
   EXPECT_NE(r.output.find(input), std::string::npos) << r.output;
   EXPECT_NE(r.output.find(cause), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(out));
-  for (auto& e : fs::directory_iterator(GALM_BINARY_DIR))
+  for (auto& e : fs::directory_iterator(galm::testing::scratch().path()))
     EXPECT_EQ(e.path().filename().string().find(".cli_out.tmp"), std::string::npos) << e.path();
 }
 

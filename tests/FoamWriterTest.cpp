@@ -18,6 +18,7 @@
 #include "MixedMeshes.h"
 #include "io/FoamWriter.h"
 #include "model/Construct.h"
+#include "ScratchDir.h"
 
 using namespace galm;
 using mesh::Entity;
@@ -47,7 +48,7 @@ long cellsOf(const std::string& out, const std::string& kind) {
 }
 
 fs::path caseDir(const std::string& name) {
-  const fs::path dir = fs::path(GALM_BINARY_DIR) / "foam_tests" / name;
+  const fs::path dir = galm::testing::scratch().path() / "foam_tests" / name;
   fs::remove_all(dir);
   fs::create_directories(dir.parent_path());
   return dir;

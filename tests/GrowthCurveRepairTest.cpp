@@ -13,6 +13,7 @@
 #include "layers/GrowthCurveRepair.h"
 #include "layers/GrowthDirection.h"
 #include "layers/PrismTemplates.h"
+#include "ExpectError.h"
 
 namespace galm::layers {
 namespace {
@@ -100,8 +101,10 @@ TEST(GrowthCurveRepair, AdjacencyFromTriangles) {
   EXPECT_EQ(s.topo.adjacent[4], (std::vector<int>{0, 1, 3, 5, 7, 8}));
   EXPECT_EQ(s.topo.adjacent[2], (std::vector<int>{1, 5}));
   EXPECT_EQ(s.topo.trianglesOf[4].size(), 6u);
-  EXPECT_THROW(makeLayeredTriangles(3, {{0, 1, 1}}), std::invalid_argument);
-  EXPECT_THROW(makeLayeredTriangles(3, {{0, 1, 3}}), std::invalid_argument);
+  galm::testing::expectErrorOfKind(
+      [&] { (void)(makeLayeredTriangles(3, {{0, 1, 1}})); }, galm::ErrorKind::Internal);
+  galm::testing::expectErrorOfKind(
+      [&] { (void)(makeLayeredTriangles(3, {{0, 1, 3}})); }, galm::ErrorKind::Internal);
   // Fig. 6.7 with theta_max = 45 degrees: gamma T1 = T1 + L_e.
   EXPECT_DOUBLE_EQ(gradationBound(s.curves, s.topo, 2, 45.0), height(s.curves[2]) + 1.0);
 }

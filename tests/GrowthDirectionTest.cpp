@@ -9,6 +9,7 @@
 #include "attrib/SpacingLaws.h"
 #include "layers/GrowthCurve.h"
 #include "layers/GrowthDirection.h"
+#include "ExpectError.h"
 
 namespace galm::layers {
 namespace {
@@ -151,9 +152,10 @@ TEST(GrowthDirection, NoSampledDirectionDoesBetter) {
 }
 
 TEST(GrowthDirection, RejectsEmptyAndZeroNormals) {
-  EXPECT_THROW(growthDirection(std::vector<Vec3>{}), std::invalid_argument);
-  EXPECT_THROW(growthDirection(std::vector<Vec3>{Vec3::UnitX(), Vec3::Zero()}),
-               std::invalid_argument);
+  galm::testing::expectErrorOfKind(
+      [&] { (void)(growthDirection(std::vector<Vec3>{})); }, galm::ErrorKind::Internal);
+  galm::testing::expectErrorOfKind(
+      [&] { (void)(growthDirection(std::vector<Vec3>{Vec3::UnitX(), Vec3::Zero()})); }, galm::ErrorKind::Internal);
 }
 
 // ---- growth-curve nodes ---------------------------------------------------------------
@@ -184,7 +186,8 @@ TEST(GrowthCurve, StraightNodesAtGeometricHeights) {
   for (int k = 1; k < 5; ++k)
     EXPECT_NEAR((nodes[k + 1] - nodes[k]).norm() / (nodes[k] - nodes[k - 1]).norm(), 1.2,
                 1e-12);
-  EXPECT_THROW(placeStraightNodes(base, Vec3::Zero(), stack), std::invalid_argument);
+  galm::testing::expectErrorOfKind(
+      [&] { (void)(placeStraightNodes(base, Vec3::Zero(), stack)); }, galm::ErrorKind::Internal);
 }
 
 TEST(GrowthCurve, InteriorCurveClassification) {
@@ -202,9 +205,8 @@ TEST(GrowthCurve, InteriorCurveClassification) {
   EXPECT_TRUE(curve.isInterior());
   EXPECT_FALSE(curve.isBoundary());
   expectVecNear(curve.span(), Vec3(0, 0, 0.074416), 1e-15);
-  EXPECT_THROW(
-      makeInteriorGrowthCurve(v, Vec3::Zero(), face, 0, Vec3::UnitZ(), stack, EntityId{2, 1}),
-      std::invalid_argument);
+  galm::testing::expectErrorOfKind(
+      [&] { (void)(makeInteriorGrowthCurve(v, Vec3::Zero(), face, 0, Vec3::UnitZ(), stack, EntityId{2, 1})); }, galm::ErrorKind::Internal);
 }
 
 }  // namespace

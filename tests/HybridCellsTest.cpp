@@ -23,6 +23,7 @@
 #include "mesh/Verify.h"
 #include "model/Construct.h"
 #include "surface/MshFile.h"
+#include "ScratchDir.h"
 
 namespace galm {
 namespace {
@@ -230,7 +231,7 @@ driver::PipelineResult expectHybrid(const model::Model& m, const std::string& ya
   const double vt = meshVolume(tets.mesh), vh = meshVolume(r.mesh);
   EXPECT_NEAR(vh, vt, 1e-9 * vt);
   // Gmsh reads the MSH file back with the same counts.
-  const std::string path = (std::filesystem::temp_directory_path() / "galm_hybrid_test.msh").string();
+  const std::string path = galm::testing::scratch().file("hybrid_test.msh");
   surface::writeMsh(r.mesh, surface::PhysicalNames{}, path, r.layerOfTet, {}, r.layerOfPrism);
   const surface::MshContents back = surface::readMsh(path);
   std::filesystem::remove(path);

@@ -30,6 +30,7 @@
 #include "mesh/Verify.h"
 #include "model/Model.h"
 #include "surface/MshFile.h"
+#include "ScratchDir.h"
 
 using namespace galm;
 using mesh::Entity;
@@ -113,7 +114,7 @@ TEST_P(HybridExternal, LayerPrismsStayPrismsAndTheMeshKeepsItsVolume) {
   EXPECT_EQ(bad, 0) << c.file;
   EXPECT_EQ(galm::testing::facesUsedTheSameWay(r.mesh), 0) << c.file;
   EXPECT_NEAR(meshVolume(r.mesh), tets, 1e-9 * tets) << c.file;
-  const std::string path = (std::filesystem::temp_directory_path() / "galm_hybrid_external.msh").string();
+  const std::string path = galm::testing::scratch().file("hybrid_external.msh");
   surface::writeMsh(r.mesh, surface::PhysicalNames{}, path, r.layerOfTet, {}, r.layerOfPrism);
   const surface::MshContents back = surface::readMsh(path);
   std::filesystem::remove(path);
@@ -121,7 +122,7 @@ TEST_P(HybridExternal, LayerPrismsStayPrismsAndTheMeshKeepsItsVolume) {
     EXPECT_EQ(back.mesh.count(t), r.mesh.count(t)) << c.file << " " << mesh::nameOf(t);
   // Each solver format read back by the test's own readers: every cell positive, and the
   // cells' volumes summing to the tet mesh's.
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "galm_hybrid_external";
+  const std::filesystem::path dir = galm::testing::scratch().path() / "hybrid_external";
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   auto expectVolumes = [&](const std::vector<double>& cells, const char* format) {

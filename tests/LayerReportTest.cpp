@@ -14,6 +14,7 @@
 #include "driver/Pipeline.h"
 #include "layers/LayerReport.h"
 #include "model/Construct.h"
+#include "ExpectError.h"
 
 using namespace galm;
 using mesh::Entity;
@@ -179,7 +180,8 @@ TEST(LayerReport, JsonAndTextCarryTheFigures) {
   const auto merged = nlohmann::json::parse(layers::addLayersToJson("{\"counts\": {\"tet\": 3}}", rep));
   EXPECT_EQ(merged["counts"]["tet"], 3);
   EXPECT_EQ(merged["layers"]["totals"]["wallNodes"], 6);
-  EXPECT_THROW(layers::addLayersToJson("[1, 2]", rep), std::invalid_argument);
+  galm::testing::expectErrorOfKind(
+      [&] { (void)(layers::addLayersToJson("[1, 2]", rep)); }, galm::ErrorKind::Internal);
 
   const std::string text = layers::toText(rep);
   std::printf("%s", text.c_str());

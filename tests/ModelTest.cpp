@@ -14,6 +14,7 @@
 #include "model/Construct.h"
 #include "model/Model.h"
 #include "ModelTestShapes.h"
+#include "ScratchDir.h"
 
 using namespace galm;
 using namespace galm::model;
@@ -21,7 +22,7 @@ using namespace galm::model;
 namespace {
 
 std::string tempPath(const std::string& name) {
-  const std::string dir = std::string(GALM_BINARY_DIR) + "/model_test_tmp";
+  const std::string dir = galm::testing::scratch().file("model_test_tmp");
   std::filesystem::create_directories(dir);
   return dir + "/" + name;
 }

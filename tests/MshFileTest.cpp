@@ -14,6 +14,7 @@
 #include "mesh/Verify.h"
 #include "model/Construct.h"
 #include "surface/MshFile.h"
+#include "ScratchDir.h"
 
 using namespace galm;
 
@@ -22,7 +23,7 @@ TEST(MshFile, RoundTripKeepsCountsClassificationAndNames) {
   driver::PipelineOptions opt;
   opt.surface.size = 0.3;
   auto r = driver::runPipeline(two, opt);
-  std::string path = std::string(GALM_BINARY_DIR) + "/roundtrip.msh";
+  std::string path = galm::testing::scratch().file("roundtrip.msh");
   std::filesystem::remove(path);
   surface::PhysicalNames names;
   names.regions = {"left", ""};
@@ -53,7 +54,7 @@ TEST(MshFile, MissingAndBadFilesAreInputErrors) {
     EXPECT_EQ(e.kind(), ErrorKind::Input);
     EXPECT_NE(std::string(e.what()).find("/nonexistent/x.msh"), std::string::npos);
   }
-  std::string bad = std::string(GALM_BINARY_DIR) + "/garbage.msh";
+  std::string bad = galm::testing::scratch().file("garbage.msh");
   {
     std::ofstream(bad) << "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n1 2 garbage";
   }
@@ -72,7 +73,7 @@ TEST(MshFile, WritingIntoAMissingFolderLeavesNothing) {
 TEST(MshFile, GmshWorksAgainAfterAFailedRead) {
   // A failed gmsh::open leaves Gmsh "busy"; the session must restart it so that later
   // meshing in the same process still works.
-  std::string bad = std::string(GALM_BINARY_DIR) + "/garbage2.msh";
+  std::string bad = galm::testing::scratch().file("garbage2.msh");
   {
     std::ofstream(bad) << "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n1 2 garbage";
   }
@@ -93,7 +94,7 @@ TEST(MshFile, ModelPathRoundTrips) {
   opt.surface.size = 0.5;
   auto r = driver::runPipeline(two, opt);
   std::vector<int> layerOfTet(r.mesh.capacity(mesh::Topo::Tet), 1);
-  const std::string path = std::string(GALM_BINARY_DIR) + "/roundtrip_model.msh";
+  const std::string path = galm::testing::scratch().file("roundtrip_model.msh");
   surface::writeMsh(r.mesh, {}, path, layerOfTet, "/data/cad files/two boxes.step");
   surface::MshContents back = surface::readMsh(path);
   EXPECT_EQ(back.modelPath, "/data/cad files/two boxes.step");
@@ -111,7 +112,7 @@ TEST(MshFile, LayerDataRoundTrips) {
   auto r = driver::runPipeline(two, opt);
   std::vector<int> layerOfTet(r.mesh.capacity(mesh::Topo::Tet), -1);
   for (auto t : r.mesh.entities(3)) layerOfTet[t.index] = t.index % 4 == 0 ? -1 : t.index % 5;
-  std::string path = std::string(GALM_BINARY_DIR) + "/roundtrip_layers.msh";
+  std::string path = galm::testing::scratch().file("roundtrip_layers.msh");
   std::filesystem::remove(path);
   surface::writeMsh(r.mesh, {}, path, layerOfTet);
   {
@@ -165,7 +166,7 @@ TEST(MshFile, AsciiAndBinaryReadBackToTheSameMesh) {
   auto r = driver::runPipeline(two, opt);
   std::vector<int> layerOfTet(r.mesh.capacity(mesh::Topo::Tet), -1);
   for (auto t : r.mesh.entities(3)) layerOfTet[t.index] = t.index % 3;
-  const std::string dir = std::string(GALM_BINARY_DIR) + "/msh_encodings";
+  const std::string dir = galm::testing::scratch().file("msh_encodings");
   std::filesystem::create_directories(dir);
   const std::string bin = dir + "/binary.msh", text = dir + "/ascii.msh";
   surface::writeMsh(r.mesh, {}, bin, layerOfTet, "/model.step", {}, surface::MshEncoding::Binary);

@@ -13,6 +13,7 @@
 #include "common/Predicates.h"
 #include "layers/GrowthCurve.h"
 #include "layers/PrismTemplates.h"
+#include "ExpectError.h"
 
 namespace galm::layers {
 namespace {
@@ -57,7 +58,7 @@ std::set<std::array<int, 2>> diagonalsOnSide(const PrismTets& tets, int side) {
 TEST(PrismTemplates, QuadDiagonalFollowsVertexIds) {
   EXPECT_EQ(quadDiagonal(3, 8), (std::array<int, 2>{0, 2}));  // a -> b'
   EXPECT_EQ(quadDiagonal(8, 3), (std::array<int, 2>{1, 3}));  // b -> a'
-  EXPECT_THROW(quadDiagonal(4, 4), std::invalid_argument);
+  galm::testing::expectErrorOfKind([&] { (void)(quadDiagonal(4, 4)); }, galm::ErrorKind::Internal);
   // Prism side 1 runs over base vertices 1, 2; ID(2) < ID(1): diagonal 2 -> 4 (top of 1).
   EXPECT_EQ(prismQuadDiagonal({5, 9, 7}, 1), (std::array<int, 2>{2, 4}));
   EXPECT_EQ(prismQuadDiagonal({5, 9, 7}, 2), (std::array<int, 2>{0, 5}));
@@ -173,7 +174,8 @@ TEST(PrismTemplates, NeighbouringPrismsSplitTheirSharedQuadAlike) {
 }
 
 TEST(PrismTemplates, RejectsRepeatedIds) {
-  EXPECT_THROW(splitPrism(std::array<int, 3>{1, 2, 1}), std::invalid_argument);
+  galm::testing::expectErrorOfKind(
+      [&] { (void)(splitPrism(std::array<int, 3>{1, 2, 1})); }, galm::ErrorKind::Internal);
 }
 
 // ---- validity (6.2.3) -----------------------------------------------------------------

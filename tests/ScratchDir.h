@@ -38,3 +38,14 @@ class ScratchDir {
 };
 
 }  // namespace galm::testing
+
+namespace galm::testing {
+
+/// The test process's own scratch folder (made on first use, removed at exit): ctest runs
+/// each test case in its own process, so each case writes into a folder of its own.
+inline const ScratchDir& scratch() {
+  static const ScratchDir dir("galm_test");
+  return dir;
+}
+
+}  // namespace galm::testing

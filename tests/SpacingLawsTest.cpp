@@ -13,6 +13,7 @@
 #include <string>
 
 #include "attrib/SpacingLaws.h"
+#include "ExpectError.h"
 
 using namespace galm::attrib;
 
@@ -28,11 +29,12 @@ namespace {
          << ")";
 }
 
-// Runs fn and checks it throws std::invalid_argument whose message contains `part`.
+// Runs fn and checks it throws an input error (galm::Error) whose message contains `part`.
 void expectInvalid(const std::function<void()>& fn, const std::string& part) {
   try {
     fn();
-  } catch (const std::invalid_argument& e) {
+  } catch (const galm::Error& e) {
+    EXPECT_EQ(e.kind(), galm::ErrorKind::Input) << e.what();
     EXPECT_NE(std::string(e.what()).find(part), std::string::npos)
         << "message \"" << e.what() << "\" lacks \"" << part << "\"";
     EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << "not one line";

@@ -17,6 +17,7 @@
 #include "common/Error.h"
 #include "io/Su2Writer.h"
 #include "mesh/Mesh.h"
+#include "ScratchDir.h"
 
 using namespace galm;
 using mesh::Entity;
@@ -42,7 +43,7 @@ bool vtkPositive(const std::vector<long>& e, const std::vector<Vec3>& p) {
 
 void expectPositiveCell(Topo t, const std::vector<Vec3>& corners, long vtkType, int faces) {
   const mesh::Mesh m = galm::testing::oneCell(t, corners);
-  const fs::path file = fs::path(GALM_BINARY_DIR) / ("su2_" + std::to_string(vtkType) + ".su2");
+  const fs::path file = galm::testing::scratch().path() / ("su2_" + std::to_string(vtkType) + ".su2");
   io::writeSu2(m, {"wall", "in let"}, file.string());
   const galm::testing::Su2File f = galm::testing::readSu2(file);
   EXPECT_EQ(f.dim, 3);
@@ -80,7 +81,7 @@ TEST(Su2Writer, FacesBetweenTwoRegionsHaveNoMarker) {
   m.buildEntity(Topo::Tet, EntityId{3, 0}, std::vector<Entity>{v[0], v[1], v[2], v[3]});
   m.buildEntity(Topo::Tet, EntityId{3, 1}, std::vector<Entity>{v[0], v[2], v[1], v[4]});
   for (Entity f : m.entities(2)) m.reclassify(f, EntityId{2, m.up(f).size() == 2 ? 9 : 0});
-  const fs::path file = fs::path(GALM_BINARY_DIR) / "su2_two.su2";
+  const fs::path file = galm::testing::scratch().path() / "su2_two.su2";
   io::writeSu2(m, {}, file.string());
   const galm::testing::Su2File f = galm::testing::readSu2(file);
   EXPECT_EQ(f.elements.size(), 2u);
@@ -93,7 +94,7 @@ TEST(Su2Writer, FacesBetweenTwoRegionsHaveNoMarker) {
 
 TEST(Su2Writer, AMissingFolderThrowsAndWritesNothing) {
   const mesh::Mesh m = galm::testing::oneCell(Topo::Tet, {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)});
-  const fs::path file = fs::path(GALM_BINARY_DIR) / "no_such_folder" / "x.su2";
+  const fs::path file = galm::testing::scratch().path() / "no_such_folder" / "x.su2";
   EXPECT_THROW(io::writeSu2(m, {}, file.string()), Error);
   EXPECT_FALSE(fs::exists(file));
 }

@@ -13,6 +13,7 @@
 
 #include "CliRun.h"
 #include "common/Parallel.h"
+#include "ScratchDir.h"
 
 using namespace galm;
 namespace fs = std::filesystem;
@@ -28,7 +29,7 @@ std::string readBytes(const fs::path& p) {
 
 // A fresh folder of this test's own (tests may run side by side).
 fs::path freshDir(const std::string& name) {
-  const fs::path dir = fs::path(GALM_BINARY_DIR) / "threads_tests" / name;
+  const fs::path dir = galm::testing::scratch().path() / "threads_tests" / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

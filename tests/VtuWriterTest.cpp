@@ -13,6 +13,7 @@
 #include "common/Predicates.h"
 #include "io/VtuWriter.h"
 #include "mesh/Mesh.h"
+#include "ScratchDir.h"
 
 using namespace galm;
 using mesh::Entity;
@@ -23,7 +24,7 @@ namespace {
 
 // A fresh, empty folder for this test under the build tree.
 fs::path testDir(const std::string& name) {
-  const fs::path dir = fs::path(GALM_BINARY_DIR) / "io_tests" / name;
+  const fs::path dir = galm::testing::scratch().path() / "io_tests" / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

@@ -242,7 +242,8 @@ layers::LayerTotalAt totalsOf(const layers::LayerSpecSource& specs) {
     try {
       const std::optional<attrib::LayerStack> s = specs(use, x);
       if (s && s->count > 0) return layers::LayerHeight(s->total, s->gapShare);
-    } catch (const std::invalid_argument&) {
+    } catch (const Error& e) {  // a formula not valid here (the laws' input error)
+      if (e.kind() != ErrorKind::Input) throw;
     }
     return std::nullopt;
   };

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include "common/Error.h"
 
 namespace galm::layers {
 
@@ -28,7 +29,7 @@ std::vector<Vec3> placeStraightNodes(const Vec3& base, const Vec3& direction,
                                      const attrib::LayerStack& layers) {
   const double len = direction.norm();
   if (!std::isfinite(len) || len == 0.0)
-    throw std::invalid_argument("growth curve: direction is zero or not finite");
+    throw Error(ErrorKind::Internal, "growth curve: direction is zero or not finite");
   const Vec3 unit = direction / len;
   // Heights are cumulative sums of the thicknesses: placing each node from the base (not
   // from the previous node) keeps round-off from accumulating along the curve.
@@ -44,7 +45,7 @@ GrowthCurve makeInteriorGrowthCurve(mesh::Entity base, const Vec3& basePoint, En
                                     int subset, const Vec3& direction,
                                     const attrib::LayerStack& layers, EntityId region) {
   if (region.dim != 3 || !region.valid())
-    throw std::invalid_argument("growth curve: interior nodes need a model region, got " +
+    throw Error(ErrorKind::Internal, "growth curve: interior nodes need a model region, got " +
                                 toString(region));
   GrowthCurve curve;
   curve.base = base;

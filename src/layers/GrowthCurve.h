@@ -40,7 +40,7 @@ struct GrowthCurve {
 
 /// Nodes of a straight growth curve: node 0 = base, node k + 1 = base + h_k * direction with
 /// h_k = layers.heights()[k] (t_0 + ... + t_k, 5.8). `direction` is normalised here so that
-/// node heights are the requested layer heights; throws std::invalid_argument if it is zero
+/// node heights are the requested layer heights; throws Error(Internal) if it is zero
 /// or not finite.
 std::vector<Vec3> placeStraightNodes(const Vec3& base, const Vec3& direction,
                                      const attrib::LayerStack& layers);

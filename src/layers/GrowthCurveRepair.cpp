@@ -12,6 +12,7 @@
 #include "common/Parallel.h"
 #include "layers/GrowthDirection.h"
 #include "layers/LayerCells.h"
+#include "common/Error.h"
 
 namespace galm::layers {
 namespace {
@@ -157,9 +158,9 @@ void gradeNeighbours(Curves& curves, const LayeredTriangles& topo, std::deque<in
 
 LayeredTriangles makeLayeredTriangles(int curveCount, std::vector<std::array<int, 3>> triangles,
                                       std::vector<std::vector<Vec3>> faceNormals) {
-  if (curveCount < 0) throw std::invalid_argument("repair: negative curve count");
+  if (curveCount < 0) throw Error(ErrorKind::Internal, "repair: negative curve count");
   if (!faceNormals.empty() && int(faceNormals.size()) != curveCount)
-    throw std::invalid_argument("repair: need one face-normal list per growth curve");
+    throw Error(ErrorKind::Internal, "repair: need one face-normal list per growth curve");
   LayeredTriangles topo;
   topo.faceNormals = std::move(faceNormals);
   topo.faceNormals.resize(size_t(curveCount));
@@ -170,10 +171,10 @@ LayeredTriangles makeLayeredTriangles(int curveCount, std::vector<std::array<int
     const auto& tri = triangles[t];
     for (int c : tri)
       if (c < 0 || c >= curveCount)
-        throw std::invalid_argument("repair: triangle " + std::to_string(t) +
+        throw Error(ErrorKind::Internal, "repair: triangle " + std::to_string(t) +
                                     " names curve " + std::to_string(c) + " out of range");
     if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2])
-      throw std::invalid_argument("repair: triangle " + std::to_string(t) +
+      throw Error(ErrorKind::Internal, "repair: triangle " + std::to_string(t) +
                                   " repeats a growth curve");
     for (int a = 0; a < 3; ++a) {
       topo.trianglesOf[tri[a]].push_back(int(t));
@@ -579,7 +580,7 @@ PruneStats pruneAround(Curves& curves, const LayeredTriangles& topo, const std::
 RepairStats repairGrowthCurves(Curves& curves, const LayeredTriangles& topo,
                                const RepairOptions& o) {
   if (topo.adjacent.size() != curves.size())
-    throw std::invalid_argument("repair: the layered triangles were built for " +
+    throw Error(ErrorKind::Internal, "repair: the layered triangles were built for " +
                                 std::to_string(topo.adjacent.size()) + " curves, got " +
                                 std::to_string(curves.size()));
   RepairStats stats;

@@ -46,7 +46,7 @@ struct LayeredTriangles {
 
 /// Builds the description: checks the indices (in range, distinct within a triangle) and
 /// derives adjacency and the triangle lists. `faceNormals` may be empty (no visibility
-/// constraint) or must have one entry per curve. Throws std::invalid_argument otherwise.
+/// constraint) or must have one entry per curve. Throws Error(Internal) otherwise.
 LayeredTriangles makeLayeredTriangles(int curveCount, std::vector<std::array<int, 3>> triangles,
                                       std::vector<std::vector<Vec3>> faceNormals = {});
 

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+#include "common/Error.h"
 
 namespace galm::layers {
 
@@ -14,13 +15,13 @@ namespace {
 // vectors, and callers' normals carry round-off.
 std::vector<Vec3> unitNormals(std::span<const Vec3> faceNormals) {
   if (faceNormals.empty())
-    throw std::invalid_argument("growth direction: no face-use normals");
+    throw Error(ErrorKind::Internal, "growth direction: no face-use normals");
   std::vector<Vec3> units;
   units.reserve(faceNormals.size());
   for (size_t i = 0; i < faceNormals.size(); ++i) {
     const double len = faceNormals[i].norm();
     if (!std::isfinite(len) || len == 0.0)
-      throw std::invalid_argument("growth direction: normal " + std::to_string(i) +
+      throw Error(ErrorKind::Internal, "growth direction: normal " + std::to_string(i) +
                                   " is zero or not finite");
     units.push_back(faceNormals[i] / len);
   }

@@ -32,7 +32,7 @@ struct GrowthDirectionOptions {
 /// (the most visible direction). Exact for the small sets met at a vertex: the optimum is a
 /// single normal or the direction equidistant from 2 or 3 of them (KKT + Caratheodory), so
 /// all O(n^3) such candidates (and the average normal) are scored in O(n) each; n is the
-/// number of face uses at a vertex, rarely above 12. Throws std::invalid_argument for an
+/// number of face uses at a vertex, rarely above 12. Throws Error(Internal) for an
 /// empty set or a non-finite normal.
 GrowthDirection growthDirection(std::span<const Vec3> faceNormals,
                                 const GrowthDirectionOptions& options = {});

@@ -69,7 +69,8 @@ attrib::LayerStack subsetStack(const mesh::Mesh& m, const FaceUseSubset& subset,
     std::optional<attrib::LayerStack> s;
     try {
       s = specs(mu, x);
-    } catch (const std::invalid_argument& e) {  // a formula that is not valid here
+    } catch (const Error& e) {  // a formula that is not valid here (an input error of the laws)
+      if (e.kind() != ErrorKind::Input) throw;
       throwMeshing("layers: model face " + std::to_string(mu.face) + ": " + e.what() + " at " +
                    pointText(x));
     }

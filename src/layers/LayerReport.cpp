@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "common/Check.h"
+#include "common/Error.h"
 
 namespace galm::layers {
 
@@ -347,9 +348,9 @@ std::string addLayersToJson(const std::string& reportJson, const LayerReport& re
   try {
     j = nlohmann::ordered_json::parse(reportJson);
   } catch (const nlohmann::json::exception& e) {
-    throw std::invalid_argument(std::string("the report is not JSON: ") + e.what());
+    throw Error(ErrorKind::Internal, std::string("the report is not JSON: ") + e.what());
   }
-  if (!j.is_object()) throw std::invalid_argument("the report is not a JSON object");
+  if (!j.is_object()) throw Error(ErrorKind::Internal, "the report is not a JSON object");
   j["layers"] = toObject(report);
   return j.dump(2) + "\n";
 }
@@ -359,9 +360,9 @@ std::string addLayerFailureToJson(const std::string& reportJson, const std::stri
   try {
     j = nlohmann::ordered_json::parse(reportJson);
   } catch (const nlohmann::json::exception& e) {
-    throw std::invalid_argument(std::string("the report is not JSON: ") + e.what());
+    throw Error(ErrorKind::Internal, std::string("the report is not JSON: ") + e.what());
   }
-  if (!j.is_object()) throw std::invalid_argument("the report is not a JSON object");
+  if (!j.is_object()) throw Error(ErrorKind::Internal, "the report is not a JSON object");
   j["layers"] = {{"status", "failed"}, {"reason", why}};
   return j.dump(2) + "\n";
 }

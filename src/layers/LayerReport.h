@@ -134,7 +134,7 @@ LayerReport makeLayerReport(const LayerResult& result, const mesh::Mesh& mesh,
 std::string toJson(const LayerReport& report);
 
 /// Returns the JSON object `reportJson` with the layer report added under the key "layers"
-/// (for `galm mesh --report`). Throws std::invalid_argument if it is not a JSON object.
+/// (for `galm mesh --report`). Throws Error(Internal) if it is not a JSON object.
 std::string addLayersToJson(const std::string& reportJson, const LayerReport& report);
 
 /// The report as text: one aligned row per layered face use, then a totals block.

@@ -6,6 +6,7 @@
 
 #include "common/Predicates.h"
 #include "mesh/Quality.h"
+#include "common/Error.h"
 
 namespace galm::layers {
 
@@ -13,7 +14,7 @@ namespace {
 
 void requireDistinct(const std::array<int, 3>& ids) {
   if (ids[0] == ids[1] || ids[1] == ids[2] || ids[2] == ids[0])
-    throw std::invalid_argument("prism template: base vertex IDs must be distinct, got " +
+    throw Error(ErrorKind::Internal, "prism template: base vertex IDs must be distinct, got " +
                                 std::to_string(ids[0]) + " " + std::to_string(ids[1]) + " " +
                                 std::to_string(ids[2]));
 }
@@ -28,7 +29,7 @@ constexpr PrismTets kTemplateB = {{{0, 4, 5, 3}, {0, 1, 2, 4}, {0, 4, 2, 5}}};
 
 std::array<int, 2> quadDiagonal(int idA, int idB) {
   if (idA == idB)
-    throw std::invalid_argument("quad diagonal: base vertex IDs must differ, got " +
+    throw Error(ErrorKind::Internal, "quad diagonal: base vertex IDs must differ, got " +
                                 std::to_string(idA) + " twice");
   // 7.3: node l of the lower-ID vertex to node l + 1 of the other.
   return idA < idB ? std::array<int, 2>{0, 2} : std::array<int, 2>{1, 3};
@@ -36,7 +37,7 @@ std::array<int, 2> quadDiagonal(int idA, int idB) {
 
 std::array<int, 2> prismQuadDiagonal(const std::array<int, 3>& baseIds, int side) {
   if (side < 0 || side > 2)
-    throw std::invalid_argument("prism quad diagonal: side must be 0..2");
+    throw Error(ErrorKind::Internal, "prism quad diagonal: side must be 0..2");
   const int a = side, b = (side + 1) % 3;
   return baseIds[a] < baseIds[b] ? std::array<int, 2>{a, b + 3}
          : baseIds[b] < baseIds[a] ? std::array<int, 2>{b, a + 3}

@@ -59,11 +59,11 @@ struct PrismSplit {
 
 /// Diagonal of a boundary layer quad over base edge (a, b) with base vertex IDs idA, idB
 /// (7.3): quad-local {0, 2} (a -> b') if idA < idB, else {1, 3} (b -> a'). Throws
-/// std::invalid_argument if idA == idB.
+/// Error(Internal) if idA == idB.
 std::array<int, 2> quadDiagonal(int idA, int idB);
 
 /// Diagonal of the prism's quad on side s (0..2, over base edge s, s+1 mod 3) as local
-/// prism indices {bottom node, top node}. Throws std::invalid_argument for equal IDs.
+/// prism indices {bottom node, top node}. Throws Error(Internal) for equal IDs.
 std::array<int, 2> prismQuadDiagonal(const std::array<int, 3>& baseIds, int side);
 
 /// The tets of a template with reference vertex 0 (rotate by rotatePrismIndex).
@@ -73,7 +73,7 @@ const PrismTets& templateTets(PrismTemplate kind);
 int rotatePrismIndex(int i, int r);
 
 /// Splits a boundary layer prism by the vertex-ID rule (7.7): template and reference from
-/// the three base vertex IDs (distinct; std::invalid_argument otherwise).
+/// the three base vertex IDs (distinct; Error(Internal) otherwise).
 PrismSplit splitPrismByTemplate(const std::array<int, 3>& baseIds);
 
 /// The three tets of splitPrismByTemplate(baseIds), local prism indices.
