@@ -38,15 +38,16 @@ struct MeshArgs {
   std::string attributes;
   bool strictLayers = false;   // accepted for old scripts: strict is the default
   bool allowNoLayers = false;
+  // The defaults are the option structs' own (one source of truth).
   double size = 0.0;
-  int elementsPerCircle = 32;
+  int elementsPerCircle = driver::PipelineOptions{}.surface.elementsPerCircle;
   double minSize = 0.0;
-  double quality = 1.5;
-  double minDihedral = 10.0;
+  double quality = driver::PipelineOptions{}.volume.maxRadiusEdgeRatio;
+  double minDihedral = driver::PipelineOptions{}.volume.minDihedralDeg;
   double maxVolume = 0.0;
-  double volumeTolerance = 0.01;
-  double gapFraction = 0.45;
-  double layerClearance = 0.04;
+  double volumeTolerance = driver::PipelineOptions{}.volumeTolerance;
+  double gapFraction = driver::PipelineOptions{}.layers.proximity.gapFraction;
+  double layerClearance = driver::PipelineOptions{}.layers.clearance;
   double fillSlabAspect = layers::FillSizingOptions{}.maxSlabAspect;
   std::string elements = "tets";
   bool ascii = false;

@@ -19,9 +19,10 @@ struct ThickenArgs {
   std::string model;
   std::string output;
   std::string report;
-  int through = 4;
-  double wallRatio = 1.0;
-  double swapAbove = 150.0;
+  // The defaults are the option struct's own (one source of truth).
+  int through = thin::ThickenOptions{}.through;
+  double wallRatio = thin::ThickenOptions{}.wallRatio;
+  double swapAbove = thin::ThickenOptions{}.swapAboveDeg;
   bool quiet = false;
 };
 
@@ -109,19 +110,22 @@ Command addThickenCommand(CLI::App& app) {
                   "The model the mesh was made from (.step/.iges/.brep): its faces give the "
                   "thickness direction and hold the new boundary nodes (default: the model "
                   "that galm mesh recorded in the mesh file)");
-  sub->add_option("--through", args->through, "Elements wanted through the thickness (default 4)")
-      ->check(CLI::Range(2, 64));
+  sub->add_option("--through", args->through, "Elements wanted through the thickness")
+      ->check(CLI::Range(2, 64))
+      ->capture_default_str();
   sub->add_option("-o,--output", args->output, "Refined mesh (.msh)")->required();
   sub->add_option("--report", args->report,
                   "Also write the report (JSON): deficient paths, counts and angles before and after");
   sub->add_option("--wall-ratio", args->wallRatio,
                   "Middle to wall element height along each path (1: equal heights; 2: nodes "
                   "clustered towards both walls)")
-      ->check(CLI::Range(0.1, 100.0));
+      ->check(CLI::Range(0.1, 100.0))
+      ->capture_default_str();
   sub->add_option("--swap-above", args->swapAbove,
                   "Quality swaps (13.2) around tets whose largest dihedral angle exceeds this "
-                  "many degrees (default 150; 180 turns them off)")
-      ->check(CLI::Range(90.0, 180.0));
+                  "many degrees (180 turns them off)")
+      ->check(CLI::Range(90.0, 180.0))
+      ->capture_default_str();
   sub->add_flag("-q,--quiet", args->quiet, "No progress lines");
   return [args] { return runThicken(*args); };
 }

@@ -13,6 +13,7 @@
 
 #include "attrib/AttributeSet.h"
 #include "common/Predicates.h"
+#include "common/Thresholds.h"
 #include "driver/Pipeline.h"
 #include "layers/LayerGrowth.h"
 #include "mesh/Quality.h"
@@ -64,11 +65,9 @@ void expectValid(const driver::PipelineResult& r, const model::Model& m, const c
   const MeshFacts f = factsOf(r);
   EXPECT_EQ(f.inverted, 0) << what;
   EXPECT_GT(f.layerTets, 0) << what;
-  EXPECT_LT(f.maxLayerDihedral, 175.0) << what;
+  EXPECT_LT(f.maxLayerDihedral, kLayerMaxDihedralDeg) << what;  // the prism validity bound (6.2.3)
   const double cad = m.measure(EntityId{3, 0});
   EXPECT_NEAR(f.volume, cad, 0.01 * cad) << what;
-  std::printf("%s: %d tets, %d layer tets, max layer dihedral %.1f deg, max dihedral %.1f deg\n",
-              what, r.mesh.count(Topo::Tet), f.layerTets, f.maxLayerDihedral, f.maxDihedral);
 }
 
 driver::PipelineResult meshWith(const model::Model& m, const std::string& yaml, double size,
@@ -156,9 +155,6 @@ faces:
   mesh::Mesh mesh;
   const layers::LayerResult r = growOn(m, yaml, 0.1, mesh);
   EXPECT_GT(r.counts.smoothedCurves + r.counts.shrunkCurves + r.counts.prunedCurves, 0);
-  std::printf("notched cube: %d smoothed, %d shrunk, %d pruned curves, %d blends\n",
-              r.counts.smoothedCurves, r.counts.shrunkCurves, r.counts.prunedCurves,
-              r.counts.edgeBlends);
   expectValid(meshWith(m, yaml, 0.1), m, "notched cube");
 }
 
@@ -195,6 +191,9 @@ faces:
 )";
   mesh::Mesh mesh;
   const layers::LayerResult r = growOn(m, yaml, 0.25, mesh);
-  EXPECT_GT(r.counts.transitionCells, 0);
+  // Across the top face's edges a column has one or two curves with 2 layers among curves
+  // with 5: both types of 7.8 in the three layers between.
+  EXPECT_GT(r.counts.transitionsTypeI, 0) << "no transition with two clamped curves (one tet)";
+  EXPECT_GT(r.counts.transitionsTypeII, 0) << "no transition with one clamped curve (a pyramid)";
   expectValid(meshWith(m, yaml, 0.25), m, "cube with two layer counts");
 }

@@ -1,3 +1,4 @@
+#include "common/Thresholds.h"
 #include "driver/Pipeline.h"
 
 #include <algorithm>
@@ -416,8 +417,8 @@ void checkStage(const model::Model& model, PipelineResult& result, const Logger&
       const bool layer = c.index < int(result.layerOfTet.size()) && result.layerOfTet[c.index] >= 0;
       double& into = layer ? t.worstLayer : t.worstFill;
       into = std::max(into, worst);
-      if (worst >= 175.0) ++t.flat;
-      if (worst > 170.0) ++(layer ? t.over170Layer : t.over170Fill);
+      if (worst >= kFlatDihedralDeg) ++t.flat;
+      if (worst > kFillMaxDihedralDeg) ++(layer ? t.over170Layer : t.over170Fill);
     }
   });
   double worstLayer = 0, worstFill = 0;
@@ -428,13 +429,13 @@ void checkStage(const model::Model& model, PipelineResult& result, const Logger&
   }
   char buf[200];
   if (result.layerOfTet.empty())
-    std::snprintf(buf, sizeof buf, "valid; largest dihedral %.1f deg; %d tets over 170 deg, %d at 175 deg or more",
-                  worstFill, over170Fill, flat);
+    std::snprintf(buf, sizeof buf, "valid; largest dihedral %.1f deg; %d tets over %g deg, %d at %g deg or more",
+                  worstFill, over170Fill, kFillMaxDihedralDeg, flat, kFlatDihedralDeg);
   else
     std::snprintf(buf, sizeof buf,
-                  "valid; largest dihedral %.1f deg in the layers, %.1f deg in the fill; tets over 170 deg: "
-                  "%d in the layers, %d in the fill; %d at 175 deg or more",
-                  worstLayer, worstFill, over170Layer, over170Fill, flat);
+                  "valid; largest dihedral %.1f deg in the layers, %.1f deg in the fill; tets over %g deg: "
+                  "%d in the layers, %d in the fill; %d at %g deg or more",
+                  worstLayer, worstFill, kFillMaxDihedralDeg, over170Layer, over170Fill, flat, kFlatDihedralDeg);
   result.times.check = timer.done(buf);
 }
 

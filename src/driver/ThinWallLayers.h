@@ -46,6 +46,7 @@
 #include <string>
 #include <vector>
 
+#include "common/Thresholds.h"
 #include "layers/LayerGrowth.h"
 #include "mesh/Mesh.h"
 #include "model/Model.h"
@@ -85,7 +86,7 @@ struct ThinWallOptions {
   /// (degrees): the thin sections' quality bound (99.9% of tets under 170 degrees, issue
   /// 18), where boundary layers alone allow 174 (6.2.3). A cell over it is repaired
   /// (smoothed, shrunk, pruned) like an inverted one.
-  double maxDihedralDeg = 170.0;
+  double maxDihedralDeg = kFillMaxDihedralDeg;
   /// Faces beside a thin wall (sharing a model edge with it, into the same region) grow its
   /// layers too, graded from its heights: its layers then meet layers at the junction
   /// instead of ending there.
@@ -149,7 +150,7 @@ ThinWalls findThinWalls(const mesh::Mesh& mesh, const model::Model& model, const
 /// left were made (`splits`), also why they left this one: a split of any of its path's
 /// edges would make a tet over `boundDeg`, or the rounds ran out.
 std::string thinWallReason(const thin::RemainingPath& path, bool grows, const thin::PathSplitStats& splits = {},
-                           double boundDeg = 170.0);
+                           double boundDeg = kFillMaxDihedralDeg);
 
 /// The layer stacks of the thin wall uses of `walls` (junction uses included): each use's
 /// layers as thick as the local surface mesh size `faceSize[face]`, or as 1 / elements of

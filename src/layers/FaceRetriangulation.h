@@ -36,6 +36,7 @@
 #include <string>
 #include <vector>
 
+#include "common/Thresholds.h"
 #include "layers/GrowthCurve.h"
 #include "layers/LayerCells.h"
 #include "layers/LayerConstructs.h"
@@ -69,7 +70,7 @@ struct RetriangulationOptions {
   double maxFillAngleDeg = 160.0;
   /// An angle over this (degrees) after the last try refuses the face (nearly degenerate:
   /// TetGen cannot take it).
-  double flatFillAngleDeg = 175.0;
+  double flatFillAngleDeg = kFlatDihedralDeg;
   int attempts = 8;  ///< tries per face (see maxFillAngleDeg)
 };
 

@@ -163,8 +163,9 @@ const CheckedTriangle& CollisionIndex::triangle(int i) const { return impl_->tri
 
 void CollisionIndex::update(int i, const CheckedTriangle& t, bool active) {
   const Box3 b = grownBox(t), &in = impl_->bound[i];
-  // A tolerance for the rounding of re-placed nodes.
-  const double slack = 1e-9 * (1 + (in.hi - in.lo).norm());
+  // A tolerance for the rounding of re-placed nodes: relative to the bound's size and its
+  // distance from the origin (where rounding grows), in the model's units whatever they are.
+  const double slack = 1e-9 * ((in.hi - in.lo).norm() + in.lo.cwiseAbs().maxCoeff() + in.hi.cwiseAbs().maxCoeff());
   GALM_CHECK((b.lo.array() >= in.lo.array() - slack).all() &&
                  (b.hi.array() <= in.hi.array() + slack).all(),
              "collision index: a triangle moved out of its bound");

@@ -602,9 +602,13 @@ LayerResult growLayers(mesh::Mesh& m, const model::Model& model, const LayerSpec
           result.prismCells.emplace_back(cell, l);
         }
       }
-      bool clamped = false;  // a curve already at its top: a transition cell (7.8)
-      for (int c : t.curves) clamped = clamped || curves[c].layerCount() <= l;
-      if (clamped && !tets.empty()) ++result.counts.transitionCells;
+      int clamped = 0;  // curves already at their top: a transition cell (7.8)
+      for (int c : t.curves) clamped += curves[c].layerCount() <= l;
+      if (clamped > 0 && !tets.empty()) {
+        ++result.counts.transitionCells;
+        result.counts.transitionsTypeI += clamped == 2 && tets.size() == 1;
+        result.counts.transitionsTypeII += clamped == 1 && tets.size() == 2;
+      }
     }
   }
   const std::vector<Entity> madeTets = m.buildTets(tetVertices, tetRegion);

@@ -106,6 +106,8 @@ struct LayerCounts {
   int vertexBlends = 0;     ///< mesh vertices with a vertex blend (3 or more subsets)
   int blendTriangles = 0;   ///< curve triangles of blends (each a stack of blend cells)
   int transitionCells = 0;  ///< cells with a curve already at its top node (7.8), any kind
+  int transitionsTypeI = 0;   ///< of them, two of three curves clamped: one tet
+  int transitionsTypeII = 0;  ///< of them, one of three curves clamped: a pyramid, two tets
   int smoothedCurves = 0;   ///< curves whose direction smoothing changed (6.3)
   int shrunkCurves = 0;     ///< curves lowered by shrinking or its gradation (6.4)
   int prunedCurves = 0;     ///< curves that lost layers to pruning (6.5)

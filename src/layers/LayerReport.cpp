@@ -155,6 +155,8 @@ nlohmann::ordered_json toObject(const LayerReport& r) {
                  {"vertexBlends", c.vertexBlends},
                  {"blendTriangles", c.blendTriangles},
                  {"transitionCells", c.transitionCells},
+                 {"transitionsTypeI", c.transitionsTypeI},
+                 {"transitionsTypeII", c.transitionsTypeII},
                  {"smoothedCurves", c.smoothedCurves},
                  {"shrunkCurves", c.shrunkCurves},
                  {"prunedCurves", c.prunedCurves},
@@ -410,7 +412,8 @@ std::string toText(const LayerReport& r) {
          std::to_string(c.blendCurves) + " blend curves); blends: " +
          std::to_string(c.edgeBlends) + " edge, " + std::to_string(c.vertexBlends) + " vertex, " +
          std::to_string(c.blendTriangles) + " blend triangles; transitions: " +
-         std::to_string(c.transitionCells) + " cells\n";
+         std::to_string(c.transitionCells) + " cells (" + std::to_string(c.transitionsTypeI) + " of type I, " +
+         std::to_string(c.transitionsTypeII) + " of type II)\n";
   const CollisionRepairStats& k = r.collisions;
   out += "  collisions: " + std::to_string(k.firstPairs) + " pairs of the " +
          std::to_string(k.checkedFaces) + " exposed faces and " + std::to_string(k.flatTops) +

@@ -37,6 +37,7 @@
 #include <span>
 #include <vector>
 
+#include "common/Thresholds.h"
 #include "common/Vec.h"
 
 namespace galm::layers {
@@ -86,7 +87,7 @@ PrismTets splitPrism(const std::array<int, 6>& globalIds);
 /// Default largest dihedral angle of a valid prism tet, in degrees (6.2.3). The thesis
 /// writes alpha = 2 pi - pi / 30, which no dihedral angle can reach (they are below pi);
 /// we read it as pi - pi / 30 = 174 degrees, the same 6-degree margin from a flat tet.
-inline constexpr double kDefaultMaxDihedralDeg = 174.0;
+inline constexpr double kDefaultMaxDihedralDeg = kLayerMaxDihedralDeg;
 
 /// Options of the prism validity check.
 struct PrismCheckOptions {

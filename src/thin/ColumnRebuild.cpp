@@ -1,6 +1,7 @@
 // The rebuild of planned columns as stacked wedges: their new tets, checked (all positive,
 // none flatter than the column's), then put in the mesh.
 
+#include "common/Thresholds.h"
 #include "thin/ColumnRefiner.h"
 
 #include <algorithm>
@@ -182,7 +183,7 @@ std::optional<ColumnPlan> ColumnRefiner::planSplit(int ci) {
 }
 
 double ColumnRefiner::worstAllowed(const Column& c) const {
-  double worst = 170.0;
+  double worst = kFillMaxDihedralDeg;
   for (Entity t : c.tets) {
     mesh::EntityList v = mesh_.vertices(t);
     worst = std::max(worst, mesh::tetMaxDihedralAngle(mesh_.point(v[0]), mesh_.point(v[1]),

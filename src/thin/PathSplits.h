@@ -18,6 +18,7 @@
 #include <functional>
 #include <vector>
 
+#include "common/Thresholds.h"
 #include "mesh/Mesh.h"
 #include "model/Model.h"
 #include "thin/OppositeVertices.h"
@@ -27,7 +28,7 @@ namespace galm::thin {
 /// Options of the splits along deficient paths.
 struct PathSplitOptions {
   int rounds = 8;                ///< rounds of search and splits at most
-  double maxDihedralDeg = 165.0; ///< largest dihedral angle a split may make (degrees)
+  double maxDihedralDeg = kSliverDihedralDeg; ///< largest dihedral angle a split may make (degrees)
   /// Tets that must stay as they are (boundary layers): no edge of theirs is split.
   std::function<bool(mesh::Entity tet)> isFixed;
   /// The deficient paths to split (unset: all), by their start vertex.

@@ -1,3 +1,4 @@
+#include "common/Thresholds.h"
 #include "thin/Thicken.h"
 
 #include <algorithm>
@@ -47,7 +48,7 @@ int repairParameters(mesh::Mesh& mesh, const model::Model& model) {
       const Vec3& x = mesh.point(v);
       Vec2 uv = mesh.param(v);
       Vec3 at = on.dim == 2 ? model.facePoint(on.tag, uv) : model.edgePoint(on.tag, uv.x());
-      if (!((at - x).norm() <= 1e-7 * (1.0 + x.norm()))) {
+      if (!((at - x).norm() <= model.tolerance(on))) {  // off the entity by more than its tolerance
         model::ClosestPoint c = on.dim == 2 ? model.closestPointOnFace(on.tag, x, guess)
                                             : model.closestPointOnEdge(on.tag, x);
         mesh.setPoint(v, x, c.param);
@@ -86,7 +87,7 @@ ThicknessStats measureThickness(const mesh::Mesh& mesh, const model::Model& mode
     s.maxDihedral = worst.back();
     s.p999Dihedral = worst[std::min(worst.size() - 1, size_t(0.999 * double(worst.size())))];
     s.fractionUnder170 =
-        double(std::lower_bound(worst.begin(), worst.end(), 170.0) - worst.begin()) /
+        double(std::lower_bound(worst.begin(), worst.end(), kFillMaxDihedralDeg) - worst.begin()) /
         double(worst.size());
   }
   if (searchOut) *searchOut = std::move(search);
@@ -130,9 +131,9 @@ void refineColumns(mesh::Mesh& mesh, const model::Model& model, const ThickenOpt
   report.refinement.starVertices = stars;
   if (stars == 0 && matched == 0 && report.refinement.splitEdges == 0) return;
   ThicknessStats now = measureThickness(mesh, model, options);
-  const double limit = std::max(170.0, before.p999Dihedral);
+  const double limit = std::max(kFillMaxDihedralDeg, before.p999Dihedral);
   if (now.deficient > before.deficient || now.p999Dihedral > limit ||
-      now.maxDihedral > std::max(175.0, before.maxDihedral)) {
+      now.maxDihedral > std::max(kFlatDihedralDeg, before.maxDihedral)) {
     mesh = std::move(saved);
     report.refinement.undone = true;
     log.info("thicken: the column method left " + std::to_string(now.deficient) +
@@ -225,7 +226,7 @@ ThickenReport thicken(mesh::Mesh& mesh, const model::Model& model, const Thicken
     // around each edge, which may trade a degree at the maximum for the tail).
     if (report.after.deficient > without.deficient ||
         report.after.p999Dihedral > without.p999Dihedral ||
-        report.after.maxDihedral > std::max(without.maxDihedral, 170.0)) {
+        report.after.maxDihedral > std::max(without.maxDihedral, kFillMaxDihedralDeg)) {
       mesh = std::move(*unswapped);
       report.quality.undone = true;
       const int swappedDeficient = report.after.deficient;
@@ -239,7 +240,7 @@ ThickenReport thicken(mesh::Mesh& mesh, const model::Model& model, const Thicken
   // their star. It changes no edge, so no path through the thickness gets shorter.
   if (refined) {
     volume::VertexImprovementOptions smooth;
-    smooth.minLargeDihedralToFixDeg = 170.0;
+    smooth.minLargeDihedralToFixDeg = kFillMaxDihedralDeg;
     smooth.insertVertices = false;
     smooth.isFixed = options.isFixed;
     volume::VertexImprovementStats s = volume::improveByVertices(mesh, smooth);

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "common/Thresholds.h"
 #include "common/Log.h"
 #include "mesh/Mesh.h"
 #include "model/Model.h"
@@ -25,7 +26,7 @@ struct ThickenOptions {
   double alphaDeg = 15.0;  ///< opposite-face angle tolerance of the forward search
   std::vector<int> faces;  ///< reference model faces (empty: every face)
   /// 13.2 quality swaps around tets whose largest dihedral exceeds this (degrees; 180: off).
-  double swapAboveDeg = 150.0;
+  double swapAboveDeg = kSwapDihedralDeg;
   /// Tets that must stay as they are (boundary-layer tets). Regions that hold any are not
   /// rebuilt, nor bodies whose rebuild would change their faces; where there are any, the
   /// column method and the quality swaps (which change tets anywhere) are not run, and the

@@ -9,6 +9,7 @@
 
 #include <functional>
 
+#include "common/Thresholds.h"
 #include "mesh/Mesh.h"
 
 namespace galm::volume {
@@ -22,7 +23,7 @@ inline constexpr double kObtuseWeight = 0.5;
 struct SliverOptions {
   double maxDihedralToFixDeg = 10.0;  ///< tets whose smallest dihedral angle is below this
   /// Tets whose largest dihedral angle is above this are bad too; 0: only small angles.
-  double minLargeDihedralToFixDeg = 165.0;
+  double minLargeDihedralToFixDeg = kSliverDihedralDeg;
   int passes = 4;                      ///< sweeps over the bad tets (each in index order)
   double obtuseWeight = kObtuseWeight;  ///< weight of obtuse angles (tetDihedralQuality)
   /// Tets that must stay as they are (boundary-layer tets are thin by design): they are not

@@ -14,6 +14,7 @@
 
 #include <functional>
 
+#include "common/Thresholds.h"
 #include "mesh/Mesh.h"
 
 namespace galm::volume {
@@ -21,7 +22,7 @@ namespace galm::volume {
 /// Options of vertex improvement.
 struct VertexImprovementOptions {
   /// Tets whose largest dihedral angle is above this are improved; 0: none.
-  double minLargeDihedralToFixDeg = 170.0;
+  double minLargeDihedralToFixDeg = kFillMaxDihedralDeg;
   int passes = 12;  ///< sweeps over the bad tets (each in index order); stops when one changes nothing
   /// Also insert vertices where smoothing is not enough (false: smoothing only, which keeps
   /// the mesh's edges, so no edge path changes).
