@@ -27,4 +27,8 @@ Command addBatchCommand(CLI::App& app);
 /// `galm thicken MESH --model CAD --through N -o OUT [--report R]`.
 Command addThickenCommand(CLI::App& app);
 
+/// The model file the running command works on ("" if none yet), for the last-resort
+/// report of a failure that cannot be caught (main.cpp).
+std::string currentInput();
+
 }  // namespace galm::apps

@@ -28,6 +28,16 @@
 namespace galm::apps {
 
 namespace {
+std::string& currentInputSlot() {
+  static std::string input;
+  return input;
+}
+void setCurrentInput(const std::string& input) { currentInputSlot() = input; }
+}  // namespace
+
+std::string currentInput() { return currentInputSlot(); }
+
+namespace {
 
 struct MeshArgs {
   std::string input;
@@ -329,6 +339,7 @@ Command addMeshCommand(CLI::App& app) {
       ->group("Diagnostics");
   sub->add_flag("-q,--quiet", args->quiet, "No progress lines");
   return [args] {
+    setCurrentInput(args->input);
     // Every error names the model it came from: a stage's message ("volume: TetGen ...")
     // alone does not say which of a batch's files failed.
     try {

@@ -186,82 +186,97 @@ bool validateLayersAt(const AttributeSet& set, const UseLayers& l, const Vec3& p
 
 }  // namespace
 
-AttributeSet AttributeSet::resolve(const AttributeFile& file, const model::Model& model,
-                                   Diagnostics& diag) {
-  AttributeSet set;
-  set.file_ = file;
-  set.fallbackSize_ = model.boundingBox().diagonal() / 40.0;
-  const int nf = model.count(2), ne = model.count(1), nr = model.count(3);
-  set.faceRegions_.assign(nf, {-1, -1});
-  for (int f = 0; f < nf; ++f)
-    for (int s : {-1, 1})
-      if (auto r = model.regionOf(FaceUse{f, s})) set.faceRegions_[f][sideIndex(s)] = *r;
-  set.layerRule_.assign(nf, {-1, -1});
-  set.faceSizes_.assign(nf, std::nullopt);
-  set.bcRule_.assign(nf, -1);
-  set.edgeSizes_.assign(ne, std::nullopt);
-  set.regionSizes_.assign(nr, std::nullopt);
-  Validator check(diag);
+// The steps of AttributeSet::resolve, in order (a friend of AttributeSet: they fill its
+// tables). Each rule list resolves as "the last rule wins" per entity; every rule that
+// selects nothing, or is overridden everywhere, gets a warning.
+struct AttributeResolver {
+  AttributeSet& set;
+  const AttributeFile& file;
+  const model::Model& model;
+  Diagnostics& diag;
+  Validator check;
   Diagnostics warnings;
-  const Vec3 origin = model.boundingBox().diagonal() > 0
-                          ? Vec3(0.5 * (model.boundingBox().lo + model.boundingBox().hi))
-                          : Vec3::Zero();
+  Vec3 origin;  // where constants of rules that select nothing are checked
 
-  if (file.size) check.value(*file.size, origin, "global", "size", 0, true);
+  AttributeResolver(AttributeSet& s, const AttributeFile& f, const model::Model& m, Diagnostics& d)
+      : set(s), file(f), model(m), diag(d), check(d),
+        origin(m.boundingBox().diagonal() > 0 ? Vec3(0.5 * (m.boundingBox().lo + m.boundingBox().hi))
+                                              : Vec3::Zero()) {}
 
-  // Faces: the last rule wins per face use (layers) and per face (size).
-  std::vector<std::vector<int>> selected(file.faces.size());
-  for (size_t i = 0; i < file.faces.size(); ++i) {
-    const FaceRule& rule = file.faces[i];
-    selected[i] = selectEntities(rule.select, model, 2, diag);
-    for (int f : selected[i]) {
-      if (rule.layers) {
-        const LayerRuleSpec& l = *rule.layers;
-        std::vector<int> sides;
-        for (int s : {-1, 1}) {
-          int r = set.faceRegions_[f][sideIndex(s)];
-          if (r < 0) continue;
-          if (l.into == IntoKind::Region && r != l.intoRegion) continue;
-          sides.push_back(s);
-        }
-        if (l.into == IntoKind::Region && sides.empty()) {
-          std::string bounds;
-          for (int r : set.faceRegions_[f])
-            if (r >= 0 && bounds.find("region " + std::to_string(r)) == std::string::npos)
-              bounds += (bounds.empty() ? "region " : " and region ") + std::to_string(r);
-          diag.error(l.intoMark, "face " + std::to_string(f) + " does not bound region " +
-                                     std::to_string(l.intoRegion) + " (it bounds " +
-                                     (bounds.empty() ? "no region" : bounds) + ")");
-        }
-        for (int s : sides) set.layerRule_[f][sideIndex(s)] = int(i);
+  // Every table sized to the model, the face uses' regions filled in.
+  void sizeTables() {
+    set.file_ = file;
+    set.fallbackSize_ = model.boundingBox().diagonal() / 40.0;
+    const int nf = model.count(2), ne = model.count(1), nr = model.count(3);
+    set.faceRegions_.assign(nf, {-1, -1});
+    for (int f = 0; f < nf; ++f)
+      for (int s : {-1, 1})
+        if (auto r = model.regionOf(FaceUse{f, s})) set.faceRegions_[f][sideIndex(s)] = *r;
+    set.layerRule_.assign(nf, {-1, -1});
+    set.faceSizes_.assign(nf, std::nullopt);
+    set.bcRule_.assign(nf, -1);
+    set.edgeSizes_.assign(ne, std::nullopt);
+    set.regionSizes_.assign(nr, std::nullopt);
+  }
+
+  // Faces: the last rule wins per face use (layers) and per face (size, bc). Returns the
+  // faces each rule selects.
+  std::vector<std::vector<int>> resolveFaceRules() {
+    std::vector<std::vector<int>> selected(file.faces.size());
+    for (size_t i = 0; i < file.faces.size(); ++i) {
+      const FaceRule& rule = file.faces[i];
+      selected[i] = selectEntities(rule.select, model, 2, diag);
+      for (int f : selected[i]) {
+        if (rule.layers) assignLayerRule(int(i), *rule.layers, f);
+        if (rule.size) set.faceSizes_[f] = SizeSource{int(i), *rule.size};
+        if (rule.bc) set.bcRule_[f] = int(i);
       }
-      if (rule.size) set.faceSizes_[f] = SizeSource{int(i), *rule.size};
-      if (rule.bc) set.bcRule_[f] = int(i);
     }
-  }
-  for (int f = 0; f < nf; ++f)
-    for (int s : {-1, 1}) {
-      int i = set.layerRule_[f][sideIndex(s)];
-      if (i >= 0 && !file.faces[i].layers->none)
-        set.layers_.push_back(UseLayers{FaceUse{f, s}, set.faceRegions_[f][sideIndex(s)], i,
-                                        *file.faces[i].layers});
+    for (int f = 0; f < model.count(2); ++f)
+      for (int s : {-1, 1}) {
+        int i = set.layerRule_[f][sideIndex(s)];
+        if (i >= 0 && !file.faces[i].layers->none)
+          set.layers_.push_back(UseLayers{FaceUse{f, s}, set.faceRegions_[f][sideIndex(s)], i,
+                                          *file.faces[i].layers});
+      }
+    for (size_t i = 0; i < file.faces.size(); ++i) {
+      const FaceRule& rule = file.faces[i];
+      bool owns = false;
+      for (int f : selected[i]) {
+        owns = owns || (rule.size && set.faceSizes_[f]->rule == int(i)) || set.bcRule_[f] == int(i) ||
+               set.layerRule_[f][0] == int(i) || set.layerRule_[f][1] == int(i);
+      }
+      if (selected[i].empty())
+        warnings.warn(rule.select.mark, "faces[" + std::to_string(i) + "] selects no face");
+      else if (!owns)
+        warnings.warn(rule.mark, "faces[" + std::to_string(i) + "] is overridden everywhere by later rules");
     }
-  for (size_t i = 0; i < file.faces.size(); ++i) {
-    const FaceRule& rule = file.faces[i];
-    bool owns = false;
-    for (int f : selected[i]) {
-      owns = owns || (rule.size && set.faceSizes_[f]->rule == int(i)) || set.bcRule_[f] == int(i) ||
-             set.layerRule_[f][0] == int(i) || set.layerRule_[f][1] == int(i);
-    }
-    if (selected[i].empty())
-      warnings.warn(rule.select.mark, "faces[" + std::to_string(i) + "] selects no face");
-    else if (!owns)
-      warnings.warn(rule.mark, "faces[" + std::to_string(i) + "] is overridden everywhere by later rules");
+    return selected;
   }
 
-  // Edges and regions: sizes, last rule wins.
-  auto sizeRules = [&](const std::vector<SizeRule>& rules, int dim,
-                       std::vector<std::optional<SizeSource>>& out, const char* list) {
+  // Layer rule i on the uses of face f it reaches (both, or the one into its region).
+  void assignLayerRule(int i, const LayerRuleSpec& l, int f) {
+    std::vector<int> sides;
+    for (int s : {-1, 1}) {
+      int r = set.faceRegions_[f][sideIndex(s)];
+      if (r < 0) continue;
+      if (l.into == IntoKind::Region && r != l.intoRegion) continue;
+      sides.push_back(s);
+    }
+    if (l.into == IntoKind::Region && sides.empty()) {
+      std::string bounds;
+      for (int r : set.faceRegions_[f])
+        if (r >= 0 && bounds.find("region " + std::to_string(r)) == std::string::npos)
+          bounds += (bounds.empty() ? "region " : " and region ") + std::to_string(r);
+      diag.error(l.intoMark, "face " + std::to_string(f) + " does not bound region " + std::to_string(l.intoRegion) +
+                                 " (it bounds " + (bounds.empty() ? "no region" : bounds) + ")");
+    }
+    for (int s : sides) set.layerRule_[f][sideIndex(s)] = i;
+  }
+
+  // Edges and regions: sizes, the last rule wins; every value checked where it applies.
+  void resolveSizeRules(const std::vector<SizeRule>& rules, int dim, std::vector<std::optional<SizeSource>>& out,
+                        const char* list) {
     std::vector<std::vector<int>> sel(rules.size());
     for (size_t i = 0; i < rules.size(); ++i) {
       sel[i] = selectEntities(rules[i].select, model, dim, diag);
@@ -277,46 +292,46 @@ AttributeSet AttributeSet::resolve(const AttributeFile& file, const model::Model
         warnings.warn(rules[i].mark, name + " is overridden everywhere by later rules");
       if (sel[i].empty()) check.value(rules[i].size, origin, name, "size", 0, true);
       for (int e : sel[i])
-        for (const Vec3& p : samplePoints(model, EntityId{dim, e}))
-          if (!check.value(rules[i].size, p, std::string(entityWord(dim)) + " " + std::to_string(e),
-                           "size", 0, true))
+        for (const Vec3& p : AttributeSet::samplePoints(model, EntityId{dim, e}))
+          if (!check.value(rules[i].size, p, std::string(entityWord(dim)) + " " + std::to_string(e), "size", 0,
+                           true))
             break;
     }
-  };
-  sizeRules(file.edges, 1, set.edgeSizes_, "edges");
-  sizeRules(file.regions, 3, set.regionSizes_, "regions");
+  }
 
-  // Thickness requests: the last rule wins per region / face.
-  std::map<EntityId, ThicknessRequest> requests;
-  std::vector<std::vector<int>> tsel(file.thickness.size());
-  for (size_t i = 0; i < file.thickness.size(); ++i) {
-    const ThicknessRule& rule = file.thickness[i];
-    tsel[i] = selectEntities(rule.select, model, rule.dim, diag);
-    for (int e : tsel[i])
-      requests[EntityId{rule.dim, e}] = ThicknessRequest{EntityId{rule.dim, e}, rule.elements, int(i)};
+  // Thickness requests: the last rule wins per region / face; regions first, then faces.
+  void resolveThickness() {
+    std::map<EntityId, ThicknessRequest> requests;
+    std::vector<std::vector<int>> tsel(file.thickness.size());
+    for (size_t i = 0; i < file.thickness.size(); ++i) {
+      const ThicknessRule& rule = file.thickness[i];
+      tsel[i] = selectEntities(rule.select, model, rule.dim, diag);
+      for (int e : tsel[i])
+        requests[EntityId{rule.dim, e}] = ThicknessRequest{EntityId{rule.dim, e}, rule.elements, int(i)};
+    }
+    for (size_t i = 0; i < file.thickness.size(); ++i) {
+      const ThicknessRule& rule = file.thickness[i];
+      bool owns = false;
+      for (int e : tsel[i]) owns = owns || requests[EntityId{rule.dim, e}].rule == int(i);
+      const std::string name = "thickness[" + std::to_string(i) + "]";
+      if (tsel[i].empty()) warnings.warn(rule.select.mark, name + " selects no " + entityWord(rule.dim));
+      else if (!owns) warnings.warn(rule.mark, name + " is overridden everywhere by later rules");
+    }
+    for (auto& [e, r] : requests) set.thickness_.push_back(r);
+    std::sort(set.thickness_.begin(), set.thickness_.end(), [](const auto& a, const auto& b) {
+      return a.entity.dim != b.entity.dim ? a.entity.dim > b.entity.dim : a.entity.tag < b.entity.tag;
+    });
   }
-  for (size_t i = 0; i < file.thickness.size(); ++i) {
-    const ThicknessRule& rule = file.thickness[i];
-    bool owns = false;
-    for (int e : tsel[i]) owns = owns || requests[EntityId{rule.dim, e}].rule == int(i);
-    const std::string name = "thickness[" + std::to_string(i) + "]";
-    if (tsel[i].empty()) warnings.warn(rule.select.mark, name + " selects no " + entityWord(rule.dim));
-    else if (!owns) warnings.warn(rule.mark, name + " is overridden everywhere by later rules");
-  }
-  for (auto& [e, r] : requests) set.thickness_.push_back(r);
-  // Regions first (the usual request), then faces.
-  std::sort(set.thickness_.begin(), set.thickness_.end(), [](const auto& a, const auto& b) {
-    return a.entity.dim != b.entity.dim ? a.entity.dim > b.entity.dim : a.entity.tag < b.entity.tag;
-  });
 
   // Face sizes and layers: every value at every sample point of every face the rule
   // selects (also where a later rule overrides it: a wrong value is a mistake wherever it is).
-  std::vector<std::vector<Vec3>> points(nf);
-  auto pointsOf = [&](int f) -> const std::vector<Vec3>& {
-    if (points[f].empty()) points[f] = samplePoints(model, EntityId{2, f});
-    return points[f];
-  };
-  {
+  void validateFaceValues(const std::vector<std::vector<int>>& selected) {
+    const int nf = model.count(2);
+    std::vector<std::vector<Vec3>> points(nf);
+    auto pointsOf = [&](int f) -> const std::vector<Vec3>& {
+      if (points[f].empty()) points[f] = AttributeSet::samplePoints(model, EntityId{2, f});
+      return points[f];
+    };
     for (size_t i = 0; i < file.faces.size(); ++i) {
       const FaceRule& rule = file.faces[i];
       const std::string name = "faces[" + std::to_string(i) + "]";
@@ -344,7 +359,20 @@ AttributeSet AttributeSet::resolve(const AttributeFile& file, const model::Model
       }
     }
   }
-  set.warnings_ = warnings.warnings();
+};
+
+AttributeSet AttributeSet::resolve(const AttributeFile& file, const model::Model& model,
+                                   Diagnostics& diag) {
+  AttributeSet set;
+  AttributeResolver r(set, file, model, diag);
+  r.sizeTables();
+  if (file.size) r.check.value(*file.size, r.origin, "global", "size", 0, true);
+  const std::vector<std::vector<int>> selected = r.resolveFaceRules();
+  r.resolveSizeRules(file.edges, 1, set.edgeSizes_, "edges");
+  r.resolveSizeRules(file.regions, 3, set.regionSizes_, "regions");
+  r.resolveThickness();
+  r.validateFaceValues(selected);
+  set.warnings_ = r.warnings.warnings();
   return set;
 }
 

@@ -95,6 +95,7 @@ class AttributeSet {
   static std::vector<Vec3> samplePoints(const model::Model& model, EntityId e);
 
  private:
+  friend struct AttributeResolver;  // resolve's steps (AttributeSet.cpp)
   AttributeFile file_;
   std::vector<UseLayers> layers_;
   std::vector<std::array<int, 2>> layerRule_;  // [face][side -1, +1] -> rule, -1 none

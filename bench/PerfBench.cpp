@@ -277,7 +277,8 @@ int main(int argc, char** argv) {
               galm.c_str(), plain ? "no further options" : ("--threads " + threads).c_str());
   std::printf("stage columns: seconds (and tets/s: layer tets for layers, fill tets for volume, all tets for "
               "check and write); tetgen: TetGen alone on galm's fill input with galm's switches; gmsh: "
-              "extrudeBoundaryLayer on galm's surface mesh, same heights\n\n");
+              "extrudeBoundaryLayer on galm's surface mesh, same heights; tg B/t and gx B/e: their own peak memory "
+              "per tet / layer element\n\n");
   std::printf("%-12s %7s %8s %8s %7s %15s %15s %14s %14s %7s %8s %6s %8s %6s %6s %8s %6s %6s\n", "case", "wall tr",
               "tets", "layer t", "surf s", "layers s (t/s)", "volume s (t/s)", "check s (t/s)", "write s (t/s)",
               "total s", "peak MB", "B/tet", "tetgen s", "vol/tg", "tg B/t", "gmsh x s", "lay/gx", "gx B/e");

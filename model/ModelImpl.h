@@ -59,10 +59,10 @@ ConformResult conformShape(const TopoDS_Shape& shape, NameList names,
 /// Reads and conforms a file in this process (readShapeFile, then conformShape).
 ConformResult readAndConform(const std::string& path, const LoadOptions& options);
 
-/// readAndConform in a forked child process (IsolatedRead.cpp): a crash of OCCT's readers on
-/// a corrupt file becomes an Error(Input) naming the file and the signal. The shape comes
-/// back through OCCT's binary format; fork = false makes the same model in this process (to
-/// debug the reader).
+/// readAndConform in a forked child process first (IsolatedRead.cpp): a crash of OCCT's
+/// readers on a corrupt file becomes an Error(Input) naming the file and the signal; after
+/// the child's success, readAndConform here. fork = false skips the child (to debug the
+/// reader).
 ConformResult readAndConformInChild(const std::string& path, const LoadOptions& options, bool fork = true);
 
 /// Rethrows a caught OCCT failure as Error(Input) with "<source>: <what>: <OCCT message>".

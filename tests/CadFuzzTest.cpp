@@ -192,3 +192,22 @@ TEST(CadFuzz, ATruncatedBrepIsAnInputErrorNotAnEndlessRead) {
   EXPECT_NE(r.output.find("not a readable BREP file"), std::string::npos) << r.output;
 }
 #endif
+
+#ifdef GALM_FUZZ_EXTERNAL
+// The input that found the Gmsh abort: the ONERA M6 domain's IGES truncated at 5/7 of its
+// length reads as a model whose face 9 Gmsh cannot mesh; Gmsh throws inside its OpenMP face
+// loop, where the exception cannot be caught, and the process aborted. galm's terminate
+// handler now reports it as a meshing failure of the file.
+TEST(CadFuzzExternal, TheTruncatedM6DomainThatAbortedGmshIsAMeshingError) {
+  const fs::path file = kFolder / "onera_m6_halfsphere_domain.igs";
+  const Variant v = variantsOf(readBytes(file))[4];  // truncated at 5/7
+  ScratchDir dir("galm_fuzz");
+  const fs::path corrupt = dir.path() / "m6_truncated.igs";
+  std::ofstream(corrupt, std::ios::binary) << v.bytes;
+  const CliRun r = galm::testing::runGalm("mesh '" + corrupt.string() + "' -o '" + dir.file("out.msh") + "' -q",
+                                          kTimeLimitSeconds);
+  EXPECT_EQ(r.code, 4) << r.output;
+  EXPECT_NE(r.output.find(corrupt.string() + ": surface: Gmsh failed"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir.file("out.msh")));
+}
+#endif

@@ -1,7 +1,8 @@
 // Boundary layers on real CAD (label external): the runs the issue names. Each must give a
 // valid conforming mesh (runPipeline checks it against the model), no inverted tet, no
-// dihedral angle of 175 degrees or more (layers and fill), and at least 95% of the layered
-// wall nodes with their first layer height within 20% of the request.
+// dihedral angle of 175 degrees or more (layers and fill), none of 174 or more in the layers,
+// at least 95% of the layered wall nodes with their first layer height within 20% of the
+// request, and at least 95% of the layered area with the full layer count.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -11,6 +12,7 @@
 
 #include "attrib/AttributeSet.h"
 #include "common/Predicates.h"
+#include "common/Thresholds.h"
 #include "driver/Pipeline.h"
 #include "layers/LayerReport.h"
 #include "mesh/Quality.h"
@@ -24,20 +26,26 @@ struct Case {
   const char* file;
   const char* attributes;
   /// Largest dihedral angle allowed anywhere, the fill included (the issue's bound).
-  double maxDihedralDeg = 175.0;
+  double maxDihedralDeg = kFlatDihedralDeg;
 };
+
+// Every face of these cases has layers (the aircraft's symmetry plane aside, where they
+// end), so the full layer count may be missing only where pruning (6.5) or the collision
+// repair (8.3) took layers off; the share of the layered area with the full count must stay
+// at the 95% the suite asks of the first heights.
+constexpr double kMinCoverage = 0.95;
 
 const Case kCases[] = {
     {"cylinder_head.stp", "faces:\n  - select: all\n    layers: {first: 0.01, count: 5, total: 0.15}\n",
-     175.0},
+     kFlatDihedralDeg},
     {"engine_block.stp", "faces:\n  - select: all\n    layers: {first: 0.01, count: 5, total: 0.2}\n",
-     175.0},
+     kFlatDihedralDeg},
     // The aircraft: every face inside the box (the symmetry plane y = 0 spans it, so it is
     // not selected and the layers end there).
     {"dlr_f6_box_domain.brep",
      "faces:\n  - select: {inside: [-499, -699, -299, 999, 0.01, 299]}\n"
      "    layers: {first: 0.05, count: 10, total: 5}\n",
-     175.0},
+     kFlatDihedralDeg},
 };
 
 class LayerExternal : public ::testing::TestWithParam<Case> {};
@@ -67,22 +75,15 @@ TEST_P(LayerExternal, ValidLayersWithTheRequestedFirstHeight) {
     mesh::tetDihedralAngles(a, b, p, d, angles);
     const double w = *std::max_element(angles, angles + 6);
     worst = std::max(worst, w);
-    flat += w >= 175.0;
+    flat += w >= kFlatDihedralDeg;
     if (t.index < int(r.layerOfTet.size()) && r.layerOfTet[t.index] >= 0)
       worstLayer = std::max(worstLayer, w);
   }
   EXPECT_EQ(inverted, 0) << c.file;
-  EXPECT_LT(worstLayer, 175.0) << c.file;
+  EXPECT_LT(worstLayer, kLayerMaxDihedralDeg) << c.file;  // the prism validity bound (6.2.3)
   EXPECT_LT(worst, c.maxDihedralDeg) << c.file;
-  std::printf("%s: %d tets, %d layer tets, first height within 20%%: %.1f%% of %d wall nodes, "
-              "coverage %.1f%%, largest dihedral %.1f deg in the layers, %.1f deg overall, %d "
-              "tets at 175 deg or more; %d blends, %d transitions, %d shrunk, %d pruned, %d "
-              "collision curves; layers %.1f s\n",
-              c.file, r.mesh.count(mesh::Topo::Tet), report.layerTets,
-              100 * report.firstHeightShare, report.wallNodes, 100 * report.coverage, worstLayer,
-              worst, flat, report.counts.edgeBlends, report.counts.transitionCells,
-              report.counts.shrunkCurves, report.counts.prunedCurves,
-              report.counts.collisionCurves, r.times.layers);
+  EXPECT_EQ(flat, 0) << c.file;
+  EXPECT_GE(report.coverage, kMinCoverage) << c.file;
 }
 
 INSTANTIATE_TEST_SUITE_P(Cases, LayerExternal, ::testing::ValuesIn(kCases),
@@ -118,7 +119,7 @@ TEST(LayerExternalThick, EngineBlockLayersThinnedToFitTheWalls) {
     worst = std::max(worst, mesh::tetMaxDihedralAngle(a, b, p, d));
   }
   EXPECT_EQ(inverted, 0);
-  EXPECT_LT(worst, 175.0);
+  EXPECT_LT(worst, kFlatDihedralDeg);
   // Where and how much: most of the area is thinned (the walls are thinner than 2.0), the
   // faces say how far, and the worst places are listed with their totals.
   EXPECT_GT(report.thinnedShare, 0.5);
@@ -132,13 +133,4 @@ TEST(LayerExternalThick, EngineBlockLayersThinnedToFitTheWalls) {
   ASSERT_EQ(int(report.worst.size()), layers::kWorstPlaces);
   for (const layers::ThinnedPlace& p : report.worst) EXPECT_LT(p.total, p.targetTotal);
   EXPECT_GT(report.collisions.firstPairs, 0) << "the collision repair had work to do";
-  std::printf("engine_block (total 1.0): %d tets, first height within 20%%: %.1f%% of %d wall "
-              "nodes, thinned %.1f%% of the area, coverage %.1f%%, largest dihedral %.1f deg; "
-              "%d proximity, %d convergence, %d collision curves, %d first pairs in %d rounds; "
-              "layers %.1f s\n",
-              r.mesh.count(mesh::Topo::Tet), 100 * report.firstHeightShare, report.wallNodes,
-              100 * report.thinnedShare, 100 * report.coverage, worst,
-              report.counts.thinnedCurves, report.counts.convergedCurves,
-              report.counts.collisionCurves, report.collisions.firstPairs,
-              report.collisions.rounds, r.times.layers);
 }

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "driver/Pipeline.h"
+#include "common/Thresholds.h"
 #include "mesh/Verify.h"
 #include "model/Construct.h"
 #include "thin/Thicken.h"
@@ -27,7 +28,6 @@ ThinRun thicken(const std::string& file) {
   thin::ThickenOptions o;
   o.through = 4;
   thin::ThickenReport rep = thin::thicken(r.mesh, m, o);
-  std::printf("%s: %s", file.c_str(), thin::toText(rep).c_str());
   return ThinRun{std::move(m), std::move(r), std::move(rep)};
 }
 
@@ -61,9 +61,6 @@ double isotropicTets(const ThinRun& run, double t, const char* name) {
   iso.surface.size = t / 4;
   const int slabTets = driver::runPipeline(slab, iso).mesh.count(mesh::Topo::Tet);
   const double isotropic = slabTets / (25.0 * t) * volumeOf(run.mesh.mesh);
-  std::printf("%s: %d tets; isotropic at size t/4: %d tets in the 25 mm^3 slab, "
-              "%.0f for the part's volume (ratio %.5f)\n",
-              name, run.report.after.tets, slabTets, isotropic, run.report.after.tets / isotropic);
   return isotropic;
 }
 
@@ -75,6 +72,10 @@ TEST(ThinExternal, ShellSectorHasFourElementsThroughEverywhere) {
   EXPECT_EQ(r.after.deficient, 0);
   EXPECT_EQ(r.after.minThrough, 4);
   EXPECT_GE(r.after.fractionUnder170, 0.999);
+  // The shell is wedge stacks only (no imprint, no refill): its largest dihedral is its
+  // wall triangles' largest angle (see ThinPipelineTest's kWedgeBoundDeg), under 120
+  // degrees for Frontal-Delaunay triangles on the smooth sector; the tilt of the side
+  // diagonals is negligible (height t/4 = 0.25 mm under triangles of 1 mm).
   EXPECT_LT(r.after.maxDihedral, 120.0);
   EXPECT_LT(r.after.tets, isotropicTets(run, 1.0, "shell sector") / 5);
 }
@@ -93,11 +94,14 @@ TEST(ThinExternal, FormedPlateHasFourElementsThroughEverywhere) {
   EXPECT_EQ(r.after.deficient, 0);
   EXPECT_EQ(r.after.minThrough, 4);
   EXPECT_GE(r.after.fractionUnder170, 0.999);
-  EXPECT_LT(r.after.p999Dihedral, 170.0);
+  EXPECT_LT(r.after.p999Dihedral, kFillMaxDihedralDeg);  // all but 0.1%: the repair's bound
   // 13.2's smoothing takes most tets over 170 degrees away (65 -> 11 when measured).
   EXPECT_GT(r.quality.over170, 0);
   EXPECT_LT(r.quality.over170Left, r.quality.over170 / 3);
-  EXPECT_LT(r.after.maxDihedral, 176.0);
+  // Beside the 0.01 mm fillet faces a wedge stands over a face 25 times narrower than its
+  // height t/4: flat, 180 - atan(0.01 / 0.25) = 177.7 degrees as built; the smoothing must
+  // take the worst of them at least a degree under that, past the flat bound by at most one.
+  EXPECT_LT(r.after.maxDihedral, kFlatDihedralDeg + 1.0);
   EXPECT_LT(r.after.tets, isotropicTets(run, 1.0, "formed plate") / 5);
 }
 
@@ -125,7 +129,7 @@ TEST(ThinExternal, ExhaustManifoldDuctIsRebuiltOnTheHood) {
     EXPECT_TRUE(other) << "face " << p.face << " at " << p.point.transpose();
   }
   EXPECT_LT(r.after.deficient, r.before.deficient * 2 / 3);
-  EXPECT_LT(r.after.p999Dihedral, 170.0);
+  EXPECT_LT(r.after.p999Dihedral, kFillMaxDihedralDeg);  // all but 0.1%: the repair's bound
   EXPECT_LT(r.after.tets, isotropicTets(run, 2.0, "exhaust manifold") / 5);
 }
 

@@ -10,6 +10,7 @@
 #include <functional>
 
 #include "attrib/AttributeSet.h"
+#include "common/Thresholds.h"
 #include "common/Predicates.h"
 #include "driver/Pipeline.h"
 #include "mesh/Quality.h"
@@ -42,6 +43,16 @@ double meshVolume(const mesh::Mesh& m) {
   return vol;
 }
 
+// A rebuilt thin body is stacks of wedges on its reference wall's triangles, each split into
+// three tets: their dihedral angles are the base triangle's angles (at the edges through the
+// thickness), 90 degrees (base or top against a side) and 90 degrees plus the tilt of the
+// side diagonals (atan of the layer height over the triangle's size). So a rebuilt body's
+// largest dihedral is its wall triangles' largest angle, which Gmsh's Frontal-Delaunay keeps
+// near 120 degrees on a plain face (kWedgeBoundDeg adds the tilt and a margin), and where
+// imprinted edges split the wall's triangles the split adds up to one more such margin.
+constexpr double kWedgeBoundDeg = 150.0;
+constexpr double kImprintedWedgeBoundDeg = 160.0;
+
 TEST(ThinPipeline, PlateMeshedWithAThicknessRequestGetsFourThrough) {
   const double t = 0.5;
   model::Model m = model::makeBox(Vec3(0, 0, 0), Vec3(10, 8, t));
@@ -64,7 +75,7 @@ TEST(ThinPipeline, PlateMeshedWithAThicknessRequestGetsFourThrough) {
   EXPECT_TRUE(mesh::verify(r.mesh).ok());
   EXPECT_EQ(rep.after.tets, r.mesh.count(mesh::Topo::Tet));
   EXPECT_EQ(rep.after.tets % 12, 0);  // 3 tets per wedge, 4 wedges per column
-  EXPECT_LT(rep.after.maxDihedral, 150.0);
+  EXPECT_LT(rep.after.maxDihedral, kWedgeBoundDeg);
   // The volume is the plate's, and the mesh is far smaller than an isotropic one.
   EXPECT_NEAR(meshVolume(r.mesh), 10 * 8 * t, 1e-9);
   EXPECT_LT(rep.after.tets, isotropicLowerBound(10 * 8 * t, t, 4) / 5);
@@ -114,7 +125,7 @@ TEST(ThinPipeline, WallsSplitDifferentlyAreImprinted) {
   EXPECT_GT(body.imprintSplits, 0);
   EXPECT_EQ(rep.after.deficient, 0);
   EXPECT_EQ(rep.after.minThrough, 4);
-  EXPECT_LT(rep.after.maxDihedral, 160.0);
+  EXPECT_LT(rep.after.maxDihedral, kImprintedWedgeBoundDeg);
   EXPECT_TRUE(mesh::verify(r.mesh).ok());
   auto problems = driver::checkAgainstModel(r.mesh, m);
   EXPECT_TRUE(problems.empty()) << problems[0];
@@ -157,7 +168,7 @@ TEST(ThinPipeline, UnswappableDiagonalBecomesAPathOfNEdges) {
   });
   EXPECT_EQ(onDiagonal, 4);
   EXPECT_NEAR(length, std::hypot(0.3, t), 1e-9);
-  EXPECT_LT(rep.after.maxDihedral, 160.0);
+  EXPECT_LT(rep.after.maxDihedral, kImprintedWedgeBoundDeg);
 }
 
 // A refined mesh of a model of two regions: every path refined, valid, conforming to m.
@@ -216,7 +227,7 @@ TEST(ThinPipeline, PlateOnABlockIsRebuiltOnTheSharedFace) {
   EXPECT_NEAR(volume[plate], 6 * 5 * t, 1e-9);
   EXPECT_NEAR(volume[1 - plate], 6 * 5 * zSplit, 1e-9);
   EXPECT_EQ(tets[plate] % 12, 0);
-  EXPECT_LT(rep.after.maxDihedral, 160.0);
+  EXPECT_LT(rep.after.maxDihedral, kImprintedWedgeBoundDeg);
   // Every wall vertex with an opposite vertex has 4 edges through (the block's 10 already).
   EXPECT_GT(rep.before.deficient, 0);
   EXPECT_EQ(rep.after.deficient, 0);
@@ -241,7 +252,7 @@ void expectTubeRebuiltOnItsBlock(const model::Model& m, double size, double tube
   const std::array<double, 2> volume = regionVolumes(r.mesh).first;
   EXPECT_NEAR(volume[tube], tubeVolume, tubeTolerance * tubeVolume);
   EXPECT_NEAR(volume[1 - tube], blockVolume, 1e-9 * blockVolume);
-  EXPECT_LT(rep.after.maxDihedral, 170.0);
+  EXPECT_LT(rep.after.maxDihedral, kFillMaxDihedralDeg);  // refilled tets: the volume repair's bound
 }
 
 // A thin square tube welded onto a thick block: the tube's foot is a side strip shared with
@@ -425,16 +436,10 @@ TEST(ThinPipeline, AThickBlockWithAThinWebGetsFourThroughTheWeb) {
   EXPECT_TRUE(mesh::verify(r.mesh).ok());
   for (mesh::Entity t : r.mesh.entities(3)) EXPECT_EQ(r.mesh.classification(t), (EntityId{3, 0}));
   EXPECT_NEAR(meshVolume(r.mesh), m.measure({3, 0}), 1e-6 * m.measure({3, 0}));
-  EXPECT_LT(rep.after.maxDihedral, 170.0);
+  EXPECT_LT(rep.after.maxDihedral, kFillMaxDihedralDeg);  // refilled tets: the volume repair's bound
   // The flanges keep an isotropic mesh: far fewer tets than an isotropic mesh with 4
   // through the web everywhere.
   EXPECT_LT(rep.after.tets, isotropicLowerBound(m.measure({3, 0}), web, 4) / 5);
-  std::printf("flanged web: %d -> %d deficient paths of %d -> %d vertices with an opposite vertex; "
-              "%d -> %d tets (isotropic with 4 through the web: at least %.0f); largest dihedral "
-              "%.1f deg, 99.9%% under %.1f deg; %d splits along the cuts\n",
-              rep.before.deficient, rep.after.deficient, rep.before.withOpposite, rep.after.withOpposite,
-              rep.before.tets, rep.after.tets, isotropicLowerBound(m.measure({3, 0}), web, 4),
-              rep.after.maxDihedral, rep.after.p999Dihedral, rep.pathSplits);
 }
 
 }  // namespace
@@ -464,11 +469,7 @@ TEST(ThinPipeline, AnLBracketWithAFilletOnAThickBaseGetsFourThroughItsLeg) {
   EXPECT_TRUE(mesh::verify(r.mesh).ok());
   for (mesh::Entity t : r.mesh.entities(3)) EXPECT_EQ(r.mesh.classification(t), (EntityId{3, 0}));
   EXPECT_NEAR(meshVolume(r.mesh), m.measure({3, 0}), 1e-3 * m.measure({3, 0}));  // chords on the fillet
-  EXPECT_LT(rep.after.maxDihedral, 170.0);
-  std::printf("L-bracket: %d -> %d deficient paths of %d -> %d vertices with an opposite vertex; "
-              "%d -> %d tets; largest dihedral %.1f deg; %d splits along the cut\n",
-              rep.before.deficient, rep.after.deficient, rep.before.withOpposite, rep.after.withOpposite,
-              rep.before.tets, rep.after.tets, rep.after.maxDihedral, rep.pathSplits);
+  EXPECT_LT(rep.after.maxDihedral, kFillMaxDihedralDeg);  // refilled tets: the volume repair's bound
 }
 
 // Splits along deficient paths (PathSplits.h) on a coarse isotropic mesh of a plate, two
@@ -498,7 +499,7 @@ TEST(PathSplits, SplitsOnTheModelsFacesWhereThePathRunsAlongThem) {
 
   mesh::Mesh interior = r.mesh;
   thin::PathSplitOptions io;
-  io.maxDihedralDeg = 170.0;
+  io.maxDihedralDeg = kFillMaxDihedralDeg;
   const thin::PathSplitStats inside = thin::splitDeficientPaths(interior, m, so, io);
 
   mesh::Mesh split = r.mesh;
@@ -527,13 +528,10 @@ TEST(PathSplits, SplitsOnTheModelsFacesWhereThePathRunsAlongThem) {
   }
   EXPECT_GT(onBoundary, 0);
   for (mesh::Entity e : split.entities(3)) {
-    EXPECT_LE(largestDihedral(split, e), std::max(170.0, worstBefore) + 1e-9);
+    EXPECT_LE(largestDihedral(split, e), std::max(kFillMaxDihedralDeg, worstBefore) + 1e-9);
     ASSERT_LT(size_t(e.index), values.size());
     EXPECT_EQ(values[size_t(e.index)], 7);
   }
-  std::printf("plate, 2 through: %d deficient paths; %d left by %d interior splits, %d by %d splits with the "
-              "faces' (%d new boundary vertices)\n",
-              before, inside.left, inside.splits, both.left, both.splits, onBoundary);
 }
 
 }  // namespace

@@ -351,7 +351,6 @@ double totalVolume(const mesh::Mesh& m) {
 
 TEST(Thicken, PlateOneElementThickGetsFourThroughTheThickness) {
   Plate p = makePlate(4, 4.0, 0.25);
-  double before = maxDihedral(p.mesh);
   ThickenOptions o;
   o.through = 4;
   ThickenReport r = thicken(p.mesh, p.model, o);
@@ -367,7 +366,6 @@ TEST(Thicken, PlateOneElementThickGetsFourThroughTheThickness) {
   expectThrough(p, 4, faceAtZ(p.model, 0.25), faceAtZ(p.model, 0.0));
   expectPositiveTets(p.mesh);
   double after = maxDihedral(p.mesh);
-  std::printf("plate: largest dihedral %.1f deg before, %.1f deg after\n", before, after);
   EXPECT_LE(after, 96.0 + 1e-9);
 }
 
@@ -412,7 +410,6 @@ TEST(Thicken, RingGetsFourThroughItsWall) {
   int inner = cylinderFace(p.model, 1.0), outer = cylinderFace(p.model, 1.1);
   ASSERT_GE(inner, 0);
   ASSERT_GE(outer, 0);
-  double before = maxDihedral(p.mesh);
   ThickenOptions o;
   o.through = 4;
   ThickenReport r = thicken(p.mesh, p.model, o);
@@ -437,8 +434,6 @@ TEST(Thicken, RingGetsFourThroughItsWall) {
     }
   }
   double after = maxDihedral(p.mesh);
-  std::printf("ring: %d -> %d tets, largest dihedral %.1f deg before, %.1f deg after\n", tets,
-              p.mesh.count(Topo::Tet), before, after);
   EXPECT_LE(after, 150.0);
 }
 

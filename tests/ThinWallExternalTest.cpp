@@ -103,13 +103,6 @@ void expectThinWallsGetFourThrough(const std::string& file) {
   int with = 0, ok = 0;
   for (const thin::OppositeVertex& v : thin::findOppositeVertices(r.mesh, m, wide).vertices)
     if (v.opposite.valid()) ++with, ok += v.shortest >= kThrough;
-  std::printf("%s: thickness %.3g; %d -> %d deficient paths of %d -> %d wall vertices with an opposite "
-              "vertex (%.2f%% with 4 through; searched to 2N + 1 edges: %.2f%% of %d); %d -> %d tets "
-              "(isotropic with 4 through: %.0f, ratio %.3f); largest dihedral %.1f deg, %.3f%% under 170\n",
-              file.c_str(), t, rep.before.deficient, rep.after.deficient, rep.before.withOpposite,
-              rep.after.withOpposite, 100.0 * covered,
-              100.0 * ok / std::max(1, with), with, rep.before.tets, rep.after.tets, isotropic,
-              rep.after.tets / isotropic, rep.after.maxDihedral, 100 * under170);
 }
 
 TEST(ThinWallExternal, EngineBlockWallsGetFourThrough) {

@@ -153,7 +153,6 @@ TEST(ThinWallLayers, ABossedBoxCastingGetsFourThroughItsWalls) {
   EXPECT_GE(covered, 0.99) << rep.after.deficient << " of " << rep.after.withOpposite << " left";
   for (const thin::RemainingPath& p : rep.remaining) {
     EXPECT_FALSE(p.reason.empty());
-    std::printf("  left: face %d at (%.3f %.3f %.3f), %d edges: %s\n", p.face, p.point.x(), p.point.y(), p.point.z(), p.shortest, p.reason.c_str());
   }
   EXPECT_TRUE(driver::checkAgainstModel(r.mesh, m).empty());
   EXPECT_TRUE(mesh::verify(r.mesh).ok());
@@ -161,16 +160,9 @@ TEST(ThinWallLayers, ABossedBoxCastingGetsFourThroughItsWalls) {
   EXPECT_GE(shareUnder(r.mesh, 170.0), 0.999);
   const auto [wide, with] = coveredShare(r.mesh, m, 4);
   EXPECT_GE(wide, 0.99) << "of " << with;
-  std::printf("bossed box: searched to 2N + 1 edges: %.2f%% of %d covered\n", 100 * wide, with);
   const double h = wall / 4;
   const double isotropic = m.measure({3, 0}) / (h * h * h / (6 * std::sqrt(2.0)));
   EXPECT_LT(rep.after.tets, isotropic / 5);
-  std::printf("bossed box: %d -> %d deficient paths of %d -> %d vertices with an opposite vertex "
-              "(%.2f%% covered); %d -> %d tets (isotropic with 4 through: at least %.0f); "
-              "largest dihedral %.1f deg, %.3f%% under 170\n",
-              rep.before.deficient, rep.after.deficient, rep.before.withOpposite, rep.after.withOpposite,
-              100 * covered, rep.before.tets, rep.after.tets, isotropic, rep.after.maxDihedral,
-              100 * shareUnder(r.mesh, 170.0));
 }
 
 // A thick block with a thin rib that ends flush with the block's ends (end sections): the
@@ -196,13 +188,7 @@ TEST(ThinWallLayers, ARibEndingOnTheBlocksEndsGetsFourThroughItsEndSections) {
   EXPECT_GE(wide, 0.99) << "of " << with;
   for (const thin::RemainingPath& p : rep.remaining) {
     EXPECT_FALSE(p.reason.empty());
-    std::printf("  left: face %d at (%.3f %.3f %.3f), %d edges: %s\n", p.face, p.point.x(), p.point.y(),
-                p.point.z(), p.shortest, p.reason.c_str());
   }
-  std::printf("ribbed block: %d -> %d deficient paths of %d -> %d vertices with an opposite vertex; "
-              "searched to 2N + 1 edges: %.2f%% of %d covered; %d -> %d tets\n",
-              rep.before.deficient, rep.after.deficient, rep.before.withOpposite, rep.after.withOpposite,
-              100 * wide, with, rep.before.tets, rep.after.tets);
 }
 
 // A short ring at a coarse size (issue 18's item 2): 0.3 across its wall and 0.3 high, at
@@ -225,11 +211,6 @@ TEST(ThinWallLayers, AShortRingGetsFourThroughBothItsWallAndItsHeight) {
   EXPECT_GE(shareUnder(r.mesh, 170.0), 0.999);
   const auto [wide, with] = coveredShare(r.mesh, m, 4);
   EXPECT_GE(wide, 0.99) << "of " << with;
-  std::printf("short ring: searched to 2N + 1 edges: %.2f%% of %d covered\n", 100 * wide, with);
-  std::printf("short ring: %d -> %d deficient paths of %d -> %d vertices with an opposite vertex "
-              "(%.2f%% covered); %d -> %d tets; largest dihedral %.1f deg\n",
-              rep.before.deficient, rep.after.deficient, rep.before.withOpposite, rep.after.withOpposite,
-              100 * covered, rep.before.tets, rep.after.tets, rep.after.maxDihedral);
 }
 
 }  // namespace

@@ -43,4 +43,8 @@ class StageTimer {
   std::chrono::steady_clock::time_point start_;
 };
 
+/// The name of the stage a StageTimer last started in this process ("" before any), for the
+/// command line's last-resort report when a library aborts the process mid-stage.
+std::string lastStageStarted();
+
 }  // namespace galm

@@ -115,19 +115,22 @@ void repairFlatSurfaceTriangles(mesh::Mesh& m, const FaceRegions& faceRegions,
   repairCavityFaces(m, modelCavityFaces(m, faceRegions), opt, log);
 }
 
-void fillCavity(mesh::Mesh& m, const std::vector<CavityFace>& cavityFaces,
-                const VolumeOptions& opt, const Logger& log) {
-  using mesh::Entity;
-  using mesh::Topo;
-  const std::vector<CavityFace> faces = repairCavityFaces(m, cavityFaces, opt, log);
+namespace {
 
-  // Compact numbering of the cavity faces' vertices for TetGen: other vertices (inside
-  // boundary layers) must not become TetGen points, or it would mesh across them.
-  const bool hadTets = m.count(Topo::Tet) > 0;
-  const int32_t firstNewTet = m.capacity(Topo::Tet);
-  std::vector<Entity> vertexOfPoint;
+using mesh::Entity;
+using mesh::Topo;
+
+// The cavity's boundary for TetGen: its faces' vertices numbered compactly (vertices inside
+// boundary layers must not become TetGen points, or it would mesh across them) and its
+// faces as triangles of those numbers.
+struct CavityBoundary {
+  std::vector<Entity> vertexOfPoint;  // TetGen point -> mesh vertex
+  std::vector<BoundaryTri> tris;      // the cavity faces as points
+};
+
+CavityBoundary cavityBoundary(const mesh::Mesh& m, const std::vector<CavityFace>& faces) {
+  CavityBoundary b;
   std::vector<int> pointOfVertex(m.capacity(Topo::Vertex), -1);
-  std::vector<BoundaryTri> tris;
   for (int i = 0; i < int(faces.size()); ++i) {
     const Entity t = faces[i].face;
     GALM_CHECK(t.topo == Topo::Triangle && m.alive(t), "a cavity face is not a live triangle");
@@ -136,22 +139,25 @@ void fillCavity(mesh::Mesh& m, const std::vector<CavityFace>& cavityFaces,
     for (int k = 0; k < 3; ++k) {
       int& p = pointOfVertex[vs[k].index];
       if (p < 0) {
-        p = int(vertexOfPoint.size());
-        vertexOfPoint.push_back(vs[k]);
+        p = int(b.vertexOfPoint.size());
+        b.vertexOfPoint.push_back(vs[k]);
       }
       bt.v[k] = p;
     }
-    tris.push_back(bt);
+    b.tris.push_back(bt);
   }
-  if (tris.empty()) throwMeshing("volume: the surface mesh has no boundary triangles");
+  if (b.tris.empty()) throwMeshing("volume: the surface mesh has no boundary triangles");
+  return b;
+}
 
-  tetgenio in;
+// TetGen's piecewise linear complex of the boundary; facet markers are cavity face + 1.
+void fillTetGenInput(const mesh::Mesh& m, const CavityBoundary& b, tetgenio& in) {
   in.firstnumber = 0;
-  in.numberofpoints = int(vertexOfPoint.size());
+  in.numberofpoints = int(b.vertexOfPoint.size());
   in.pointlist = new REAL[3 * in.numberofpoints];
   for (int i = 0; i < in.numberofpoints; ++i)
-    for (int k = 0; k < 3; ++k) in.pointlist[3 * i + k] = m.point(vertexOfPoint[i])[k];
-  in.numberoffacets = int(tris.size());
+    for (int k = 0; k < 3; ++k) in.pointlist[3 * i + k] = m.point(b.vertexOfPoint[i])[k];
+  in.numberoffacets = int(b.tris.size());
   in.facetlist = new tetgenio::facet[in.numberoffacets];
   in.facetmarkerlist = new int[in.numberoffacets];
   for (int i = 0; i < in.numberoffacets; ++i) {
@@ -161,10 +167,13 @@ void fillCavity(mesh::Mesh& m, const std::vector<CavityFace>& cavityFaces,
     f.polygonlist = new tetgenio::polygon[1];
     tetgenio::init(&f.polygonlist[0]);
     f.polygonlist[0].numberofvertices = 3;
-    f.polygonlist[0].vertexlist = new int[3]{tris[i].v[0], tris[i].v[1], tris[i].v[2]};
-    in.facetmarkerlist[i] = tris[i].face + 1;  // cavity face index + 1
+    f.polygonlist[0].vertexlist = new int[3]{b.tris[i].v[0], b.tris[i].v[1], b.tris[i].v[2]};
+    in.facetmarkerlist[i] = b.tris[i].face + 1;
   }
+}
 
+// TetGen's switches: a PLC kept as given (Y), neighbours (n), 0-based (z), quality bounds.
+std::string tetgenSwitches(const VolumeOptions& opt) {
   std::string sw = "pYnz";
   if (opt.maxRadiusEdgeRatio > 0) {
     char buf[64];
@@ -178,23 +187,28 @@ void fillCavity(mesh::Mesh& m, const std::vector<CavityFace>& cavityFaces,
   }
   if (opt.maxSteinerPoints >= 0) sw += "S" + std::to_string(opt.maxSteinerPoints);
   sw += opt.verbose ? "V" : "Q";
-  if (!opt.dumpInput.empty()) {
-    std::vector<char> base(opt.dumpInput.begin(), opt.dumpInput.end());
-    base.push_back('\0');
-    // TetGen's savers print "Saving ..." on stdout, which is galm's result stream: silenced.
-    std::fflush(stdout);
-    const int savedStdout = dup(1), devNull = open("/dev/null", O_WRONLY);
-    if (devNull >= 0) dup2(devNull, 1);
-    in.save_nodes(base.data());
-    in.save_poly(base.data());
-    std::fflush(stdout);
-    if (savedStdout >= 0) dup2(savedStdout, 1), close(savedStdout);
-    if (devNull >= 0) close(devNull);
-    if (!std::filesystem::exists(opt.dumpInput + ".poly")) throwInput(opt.dumpInput + ".poly: cannot write TetGen's input");
-    log.info("volume: TetGen's input written to " + opt.dumpInput + ".node and .poly (switches " + sw + ")");
-  }
-  const TetGenOutput out = runTetGen(sw, in);
-  if (out.tetCount() == 0) throwMeshing("volume: TetGen made no tetrahedra");
+  return sw;
+}
+
+// --dump-tetgen: TetGen's input as BASE.node and BASE.poly.
+void dumpTetGenInput(tetgenio& in, const std::string& baseName, const std::string& sw, const Logger& log) {
+  std::vector<char> base(baseName.begin(), baseName.end());
+  base.push_back('\0');
+  // TetGen's savers print "Saving ..." on stdout, which is galm's result stream: silenced.
+  std::fflush(stdout);
+  const int savedStdout = dup(1), devNull = open("/dev/null", O_WRONLY);
+  if (devNull >= 0) dup2(devNull, 1);
+  in.save_nodes(base.data());
+  in.save_poly(base.data());
+  std::fflush(stdout);
+  if (savedStdout >= 0) dup2(savedStdout, 1), close(savedStdout);
+  if (devNull >= 0) close(devNull);
+  if (!std::filesystem::exists(baseName + ".poly")) throwInput(baseName + ".poly: cannot write TetGen's input");
+  log.info("volume: TetGen's input written to " + baseName + ".node and .poly (switches " + sw + ")");
+}
+
+// TetGen keeps the input points first and unmoved (switch Y); anything else is a bug.
+void checkInputPointsKept(const TetGenOutput& out, const tetgenio& in) {
   GALM_CHECK(out.pointCount() >= in.numberofpoints, "TetGen lost input points");
   for (int i = 0; i < in.numberofpoints; ++i)
     for (int k = 0; k < 3; ++k)
@@ -207,10 +221,15 @@ void fillCavity(mesh::Mesh& m, const std::vector<CavityFace>& cavityFaces,
                       in.pointlist[3 * i + 1], in.pointlist[3 * i + 2]);
         GALM_CHECK(false, std::string(where));
       }
+}
 
-  // Region of each tet: seeded where a tet touches a boundary triangle (the side of the
-  // triangle it lies on selects the face use, the use gives the region), then flooded
-  // across faces that are not boundary triangles.
+constexpr int kUnset = -2, kOutside = -1;
+
+// The region of each of TetGen's tets (kOutside outside every region): seeded where a tet
+// touches a boundary triangle (the side of the triangle it lies on selects the face use,
+// the use gives the region), then flooded across faces that are not boundary triangles.
+std::vector<int> regionsOfTets(const mesh::Mesh& m, const std::vector<CavityFace>& faces,
+                               const std::vector<BoundaryTri>& tris, const TetGenOutput& out) {
   std::unordered_map<TriKey, int, TriKeyHash> triOfKey;
   triOfKey.reserve(tris.size() * 2);
   for (int i = 0; i < int(tris.size()); ++i)
@@ -219,7 +238,6 @@ void fillCavity(mesh::Mesh& m, const std::vector<CavityFace>& cavityFaces,
   const int nt = out.tetCount();
   const int* tv = out.tets.data();
   auto pointAt = [&](int p) { return Vec3(out.points[3 * p], out.points[3 * p + 1], out.points[3 * p + 2]); };
-  constexpr int kUnset = -2, kOutside = -1;
   std::vector<int> region(nt, kUnset);
   std::deque<int> queue;
   for (int t = 0; t < nt; ++t) {
@@ -271,17 +289,25 @@ void fillCavity(mesh::Mesh& m, const std::vector<CavityFace>& cavityFaces,
       }
     }
   }
+  return region;
+}
 
-  // Add the vertices TetGen inserted and the tets, classified on their region.
+// Adds the vertices TetGen inserted and the tets inside regions, classified on their
+// region; returns the number of tets made.
+size_t addFillTets(mesh::Mesh& m, const TetGenOutput& out, const std::vector<Entity>& vertexOfPoint,
+                   const std::vector<int>& region) {
+  const int inputPoints = int(vertexOfPoint.size()), nt = out.tetCount();
+  const int* tv = out.tets.data();
   std::vector<Entity> vertexOf(out.pointCount());
-  for (int i = 0; i < in.numberofpoints; ++i) vertexOf[i] = vertexOfPoint[i];
+  for (int i = 0; i < inputPoints; ++i) vertexOf[i] = vertexOfPoint[i];
   std::vector<int> regionOfPoint(out.pointCount(), kUnset);
   for (int t = 0; t < nt; ++t)
     if (region[t] >= 0)
       for (int j = 0; j < 4; ++j) regionOfPoint[tv[4 * t + j]] = region[t];
-  for (int p = in.numberofpoints; p < out.pointCount(); ++p)
+  for (int p = inputPoints; p < out.pointCount(); ++p)
     if (regionOfPoint[p] >= 0)
-      vertexOf[p] = m.createVertex(pointAt(p), EntityId{3, regionOfPoint[p]});
+      vertexOf[p] = m.createVertex(Vec3(out.points[3 * p], out.points[3 * p + 1], out.points[3 * p + 2]),
+                                   EntityId{3, regionOfPoint[p]});
   // The tets inside regions, positively ordered (in parallel), then made all at once.
   std::vector<int> keptTets;
   for (int t = 0; t < nt; ++t)
@@ -297,51 +323,70 @@ void fillCavity(mesh::Mesh& m, const std::vector<CavityFace>& cavityFaces,
     tetRegion[i] = EntityId{3, region[t]};
   });
   m.buildTets(tetVertices, tetRegion);
-  const size_t kept = keptTets.size();
-  if (kept == 0) throwMeshing("volume: no tetrahedron lies inside a model region");
-  // Tets that existed before the fill (boundary layers: thin by design) are kept as they
-  // are; none is deleted before this point, so they are exactly the indices below
-  // firstNewTet, and the swaps' reused slots all lie above it.
-  {
-    SliverOptions sliverOptions = opt.slivers;
-    if (hadTets) sliverOptions.isFixed = [firstNewTet](Entity t) { return t.index < firstNewTet; };
-    SliverStats slivers = removeSlivers(m, sliverOptions);
-    char line[300];
-    if (slivers.slivers > 0) {
-      std::snprintf(line, sizeof line,
-                    "slivers: %d tets with a dihedral angle under %g or over %g deg, %d "
-                    "reconnections, %d left",
-                    slivers.slivers, opt.slivers.maxDihedralToFixDeg,
-                    opt.slivers.minLargeDihedralToFixDeg, slivers.swaps, slivers.left);
-      log.info(line);
-    }
-    // Folded tets against the kept boundary need interior vertices moved or inserted;
-    // reconnect around them afterwards.
-    VertexImprovementOptions vertexOptions = opt.vertices;
-    vertexOptions.isFixed = sliverOptions.isFixed;
-    VertexImprovementStats folded = improveByVertices(m, vertexOptions);
-    if (folded.bad > 0) {
-      // Reconnection around the moved and new vertices, weighing folds as vertex
-      // improvement does; it may still trade a near-zero angle for a fold, which a last
-      // round of vertex improvement takes out.
-      sliverOptions.obtuseWeight = kFoldWeight;
-      if (folded.moved + folded.inserted > 0) {
-        removeSlivers(m, sliverOptions);
-        const VertexImprovementStats again = improveByVertices(m, vertexOptions);
-        folded.moved += again.moved;
-        folded.inserted += again.inserted;
-        folded.left = again.left;
-        folded.leftOnFlatBoundaryTriangles = again.leftOnFlatBoundaryTriangles;
-      }
-      std::snprintf(line, sizeof line,
-                    "folded tets: %d with a dihedral angle over %g deg, %d vertices moved, %d "
-                    "inserted, %d left (%d on a kept triangle with an angle over %g deg)",
-                    folded.bad, opt.vertices.minLargeDihedralToFixDeg, folded.moved,
-                    folded.inserted, folded.left, folded.leftOnFlatBoundaryTriangles,
-                    opt.vertices.minLargeDihedralToFixDeg);
-      log.info(line);
-    }
+  return keptTets.size();
+}
+
+// The fill's repair: slivers reconnected, then folded tets against the kept boundary taken
+// out by moving or inserting interior vertices, with a reconnection around them. Tets that
+// existed before the fill (boundary layers: thin by design) are kept as they are; none is
+// deleted before this point, so they are exactly the indices below firstNewTet, and the
+// swaps' reused slots all lie above it.
+void repairFill(mesh::Mesh& m, const VolumeOptions& opt, bool hadTets, int32_t firstNewTet, const Logger& log) {
+  SliverOptions sliverOptions = opt.slivers;
+  if (hadTets) sliverOptions.isFixed = [firstNewTet](Entity t) { return t.index < firstNewTet; };
+  SliverStats slivers = removeSlivers(m, sliverOptions);
+  char line[300];
+  if (slivers.slivers > 0) {
+    std::snprintf(line, sizeof line,
+                  "slivers: %d tets with a dihedral angle under %g or over %g deg, %d "
+                  "reconnections, %d left",
+                  slivers.slivers, opt.slivers.maxDihedralToFixDeg,
+                  opt.slivers.minLargeDihedralToFixDeg, slivers.swaps, slivers.left);
+    log.info(line);
   }
+  VertexImprovementOptions vertexOptions = opt.vertices;
+  vertexOptions.isFixed = sliverOptions.isFixed;
+  VertexImprovementStats folded = improveByVertices(m, vertexOptions);
+  if (folded.bad == 0) return;
+  // Reconnection around the moved and new vertices, weighing folds as vertex improvement
+  // does; it may still trade a near-zero angle for a fold, which a last round of vertex
+  // improvement takes out.
+  sliverOptions.obtuseWeight = kFoldWeight;
+  if (folded.moved + folded.inserted > 0) {
+    removeSlivers(m, sliverOptions);
+    const VertexImprovementStats again = improveByVertices(m, vertexOptions);
+    folded.moved += again.moved;
+    folded.inserted += again.inserted;
+    folded.left = again.left;
+    folded.leftOnFlatBoundaryTriangles = again.leftOnFlatBoundaryTriangles;
+  }
+  std::snprintf(line, sizeof line,
+                "folded tets: %d with a dihedral angle over %g deg, %d vertices moved, %d "
+                "inserted, %d left (%d on a kept triangle with an angle over %g deg)",
+                folded.bad, opt.vertices.minLargeDihedralToFixDeg, folded.moved, folded.inserted,
+                folded.left, folded.leftOnFlatBoundaryTriangles, opt.vertices.minLargeDihedralToFixDeg);
+  log.info(line);
+}
+
+}  // namespace
+
+void fillCavity(mesh::Mesh& m, const std::vector<CavityFace>& cavityFaces,
+                const VolumeOptions& opt, const Logger& log) {
+  const std::vector<CavityFace> faces = repairCavityFaces(m, cavityFaces, opt, log);
+  const bool hadTets = m.count(Topo::Tet) > 0;
+  const int32_t firstNewTet = m.capacity(Topo::Tet);
+  const CavityBoundary boundary = cavityBoundary(m, faces);
+  tetgenio in;
+  fillTetGenInput(m, boundary, in);
+  const std::string sw = tetgenSwitches(opt);
+  if (!opt.dumpInput.empty()) dumpTetGenInput(in, opt.dumpInput, sw, log);
+  const TetGenOutput out = runTetGen(sw, in);
+  if (out.tetCount() == 0) throwMeshing("volume: TetGen made no tetrahedra");
+  checkInputPointsKept(out, in);
+  const std::vector<int> region = regionsOfTets(m, faces, boundary.tris, out);
+  const size_t kept = addFillTets(m, out, boundary.vertexOfPoint, region);
+  if (kept == 0) throwMeshing("volume: no tetrahedron lies inside a model region");
+  repairFill(m, opt, hadTets, firstNewTet, log);
   if (opt.verbose)
     log.info("volume: TetGen -" + sw + ": " + std::to_string(kept) + " tets, " +
              std::to_string(out.pointCount() - in.numberofpoints) + " interior points");
