@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <limits>
 #include <map>
+#include <optional>
 
 #include "common/Check.h"
 #include "mesh/Modify.h"
@@ -185,145 +186,189 @@ bool swapSurfaceEdge(Mesh& mesh, Entity edge, const ModifyOptions& options) {
   return true;
 }
 
-bool swapVolumeEdge(Mesh& mesh, Entity edge, const ModifyOptions& options) {
+// A plan entry of the given vertices, in canonical order.
+Planned planned(Topo topo, EntityId on, std::initializer_list<Entity> vs) {
+  Planned p;
+  p.topo = topo;
+  p.on = on;
+  for (Entity v : vs) p.verts[size_t(p.count++)] = v;
+  return p;
+}
+
+// The tets around an edge and its boundary faces (A.4's shell).
+struct EdgeShell {
+  Entity a, b;                  // the edge's vertices
+  std::vector<Entity> tets;     // sorted
+  std::vector<Entity> boundary; // its triangles on the model face (two, or none inside)
+  // Ring vertex -> (its successor around the edge, the tet between them).
+  std::map<Entity, std::pair<Entity, Entity>> next;
+};
+
+// The shell of `edge`, if it may be swapped: classified inside a region or on a face (A.4
+// rule 1: never across a model edge or vertex), with only tets around it, and each ring
+// vertex once.
+std::optional<EdgeShell> shellOf(const Mesh& mesh, Entity edge) {
   const EntityId on = mesh.classification(edge);
-  if (on.dim < 2) return false;  // A.4 rule 1: never across a model edge or vertex
-  const Entity a = mesh.down(edge, 0), b = mesh.down(edge, 1);
-  std::vector<Entity> tets, boundary;
+  if (on.dim < 2) return std::nullopt;
+  EdgeShell shell;
+  shell.a = mesh.down(edge, 0), shell.b = mesh.down(edge, 1);
   for (Entity f : mesh.up(edge)) {
-    if (f.topo != Topo::Triangle) return false;
+    if (f.topo != Topo::Triangle) return std::nullopt;
     const EntityId fon = mesh.classification(f);
     if (fon.dim == 2) {
-      if (fon != on) return false;
-      boundary.push_back(f);
+      if (fon != on) return std::nullopt;
+      shell.boundary.push_back(f);
     }
     for (Entity r : mesh.up(f)) {
-      if (r.topo != Topo::Tet) return false;
-      tets.push_back(r);
+      if (r.topo != Topo::Tet) return std::nullopt;
+      shell.tets.push_back(r);
     }
   }
-  std::sort(tets.begin(), tets.end());
-  tets.erase(std::unique(tets.begin(), tets.end()), tets.end());
-  if (tets.empty()) return false;
-  if (on.dim == 3 ? !boundary.empty() : boundary.size() != 2) return false;
-
-  std::map<Entity, std::pair<Entity, Entity>> next;  // ring vertex -> (successor, tet)
-  for (Entity t : tets) {
-    auto [c, d] = oppositePair(mesh, t, a, b);
-    if (!next.emplace(c, std::pair{d, t}).second) return false;
+  std::sort(shell.tets.begin(), shell.tets.end());
+  shell.tets.erase(std::unique(shell.tets.begin(), shell.tets.end()), shell.tets.end());
+  if (shell.tets.empty()) return std::nullopt;
+  if (on.dim == 3 ? !shell.boundary.empty() : shell.boundary.size() != 2) return std::nullopt;
+  for (Entity t : shell.tets) {
+    auto [c, d] = oppositePair(mesh, t, shell.a, shell.b);
+    if (!shell.next.emplace(c, std::pair{d, t}).second) return std::nullopt;
   }
-  auto ringVertex = [&](Entity face) {
-    for (Entity v : mesh.vertices(face))
-      if (v != a && v != b) return v;
-    return Entity{};
-  };
+  return shell;
+}
 
+// The vertex of a boundary face of the shell that is not on the edge.
+Entity ringVertex(const Mesh& mesh, const EdgeShell& shell, Entity face) {
+  for (Entity v : mesh.vertices(face))
+    if (v != shell.a && v != shell.b) return v;
+  return Entity{};
+}
+
+// The polygons to retriangulate: inside a region one closed ring through every tet; on a
+// face, the boundary faces cut the ring into one chain (a 2-manifold face) or two (an
+// interface or embedded face), each between the two ring vertices on the face. Empty if
+// the ring does not close as it must, or the new boundary edge may not be made.
+std::vector<Polygon> ringPolygons(const Mesh& mesh, Entity edge, const EdgeShell& shell,
+                                  const ModifyOptions& options) {
+  const EntityId on = mesh.classification(edge);
+  const size_t n = shell.tets.size();
   std::vector<Polygon> polygons;
-  Entity s, t;
   if (on.dim == 3) {
-    // A closed ring through every tet.
     Polygon poly;
-    Entity start = next.begin()->first, v = start;
+    Entity start = shell.next.begin()->first, v = start;
     do {
-      auto it = next.find(v);
-      if (it == next.end()) return false;
+      auto it = shell.next.find(v);
+      if (it == shell.next.end()) return {};
       poly.q.push_back(v);
       v = it->second.first;
-    } while (v != start && poly.q.size() <= tets.size());
-    if (v != start || poly.q.size() != tets.size() || mesh.up(edge).size() != tets.size())
-      return false;
+    } while (v != start && poly.q.size() <= n);
+    if (v != start || poly.q.size() != n || mesh.up(edge).size() != n) return {};
     poly.region = on;
     polygons.push_back(std::move(poly));
-  } else {
-    // The boundary faces cut the ring into one chain (2-manifold face) or two (interface or
-    // embedded face); each chain runs between the two ring vertices s and t on the face.
-    s = ringVertex(boundary[0]);
-    t = ringVertex(boundary[1]);
-    size_t covered = 0;
-    for (Entity start : {s, t}) {
-      auto it = next.find(start);
-      if (it == next.end()) continue;
-      Polygon poly;
-      poly.firstTet = it->second.second;
-      poly.region = mesh.classification(poly.firstTet);
-      Entity v = start;
-      poly.q.push_back(v);
-      do {
-        auto step = next.find(v);
-        if (step == next.end()) return false;
-        if (mesh.classification(step->second.second) != poly.region) return false;
-        v = step->second.first;
-        poly.q.push_back(v);
-      } while (v != s && v != t && poly.q.size() <= tets.size() + 1);
-      if (v == start || poly.q.size() < 3) return false;  // a one-tet chain is not swapped
-      covered += poly.q.size() - 1;
-      polygons.push_back(std::move(poly));
-    }
-    if (polygons.empty() || covered != tets.size()) return false;
-    if (mesh.findEdge(s, t).valid()) return false;
-    if (options.allowNewEdge && !options.allowNewEdge(s, t)) return false;
+    return polygons;
   }
+  const Entity s = ringVertex(mesh, shell, shell.boundary[0]);
+  const Entity t = ringVertex(mesh, shell, shell.boundary[1]);
+  size_t covered = 0;
+  for (Entity start : {s, t}) {
+    auto it = shell.next.find(start);
+    if (it == shell.next.end()) continue;
+    Polygon poly;
+    poly.firstTet = it->second.second;
+    poly.region = mesh.classification(poly.firstTet);
+    Entity v = start;
+    poly.q.push_back(v);
+    do {
+      auto step = shell.next.find(v);
+      if (step == shell.next.end()) return {};
+      if (mesh.classification(step->second.second) != poly.region) return {};
+      v = step->second.first;
+      poly.q.push_back(v);
+    } while (v != s && v != t && poly.q.size() <= n + 1);
+    if (v == start || poly.q.size() < 3) return {};  // a one-tet chain is not swapped
+    covered += poly.q.size() - 1;
+    polygons.push_back(std::move(poly));
+  }
+  if (polygons.empty() || covered != n) return {};
+  if (mesh.findEdge(s, t).valid()) return {};
+  if (options.allowNewEdge && !options.allowNewEdge(s, t)) return {};
+  return polygons;
+}
 
-  double oldWorst = kInf;
+// Worst tet quality of a list of tets.
+double worstQuality(const Mesh& mesh, const std::vector<Entity>& tets) {
+  double worst = kInf;
   for (Entity r : tets) {
     const EntityList v = mesh.vertices(r);
-    oldWorst = std::min(oldWorst, tetQuality(mesh.point(v[0]), mesh.point(v[1]),
-                                             mesh.point(v[2]), mesh.point(v[3])));
+    worst = std::min(worst, tetQuality(mesh.point(v[0]), mesh.point(v[1]), mesh.point(v[2]),
+                                       mesh.point(v[3])));
   }
+  return worst;
+}
+
+// On a face: the new boundary edge (p0, pk) and its two triangles, oriented as the old
+// ones were with respect to the first chain's tets (there the tets on the closing edge
+// are (p0, pj, pk, b) and (pj, p0, pk, a), whose outward faces are (pk, p0, b) and
+// (p0, pk, a)). False if a new triangle turns too far from the old ones (A.4 rule 2).
+bool planBoundaryTriangles(const Mesh& mesh, EntityId on, const EdgeShell& shell,
+                           const Polygon& first, const ModifyOptions& options,
+                           std::vector<Planned>& plans) {
+  const Entity p0 = first.q.front(), pk = first.q.back(), a = shell.a, b = shell.b;
+  const Entity oldFace = ringVertex(mesh, shell, shell.boundary[0]) == p0 ? shell.boundary[0]
+                                                                         : shell.boundary[1];
+  const bool outward = outwardOf(mesh, oldFace, first.firstTet);
+  const size_t begin = plans.size();
+  plans.push_back(planned(Topo::Edge, on, {p0, pk}));
+  if (outward) {
+    plans.push_back(planned(Topo::Triangle, on, {pk, p0, b}));
+    plans.push_back(planned(Topo::Triangle, on, {p0, pk, a}));
+  } else {
+    plans.push_back(planned(Topo::Triangle, on, {p0, pk, b}));
+    plans.push_back(planned(Topo::Triangle, on, {pk, p0, a}));
+  }
+  const detail::Positions pos(mesh, Entity{}, Vec3::Zero());
+  for (size_t i = begin + 1; i <= begin + 2; ++i) {
+    const Vec3 n = detail::normalOf(plans[i].vertices(), pos);
+    for (Entity f : shell.boundary) {
+      const EntityList fv = mesh.vertices(f);
+      if (!detail::turnAcceptable(detail::normalOf(std::span(fv.begin(), fv.end()), pos), n,
+                                  options.maxNormalTurnDegrees))
+        return false;
+    }
+  }
+  return true;
+}
+
+// A.4 in a volume: the shell of the edge, its ring polygons, the best triangulation of
+// each (valid, and better than the old tets where asked), the new boundary triangles on a
+// face, then the cavity replaced.
+bool swapVolumeEdge(Mesh& mesh, Entity edge, const ModifyOptions& options) {
+  const std::optional<EdgeShell> shell = shellOf(mesh, edge);
+  if (!shell) return false;
+  const std::vector<Polygon> polygons = ringPolygons(mesh, edge, *shell, options);
+  if (polygons.empty()) return false;
+
   double newWorst = kInf;
   std::vector<std::vector<std::array<int, 3>>> solutions;
   for (const Polygon& poly : polygons) {
-    PolygonTriangulator tri(mesh, poly, a, b, options.allowNewEdge);
+    PolygonTriangulator tri(mesh, poly, shell->a, shell->b, options.allowNewEdge);
     newWorst = std::min(newWorst, tri.solve());
     if (!(newWorst > 0.0)) return false;
     solutions.emplace_back();
     tri.triangles(0, int(poly.q.size()) - 1, solutions.back());
   }
-  if (options.swapRequiresImprovement && !(newWorst > oldWorst)) return false;
+  if (options.swapRequiresImprovement && !(newWorst > worstQuality(mesh, shell->tets))) return false;
 
   std::vector<Planned> plans;
-  auto plan = [&](Topo topo, EntityId cls, std::initializer_list<Entity> vs) {
-    Planned p;
-    p.topo = topo;
-    p.on = cls;
-    for (Entity v : vs) p.verts[p.count++] = v;
-    plans.push_back(p);
-  };
-  if (on.dim == 2) {
-    // The new boundary triangles take the orientation the old ones had with respect to the
-    // first chain's tets: in that chain the tets on the closing edge (p0, pk) are
-    // (p0, pj, pk, b) and (pj, p0, pk, a), whose outward faces are (pk, p0, b), (p0, pk, a).
-    const Polygon& first = polygons[0];
-    const Entity p0 = first.q.front(), pk = first.q.back();
-    Entity oldFace = ringVertex(boundary[0]) == p0 ? boundary[0] : boundary[1];
-    const bool outward = outwardOf(mesh, oldFace, first.firstTet);
-    const detail::Positions pos(mesh, Entity{}, Vec3::Zero());
-    plan(Topo::Edge, on, {p0, pk});
-    if (outward) {
-      plan(Topo::Triangle, on, {pk, p0, b});
-      plan(Topo::Triangle, on, {p0, pk, a});
-    } else {
-      plan(Topo::Triangle, on, {p0, pk, b});
-      plan(Topo::Triangle, on, {pk, p0, a});
-    }
-    for (int i = 1; i <= 2; ++i) {
-      const Vec3 n = detail::normalOf(plans[i].vertices(), pos);
-      for (Entity f : boundary) {
-        const EntityList fv = mesh.vertices(f);
-        if (!detail::turnAcceptable(detail::normalOf(std::span(fv.begin(), fv.end()), pos), n,
-                                    options.maxNormalTurnDegrees))
-          return false;
-      }
-    }
-  }
+  const EntityId on = mesh.classification(edge);
+  if (on.dim == 2 && !planBoundaryTriangles(mesh, on, *shell, polygons[0], options, plans))
+    return false;
   for (size_t k = 0; k < polygons.size(); ++k) {
     const auto& q = polygons[k].q;
     for (const auto& [i, j, l] : solutions[k]) {
-      plan(Topo::Tet, polygons[k].region, {q[i], q[j], q[l], b});
-      plan(Topo::Tet, polygons[k].region, {q[j], q[i], q[l], a});
+      plans.push_back(planned(Topo::Tet, polygons[k].region, {q[i], q[j], q[l], shell->b}));
+      plans.push_back(planned(Topo::Tet, polygons[k].region, {q[j], q[i], q[l], shell->a}));
     }
   }
-  std::vector<Entity> doomed = tets;
+  std::vector<Entity> doomed = shell->tets;
   for (Entity f : mesh.up(edge)) doomed.push_back(f);
   doomed.push_back(edge);
   detail::replaceCavity(mesh, std::move(doomed), std::move(plans));

@@ -13,6 +13,7 @@
 #include "common/Parallel.h"
 #include "common/Predicates.h"
 #include "layers/LayerCells.h"
+#include "layers/LayerBuild.h"
 #include "layers/LayerCollisionRepair.h"
 
 namespace galm::layers {
@@ -149,517 +150,500 @@ std::string cellText(const std::vector<GrowthCurve>& curves, const CurveTriangle
          " has " + detail;
 }
 
+// Phase 1 of the layer stage, step by step in the order of the thesis: growth curves and
+// their directions (4.2, 5.4-5.6), the coincident curves of 5.6 (g), proximity, the
+// columns and blends (7.9), convergence and the ending of layers at faces without layers
+// (Fig. 7.15), validity and collision repair (ch. 6, 8.3), and the checks that peel curves
+// or faces and run phase 1 again (7.6's fallback). Nothing is added to the mesh until
+// every check has passed; then phase 2 (LayerBuild.h) builds the entities. Members are
+// named as the steps use them.
+class LayerGrower {
+ public:
+  LayerGrower(mesh::Mesh& mesh, const model::Model& model, const LayerSpecSource& specs,
+              const LayerOptions& options, const std::set<FaceUse>& layered);
+  // Runs phase 1 until it passes, then phase 2.
+  LayerResult run();
+
+ private:
+  void startAttempt();
+  void makeGrowthCurves();
+  void shareCurvesAcrossInterfaces();
+  void endInterferingCurves();
+  void makeColumns();
+  void makeBlends();
+  LayeredTriangles limitAndEndLayers();
+  void repairCurves(const LayeredTriangles& topo);
+  void projectBoundaryCurves();
+  bool peelInvalidCells();
+  bool planRetriangulation();
+
+  mesh::Mesh& m;
+  const model::Model& model;
+  const LayerSpecSource& specs;
+  const LayerOptions& options;
+  const std::set<FaceUse>& layered;
+  // Face-use subsets per vertex (5.4-5.5), grouped by vertex (the list is by vertex index).
+  std::vector<FaceUseSubset> subsets;
+  std::map<int, std::vector<const FaceUseSubset*>> subsetsOfVertex;
+
+  // What earlier attempts peeled (kept from attempt to attempt): faces whose
+  // retriangulation (7.6) was refused or whose cells stayed invalid, with why; and
+  // boundary curves, as (base vertex, region), under a layer cell that stays invalid. Only
+  // when peeling curves is not enough is the whole face peeled.
+  std::set<int> peeled;
+  std::vector<std::pair<int, std::string>> peeledFaces;
+  std::set<std::pair<int, int>> peeledCurves;
+
+  // The attempt under way.
+  LayerResult result;
+  std::vector<CurveTriangle> triangles;
+  std::vector<UseColumn> columns;
+  RetriangulationPlans plans;
+  std::vector<Vec3> direction;                 // unit growth direction per curve
+  std::vector<std::vector<Vec3>> seenFrom;     // face-use normals each curve must see
+  std::vector<char> endedHere;                 // curves given no layers (Fig. 7.15)
+  std::vector<int> curveRegion;                // model region each curve grows into
+  std::vector<std::vector<int>> junctionFaces; // faces without layers each curve borders
+  std::map<std::pair<int, MeshFaceUse>, int> curveAt;  // (vertex, mesh face use) -> curve
+};
+
+LayerGrower::LayerGrower(mesh::Mesh& mesh, const model::Model& model, const LayerSpecSource& specs,
+                         const LayerOptions& options, const std::set<FaceUse>& layered)
+    : m(mesh), model(model), specs(specs), options(options), layered(layered) {
+  const UsablePredicate usable = [&layered](FaceUse u) { return layered.count(u) > 0; };
+  subsets = growthCurveSubsetsOfMesh(m, model, usable, options.subsets);
+  for (const FaceUseSubset& s : subsets) subsetsOfVertex[s.vertex.index].push_back(&s);
+}
+
+LayerResult LayerGrower::run() {
+  for (;;) {
+    startAttempt();
+    makeGrowthCurves();
+    shareCurvesAcrossInterfaces();
+    endInterferingCurves();
+    // Proximity: no stack takes more of the gap to the opposite wall than the rule allows.
+    result.counts.thinnedCurves = limitByProximity(m, result.curves, direction, options.proximity);
+    makeColumns();
+    makeBlends();
+    const LayeredTriangles topo = limitAndEndLayers();
+    repairCurves(topo);
+    projectBoundaryCurves();
+    if (peelInvalidCells()) continue;
+    result.counts.growthCurves = int(result.curves.size());
+    if (!planRetriangulation()) break;
+  }
+  result.peeledFaces = peeledFaces;
+  buildLayerMesh(m, model, triangles, columns, plans, result);
+  return std::move(result);
+}
+
+void LayerGrower::startAttempt() {
+  result = LayerResult{};
+  result.layeredUses.assign(layered.begin(), layered.end());
+  triangles.clear();
+  columns.clear();
+  direction.clear();
+  seenFrom.clear();
+  endedHere.clear();
+  curveRegion.clear();
+  junctionFaces.clear();
+  curveAt.clear();
+}
+
+// One growth curve per face-use subset, in the direction of 4.2; at a face without layers
+// a boundary growth curve on it where 5.6's checks accept one, else a curve without layers.
+void LayerGrower::makeGrowthCurves() {
+  std::vector<GrowthCurve>& curves = result.curves;
+  // The growth directions (4.2), each from its subset's normals alone: in parallel, in
+  // the order of the loop below.
+  std::vector<const FaceUseSubset*> ordered;
+  for (const auto& [vi, list] : subsetsOfVertex) ordered.insert(ordered.end(), list.begin(), list.end());
+  std::vector<std::vector<Vec3>> normalsOf(ordered.size());
+  std::vector<GrowthDirection> directionOf(ordered.size());
+  parallelFor(ordered.size(), 1024, [&](size_t i) {
+    for (MeshFaceUse u : ordered[i]->uses) normalsOf[i].push_back(normalOf(m, u));
+    directionOf[i] = growthDirection(normalsOf[i], options.direction);
+  });
+  size_t nextSubset = 0;
+  for (const auto& [vi, list] : subsetsOfVertex) {
+    const Entity v{Topo::Vertex, vi};
+    const Vec3& x = m.point(v);
+    for (size_t j = 0; j < list.size(); ++j) {
+      const FaceUseSubset& subset = *list[j];
+      const int region = *model.regionOf(modelUseOf(m, subset.uses.front()));
+      for (MeshFaceUse u : subset.uses)
+        GALM_CHECK(*model.regionOf(modelUseOf(m, u)) == region,
+                   "a face-use subset spans two regions");
+      const std::vector<Vec3>& normals = normalsOf[nextSubset];
+      const GrowthDirection& dir = directionOf[nextSubset++];
+      const attrib::LayerStack stack = subsetStack(m, subset, specs, x);
+      Vec3 d = dir.direction;
+      if (!(d.norm() > 0)) d = normals.front();
+      // No direction every face use sees (a needle-like corner): no layers here, the
+      // neighbours transition down to it. A face without layers next to it: a boundary
+      // growth curve on that face (5.6), or, where the checks reject it, the same.
+      bool ended = !dir.visible;
+      EntityId nodesOn{};  // a boundary curve's model edge or face
+      int junction = -1, junctionFace = -1;
+      std::vector<int> junctionFacesHere;
+      if (touchesUnlayered(m, model, v, region, layered)) {
+        JunctionChoice choice = chooseBoundaryCurve(m, model, subset, region, layered, d,
+                                                    stack, options.boundaryCurves);
+        junctionFacesHere = choice.faces;
+        for (int f : choice.faces)
+          if (choice.check == JunctionCheck::Accepted && peeled.count(f))
+            choice.check = JunctionCheck::Retriangulation;
+        if ((choice.check == JunctionCheck::Accepted || choice.check == JunctionCheck::WideAngle) &&
+            peeledCurves.count({vi, region}))
+          choice.check = JunctionCheck::Retriangulation;
+        junction = int(choice.check);
+        junctionFace = choice.face;
+        ++result.counts.junctionCurves[size_t(junction)];
+        if (choice.check == JunctionCheck::Accepted && dir.visible) {
+          d = choice.direction;
+          nodesOn = choice.edge >= 0 ? EntityId{1, choice.edge} : EntityId{2, choice.face};
+        } else if (choice.check != JunctionCheck::WideAngle) {
+          ended = true;  // (a WideAngle curve is the interior one, d as it is)
+        }
+      }
+      const int c = int(curves.size());
+      curves.push_back(makeInteriorGrowthCurve(v, x, m.classification(v), int(j), d,
+                                               ended ? attrib::LayerStack{} : stack,
+                                               EntityId{3, region}));
+      if (nodesOn.valid())
+        for (size_t k = 1; k < curves.back().classification.size(); ++k)
+          curves.back().classification[k] = nodesOn;
+      result.requested.push_back(stack);
+      curveRegion.push_back(region);
+      result.junction.push_back(junction);
+      result.junctionFace.push_back(junctionFace);
+      junctionFaces.push_back(junctionFacesHere);
+      direction.push_back(d.normalized());
+      seenFrom.push_back(normals);
+      endedHere.push_back(ended ? 1 : 0);
+      result.curvesAtBase.push_back(int(list.size()));
+      result.isBlendCurve.push_back(0);
+      for (MeshFaceUse u : subset.uses) curveAt[{vi, u}] = c;
+    }
+  }
+}
+
+void LayerGrower::shareCurvesAcrossInterfaces() {
+  std::vector<GrowthCurve>& curves = result.curves;
+  // Boundary curves of two regions at one vertex on one face, in one direction: a wall
+  // that runs on across an interface face (a body cut by a block interface). They are
+  // one curve, shared by the columns of both regions (the coincident curves of 5.6 (g)),
+  // so the layers continue through the interface instead of ending at it.
+  result.sharedWith.assign(curves.size(), -1);
+  {
+    // (base, the face or model edge the nodes lie on) -> curves
+    std::map<std::pair<int, EntityId>, std::vector<int>> onFaceAt;
+    for (size_t c = 0; c < curves.size(); ++c)
+      if (curves[c].layerCount() > 0 && curves[c].isBoundary())
+        onFaceAt[{curves[c].base.index, curves[c].classification[1]}].push_back(int(c));
+    const double cosTwin = std::cos(options.boundaryCurves.sharedCurveDeg * M_PI / 180.0);
+    for (const auto& [key, list] : onFaceAt)
+      for (size_t i = 0; i < list.size(); ++i) {
+        const int a = list[i];
+        if (result.sharedWith[size_t(a)] >= 0) continue;
+        for (size_t j = i + 1; j < list.size(); ++j) {
+          const int b = list[j];
+          if (result.sharedWith[size_t(b)] >= 0 || curveRegion[size_t(a)] == curveRegion[size_t(b)] ||
+              !(direction[size_t(a)].dot(direction[size_t(b)]) > cosTwin))
+            continue;
+          for (auto& [use, c] : curveAt)
+            if (c == b) c = a;
+          seenFrom[size_t(a)].insert(seenFrom[size_t(a)].end(), seenFrom[size_t(b)].begin(),
+                                     seenFrom[size_t(b)].end());
+          truncateGrowthCurve(curves[size_t(b)], 0);
+          result.sharedWith[size_t(b)] = a;
+        }
+      }
+  }
+}
+
+void LayerGrower::endInterferingCurves() {
+  std::vector<GrowthCurve>& curves = result.curves;
+  // 5.6 (g) across an interface face: where the layers of two regions meet one interface
+  // face at a vertex, their curves there are one shared curve, or neither grows. A
+  // curve of one side on the face next to the other side's ended (or differently
+  // turned) curve would put the two sides' layer faces over each other on the face;
+  // with both ended, the two sides' transition cells make the same faces there.
+  {
+    std::map<int, std::vector<int>> atBase;  // base vertex -> curves with a junction
+    for (size_t c = 0; c < curves.size(); ++c)
+      if (result.junction[c] >= 0 && result.sharedWith[c] < 0) atBase[curves[c].base.index].push_back(int(c));
+    auto facesOf = [&](int c) {
+      return curves[size_t(c)].layerCount() > 0 && curves[size_t(c)].isBoundary()
+                 ? facesAround(model, curves[size_t(c)].classification[1])
+                 : junctionFaces[size_t(c)];
+    };
+    auto interfaceOf = [&](int f, int r1, int r2) {
+      const auto a = model.regionOf(FaceUse{f, -1}), b = model.regionOf(FaceUse{f, +1});
+      return a && b && ((*a == r1 && *b == r2) || (*a == r2 && *b == r1));
+    };
+    std::vector<int> interfering;
+    for (const auto& [base, list] : atBase)
+      for (int a : list) {
+        if (curves[size_t(a)].layerCount() == 0 || !curves[size_t(a)].isBoundary()) continue;
+        const std::vector<int> fa = facesOf(a);
+        bool clash = false;
+        for (int b : list) {
+          if (b == a || curveRegion[size_t(b)] == curveRegion[size_t(a)]) continue;
+          for (int f : facesOf(b))
+            clash = clash || (std::binary_search(fa.begin(), fa.end(), f) &&
+                              interfaceOf(f, curveRegion[size_t(a)], curveRegion[size_t(b)]));
+        }
+        if (clash) interfering.push_back(a);
+      }
+    for (int a : interfering) {
+      truncateGrowthCurve(curves[size_t(a)], 0);
+      endedHere[size_t(a)] = 1;
+      for (size_t c = 0; c < curves.size(); ++c)  // it and the curves it stands for
+        if ((int(c) == a || result.sharedWith[c] == a) &&
+            result.junction[c] == int(JunctionCheck::Accepted)) {
+          --result.counts.junctionCurves[size_t(JunctionCheck::Accepted)];
+          ++result.counts.junctionCurves[size_t(JunctionCheck::Interference)];
+          result.junction[c] = int(JunctionCheck::Interference);
+        }
+    }
+  }
+}
+
+void LayerGrower::makeColumns() {
+  // Columns: one per layered mesh face use, counter-clockwise seen from the layers.
+  for (Entity t : m.entities(2)) {
+    const EntityId on = m.classification(t);
+    if (on.dim != 2) continue;
+    for (int side : {-1, +1}) {
+      const MeshFaceUse use{t, side};
+      const FaceUse mu = modelUseOf(m, use);
+      if (!layered.count(mu)) continue;
+      const auto vs = m.vertices(t);
+      UseColumn col;
+      col.use = use;
+      col.vertices = side > 0 ? std::array<Entity, 3>{vs[0], vs[1], vs[2]}
+                              : std::array<Entity, 3>{vs[0], vs[2], vs[1]};
+      col.region = *model.regionOf(mu);
+      col.face = on.tag;
+      for (int i = 0; i < 3; ++i) {
+        auto it = curveAt.find({col.vertices[i].index, use});
+        GALM_CHECK(it != curveAt.end(), "a vertex of a layered triangle has no growth curve");
+        col.curves[i] = it->second;
+      }
+      columns.push_back(col);
+      result.faceUses.push_back(LayeredFaceUse{mu, t, col.curves});
+    }
+  }
+  result.layeredTriangles = int(columns.size());
+}
+
+void LayerGrower::makeBlends() {
+  std::vector<GrowthCurve>& curves = result.curves;
+  // Blends between the columns, with the extra curves of wide blends (7.9, eq. 7.2). An
+  // extra curve between two curves on a face lies on that face too (its classification
+  // is taken from the curve it is like, and its direction turns in the face's plane).
+  const MakeBlendCurve makeBlendCurve = [&](Entity v, const Vec3& d, int like) {
+    const int c = int(curves.size());
+    GrowthCurve curve = makeInteriorGrowthCurve(v, m.point(v), m.classification(v), -1, d,
+                                                curves[like].layers,
+                                                EntityId{3, curveRegion[size_t(like)]});
+    curve.classification.assign(curve.nodes.size(), curves[like].classification.back());
+    curve.classification[0] = m.classification(v);
+    curves.push_back(std::move(curve));
+    result.requested.push_back(result.requested[like]);
+    curveRegion.push_back(curveRegion[size_t(like)]);
+    result.sharedWith.push_back(-1);
+    result.junction.push_back(-1);
+    junctionFaces.emplace_back();
+    result.junctionFace.push_back(-1);
+    direction.push_back(d);
+    seenFrom.push_back({d});
+    endedHere.push_back(0);
+    result.curvesAtBase.push_back(0);
+    result.isBlendCurve.push_back(1);
+    return c;
+  };
+  const BlendResult blends =
+      buildBlends(m, columns, curves, direction, makeBlendCurve, options.blends);
+  if (!blends.untriangulated.empty())
+    throwMeshing("layers: the vertex blend at " + pointText(m.point(blends.untriangulated[0])) +
+                 " cannot be closed: its growth curves do not surround a convex cone");
+  for (const UseColumn& col : columns)
+    triangles.push_back(CurveTriangle{col.curves, ConstructKind::Prism, col.region, col.face});
+  triangles.insert(triangles.end(), blends.triangles.begin(), blends.triangles.end());
+  result.counts.blendCurves = blends.blendCurves;
+  result.counts.edgeBlends = blends.edgeBlends;
+  result.counts.vertexBlends = blends.vertexBlends;
+  result.counts.blendTriangles = int(blends.triangles.size());
+}
+
+// The curve triangles' topology; converging neighbours limited and the layers ended at
+// faces without layers (Fig. 7.15).
+LayeredTriangles LayerGrower::limitAndEndLayers() {
+  std::vector<GrowthCurve>& curves = result.curves;
+  std::vector<std::array<int, 3>> triples;
+  for (const CurveTriangle& t : triangles) triples.push_back(t.curves);
+  LayeredTriangles topo = makeLayeredTriangles(int(curves.size()), triples, seenFrom);
+  // Converging neighbours (concave corners, pockets): limited before validity is checked.
+  result.counts.convergedCurves =
+      limitByConvergence(curves, topo, direction, options.proximity);
+
+  // Layers end at faces without layers where no boundary curve could be grown (Fig.
+  // 7.15), then validity (ch. 6).
+  result.counts.endedCurves =
+      int(std::count(endedHere.begin(), endedHere.end(), 1)) +
+      endLayers(curves, topo, endedHere, options.endSlope, result.endingLimit);
+  return topo;
+}
+
+// Validity (ch. 6: smoothing, shrinking, pruning), then collisions (8.3) and validity in
+// turn until neither changes anything.
+void LayerGrower::repairCurves(const LayeredTriangles& topo) {
+  std::vector<GrowthCurve>& curves = result.curves;
+  RepairOptions repair = options.repair;
+  repair.prism = options.prisms;
+  repair.pruning.maxSlopeDeg = options.pruneSlopeDeg;
+  std::vector<char> slopeAllowed(curves.size(), 0);
+  for (size_t c = 0; c < curves.size(); ++c)
+    slopeAllowed[c] = curves[c].layerCount() > 0 &&
+                      curveHeight(curves[c]) >= 0.99 * result.requested[c].total;
+  repair.pruning.slopeAllowed = &slopeAllowed;
+  double thinnest = INFINITY;
+  for (const attrib::LayerStack& s : result.requested)
+    if (s.count > 0) thinnest = std::min(thinnest, s.first);
+  if (std::isfinite(thinnest))
+    repair.shrinking.minLayerThickness =
+        std::max(repair.shrinking.minLayerThickness, 1e-3 * thinnest);
+  const RepairStats repaired = repairGrowthCurves(curves, topo, repair);
+  result.counts.smoothedCurves = repaired.smoothedCurves;
+  result.counts.shrunkCurves = repaired.shrunkCurves;
+  result.counts.prunedCurves = repaired.prunedCurves;
+  // Collisions (8.3) and validity (ch. 6) alternate until neither changes anything:
+  // lowering curves can leave cells invalid, and the validity repair (smoothing moves tops
+  // sideways) can move tops into other faces.
+  constexpr int kMaxPasses = 8;
+  for (int pass = 0;; ++pass) {
+    const CollisionRepairStats c =
+        repairCollisions(m, model, curves, triangles, topo, layered, repair, options.clearance);
+    CollisionRepairStats& all = result.collisions;
+    if (pass == 0) {
+      all.firstPairs = c.firstPairs;
+      all.checkedFaces = c.checkedFaces;
+      all.flatTops = c.flatTops;
+    }
+    all.changedCurves += c.changedCurves;
+    all.rounds += c.rounds;
+    all.recheckedFaces += c.recheckedFaces;
+    ++all.passes;
+    if (c.changedCurves == 0) break;  // nothing collides
+    const RepairStats again = repairGrowthCurves(curves, topo, repair);
+    result.counts.smoothedCurves += again.smoothedCurves;
+    result.counts.shrunkCurves += again.shrunkCurves;
+    result.counts.prunedCurves += again.prunedCurves;
+    if (again.invalidBefore == 0) break;  // nothing moved: no collision is new
+    if (pass + 1 == kMaxPasses) {
+      if (anyCollisions(m, model, curves, triangles, layered, options.clearance))
+        throwMeshing("layers: the boundary layers still run into each other after " +
+                     std::to_string(kMaxPasses) +
+                     " passes of the collision and the validity repair");
+      break;
+    }
+  }
+  result.counts.collisionCurves = result.collisions.changedCurves;
+}
+
+void LayerGrower::projectBoundaryCurves() {
+  std::vector<GrowthCurve>& curves = result.curves;
+  // Boundary growth curves were grown straight along the face's tangent plane: their
+  // nodes go onto the true face now (closest points; on a plane they are there already).
+  for (GrowthCurve& c : curves)
+    for (size_t k = 1; k < c.nodes.size(); ++k) {
+      const EntityId on = c.classification[k];
+      if (on.dim == 2) c.nodes[k] = model.closestPointOnFace(on.tag, c.nodes[k]).point;
+      if (on.dim == 1) c.nodes[k] = model.closestPointOnEdge(on.tag, c.nodes[k]).point;
+    }
+}
+
+// True if cells left invalid peeled curves or faces: phase 1 runs again.
+bool LayerGrower::peelInvalidCells() {
+  std::vector<GrowthCurve>& curves = result.curves;
+  // A cell left invalid on boundary curves peels those curves (7.6's fallback: their
+  // layers end there instead, the neighbourhood is rebuilt around interior curves) and
+  // phase 1 runs again; a cell still invalid on peeled curves peels their faces; any other
+  // is an error.
+  std::set<int> invalidOn;
+  std::set<std::pair<int, int>> invalidCurves;
+  // Every cell checked in parallel (a flag per triangle: all its cells valid), then the
+  // invalid ones taken in order.
+  std::vector<char> allValid(triangles.size(), 1);
+  parallelFor(triangles.size(), 2048, [&](size_t t) {
+    for (int l = 0; l < cellCount(curves, triangles[t].curves) && allValid[t]; ++l)
+      allValid[t] = checkCell(curves, triangles[t].curves, l, options.prisms).valid ? 1 : 0;
+  });
+  for (size_t t = 0; t < triangles.size(); ++t)
+    for (int l = 0; !allValid[t] && l < cellCount(curves, triangles[t].curves); ++l) {
+      const PrismCheck check = checkCell(curves, triangles[t].curves, l, options.prisms);
+      if (check.valid) continue;
+      std::set<int> faces;
+      std::set<std::pair<int, int>> onCurves;  // its boundary curves not yet peeled
+      for (int c : triangles[t].curves) {
+        // An interior curve kept at a wide junction (WideAngle) peels like a boundary one.
+        const bool wide = result.junction[size_t(c)] == int(JunctionCheck::WideAngle);
+        if ((curves[size_t(c)].isBoundary() || wide) && curves[size_t(c)].layerCount() > 0) {
+          if (!wide)
+            for (int f : facesAround(model, curves[size_t(c)].classification[1]))
+              if (!layered.count(FaceUse{f, +1}) || !layered.count(FaceUse{f, -1})) faces.insert(f);
+          const std::pair<int, int> key{curves[size_t(c)].base.index, curveRegion[size_t(c)]};
+          if (!peeledCurves.count(key)) onCurves.insert(key);
+        }
+      }
+      if (!onCurves.empty()) {
+        invalidCurves.insert(onCurves.begin(), onCurves.end());
+        continue;
+      }
+      bool peelable = false;
+      for (int f : faces) peelable = peelable || !peeled.count(f);
+      if (!peelable)
+        throwMeshing("layers: " + cellText(curves, triangles[t], l, check) +
+                     " after the repair (smoothing, shrinking, pruning)");
+      invalidOn.insert(faces.begin(), faces.end());
+    }
+  if (!invalidCurves.empty() || !invalidOn.empty()) {
+    peeledCurves.insert(invalidCurves.begin(), invalidCurves.end());
+    for (int f : invalidOn)
+      if (peeled.insert(f).second)
+        peeledFaces.emplace_back(f, "a layer cell running onto it stays invalid after the repair");
+    return true;
+  }
+  return false;
+}
+
+// True if a face's retriangulation was refused: it is peeled and phase 1 runs again.
+bool LayerGrower::planRetriangulation() {
+  std::vector<GrowthCurve>& curves = result.curves;
+  // Model face retriangulation (7.6): planned now, carried out with the tets below.
+  plans = planFaceRetriangulation(m, model, curves, findFootprint(m, model, curves, triangles),
+                                  options.retriangulation);
+  if (plans.refused.empty()) return false;
+  for (const auto& [face, why] : plans.refused) {
+    peeled.insert(face);
+    peeledFaces.emplace_back(face, why);
+  }
+  return true;
+}
+
 }  // namespace
 
 LayerResult growLayers(mesh::Mesh& m, const model::Model& model, const LayerSpecSource& specs,
                        const LayerOptions& options) {
-  LayerResult result;
   const std::set<FaceUse> layered = layeredUsesOf(model, specs);
-  result.layeredUses.assign(layered.begin(), layered.end());
-  if (layered.empty()) return result;
-  const UsablePredicate usable = [&layered](FaceUse u) { return layered.count(u) > 0; };
-
-  // Face-use subsets per vertex (5.4-5.5), grouped by vertex (the list is by vertex index).
-  const std::vector<FaceUseSubset> subsets =
-      growthCurveSubsetsOfMesh(m, model, usable, options.subsets);
-  std::map<int, std::vector<const FaceUseSubset*>> subsetsOfVertex;
-  for (const FaceUseSubset& s : subsets) subsetsOfVertex[s.vertex.index].push_back(&s);
-
-  // Phase 1 (nothing is added to the mesh until every check has passed). It runs again
-  // without a face whose retriangulation (7.6) is refused: that face is peeled, its
-  // junction curves end as if it had failed the checks of 5.6.
-  std::set<int> peeled;
-  std::vector<std::pair<int, std::string>> peeledFaces;
-  // Boundary curves peeled one by one first, as (base vertex, region): those under a layer
-  // cell that stays invalid. Only when that is not enough is the whole face peeled.
-  std::set<std::pair<int, int>> peeledCurves;
-  std::vector<CurveTriangle> triangles;
-  std::vector<UseColumn> columns;
-  RetriangulationPlans plans;
-  for (;;) {
-    result = LayerResult{};
-    result.layeredUses.assign(layered.begin(), layered.end());
-    triangles.clear();
-    columns.clear();
-    // One growth curve per face-use subset.
-    std::vector<GrowthCurve>& curves = result.curves;
-    std::vector<Vec3> direction;                 // unit growth direction per curve
-    std::vector<std::vector<Vec3>> seenFrom;     // face-use normals each curve must see
-    std::vector<char> endedHere;                 // curves given no layers (Fig. 7.15)
-    std::vector<int> curveRegion;                // model region each curve grows into
-    std::vector<std::vector<int>> junctionFaces; // faces without layers each curve borders
-    std::map<std::pair<int, MeshFaceUse>, int> curveAt;
-    // The growth directions (4.2), each from its subset's normals alone: in parallel, in
-    // the order of the loop below.
-    std::vector<const FaceUseSubset*> ordered;
-    for (const auto& [vi, list] : subsetsOfVertex) ordered.insert(ordered.end(), list.begin(), list.end());
-    std::vector<std::vector<Vec3>> normalsOf(ordered.size());
-    std::vector<GrowthDirection> directionOf(ordered.size());
-    parallelFor(ordered.size(), 1024, [&](size_t i) {
-      for (MeshFaceUse u : ordered[i]->uses) normalsOf[i].push_back(normalOf(m, u));
-      directionOf[i] = growthDirection(normalsOf[i], options.direction);
-    });
-    size_t nextSubset = 0;
-    for (const auto& [vi, list] : subsetsOfVertex) {
-      const Entity v{Topo::Vertex, vi};
-      const Vec3& x = m.point(v);
-      for (size_t j = 0; j < list.size(); ++j) {
-        const FaceUseSubset& subset = *list[j];
-        const int region = *model.regionOf(modelUseOf(m, subset.uses.front()));
-        for (MeshFaceUse u : subset.uses)
-          GALM_CHECK(*model.regionOf(modelUseOf(m, u)) == region,
-                     "a face-use subset spans two regions");
-        const std::vector<Vec3>& normals = normalsOf[nextSubset];
-        const GrowthDirection& dir = directionOf[nextSubset++];
-        const attrib::LayerStack stack = subsetStack(m, subset, specs, x);
-        Vec3 d = dir.direction;
-        if (!(d.norm() > 0)) d = normals.front();
-        // No direction every face use sees (a needle-like corner): no layers here, the
-        // neighbours transition down to it. A face without layers next to it: a boundary
-        // growth curve on that face (5.6), or, where the checks reject it, the same.
-        bool ended = !dir.visible;
-        EntityId nodesOn{};  // a boundary curve's model edge or face
-        int junction = -1, junctionFace = -1;
-        std::vector<int> junctionFacesHere;
-        if (touchesUnlayered(m, model, v, region, layered)) {
-          JunctionChoice choice = chooseBoundaryCurve(m, model, subset, region, layered, d,
-                                                      stack, options.boundaryCurves);
-          junctionFacesHere = choice.faces;
-          for (int f : choice.faces)
-            if (choice.check == JunctionCheck::Accepted && peeled.count(f))
-              choice.check = JunctionCheck::Retriangulation;
-          if ((choice.check == JunctionCheck::Accepted || choice.check == JunctionCheck::WideAngle) &&
-              peeledCurves.count({vi, region}))
-            choice.check = JunctionCheck::Retriangulation;
-          junction = int(choice.check);
-          junctionFace = choice.face;
-          ++result.counts.junctionCurves[size_t(junction)];
-          if (choice.check == JunctionCheck::Accepted && dir.visible) {
-            d = choice.direction;
-            nodesOn = choice.edge >= 0 ? EntityId{1, choice.edge} : EntityId{2, choice.face};
-          } else if (choice.check != JunctionCheck::WideAngle) {
-            ended = true;  // (a WideAngle curve is the interior one, d as it is)
-          }
-        }
-        const int c = int(curves.size());
-        curves.push_back(makeInteriorGrowthCurve(v, x, m.classification(v), int(j), d,
-                                                 ended ? attrib::LayerStack{} : stack,
-                                                 EntityId{3, region}));
-        if (nodesOn.valid())
-          for (size_t k = 1; k < curves.back().classification.size(); ++k)
-            curves.back().classification[k] = nodesOn;
-        result.requested.push_back(stack);
-        curveRegion.push_back(region);
-        result.junction.push_back(junction);
-        result.junctionFace.push_back(junctionFace);
-        junctionFaces.push_back(junctionFacesHere);
-        direction.push_back(d.normalized());
-        seenFrom.push_back(normals);
-        endedHere.push_back(ended ? 1 : 0);
-        result.curvesAtBase.push_back(int(list.size()));
-        result.isBlendCurve.push_back(0);
-        for (MeshFaceUse u : subset.uses) curveAt[{vi, u}] = c;
-      }
-    }
-
-    // Boundary curves of two regions at one vertex on one face, in one direction: a wall
-    // that runs on across an interface face (a body cut by a block interface). They are
-    // one curve, shared by the columns of both regions (the coincident curves of 5.6 (g)),
-    // so the layers continue through the interface instead of ending at it.
-    result.sharedWith.assign(curves.size(), -1);
-    {
-      // (base, the face or model edge the nodes lie on) -> curves
-      std::map<std::pair<int, EntityId>, std::vector<int>> onFaceAt;
-      for (size_t c = 0; c < curves.size(); ++c)
-        if (curves[c].layerCount() > 0 && curves[c].isBoundary())
-          onFaceAt[{curves[c].base.index, curves[c].classification[1]}].push_back(int(c));
-      const double cosTwin = std::cos(options.boundaryCurves.sharedCurveDeg * M_PI / 180.0);
-      for (const auto& [key, list] : onFaceAt)
-        for (size_t i = 0; i < list.size(); ++i) {
-          const int a = list[i];
-          if (result.sharedWith[size_t(a)] >= 0) continue;
-          for (size_t j = i + 1; j < list.size(); ++j) {
-            const int b = list[j];
-            if (result.sharedWith[size_t(b)] >= 0 || curveRegion[size_t(a)] == curveRegion[size_t(b)] ||
-                !(direction[size_t(a)].dot(direction[size_t(b)]) > cosTwin))
-              continue;
-            for (auto& [use, c] : curveAt)
-              if (c == b) c = a;
-            seenFrom[size_t(a)].insert(seenFrom[size_t(a)].end(), seenFrom[size_t(b)].begin(),
-                                       seenFrom[size_t(b)].end());
-            truncateGrowthCurve(curves[size_t(b)], 0);
-            result.sharedWith[size_t(b)] = a;
-          }
-        }
-    }
-
-    // 5.6 (g) across an interface face: where the layers of two regions meet one interface
-    // face at a vertex, their curves there are one shared curve, or neither grows. A
-    // curve of one side on the face next to the other side's ended (or differently
-    // turned) curve would put the two sides' layer faces over each other on the face;
-    // with both ended, the two sides' transition cells make the same faces there.
-    {
-      std::map<int, std::vector<int>> atBase;  // base vertex -> curves with a junction
-      for (size_t c = 0; c < curves.size(); ++c)
-        if (result.junction[c] >= 0 && result.sharedWith[c] < 0) atBase[curves[c].base.index].push_back(int(c));
-      auto facesOf = [&](int c) {
-        return curves[size_t(c)].layerCount() > 0 && curves[size_t(c)].isBoundary()
-                   ? facesAround(model, curves[size_t(c)].classification[1])
-                   : junctionFaces[size_t(c)];
-      };
-      auto interfaceOf = [&](int f, int r1, int r2) {
-        const auto a = model.regionOf(FaceUse{f, -1}), b = model.regionOf(FaceUse{f, +1});
-        return a && b && ((*a == r1 && *b == r2) || (*a == r2 && *b == r1));
-      };
-      std::vector<int> interfering;
-      for (const auto& [base, list] : atBase)
-        for (int a : list) {
-          if (curves[size_t(a)].layerCount() == 0 || !curves[size_t(a)].isBoundary()) continue;
-          const std::vector<int> fa = facesOf(a);
-          bool clash = false;
-          for (int b : list) {
-            if (b == a || curveRegion[size_t(b)] == curveRegion[size_t(a)]) continue;
-            for (int f : facesOf(b))
-              clash = clash || (std::binary_search(fa.begin(), fa.end(), f) &&
-                                interfaceOf(f, curveRegion[size_t(a)], curveRegion[size_t(b)]));
-          }
-          if (clash) interfering.push_back(a);
-        }
-      for (int a : interfering) {
-        truncateGrowthCurve(curves[size_t(a)], 0);
-        endedHere[size_t(a)] = 1;
-        for (size_t c = 0; c < curves.size(); ++c)  // it and the curves it stands for
-          if ((int(c) == a || result.sharedWith[c] == a) &&
-              result.junction[c] == int(JunctionCheck::Accepted)) {
-            --result.counts.junctionCurves[size_t(JunctionCheck::Accepted)];
-            ++result.counts.junctionCurves[size_t(JunctionCheck::Interference)];
-            result.junction[c] = int(JunctionCheck::Interference);
-          }
-      }
-    }
-
-    // Proximity: no stack takes more of the gap to the opposite wall than the rule allows.
-    result.counts.thinnedCurves = limitByProximity(m, curves, direction, options.proximity);
-
-    // Columns: one per layered mesh face use, counter-clockwise seen from the layers.
-    for (Entity t : m.entities(2)) {
-      const EntityId on = m.classification(t);
-      if (on.dim != 2) continue;
-      for (int side : {-1, +1}) {
-        const MeshFaceUse use{t, side};
-        const FaceUse mu = modelUseOf(m, use);
-        if (!layered.count(mu)) continue;
-        const auto vs = m.vertices(t);
-        UseColumn col;
-        col.use = use;
-        col.vertices = side > 0 ? std::array<Entity, 3>{vs[0], vs[1], vs[2]}
-                                : std::array<Entity, 3>{vs[0], vs[2], vs[1]};
-        col.region = *model.regionOf(mu);
-        col.face = on.tag;
-        for (int i = 0; i < 3; ++i) {
-          auto it = curveAt.find({col.vertices[i].index, use});
-          GALM_CHECK(it != curveAt.end(), "a vertex of a layered triangle has no growth curve");
-          col.curves[i] = it->second;
-        }
-        columns.push_back(col);
-        result.faceUses.push_back(LayeredFaceUse{mu, t, col.curves});
-      }
-    }
-    result.layeredTriangles = int(columns.size());
-
-    // Blends between the columns, with the extra curves of wide blends (7.9, eq. 7.2). An
-    // extra curve between two curves on a face lies on that face too (its classification
-    // is taken from the curve it is like, and its direction turns in the face's plane).
-    const MakeBlendCurve makeBlendCurve = [&](Entity v, const Vec3& d, int like) {
-      const int c = int(curves.size());
-      GrowthCurve curve = makeInteriorGrowthCurve(v, m.point(v), m.classification(v), -1, d,
-                                                  curves[like].layers,
-                                                  EntityId{3, curveRegion[size_t(like)]});
-      curve.classification.assign(curve.nodes.size(), curves[like].classification.back());
-      curve.classification[0] = m.classification(v);
-      curves.push_back(std::move(curve));
-      result.requested.push_back(result.requested[like]);
-      curveRegion.push_back(curveRegion[size_t(like)]);
-      result.sharedWith.push_back(-1);
-      result.junction.push_back(-1);
-      junctionFaces.emplace_back();
-      result.junctionFace.push_back(-1);
-      direction.push_back(d);
-      seenFrom.push_back({d});
-      endedHere.push_back(0);
-      result.curvesAtBase.push_back(0);
-      result.isBlendCurve.push_back(1);
-      return c;
-    };
-    const BlendResult blends =
-        buildBlends(m, columns, curves, direction, makeBlendCurve, options.blends);
-    if (!blends.untriangulated.empty())
-      throwMeshing("layers: the vertex blend at " + pointText(m.point(blends.untriangulated[0])) +
-                   " cannot be closed: its growth curves do not surround a convex cone");
-    for (const UseColumn& col : columns)
-      triangles.push_back(CurveTriangle{col.curves, ConstructKind::Prism, col.region, col.face});
-    triangles.insert(triangles.end(), blends.triangles.begin(), blends.triangles.end());
-    result.counts.blendCurves = blends.blendCurves;
-    result.counts.edgeBlends = blends.edgeBlends;
-    result.counts.vertexBlends = blends.vertexBlends;
-    result.counts.blendTriangles = int(blends.triangles.size());
-
-    std::vector<std::array<int, 3>> triples;
-    for (const CurveTriangle& t : triangles) triples.push_back(t.curves);
-    const LayeredTriangles topo = makeLayeredTriangles(int(curves.size()), triples, seenFrom);
-    // Converging neighbours (concave corners, pockets): limited before validity is checked.
-    result.counts.convergedCurves =
-        limitByConvergence(curves, topo, direction, options.proximity);
-
-    // Layers end at faces without layers where no boundary curve could be grown (Fig.
-    // 7.15), then validity (ch. 6).
-    result.counts.endedCurves =
-        int(std::count(endedHere.begin(), endedHere.end(), 1)) +
-        endLayers(curves, topo, endedHere, options.endSlope, result.endingLimit);
-    RepairOptions repair = options.repair;
-    repair.prism = options.prisms;
-    repair.pruning.maxSlopeDeg = options.pruneSlopeDeg;
-    std::vector<char> slopeAllowed(curves.size(), 0);
-    for (size_t c = 0; c < curves.size(); ++c)
-      slopeAllowed[c] = curves[c].layerCount() > 0 &&
-                        curveHeight(curves[c]) >= 0.99 * result.requested[c].total;
-    repair.pruning.slopeAllowed = &slopeAllowed;
-    double thinnest = INFINITY;
-    for (const attrib::LayerStack& s : result.requested)
-      if (s.count > 0) thinnest = std::min(thinnest, s.first);
-    if (std::isfinite(thinnest))
-      repair.shrinking.minLayerThickness =
-          std::max(repair.shrinking.minLayerThickness, 1e-3 * thinnest);
-    const RepairStats repaired = repairGrowthCurves(curves, topo, repair);
-    result.counts.smoothedCurves = repaired.smoothedCurves;
-    result.counts.shrunkCurves = repaired.shrunkCurves;
-    result.counts.prunedCurves = repaired.prunedCurves;
-    // Collisions (8.3) and validity (ch. 6) alternate until neither changes anything:
-    // lowering curves can leave cells invalid, and the validity repair (smoothing moves tops
-    // sideways) can move tops into other faces.
-    constexpr int kMaxPasses = 8;
-    for (int pass = 0;; ++pass) {
-      const CollisionRepairStats c =
-          repairCollisions(m, model, curves, triangles, topo, layered, repair, options.clearance);
-      CollisionRepairStats& all = result.collisions;
-      if (pass == 0) {
-        all.firstPairs = c.firstPairs;
-        all.checkedFaces = c.checkedFaces;
-        all.flatTops = c.flatTops;
-      }
-      all.changedCurves += c.changedCurves;
-      all.rounds += c.rounds;
-      all.recheckedFaces += c.recheckedFaces;
-      ++all.passes;
-      if (c.changedCurves == 0) break;  // nothing collides
-      const RepairStats again = repairGrowthCurves(curves, topo, repair);
-      result.counts.smoothedCurves += again.smoothedCurves;
-      result.counts.shrunkCurves += again.shrunkCurves;
-      result.counts.prunedCurves += again.prunedCurves;
-      if (again.invalidBefore == 0) break;  // nothing moved: no collision is new
-      if (pass + 1 == kMaxPasses) {
-        if (anyCollisions(m, model, curves, triangles, layered, options.clearance))
-          throwMeshing("layers: the boundary layers still run into each other after " +
-                       std::to_string(kMaxPasses) +
-                       " passes of the collision and the validity repair");
-        break;
-      }
-    }
-    result.counts.collisionCurves = result.collisions.changedCurves;
-    // Boundary growth curves were grown straight along the face's tangent plane: their
-    // nodes go onto the true face now (closest points; on a plane they are there already).
-    for (GrowthCurve& c : curves)
-      for (size_t k = 1; k < c.nodes.size(); ++k) {
-        const EntityId on = c.classification[k];
-        if (on.dim == 2) c.nodes[k] = model.closestPointOnFace(on.tag, c.nodes[k]).point;
-        if (on.dim == 1) c.nodes[k] = model.closestPointOnEdge(on.tag, c.nodes[k]).point;
-      }
-    // A cell left invalid on boundary curves peels those curves (7.6's fallback: their
-    // layers end there instead, the neighbourhood is rebuilt around interior curves) and
-    // phase 1 runs again; a cell still invalid on peeled curves peels their faces; any other
-    // is an error.
-    std::set<int> invalidOn;
-    std::set<std::pair<int, int>> invalidCurves;
-    // Every cell checked in parallel (a flag per triangle: all its cells valid), then the
-    // invalid ones taken in order.
-    std::vector<char> allValid(triangles.size(), 1);
-    parallelFor(triangles.size(), 2048, [&](size_t t) {
-      for (int l = 0; l < cellCount(curves, triangles[t].curves) && allValid[t]; ++l)
-        allValid[t] = checkCell(curves, triangles[t].curves, l, options.prisms).valid ? 1 : 0;
-    });
-    for (size_t t = 0; t < triangles.size(); ++t)
-      for (int l = 0; !allValid[t] && l < cellCount(curves, triangles[t].curves); ++l) {
-        const PrismCheck check = checkCell(curves, triangles[t].curves, l, options.prisms);
-        if (check.valid) continue;
-        std::set<int> faces;
-        std::set<std::pair<int, int>> onCurves;  // its boundary curves not yet peeled
-        for (int c : triangles[t].curves) {
-          // An interior curve kept at a wide junction (WideAngle) peels like a boundary one.
-          const bool wide = result.junction[size_t(c)] == int(JunctionCheck::WideAngle);
-          if ((curves[size_t(c)].isBoundary() || wide) && curves[size_t(c)].layerCount() > 0) {
-            if (!wide)
-              for (int f : facesAround(model, curves[size_t(c)].classification[1]))
-                if (!layered.count(FaceUse{f, +1}) || !layered.count(FaceUse{f, -1})) faces.insert(f);
-            const std::pair<int, int> key{curves[size_t(c)].base.index, curveRegion[size_t(c)]};
-            if (!peeledCurves.count(key)) onCurves.insert(key);
-          }
-        }
-        if (!onCurves.empty()) {
-          invalidCurves.insert(onCurves.begin(), onCurves.end());
-          continue;
-        }
-        bool peelable = false;
-        for (int f : faces) peelable = peelable || !peeled.count(f);
-        if (!peelable)
-          throwMeshing("layers: " + cellText(curves, triangles[t], l, check) +
-                       " after the repair (smoothing, shrinking, pruning)");
-        invalidOn.insert(faces.begin(), faces.end());
-      }
-    if (!invalidCurves.empty() || !invalidOn.empty()) {
-      peeledCurves.insert(invalidCurves.begin(), invalidCurves.end());
-      for (int f : invalidOn)
-        if (peeled.insert(f).second)
-          peeledFaces.emplace_back(f, "a layer cell running onto it stays invalid after the repair");
-      continue;
-    }
-    result.counts.growthCurves = int(curves.size());
-
-    // Model face retriangulation (7.6): planned now, carried out with the tets below.
-    plans = planFaceRetriangulation(m, model, curves, findFootprint(m, model, curves, triangles),
-                                    options.retriangulation);
-    if (plans.refused.empty()) break;
-    for (const auto& [face, why] : plans.refused) {
-      peeled.insert(face);
-      peeledFaces.emplace_back(face, why);
-    }
+  if (layered.empty()) {
+    LayerResult none;
+    return none;
   }
-  result.peeledFaces = peeledFaces;
-  std::vector<GrowthCurve>& curves = result.curves;
-
-  // Phase 2: node vertices (node 0 is the base vertex) and the tets of every cell.
-  result.nodeVertices.resize(curves.size());
-  for (size_t c = 0; c < curves.size(); ++c) {
-    auto& nodes = result.nodeVertices[c];
-    nodes.push_back(curves[c].base);
-    for (size_t k = 1; k < curves[c].nodes.size(); ++k) {
-      const EntityId on = curves[c].classification[k];
-      const Vec2 param = on.dim == 2   ? model.closestPointOnFace(on.tag, curves[c].nodes[k]).param
-                         : on.dim == 1 ? model.closestPointOnEdge(on.tag, curves[c].nodes[k]).param
-                                       : Vec2::Zero();
-      nodes.push_back(m.createVertex(curves[c].nodes[k], on, param));
-    }
-  }
-  auto vertexOf = [&](const NodeKey& k) {
-    return k.curve < 0 ? Entity{Topo::Vertex, k.level} : result.nodeVertices[k.curve][k.level];
-  };
-  // The faces without layers take the layers' faces on them into their surface meshes.
-  result.footprint = applyFacePlans(m, plans, vertexOf);
-  result.counts.retriangulatedFaces = int(plans.plans.size());
-  result.counts.footprintTriangles = int(result.footprint.size());
-  // The tets of every cell, made all at once after this loop (Mesh::buildTets).
-  std::vector<std::array<Entity, 4>> tetVertices;
-  std::vector<EntityId> tetRegion;
-  std::vector<int> tetLayer;
-  // The cells' tets from their templates in parallel, a block of triangles at a time (to
-  // bound the memory); the mesh takes them in order.
-  constexpr size_t kTemplateBlock = 16384;
-  std::vector<std::vector<std::vector<CellTet>>> tetsOfCell;
-  for (size_t ti = 0; ti < triangles.size(); ++ti) {
-    if (ti % kTemplateBlock == 0) {
-      tetsOfCell.assign(std::min(kTemplateBlock, triangles.size() - ti), {});
-      parallelFor(tetsOfCell.size(), 1024, [&](size_t k) {
-        const std::array<int, 3>& tc = triangles[ti + k].curves;
-        for (int l = 0; l < cellCount(curves, tc); ++l) tetsOfCell[k].push_back(cellTets(curves, tc, l));
-      });
-    }
-    const CurveTriangle& t = triangles[ti];
-    const std::vector<std::vector<CellTet>>& cells = tetsOfCell[ti % kTemplateBlock];
-    const int n = int(cells.size());
-    for (int l = 0; l < n; ++l) {
-      const std::vector<CellTet>& tets = cells[size_t(l)];
-      for (const CellTet& ct : tets) {
-        const Entity vs[4] = {vertexOf(ct.keys[0]), vertexOf(ct.keys[1]), vertexOf(ct.keys[2]),
-                              vertexOf(ct.keys[3])};
-        tetVertices.push_back({vs[0], vs[1], vs[2], vs[3]});
-        tetRegion.push_back(EntityId{3, t.region});
-        tetLayer.push_back(l);
-      }
-      if (t.kind == ConstructKind::Prism && isFullPrism(curves, t.curves, l)) ++result.prisms;
-      if (!tets.empty()) ++result.layerCells;
-      if (tets.size() == 3) {
-        std::array<NodeKey, 6> keys;
-        bool rising = true;
-        for (int i = 0; i < 3; ++i) {
-          keys[size_t(i)] = nodeKeyOf(curves, t.curves[size_t(i)], l);
-          keys[size_t(3 + i)] = nodeKeyOf(curves, t.curves[size_t(i)], l + 1);
-          rising = rising && curves[size_t(t.curves[size_t(i)])].layerCount() > l;
-        }
-        std::array<NodeKey, 6> sorted = keys;
-        std::sort(sorted.begin(), sorted.end());
-        if (rising && std::adjacent_find(sorted.begin(), sorted.end()) == sorted.end()) {
-          std::array<Entity, 6> cell;
-          for (int i = 0; i < 6; ++i) cell[size_t(i)] = vertexOf(keys[size_t(i)]);
-          result.prismCells.emplace_back(cell, l);
-        }
-      }
-      int clamped = 0;  // curves already at their top: a transition cell (7.8)
-      for (int c : t.curves) clamped += curves[c].layerCount() <= l;
-      if (clamped > 0 && !tets.empty()) {
-        ++result.counts.transitionCells;
-        result.counts.transitionsTypeI += clamped == 2 && tets.size() == 1;
-        result.counts.transitionsTypeII += clamped == 1 && tets.size() == 2;
-      }
-    }
-  }
-  const std::vector<Entity> madeTets = m.buildTets(tetVertices, tetRegion);
-  for (size_t i = 0; i < madeTets.size(); ++i) {
-    const Entity r = madeTets[i];
-    if (int(result.layerOfTet.size()) <= r.index) result.layerOfTet.resize(size_t(r.index) + 1, -1);
-    result.layerOfTet[size_t(r.index)] = tetLayer[i];
-    ++result.layerTets;
-  }
-  tetVertices = {}, tetRegion = {}, tetLayer = {};
-  // The faces left for the volume fill: faces of layer tets with no second tet that are not
-  // on the model (layer tops, and the faces of empty cells passed through to them), and the
-  // triangles of layered face uses whose columns carry no tets at all. Taken from the tets
-  // themselves, so that however cells collapse nothing is missed.
-  std::vector<char> seen(size_t(m.capacity(Topo::Triangle)), 0);  // by triangle index: a byte, not a tree node
-  for (const Entity tet : madeTets) {
-    for (const Entity f : m.downs(tet)) {
-      if (seen[size_t(f.index)]) continue;
-      seen[size_t(f.index)] = 1;
-      if (m.classification(f).dim == 2) continue;
-      std::vector<Entity> tets;
-      for (const Entity r : m.up(f))
-        if (r.topo == Topo::Tet) tets.push_back(r);
-      if (tets.size() != 1) continue;
-      const auto fv = m.vertices(f);
-      Entity apex{};
-      for (const Entity v : m.vertices(tets[0]))
-        if (v != fv[0] && v != fv[1] && v != fv[2]) apex = v;
-      // The tet lies on the side its apex is on; the cavity on the other.
-      const bool tetAbove =
-          orient3d(m.point(fv[0]), m.point(fv[1]), m.point(fv[2]), m.point(apex)) > 0;
-      result.exposed.push_back(
-          ExposedFace{f, m.classification(tets[0]).tag, tetAbove ? -1 : +1});
-    }
-  }
-  for (const UseColumn& col : columns) {
-    bool hasTet = false;
-    for (const Entity r : m.up(col.use.face))
-      if (r.topo == Topo::Tet) {
-        const auto fv = m.vertices(col.use.face);
-        Entity apex{};
-        for (const Entity v : m.vertices(r))
-          if (v != fv[0] && v != fv[1] && v != fv[2]) apex = v;
-        const int side =
-            orient3d(m.point(fv[0]), m.point(fv[1]), m.point(fv[2]), m.point(apex)) > 0 ? +1 : -1;
-        hasTet = hasTet || side == col.use.side;
-      }
-    if (!hasTet) result.exposed.push_back(ExposedFace{col.use.face, col.region, col.use.side});
-  }
-  result.layerOfTet.resize(m.capacity(Topo::Tet), -1);
-  return result;
+  return LayerGrower(m, model, specs, options, layered).run();
 }
+
 
 }  // namespace galm::layers

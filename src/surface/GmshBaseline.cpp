@@ -148,7 +148,9 @@ struct LayerOptionsGuard {
 
 BaselineResult meshWithGmshAlone(const model::Model& model, double size) {
   GmshSession session;
-  importModel(model);
+  // Gmsh as a user would run it: on the model at its own scale.
+  const model::ScaledShape shape(model, 1.0);
+  importModel(model, shape);
   gmsh::option::setNumber("Mesh.MeshSizeMax", size);
   gmsh::option::setNumber("Mesh.MeshSizeMin", size / 20.0);
   gmsh::option::setNumber("Mesh.MeshSizeFromCurvature", 0);

@@ -1,0 +1,174 @@
+// Phase 2 of the layer stage: the mesh entities of the layers (LayerBuild.h).
+#include "layers/LayerBuild.h"
+
+#include <algorithm>
+#include <array>
+
+#include "common/Parallel.h"
+#include "common/Predicates.h"
+#include "layers/LayerCells.h"
+
+namespace galm::layers {
+
+namespace {
+
+using mesh::Entity;
+using mesh::Topo;
+
+// The vertices of every curve's nodes (node 0 is the base vertex), with their parameters
+// on the model face or edge they lie on.
+void createNodeVertices(mesh::Mesh& m, const model::Model& model, LayerResult& result) {
+  const std::vector<GrowthCurve>& curves = result.curves;
+  result.nodeVertices.resize(curves.size());
+  for (size_t c = 0; c < curves.size(); ++c) {
+    auto& nodes = result.nodeVertices[c];
+    nodes.push_back(curves[c].base);
+    for (size_t k = 1; k < curves[c].nodes.size(); ++k) {
+      const EntityId on = curves[c].classification[k];
+      const Vec2 param = on.dim == 2   ? model.closestPointOnFace(on.tag, curves[c].nodes[k]).param
+                         : on.dim == 1 ? model.closestPointOnEdge(on.tag, curves[c].nodes[k]).param
+                                       : Vec2::Zero();
+      nodes.push_back(m.createVertex(curves[c].nodes[k], on, param));
+    }
+  }
+}
+
+// The tets of every cell from its template, made all at once (Mesh::buildTets); counts the
+// prisms, cells and transitions (7.8) and records the prism cells for the hybrid merge.
+// Returns the tets made.
+std::vector<Entity> buildCellTets(mesh::Mesh& m, const std::vector<CurveTriangle>& triangles,
+                                  LayerResult& result) {
+  const std::vector<GrowthCurve>& curves = result.curves;
+  // Four lookups a tet: a lambda here, not the std::function of applyFacePlans.
+  auto vertexOf = [&result](const NodeKey& k) {
+    return k.curve < 0 ? Entity{Topo::Vertex, k.level} : result.nodeVertices[k.curve][k.level];
+  };
+  // The tets of every cell, made all at once after this loop (Mesh::buildTets).
+  std::vector<std::array<Entity, 4>> tetVertices;
+  std::vector<EntityId> tetRegion;
+  std::vector<int> tetLayer;
+  // The cells' tets from their templates in parallel, a block of triangles at a time (to
+  // bound the memory); the mesh takes them in order.
+  constexpr size_t kTemplateBlock = 16384;
+  std::vector<std::vector<std::vector<CellTet>>> tetsOfCell;
+  for (size_t ti = 0; ti < triangles.size(); ++ti) {
+    if (ti % kTemplateBlock == 0) {
+      tetsOfCell.assign(std::min(kTemplateBlock, triangles.size() - ti), {});
+      parallelFor(tetsOfCell.size(), 1024, [&](size_t k) {
+        const std::array<int, 3>& tc = triangles[ti + k].curves;
+        for (int l = 0; l < cellCount(curves, tc); ++l) tetsOfCell[k].push_back(cellTets(curves, tc, l));
+      });
+    }
+    const CurveTriangle& t = triangles[ti];
+    const std::vector<std::vector<CellTet>>& cells = tetsOfCell[ti % kTemplateBlock];
+    const int n = int(cells.size());
+    for (int l = 0; l < n; ++l) {
+      const std::vector<CellTet>& tets = cells[size_t(l)];
+      for (const CellTet& ct : tets) {
+        const Entity vs[4] = {vertexOf(ct.keys[0]), vertexOf(ct.keys[1]), vertexOf(ct.keys[2]),
+                              vertexOf(ct.keys[3])};
+        tetVertices.push_back({vs[0], vs[1], vs[2], vs[3]});
+        tetRegion.push_back(EntityId{3, t.region});
+        tetLayer.push_back(l);
+      }
+      if (t.kind == ConstructKind::Prism && isFullPrism(curves, t.curves, l)) ++result.prisms;
+      if (!tets.empty()) ++result.layerCells;
+      if (tets.size() == 3) {
+        std::array<NodeKey, 6> keys;
+        bool rising = true;
+        for (int i = 0; i < 3; ++i) {
+          keys[size_t(i)] = nodeKeyOf(curves, t.curves[size_t(i)], l);
+          keys[size_t(3 + i)] = nodeKeyOf(curves, t.curves[size_t(i)], l + 1);
+          rising = rising && curves[size_t(t.curves[size_t(i)])].layerCount() > l;
+        }
+        std::array<NodeKey, 6> sorted = keys;
+        std::sort(sorted.begin(), sorted.end());
+        if (rising && std::adjacent_find(sorted.begin(), sorted.end()) == sorted.end()) {
+          std::array<Entity, 6> cell;
+          for (int i = 0; i < 6; ++i) cell[size_t(i)] = vertexOf(keys[size_t(i)]);
+          result.prismCells.emplace_back(cell, l);
+        }
+      }
+      int clamped = 0;  // curves already at their top: a transition cell (7.8)
+      for (int c : t.curves) clamped += curves[c].layerCount() <= l;
+      if (clamped > 0 && !tets.empty()) {
+        ++result.counts.transitionCells;
+        result.counts.transitionsTypeI += clamped == 2 && tets.size() == 1;
+        result.counts.transitionsTypeII += clamped == 1 && tets.size() == 2;
+      }
+    }
+  }
+  const std::vector<Entity> madeTets = m.buildTets(tetVertices, tetRegion);
+  for (size_t i = 0; i < madeTets.size(); ++i) {
+    const Entity r = madeTets[i];
+    if (int(result.layerOfTet.size()) <= r.index) result.layerOfTet.resize(size_t(r.index) + 1, -1);
+    result.layerOfTet[size_t(r.index)] = tetLayer[i];
+    ++result.layerTets;
+  }
+  return madeTets;
+}
+
+// The faces left for the volume fill (see below) into result.exposed.
+void findExposedFaces(const mesh::Mesh& m, const std::vector<UseColumn>& columns,
+                      const std::vector<Entity>& madeTets, LayerResult& result) {
+  // The faces left for the volume fill: faces of layer tets with no second tet that are not
+  // on the model (layer tops, and the faces of empty cells passed through to them), and the
+  // triangles of layered face uses whose columns carry no tets at all. Taken from the tets
+  // themselves, so that however cells collapse nothing is missed.
+  std::vector<char> seen(size_t(m.capacity(Topo::Triangle)), 0);  // by triangle index: a byte, not a tree node
+  for (const Entity tet : madeTets) {
+    for (const Entity f : m.downs(tet)) {
+      if (seen[size_t(f.index)]) continue;
+      seen[size_t(f.index)] = 1;
+      if (m.classification(f).dim == 2) continue;
+      std::vector<Entity> tets;
+      for (const Entity r : m.up(f))
+        if (r.topo == Topo::Tet) tets.push_back(r);
+      if (tets.size() != 1) continue;
+      const auto fv = m.vertices(f);
+      Entity apex{};
+      for (const Entity v : m.vertices(tets[0]))
+        if (v != fv[0] && v != fv[1] && v != fv[2]) apex = v;
+      // The tet lies on the side its apex is on; the cavity on the other.
+      const bool tetAbove =
+          orient3d(m.point(fv[0]), m.point(fv[1]), m.point(fv[2]), m.point(apex)) > 0;
+      result.exposed.push_back(
+          ExposedFace{f, m.classification(tets[0]).tag, tetAbove ? -1 : +1});
+    }
+  }
+  for (const UseColumn& col : columns) {
+    bool hasTet = false;
+    for (const Entity r : m.up(col.use.face))
+      if (r.topo == Topo::Tet) {
+        const auto fv = m.vertices(col.use.face);
+        Entity apex{};
+        for (const Entity v : m.vertices(r))
+          if (v != fv[0] && v != fv[1] && v != fv[2]) apex = v;
+        const int side =
+            orient3d(m.point(fv[0]), m.point(fv[1]), m.point(fv[2]), m.point(apex)) > 0 ? +1 : -1;
+        hasTet = hasTet || side == col.use.side;
+      }
+    if (!hasTet) result.exposed.push_back(ExposedFace{col.use.face, col.region, col.use.side});
+  }
+}
+
+}  // namespace
+
+void buildLayerMesh(mesh::Mesh& m, const model::Model& model,
+                    const std::vector<CurveTriangle>& triangles,
+                    const std::vector<UseColumn>& columns, const RetriangulationPlans& plans,
+                    LayerResult& result) {
+  createNodeVertices(m, model, result);
+  auto vertexOf = [&](const NodeKey& k) {
+    return k.curve < 0 ? Entity{Topo::Vertex, k.level} : result.nodeVertices[k.curve][k.level];
+  };
+  // The faces without layers take the layers' faces on them into their surface meshes.
+  result.footprint = applyFacePlans(m, plans, vertexOf);
+  result.counts.retriangulatedFaces = int(plans.plans.size());
+  result.counts.footprintTriangles = int(result.footprint.size());
+  const std::vector<Entity> madeTets = buildCellTets(m, triangles, result);
+  findExposedFaces(m, columns, madeTets, result);
+  result.layerOfTet.resize(m.capacity(Topo::Tet), -1);
+}
+
+}  // namespace galm::layers
