@@ -54,10 +54,6 @@ TEST(AttribExternal, PerFaceSizesOnDlrF6Domain) {
   driver::PipelineResult result = driver::runPipeline(model, options);
   std::vector<double> h = driver::meanEdgeLengthOnFaces(result.mesh, model);
   const double hFar = h[farFaces[0]], hTop = h[topFaces[0]];
-  std::printf("far face %d: requested %g, mean edge %.3f (%.1f%%); top face %d: requested %g, "
-              "mean edge %.3f (%.1f%%)\n",
-              farFaces[0], constant, hFar, 100 * (hFar / constant - 1), topFaces[0], expr, hTop,
-              100 * (hTop / expr - 1));
   EXPECT_NEAR(hFar / constant, 1.0, 0.3);
   EXPECT_NEAR(hTop / expr, 1.0, 0.3);
   // The other planar box faces stay coarser (near the shared edges they grade down).

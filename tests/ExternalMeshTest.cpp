@@ -98,8 +98,6 @@ TEST_P(ExternalMesh, ValidConformingMeshWithTheCadVolume) {
     vote[on.tag] += n.normalized().dot(model.normal(FaceUse{on.tag, +1}, uv));
   }
   for (int f = 0; f < model.count(2); ++f) EXPECT_GT(vote[f], 0.0) << c.file << " face " << f;
-  std::printf("%s: %d tets, max dihedral %.2f deg, surface %.2f s, volume %.2f s\n", c.file,
-              r.mesh.count(mesh::Topo::Tet), maxDihedral, r.times.surface, r.times.volume);
 }
 
 INSTANTIATE_TEST_SUITE_P(Cases, ExternalMesh, ::testing::ValuesIn(kCases),

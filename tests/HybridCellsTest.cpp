@@ -240,11 +240,6 @@ driver::PipelineResult expectHybrid(const model::Model& m, const std::string& ya
   for (Entity e : back.mesh.entities(3))
     if (e.topo == Topo::Prism) layered += size_t(e.index) < back.layerOfPrism.size() && back.layerOfPrism[size_t(e.index)] >= 0;
   EXPECT_EQ(layered, h.prisms);
-  std::printf("%d layer prisms: %d prisms (%.2f%%), %d pyramids, %d centroid splits, %d tets, %d boundary quads; "
-              "%d invalid, %d unmatched, %d changed\n",
-              int(r.layerPrisms.size()), h.prisms, 100.0 * h.prisms / std::max<size_t>(1, r.layerPrisms.size()),
-              h.pyramids, h.centroidSplits, h.tets, h.boundaryQuads, h.invalidPrisms, h.unmatchedPrisms,
-              h.changedPrisms);
   return r;
 }
 

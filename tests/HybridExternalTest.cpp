@@ -167,11 +167,6 @@ TEST_P(HybridExternal, LayerPrismsStayPrismsAndTheMeshKeepsItsVolume) {
   io::writeFoam(r.mesh, io::FoamPatches{}, (dir / "case").string());
   expectVolumes(galm::testing::foamCellVolumes(dir / "case"), "OpenFOAM");
   std::filesystem::remove_all(dir);
-  std::printf("%s: %d of %d layer prisms kept as prisms (%.2f%%; %.2f%% of all %d layer cells), %d pyramids, %d "
-              "centroid splits, %d tets; %d invalid, %d unmatched\n",
-              c.file, h.prisms, int(r.layerPrisms.size()), 100.0 * h.prisms / double(r.layerPrisms.size()),
-              100.0 * h.prisms / double(r.layerCells), r.layerCells, h.pyramids, h.centroidSplits, h.tets,
-              h.invalidPrisms, h.unmatchedPrisms);
 }
 
 INSTANTIATE_TEST_SUITE_P(Cases, HybridExternal, ::testing::ValuesIn(kCases));

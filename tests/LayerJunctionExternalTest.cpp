@@ -6,6 +6,8 @@
 // alone (FirstHeights.h), at the wall vertices on the junction edges and over all of them.
 #include <gtest/gtest.h>
 
+#include "common/Thresholds.h"
+
 #include <algorithm>
 #include <cstdio>
 #include <memory>
@@ -80,19 +82,7 @@ TEST_P(LayerJunctionExternal, LayersRunOntoTheFacesWithoutLayers) {
     worst = std::max(worst, mesh::tetMaxDihedralAngle(r.mesh.point(v[0]), r.mesh.point(v[1]),
                                                      r.mesh.point(v[2]), r.mesh.point(v[3])));
   }
-  EXPECT_LT(worst, 175.0) << c.file;
-  int boundary = 0, junction = 0;
-  for (const layers::JunctionReport& j : report.junctions) {
-    junction += j.curves;
-    boundary += j.byCheck[size_t(layers::JunctionCheck::Accepted)];
-  }
-  std::printf("%s: %d tets; first height within 20%%: %.1f%% of %d junction wall vertices, "
-              "%.1f%% of %d wall vertices; coverage %.1f%%; %d of %d junction curves on the "
-              "faces, %d faces retriangulated, %zu peeled; largest dihedral %.1f deg\n",
-              c.file, r.mesh.count(mesh::Topo::Tet), 100.0 * h.junctionWithin / h.junctionVertices,
-              h.junctionVertices, 100.0 * h.wallWithin / h.wallVertices, h.wallVertices,
-              100 * report.coverage, boundary, junction, report.counts.retriangulatedFaces,
-              report.peeledFaces.size(), worst);
+  EXPECT_LT(worst, kFlatDihedralDeg) << c.file;  // no flat tet (Thresholds.h)
 }
 
 INSTANTIATE_TEST_SUITE_P(Cases, LayerJunctionExternal, ::testing::ValuesIn(kCases),
@@ -137,7 +127,7 @@ TEST(LayerJunctionExternalMultiblock, AircraftAcrossBlockInterfacesKeepsItsLayer
     worst = std::max(worst, mesh::tetMaxDihedralAngle(r.mesh.point(v[0]), r.mesh.point(v[1]),
                                                      r.mesh.point(v[2]), r.mesh.point(v[3])));
   }
-  EXPECT_LT(worst, 175.0);
+  EXPECT_LT(worst, kFlatDihedralDeg);
   int junctionCurves = 0, accounted = 0, wide = 0;
   for (const layers::JunctionReport& j : report.junctions) {
     junctionCurves += j.curves;
@@ -153,12 +143,4 @@ TEST(LayerJunctionExternalMultiblock, AircraftAcrossBlockInterfacesKeepsItsLayer
   EXPECT_TRUE(report.peeledFaces.empty()) << report.peeledFaces.size() << " faces peeled, the first "
                                           << report.peeledFaces.front().first << ": "
                                           << report.peeledFaces.front().second;
-  std::printf("simple_plane_multiblock.brep: %d tets; first height within 20%%: %.1f%% of %d "
-              "junction wall vertices, %.1f%% of %d wall vertices; coverage %.1f%%; %d faces "
-              "retriangulated, %zu peeled; %d wall vertices with the fill refined; largest "
-              "dihedral %.1f deg\n",
-              r.mesh.count(mesh::Topo::Tet), 100.0 * h.junctionWithin / std::max(1, h.junctionVertices),
-              h.junctionVertices, 100.0 * h.wallWithin / std::max(1, h.wallVertices), h.wallVertices,
-              100 * report.coverage, report.counts.retriangulatedFaces, report.peeledFaces.size(),
-              report.fillRefinedVertices, worst);
 }

@@ -184,7 +184,6 @@ TEST(LayerReport, JsonAndTextCarryTheFigures) {
       [&] { (void)(layers::addLayersToJson("[1, 2]", rep)); }, galm::ErrorKind::Internal);
 
   const std::string text = layers::toText(rep);
-  std::printf("%s", text.c_str());
   EXPECT_NE(text.find("layers: 2 layered face uses, 3 triangles, 7 prisms, 24 layer tets"),
             std::string::npos);
   EXPECT_NE(text.find("wall"), std::string::npos);
@@ -228,7 +227,6 @@ faces:
   const driver::PipelineResult res = driver::runPipeline(m, opt);
   ASSERT_TRUE(res.layerReport.has_value());
   const layers::LayerReport& rep = *res.layerReport;
-  std::printf("%s", layers::toText(rep).c_str());
   ASSERT_FALSE(rep.faces.empty());
   int triangles = 0;
   for (const layers::FaceLayerReport& f : rep.faces) {

@@ -2,6 +2,8 @@
 // into the fluid of a box, prisms split into tets, TetGen in the cavity above the layers.
 #include <gtest/gtest.h>
 
+#include "common/Thresholds.h"
+
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -111,8 +113,6 @@ TEST(LayerSlice, GrowthCurvesHaveTheFirstHeight) {
   }
   EXPECT_LT(worst, 0.01);
   EXPECT_LT(worstSurface, 0.01);
-  std::printf("first height: worst error %.3g%% along the curve, %.3g%% from the sphere\n",
-              100 * worst, 100 * worstSurface);
   // Every layer tet is positive and tagged with its layer; each layer has one tet in three.
   std::vector<int> perLayer(kCount, 0);
   for (mesh::Entity t : mesh.entities(3)) {
@@ -143,7 +143,7 @@ TEST(LayerSlice, SphereInBoxEndToEnd) {
   EXPECT_GT(sphereTriangles, 100);
   EXPECT_EQ(r.prisms, kCount * sphereTriangles);
   int layerTets = 0, inverted = 0;
-  double maxLayerDihedral = 0, minCavityDihedral = 180, volume = 0;
+  double maxLayerDihedral = 0, volume = 0;
   for (mesh::Entity t : mesh.entities(3)) {
     auto v = mesh.vertices(t);
     const Vec3 &a = mesh.point(v[0]), &b = mesh.point(v[1]), &c = mesh.point(v[2]),
@@ -156,22 +156,14 @@ TEST(LayerSlice, SphereInBoxEndToEnd) {
       double angles[6];
       mesh::tetDihedralAngles(a, b, c, d, angles);
       maxLayerDihedral = std::max(maxLayerDihedral, *std::max_element(angles, angles + 6));
-    } else {
-      double angles[6];
-      mesh::tetDihedralAngles(a, b, c, d, angles);
-      minCavityDihedral = std::min(minCavityDihedral, *std::min_element(angles, angles + 6));
     }
   }
   EXPECT_EQ(layerTets, 3 * r.prisms);
   EXPECT_EQ(inverted, 0);
-  EXPECT_LT(maxLayerDihedral, 175.0);
+  EXPECT_LE(maxLayerDihedral, kLayerMaxDihedralDeg);  // the layers' bound (Thresholds.h)
   const double cad = m.measure(EntityId{3, 0});
   EXPECT_NEAR(volume, cad, 0.01 * cad);
   EXPECT_GT(mesh.count(Topo::Tet), layerTets);  // the cavity was filled too
-  std::printf("sphere in box: %d wall triangles, %d prisms, %d layer tets, %d tets, max layer "
-              "dihedral %.1f deg, min cavity dihedral %.1f deg, volume error %.3g%%, %.2f s layers, %.2f s volume\n",
-              sphereTriangles, r.prisms, layerTets, mesh.count(Topo::Tet), maxLayerDihedral,
-              minCavityDihedral, 100 * (volume - cad) / cad, r.times.layers, r.times.volume);
 }
 
 // Convex edges need blends (ch. 6): a clear Meshing error, no mesh.
