@@ -1,15 +1,17 @@
 // Scale invariance: the bracket, scaled by 1e-3 and 1e3 with every length asked for scaled
 // alike, meshes to the mesh at scale 1 up to the scale: the same counts of every kind of
-// entity, the same layer coverage and the same dihedral angles within 1e-6 degrees. Two
-// cases: the bracket meshed without attributes, and the bracket with layers on its faces
-// (two kinds of stack), per-face, per-edge and per-region sizes and four elements through
-// its thin sections (samples/bracket.yaml without its box selector).
+// entity, the same layer coverage and the same dihedral angles within 1e-6 degrees. Three
+// cases: the bracket meshed without attributes; the bracket with layers on its faces (two
+// kinds of stack), per-face, per-edge and per-region sizes and four elements through its
+// thin sections (samples/bracket.yaml without its box selector); and the washer rebuilt
+// with four elements through its thickness (the thin-body method).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <string>
@@ -31,9 +33,9 @@ constexpr double kAngleToleranceDeg = 1e-6;
 constexpr double kCoverageTolerance = 1e-9;
 // Powers of two next to 1e-3 and 1e3: scaling by them is exact in floating point, so any
 // difference comes from a constant in absolute units. (By 1e-3 itself, x * 1e-3 rounds,
-// and round-off alone changes Gmsh's surface meshes: the bracket scaled by 1 + 1e-14 gets
-// 1789 vertices from Frontal-Delaunay instead of 1788; so does any mesher that compares
-// computed values with thresholds.)
+// and round-off alone changes Gmsh's surface meshes: the bracket scaled by 1e-3 gets 1787
+// surface vertices from Frontal-Delaunay instead of 1782, although Gmsh is handed both at
+// the same size; so would any mesher that compares computed values with thresholds.)
 constexpr double kScales[] = {1.0 / 1024, 1024.0};
 
 std::string num(double v) {
@@ -73,14 +75,17 @@ struct Fingerprint {
   std::vector<double> dihedrals;   // every tet's six dihedral angles, sorted (degrees)
 };
 
-Fingerprint meshAt(const model::Model& bracket, double s, bool layered) {
-  model::Model m = model::scaledModel(bracket, s);
+// `base` scaled by s, meshed at size `size` * s (0: the default, the diagonal / 40), with
+// the attribute file `attributes(s)`
+// (none if empty).
+Fingerprint meshAt(const model::Model& base, double s, double size,
+                   const std::function<std::string(double)>& attributes = {}) {
+  model::Model m = model::scaledModel(base, s);
   driver::PipelineOptions options;
-  if (layered)
+  options.surface.size = size * s;
+  if (attributes)
     options.attributes = std::make_shared<attrib::AttributeSet>(
-        attrib::parseAttributes(bracketAttributes(s), "bracket.yaml", m));
-  else
-    options.surface.size = 4 * s;
+        attrib::parseAttributes(attributes(s), "case.yaml", m));
   driver::PipelineResult r = driver::runPipeline(m, options);
   Fingerprint f;
   for (int d = 0; d < 4; ++d) f.counts[d] = r.mesh.countDim(d);
@@ -111,6 +116,9 @@ void expectSameUpToScale(const Fingerprint& ref, const Fingerprint& got, double 
 }
 
 model::Model bracket() { return model::Model::load(std::string(GALM_SAMPLES_DIR) + "/bracket.step"); }
+
+// Four elements through every region.
+std::string fourThrough(double) { return "thickness:\n  - select: all\n    elements: 4\n"; }
 
 }  // namespace
 
@@ -144,15 +152,22 @@ TEST(ScaleInvariance, ScaledModelRejectsABadFactor) {
 
 TEST(ScaleInvariance, BracketMeshesAlikeAtEveryScale) {
   model::Model m = bracket();
-  const Fingerprint ref = meshAt(m, 1.0, false);
+  const Fingerprint ref = meshAt(m, 1.0, 4.0);
   ASSERT_GT(ref.counts[3], 0);
-  for (double s : kScales) expectSameUpToScale(ref, meshAt(m, s, false), s);
+  for (double s : kScales) expectSameUpToScale(ref, meshAt(m, s, 4.0), s);
 }
 
 TEST(ScaleInvariance, LayeredBracketMeshesAlikeAtEveryScale) {
   model::Model m = bracket();
-  const Fingerprint ref = meshAt(m, 1.0, true);
+  const Fingerprint ref = meshAt(m, 1.0, 0.0, bracketAttributes);
   ASSERT_GT(ref.prisms, 0);
   ASSERT_GT(ref.coverage, 0);
-  for (double s : kScales) expectSameUpToScale(ref, meshAt(m, s, true), s);
+  for (double s : kScales) expectSameUpToScale(ref, meshAt(m, s, 0.0, bracketAttributes), s);
+}
+
+TEST(ScaleInvariance, ThinWasherIsRebuiltAlikeAtEveryScale) {
+  model::Model m = model::Model::load(std::string(GALM_SAMPLES_DIR) + "/washer.step");
+  const Fingerprint ref = meshAt(m, 1.0, 0.0, fourThrough);
+  ASSERT_GT(ref.counts[3], 0);
+  for (double s : kScales) expectSameUpToScale(ref, meshAt(m, s, 0.0, fourThrough), s);
 }

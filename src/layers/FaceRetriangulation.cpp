@@ -146,21 +146,105 @@ struct Planned {
   std::vector<int> drop, grow;
 };
 
-Planned planFace(const mesh::Mesh& m, const model::Model& model,
-                 const std::vector<GrowthCurve>& curves, int face,
-                 const std::vector<FootprintTriangle>& foot, const std::vector<const EdgeChain*>& chains,
-                 const std::set<int>& drop, const std::set<int>& grow, bool lastTry,
-                 const std::set<int>& layeredBases, const RetriangulationOptions& o) {
-  Planned out;
-  auto layeredBase = [&layeredBases](Entity v) { return layeredBases.count(v.index) > 0; };
-  auto refuse = [&](std::string why) {
-    out.refused = std::move(why);
+// A footprint edge or patch edge by its two keys, either way.
+std::pair<NodeKey, NodeKey> unordered(const NodeKey& a, const NodeKey& b) {
+  return a < b ? std::make_pair(a, b) : std::make_pair(b, a);
+}
+
+// " near (x, y, z)" at the centroid of a triangle, for the reasons of refusals.
+std::string nearText(const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 x = (a + b + c) / 3;
+  char buf[96];
+  std::snprintf(buf, sizeof buf, " near (%.6g, %.6g, %.6g)", x.x(), x.y(), x.z());
+  return std::string(buf);
+}
+
+// The retriangulation of one model face around the layers' footprint (7.6), in the steps
+// of a planar chart: the chart, the footprint in it, the cavity of the face's triangles
+// that the footprint overlaps or comes close to, its border and the footprint's outline,
+// the points kept, their constrained Delaunay triangulation, the fill triangles between
+// the border and the outline, and the check that fill and footprint tile the cavity. Each
+// step returns the reason the face is refused, or empty. Members are named as the steps
+// use them.
+class FacePlanner {
+ public:
+  FacePlanner(const mesh::Mesh& m, const model::Model& model, const std::vector<GrowthCurve>& curves,
+              int face, const std::vector<FootprintTriangle>& foot,
+              const std::vector<const EdgeChain*>& chains, const std::set<int>& drop,
+              const std::set<int>& grow, bool lastTry, const std::set<int>& layeredBases,
+              const RetriangulationOptions& o)
+      : m(m), model(model), curves(curves), face(face), foot(foot), chains(chains), drop(drop),
+        grow(grow), lastTry(lastTry), layeredBases(layeredBases), o(o) {}
+
+  // The plan, or the reason it is refused (with the vertices to drop or grow around).
+  Planned run() {
+    for (auto step : {&FacePlanner::makeChart, &FacePlanner::chartFootprint, &FacePlanner::growCavity,
+                      &FacePlanner::cavityBorder, &FacePlanner::collectPoints,
+                      &FacePlanner::triangulate, &FacePlanner::markFill, &FacePlanner::takeFill})
+      if (std::string why = (this->*step)(); !why.empty()) {
+        out.refused = std::move(why);
+        return out;
+      }
     return out;
-  };
-  // The chart: the footprint's area-weighted mean normal (a face with no footprint, only a
-  // re-made model edge of a curve in another region: the face's normal at the curve).
-  Vec3 n0 = Vec3::Zero();
-  const Vec3 origin = foot.empty() ? pointOfKey(m, curves, chains.front()->chain.front())
+  }
+
+ private:
+  std::string makeChart();
+  std::string chartFootprint();
+  std::string growCavity();
+  std::string cavityBorder();
+  std::string collectPoints();
+  std::string triangulate();
+  std::string markFill();
+  std::string takeFill();
+
+  P2 chart(const Vec3& p) const { return P2((p - origin).dot(e1), (p - origin).dot(e2)); }
+  std::array<P2, 3> triangle2(Entity t) const {
+    const auto v = m.vertices(t);
+    return std::array<P2, 3>{chart(m.point(v[0])), chart(m.point(v[1])), chart(m.point(v[2]))};
+  }
+  static double meanEdge(const std::array<P2, 3>& t) {
+    return ((t[1] - t[0]).norm() + (t[2] - t[1]).norm() + (t[0] - t[2]).norm()) / 3;
+  }
+  bool layeredBase(Entity v) const { return layeredBases.count(v.index) > 0; }
+
+  const mesh::Mesh& m;
+  const model::Model& model;
+  const std::vector<GrowthCurve>& curves;
+  const int face;
+  const std::vector<FootprintTriangle>& foot;
+  const std::vector<const EdgeChain*>& chains;
+  const std::set<int>& drop;
+  const std::set<int>& grow;
+  const bool lastTry;
+  const std::set<int>& layeredBases;
+  const RetriangulationOptions& o;
+
+  Planned out;
+  Vec3 n0 = Vec3::Zero(), origin = Vec3::Zero(), e1 = Vec3::Zero(), e2 = Vec3::Zero();  // the chart
+  std::vector<std::array<P2, 3>> foot2;  // the footprint in the chart
+  std::map<NodeKey, P2> keyPoint;        // its corners and the chains' nodes in the chart
+  RTree footTree;
+  std::set<Entity> cavity;
+  std::set<int> chainRemoved;               // old edge vertices under the curves
+  std::set<std::pair<int, int>> chainOld;   // old mesh edges of the model edges, either way
+  std::vector<std::array<P2, 3>> cavity2;   // the cavity in the chart
+  std::set<int> cavityVertices;
+  double cavityArea = 0;
+  std::vector<std::pair<int, int>> border;  // the cavity's border, directed
+  std::set<int> borderVertices;
+  std::vector<std::pair<NodeKey, NodeKey>> outline;  // the footprint's outline, directed
+  std::map<NodeKey, P2> points;             // every point of the CDT
+  CDT cdt;
+  std::vector<NodeKey> keyOf;               // CDT vertex info - 1 -> key
+  std::map<NodeKey, CDT::Vertex_handle> handle;
+  std::map<CDT::Face_handle, int> parity;   // 1: fill
+};
+
+// The chart: the footprint's area-weighted mean normal (a face with no footprint, only a
+// re-made model edge of a curve in another region: the face's normal at the curve).
+std::string FacePlanner::makeChart() {
+  origin = foot.empty() ? pointOfKey(m, curves, chains.front()->chain.front())
                                    : pointOfKey(m, curves, foot.front().keys[0]);
   for (const FootprintTriangle& f : foot) {
     const Vec3 a = pointOfKey(m, curves, f.keys[0]), b = pointOfKey(m, curves, f.keys[1]),
@@ -168,15 +252,15 @@ Planned planFace(const mesh::Mesh& m, const model::Model& model,
     n0 += (b - a).cross(c - a);
   }
   if (foot.empty()) n0 = faceNormalAt(model, face, origin);
-  if (!(n0.norm() > 0)) return refuse("its layer faces have no area");
+  if (!(n0.norm() > 0)) return std::string("its layer faces have no area");
   n0.normalize();
-  const Vec3 e1 = (std::abs(n0.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY()).cross(n0).normalized();
-  const Vec3 e2 = n0.cross(e1);
-  auto chart = [&](const Vec3& p) { return P2((p - origin).dot(e1), (p - origin).dot(e2)); };
+  e1 = (std::abs(n0.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY()).cross(n0).normalized();
+  e2 = n0.cross(e1);
+  return {};
+}
 
+std::string FacePlanner::chartFootprint() {
   // The footprint in the chart; every triangle must keep its orientation there.
-  std::vector<std::array<P2, 3>> foot2;
-  std::map<NodeKey, P2> keyPoint;
   double scale = 0;
   for (const FootprintTriangle& f : foot) {
     std::array<P2, 3> t;
@@ -189,22 +273,18 @@ Planned planFace(const mesh::Mesh& m, const model::Model& model,
   }
   for (const auto& t : foot2)
     if (!(area2(t) > 1e-12 * scale * scale))
-      return refuse("a layer face on it folds over in the face's tangent plane");
+      return std::string("a layer face on it folds over in the face's tangent plane");
   // A chain's nodes are points of the patch too.
   for (const EdgeChain* ch : chains)
     for (const NodeKey& k : ch->chain) keyPoint[k] = chart(pointOfKey(m, curves, k));
-  const RTree footTree = treeOf(foot2);
+  footTree = treeOf(foot2);
 
+  return {};
+}
+
+std::string FacePlanner::growCavity() {
   // 1. The cavity: triangles of the face at the footprint's wall vertices, grown across the
   // face's own mesh edges while they overlap or come close to the footprint.
-  auto triangle2 = [&](Entity t) {
-    const auto v = m.vertices(t);
-    return std::array<P2, 3>{chart(m.point(v[0])), chart(m.point(v[1])), chart(m.point(v[2]))};
-  };
-  auto meanEdge = [](const std::array<P2, 3>& t) {
-    return ((t[1] - t[0]).norm() + (t[2] - t[1]).norm() + (t[0] - t[2]).norm()) / 3;
-  };
-  std::set<Entity> cavity;
   std::vector<Entity> queue;
   for (const FootprintTriangle& f : foot)
     for (const NodeKey& k : f.keys) {
@@ -221,8 +301,6 @@ Planned planFace(const mesh::Mesh& m, const model::Model& model,
           cavity.insert(t).second)
         queue.push_back(t);
   // The triangles on the old vertices of re-made model edges go too.
-  std::set<int> chainRemoved;  // old edge vertices under the curves
-  std::set<std::pair<int, int>> chainOld;  // old mesh edges of the model edges, either way
   for (const EdgeChain* ch : chains)
     for (Entity t : m.computeAdjacent(Entity{Topo::Vertex, ch->chain.front().level}, 2))
       if (t.topo == Topo::Triangle && m.classification(t) == EntityId{2, face} &&
@@ -244,7 +322,7 @@ Planned planFace(const mesh::Mesh& m, const model::Model& model,
     for (size_t i = 0; i + 1 < old.size(); ++i)
       chainOld.insert({std::min(old[i], old[i + 1]), std::max(old[i], old[i + 1])});
   }
-  if (cavity.empty()) return refuse("no triangle of it meets the layers' wall vertices");
+  if (cavity.empty()) return std::string("no triangle of it meets the layers' wall vertices");
   while (!queue.empty()) {
     const Entity t = queue.back();
     queue.pop_back();
@@ -259,17 +337,18 @@ Planned planFace(const mesh::Mesh& m, const model::Model& model,
       }
     }
   }
+  return {};
+}
+
+std::string FacePlanner::cavityBorder() {
   // 2. The cavity in the chart, with its orientation, and its border.
-  std::vector<std::array<P2, 3>> cavity2;
   std::map<std::pair<int, int>, int> edgeUses;  // directed vertex pairs of the cavity
-  std::set<int> cavityVertices;
-  double cavityArea = 0;
   for (Entity t : cavity) {
-    if (!m.up(t).empty()) return refuse("its triangles already have tets");
+    if (!m.up(t).empty()) return std::string("its triangles already have tets");
     const auto v = m.vertices(t);
     const auto t2 = triangle2(t);
     // Triangles are stored along the face's +1 normal.
-    if (!(area2(t2) > 0)) return refuse("it is too curved around the junction for a chart");
+    if (!(area2(t2) > 0)) return std::string("it is too curved around the junction for a chart");
     cavity2.push_back(t2);
     cavityArea += area2(t2);
     for (int i = 0; i < 3; ++i) {
@@ -277,8 +356,6 @@ Planned planFace(const mesh::Mesh& m, const model::Model& model,
       ++edgeUses[{v[i].index, v[(i + 1) % 3].index}];
     }
   }
-  std::vector<std::pair<int, int>> border;
-  std::set<int> borderVertices;
   for (const auto& [e, n] : edgeUses)
     if (!edgeUses.count({e.second, e.first})) {
       // The old mesh of a re-made model edge gives way to its chain.
@@ -294,15 +371,18 @@ Planned planFace(const mesh::Mesh& m, const model::Model& model,
   std::map<std::pair<NodeKey, NodeKey>, int> footEdges;
   for (const FootprintTriangle& f : foot)
     for (int i = 0; i < 3; ++i) ++footEdges[{f.keys[i], f.keys[(i + 1) % 3]}];
-  std::vector<std::pair<NodeKey, NodeKey>> outline;
   for (const auto& [e, n] : footEdges)
     if (!footEdges.count({e.second, e.first})) outline.push_back(e);
 
+  return {};
+}
+
+std::string FacePlanner::collectPoints() {
   // 3. The points: footprint corners, the border, and interior vertices clear of it.
   out.plan.face = face;
   out.plan.footprint = foot;
   for (Entity t : cavity) out.plan.removedTriangles.push_back(t);
-  std::map<NodeKey, P2> points = keyPoint;
+  points = keyPoint;
   for (int v : borderVertices) points[NodeKey{-1, v}] = chart(m.point(Entity{Topo::Vertex, v}));
   for (const EdgeChain* ch : chains)
     for (const NodeKey& k : {ch->chain.front(), ch->chain.back()})
@@ -324,30 +404,26 @@ Planned planFace(const mesh::Mesh& m, const model::Model& model,
         pointDistanceToSet(p, near, footTree, foot2) > near)
       points[k] = p;
     else if (layeredBase(vertex))
-      return refuse("its footprint would take the base vertex of other layers");
+      return std::string("its footprint would take the base vertex of other layers");
     else
       out.plan.removedVertices.push_back(vertex);
   }
-  // Where a refusal happens, for the report.
-  auto nearText = [](const Vec3& a, const Vec3& b, const Vec3& c) {
-    const Vec3 x = (a + b + c) / 3;
-    char buf[96];
-    std::snprintf(buf, sizeof buf, " near (%.6g, %.6g, %.6g)", x.x(), x.y(), x.z());
-    return std::string(buf);
-  };
-  CDT cdt;
-  std::vector<NodeKey> keyOf;
-  std::map<NodeKey, CDT::Vertex_handle> handle;
+  return {};
+}
+
+// The constrained Delaunay triangulation of the points, constrained by the outline, the
+// border and the chains.
+std::string FacePlanner::triangulate() {
   for (const auto& [k, p] : points) {
     CDT::Vertex_handle h = cdt.insert(CDT::Point(p.x(), p.y()));
     if (int(cdt.number_of_vertices()) != int(keyOf.size()) + 1)
-      return refuse("two of its points coincide in the tangent plane");
+      return std::string("two of its points coincide in the tangent plane");
     h->info() = int(keyOf.size()) + 1;
     keyOf.push_back(k);
     handle[k] = h;
   }
   if (int(cdt.number_of_vertices()) != int(points.size()))
-    return refuse("two of its points coincide in the tangent plane");
+    return std::string("two of its points coincide in the tangent plane");
   try {
     std::set<std::pair<NodeKey, NodeKey>> constraints;  // each once, either direction
     auto add = [&](const NodeKey& a, const NodeKey& b) {
@@ -359,28 +435,29 @@ Planned planFace(const mesh::Mesh& m, const model::Model& model,
       for (size_t i = 0; i + 1 < ch->chain.size(); ++i) add(ch->chain[i], ch->chain[i + 1]);
     for (const auto& [a, b] : constraints) cdt.insert_constraint(handle.at(a), handle.at(b));
   } catch (const std::exception&) {  // No_constraint_intersection_tag: they cross
-    return refuse("the layers' outline crosses the face's mesh or itself");
+    return std::string("the layers' outline crosses the face's mesh or itself");
   }
   if (int(cdt.number_of_vertices()) != int(points.size()))
-    return refuse("the layers' outline crosses the face's mesh or itself");
+    return std::string("the layers' outline crosses the face's mesh or itself");
   auto isEdge = [&](const NodeKey& a, const NodeKey& b) {
     return cdt.is_edge(handle.at(a), handle.at(b));
   };
   for (const auto& [a, b] : outline)
-    if (!isEdge(a, b)) return refuse("a point of it lies on the layers' outline");
+    if (!isEdge(a, b)) return std::string("a point of it lies on the layers' outline");
   for (const auto& [a, b] : border)
     if (!isEdge(NodeKey{-1, a}, NodeKey{-1, b}))
-      return refuse("a point of it lies on the border of the patch");
+      return std::string("a point of it lies on the border of the patch");
 
+  return {};
+}
+
+std::string FacePlanner::markFill() {
   // Which triangles are fill: the region between the patch's border (with the re-made
   // model edges' chains) and the footprint's outline. Decided by parity from the outside,
   // flipped across each edge that bounds that region (a border or chain edge that is not
   // an outline edge, or the reverse; the footprint's wall edges are both and bound only the
   // footprint), never by testing points: a model edge's mesh is straight up to rounding,
   // so the hull slivers the CDT makes on its far side have centroids on the border itself.
-  auto unordered = [](const NodeKey& a, const NodeKey& b) {
-    return a < b ? std::make_pair(a, b) : std::make_pair(b, a);
-  };
   std::set<std::pair<NodeKey, NodeKey>> flips;
   auto toggle = [&](const NodeKey& a, const NodeKey& b) {
     if (!flips.insert(unordered(a, b)).second) flips.erase(unordered(a, b));
@@ -406,7 +483,6 @@ Planned planFace(const mesh::Mesh& m, const model::Model& model,
     for (int i = 0; i < 3; ++i) p[size_t(i)] = pointOfKey(m, curves, keyOf[size_t(f->vertex(i)->info() - 1)]);
     return nearText(p[0], p[1], p[2]);
   };
-  std::map<CDT::Face_handle, int> parity;  // 1: fill
   {
     std::vector<CDT::Face_handle> stack;
     for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f)
@@ -415,7 +491,7 @@ Planned planFace(const mesh::Mesh& m, const model::Model& model,
           const int p = flipsAcross(f, i) ? 1 : 0;
           const auto [it, fresh] = parity.emplace(f, p);
           if (fresh) stack.push_back(f);
-          else if (it->second != p) return refuse("the layers' outline and the patch's border cross" + nearFace(f));
+          else if (it->second != p) return std::string("the layers' outline and the patch's border cross" + nearFace(f));
         }
     while (!stack.empty()) {
       const CDT::Face_handle g = stack.back();
@@ -426,10 +502,16 @@ Planned planFace(const mesh::Mesh& m, const model::Model& model,
         const int p = parity.at(g) ^ (flipsAcross(g, i) ? 1 : 0);
         const auto [it, fresh] = parity.emplace(h, p);
         if (fresh) stack.push_back(h);
-        else if (it->second != p) return refuse("the layers' outline and the patch's border cross" + nearFace(h));
+        else if (it->second != p) return std::string("the layers' outline and the patch's border cross" + nearFace(h));
       }
     }
   }
+  return {};
+}
+
+// The fill triangles, each checked (facing like the face, not flat, not a layer face), then
+// the tiling of the cavity by fill and footprint.
+std::string FacePlanner::takeFill() {
   std::set<std::array<NodeKey, 3>> footSorted;
   for (const FootprintTriangle& f : foot) {
     std::array<NodeKey, 3> sorted = f.keys;
@@ -452,7 +534,7 @@ Planned planFace(const mesh::Mesh& m, const model::Model& model,
                c = pointOfKey(m, curves, tri[2]);
     const Vec3 normal = (b - a).cross(c - a);
     if (!(normal.dot(faceNormalAt(model, face, (a + b + c) / 3)) > 0))
-      return refuse("a new triangle would face against the model face" + nearText(a, b, c));
+      return std::string("a new triangle would face against the model face" + nearText(a, b, c));
     // No flat triangle (TetGen cannot take a degenerate one, and every tet on a flat one is
     // folded): the vertex at the widest angle over maxFillAngleDeg is dropped, if it is the
     // face's own, or the cavity grows around it, and the face is tried again; on the last
@@ -470,13 +552,13 @@ Planned planFace(const mesh::Mesh& m, const model::Model& model,
         }
       }
       if (!(angle <= (lastTry ? o.flatFillAngleDeg : o.maxFillAngleDeg)))
-        return refuse("a new triangle would be flat (an angle of " + std::to_string(int(angle)) +
+        return std::string("a new triangle would be flat (an angle of " + std::to_string(int(angle)) +
                       " degrees)" + nearText(a, b, c));
     }
     {
       std::array<NodeKey, 3> sorted = tri;
       std::sort(sorted.begin(), sorted.end());
-      if (footSorted.count(sorted)) return refuse("a new triangle is a layer face" + nearText(a, b, c));
+      if (footSorted.count(sorted)) return std::string("a new triangle is a layer face" + nearText(a, b, c));
     }
     out.plan.fill.push_back(tri);
   }
@@ -484,10 +566,10 @@ Planned planFace(const mesh::Mesh& m, const model::Model& model,
   // (A re-made curved model edge is a slightly different chord line: a looser bound.)
   const double areaTolerance = chains.empty() ? 1e-6 : 1e-3;
   if (!(std::abs(fillArea + footArea - cavityArea) <= areaTolerance * cavityArea))
-    return refuse("the layers' faces do not lie inside the face (areas differ by " +
+    return std::string("the layers' faces do not lie inside the face (areas differ by " +
                   std::to_string(100 * std::abs(fillArea + footArea - cavityArea) / cavityArea) +
                   "%)");
-  return out;
+  return {};
 }
 
 }  // namespace
@@ -653,13 +735,13 @@ RetriangulationPlans planFaceRetriangulation(const mesh::Mesh& m, const model::M
     Planned p;
     for (int attempt = 0;; ++attempt) {
       const bool last = attempt + 1 >= options.attempts;
-      p = planFace(m, model, curves, face, list, chains, drop, grow, last, layeredBases, options);
+      p = FacePlanner(m, model, curves, face, list, chains, drop, grow, last, layeredBases, options).run();
       if (p.refused.empty() || last) break;
       const size_t before = drop.size() + grow.size();
       drop.insert(p.drop.begin(), p.drop.end());
       grow.insert(p.grow.begin(), p.grow.end());
       if (drop.size() + grow.size() == before) {  // nothing to change: the last try decides
-        p = planFace(m, model, curves, face, list, chains, drop, grow, true, layeredBases, options);
+        p = FacePlanner(m, model, curves, face, list, chains, drop, grow, true, layeredBases, options).run();
         break;
       }
     }

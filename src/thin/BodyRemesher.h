@@ -139,8 +139,27 @@ class BodyRemesher {
   /// Tets in the regions with boundary layers.
   int layeredTets() const;
   /// The whole plan of `region` (walls, images, imprint, paths, columns); the reason it
-  /// failed, or empty.
+  /// failed, or empty. Its steps follow; each returns the reason it failed, or empty.
   std::string plan(int region, BodyRemesh& out);
+  /// Keeps a copy of the mesh before the first change (a failed plan restores it).
+  void saveMesh();
+  /// The opposite wall's vertices and edges that the reference wall lacks, imprinted on it,
+  /// and the seams with other regions matched; fails if that would split layer tets.
+  std::string imprintOppositeWall(int region);
+  /// The path of every reference vertex to its image (paths_); an opposite corner hit by
+  /// a reference corner goes into oppVertexHit.
+  std::string pathsOfReferenceVertices(int region, std::map<int, Entity>& oppVertexHit);
+  /// An opposite corner with no reference corner (the walls' topology differs there): the
+  /// reference vertex whose image is closest takes it, if it is close.
+  std::string takeOppositeCorners(int region, std::map<int, Entity>& oppVertexHit);
+  /// The image of every reference edge classified (imageEdgeOn_), covering every opposite
+  /// model edge.
+  std::string classifyEdgeImages();
+  /// Everything deleted belongs to this body alone, but for the seams and the refilled
+  /// side strips (keepAcrossEdge).
+  std::string checkDeletedEdges(int region);
+  /// The columns, their images untangled where a few fold over (up to 8 rounds).
+  std::string planUntangledColumns(int region, BodyRemesh& out);
   /// The columns of stacked wedges; the corners of columns with an inverted tet go into
   /// `tangled` (their count and first place into inverted_, invertedAt_).
   std::string planColumns(std::set<Entity>& tangled);

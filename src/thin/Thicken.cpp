@@ -130,6 +130,16 @@ void refineColumns(mesh::Mesh& mesh, const model::Model& model, const ThickenOpt
   report.refinement.matchingSplits = matched;
   report.refinement.starVertices = stars;
   if (stars == 0 && matched == 0 && report.refinement.splitEdges == 0) return;
+  // A local modification that leaves the mesh invalid (an edge of a model face with a
+  // third triangle, seen on an assembly's bracket) undoes the whole method: a valid mesh
+  // with deficient paths is reported as such, an invalid one is never kept.
+  if (const mesh::VerifyReport verified = mesh::verify(mesh); !verified.ok()) {
+    mesh = std::move(saved);
+    report.refinement.undone = true;
+    const std::string first = verified.summary().substr(0, verified.summary().find('\n'));
+    log.warn("thicken: the column method left the mesh invalid (" + first + "); undone");
+    return;
+  }
   ThicknessStats now = measureThickness(mesh, model, options);
   const double limit = std::max(kFillMaxDihedralDeg, before.p999Dihedral);
   if (now.deficient > before.deficient || now.p999Dihedral > limit ||
@@ -139,6 +149,117 @@ void refineColumns(mesh::Mesh& mesh, const model::Model& model, const ThickenOpt
     log.info("thicken: the column method left " + std::to_string(now.deficient) +
              " deficient paths and a largest dihedral of " + std::to_string(now.maxDihedral) +
              " deg; undone");
+  }
+}
+
+}  // namespace
+
+namespace {
+
+// Seconds since t0, as text for the progress lines.
+std::string secondsSince(std::chrono::steady_clock::time_point t0) {
+  return std::to_string(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()) + " s";
+}
+
+// Regions thin everywhere rebuilt whole as columns of wedges (ch. 12); true if any was.
+bool remeshBodies(mesh::Mesh& mesh, const model::Model& model, const ThickenOptions& options,
+                  OppositeSearch& search, const std::set<int>& layered, ThickenReport& report,
+                  const Logger& log) {
+  report.bodies = remeshThinBodies(mesh, model, search, options.through,
+                                   pathLevels(options.through, options.wallRatio),
+                                   [&] { return findOppositeVertices(mesh, model, searchOptions(options)); },
+                                   layered);
+  bool remeshed = false;
+  for (const BodyRemesh& b : report.bodies) {
+    remeshed |= b.remeshed;
+    log.info("thin body: region " + std::to_string(b.region) +
+             (b.remeshed ? " rebuilt as " + std::to_string(b.columns) + " columns of " +
+                               std::to_string(options.through) + " wedges"
+                         : " kept (" + b.reason + ")"));
+  }
+  return remeshed;
+}
+
+// 13.2: swaps around the flattest tets, no swap shortening a path between the walls of a
+// rebuilt body. Returns the mesh as it was, for undoSwapsIfWorse.
+mesh::Mesh qualitySwaps(mesh::Mesh& mesh, const ThickenOptions& options, ThickenReport& report,
+                        const Logger& log, std::chrono::steady_clock::time_point t0) {
+  mesh::Mesh unswapped(mesh);
+  WallDistances walls;
+  for (const BodyRemesh& b : report.bodies)
+    if (b.remeshed) {
+      walls.addWall(mesh, {b.reference.begin(), b.reference.end()});
+      walls.addWall(mesh, {b.opposite.begin(), b.opposite.end()});
+    }
+  std::function<bool(Entity, Entity)> allow;
+  if (!walls.empty()) allow = [&](Entity u, Entity w) { return walls.keepsDistances(u, w); };
+  report.quality = swapLargeDihedrals(mesh, options.swapAboveDeg, 3, allow);
+  log.info("thin sections: " + std::to_string(report.quality.swaps) + " quality swaps around " +
+           std::to_string(report.quality.candidates) + " tets over " +
+           std::to_string(options.swapAboveDeg) + " deg, done at " + secondsSince(t0));
+  return unswapped;
+}
+
+// The swaps are undone if they cut across the thickness or made the angles worse;
+// `after` is the search of the mesh kept.
+void undoSwapsIfWorse(mesh::Mesh& mesh, mesh::Mesh& unswapped, const model::Model& model,
+                      const ThickenOptions& options, ThickenReport& report, OppositeSearch& after,
+                      const Logger& log) {
+  ThicknessStats without = measureThickness(unswapped, model, options, nullptr);
+  // Kept if no path got shorter than N, the 99.9th percentile is no worse and no tet
+  // passes 170 deg that did not before (the swaps improve the worst shape measure
+  // around each edge, which may trade a degree at the maximum for the tail).
+  if (report.after.deficient > without.deficient ||
+      report.after.p999Dihedral > without.p999Dihedral ||
+      report.after.maxDihedral > std::max(without.maxDihedral, kFillMaxDihedralDeg)) {
+    mesh = std::move(unswapped);
+    report.quality.undone = true;
+    const int swappedDeficient = report.after.deficient;
+    report.after = measureThickness(mesh, model, options, &after);
+    log.info("thin sections: the quality swaps left " + std::to_string(swappedDeficient) +
+             " deficient paths (against " + std::to_string(without.deficient) +
+             "), or worse angles; undone");
+  }
+}
+
+// 13.2's smoothing: interior vertices of tets over 170 degrees move to the best place for
+// their star. It changes no edge, so no path through the thickness gets shorter.
+void smoothLargeDihedrals(mesh::Mesh& mesh, const model::Model& model, const ThickenOptions& options,
+                          ThickenReport& report, OppositeSearch& after, const Logger& log) {
+  volume::VertexImprovementOptions smooth;
+  smooth.minLargeDihedralToFixDeg = kFillMaxDihedralDeg;
+  smooth.insertVertices = false;
+  smooth.isFixed = options.isFixed;
+  volume::VertexImprovementStats s = volume::improveByVertices(mesh, smooth);
+  report.quality.smoothed = s.moved;
+  report.quality.over170 = s.bad;
+  report.quality.over170Left = s.left;
+  if (s.moved > 0) {
+    mesh::VerifyReport smoothed = mesh::verify(mesh);
+    if (!smoothed.ok())
+      throw Error(ErrorKind::Meshing, "thicken: the smoothed mesh is not valid: " + smoothed.summary());
+    report.after = measureThickness(mesh, model, options, &after);
+    log.info("thin sections: " + std::to_string(s.moved) + " vertices smoothed around " +
+             std::to_string(s.bad) + " tets over 170 deg (" + std::to_string(s.left) + " left)");
+  }
+}
+
+// The paths still short of `through` edges, each with the reason it could not be refined.
+void recordRemainingPaths(const mesh::Mesh& mesh, const ThickenOptions& options,
+                          const OppositeSearch& after, ThickenReport& report) {
+  for (const OppositeVertex& ov : after.vertices) {
+    if (!ov.deficient(options.through)) continue;
+    RemainingPath r;
+    r.vertex = ov.vertex.index;
+    r.point = mesh.point(ov.vertex);
+    r.face = ov.face;
+    r.shortest = ov.shortest;
+    r.vertexOn = mesh.classification(ov.vertex);
+    r.pathOn = ov.pathEntity;
+    r.reason = reasonFor(ov, mesh, report);
+    if (report.refinement.undone)
+      r.reason += " (the column method was undone here: it would have left the mesh worse)";
+    report.remaining.push_back(r);
   }
 }
 
@@ -155,121 +276,44 @@ ThickenReport thicken(mesh::Mesh& mesh, const model::Model& model, const Thicken
              " boundary vertices had no valid parameters on their model entity (set again)");
   OppositeSearch search;
   report.before = measureThickness(mesh, model, options, &search);
-  auto since = [&] {
-    return std::to_string(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()) + " s";
-  };
+  auto since = [t0] { return secondsSince(t0); };
   log.info("thin sections: search done at " + since());
   log.info("thin sections: " + std::to_string(report.before.withOpposite) + " of " +
            std::to_string(report.before.startVertices) + " boundary vertices have an opposite vertex, " +
            std::to_string(report.before.deficient) + " deficient paths (fewer than " +
            std::to_string(options.through) + " edges)");
-  StackOptions stack;
-  stack.through = options.through;
-  stack.wallRatio = options.wallRatio;
-  // Regions thin everywhere are rebuilt whole; the columns of the others are refined in
-  // place (a fresh search: the mesh changed).
-  // Regions with boundary-layer tets keep all of them.
-  std::set<int> layered;
+  std::set<int> layered;  // regions with boundary-layer tets: they keep all of them
   if (options.isFixed)
     for (Entity t : mesh.entities(3))
       if (options.isFixed(t)) layered.insert(mesh.classification(t).tag);
-  report.bodies = remeshThinBodies(mesh, model, search, options.through,
-                                   pathLevels(options.through, options.wallRatio),
-                                   [&] { return findOppositeVertices(mesh, model, searchOptions(options)); },
-                                   layered);
-  bool remeshed = false;
-  for (const BodyRemesh& b : report.bodies) {
-    remeshed |= b.remeshed;
-    log.info("thin body: region " + std::to_string(b.region) +
-             (b.remeshed ? " rebuilt as " + std::to_string(b.columns) + " columns of " +
-                               std::to_string(options.through) + " wedges"
-                         : " kept (" + b.reason + ")"));
-  }
+  // Regions thin everywhere are rebuilt whole; the columns of the others are refined in
+  // place (a fresh search: the mesh changed).
+  const bool remeshed = remeshBodies(mesh, model, options, search, layered, report, log);
   log.info("thin bodies done at " + since());
   if (remeshed) search = findOppositeVertices(mesh, model, searchOptions(options));
   // (The column method and the swaps change tets anywhere: not beside boundary layers.)
-  if (search.deficient > 0 && layered.empty())
+  if (search.deficient > 0 && layered.empty()) {
+    StackOptions stack;
+    stack.through = options.through;
+    stack.wallRatio = options.wallRatio;
     refineColumns(mesh, model, options, search, stack, report, log);
-  else if (search.deficient > 0) {
+  } else if (search.deficient > 0) {
     report.columnsBesideLayers = true;
     log.info("thin sections: the column method is not run in a mesh with boundary layers");
   }
-  // 13.2: swaps around the flattest tets; undone if they cut across the thickness.
-  std::optional<mesh::Mesh> unswapped;
   // (Only on a mesh that was refined: a mesh with nothing to refine is left as it was.)
   const bool refined = remeshed || (report.refinement.rebuiltColumns > 0 && !report.refinement.undone);
-  if (options.swapAboveDeg < 180.0 && refined && layered.empty()) {
-    unswapped.emplace(mesh);
-    // The rebuilt bodies' walls: no swap may shorten a path between them.
-    WallDistances walls;
-    for (const BodyRemesh& b : report.bodies)
-      if (b.remeshed) {
-        walls.addWall(mesh, {b.reference.begin(), b.reference.end()});
-        walls.addWall(mesh, {b.opposite.begin(), b.opposite.end()});
-      }
-    std::function<bool(Entity, Entity)> allow;
-    if (!walls.empty()) allow = [&](Entity u, Entity w) { return walls.keepsDistances(u, w); };
-    report.quality = swapLargeDihedrals(mesh, options.swapAboveDeg, 3, allow);
-    log.info("thin sections: " + std::to_string(report.quality.swaps) + " quality swaps around " +
-             std::to_string(report.quality.candidates) + " tets over " +
-             std::to_string(options.swapAboveDeg) + " deg, done at " + since());
-  }
+  std::optional<mesh::Mesh> unswapped;
+  if (options.swapAboveDeg < 180.0 && refined && layered.empty())
+    unswapped = qualitySwaps(mesh, options, report, log, t0);
   mesh::VerifyReport verified = mesh::verify(mesh);
   if (!verified.ok())
     throw Error(ErrorKind::Meshing, "thicken: the refined mesh is not valid: " + verified.summary());
   OppositeSearch after;
   report.after = measureThickness(mesh, model, options, &after);
-  if (report.quality.swaps > 0) {
-    ThicknessStats without = measureThickness(*unswapped, model, options, nullptr);
-    // Kept if no path got shorter than N, the 99.9th percentile is no worse and no tet
-    // passes 170 deg that did not before (the swaps improve the worst shape measure
-    // around each edge, which may trade a degree at the maximum for the tail).
-    if (report.after.deficient > without.deficient ||
-        report.after.p999Dihedral > without.p999Dihedral ||
-        report.after.maxDihedral > std::max(without.maxDihedral, kFillMaxDihedralDeg)) {
-      mesh = std::move(*unswapped);
-      report.quality.undone = true;
-      const int swappedDeficient = report.after.deficient;
-      report.after = measureThickness(mesh, model, options, &after);
-      log.info("thin sections: the quality swaps left " + std::to_string(swappedDeficient) +
-               " deficient paths (against " + std::to_string(without.deficient) +
-               "), or worse angles; undone");
-    }
-  }
-  // 13.2's smoothing: interior vertices of tets over 170 degrees move to the best place for
-  // their star. It changes no edge, so no path through the thickness gets shorter.
-  if (refined) {
-    volume::VertexImprovementOptions smooth;
-    smooth.minLargeDihedralToFixDeg = kFillMaxDihedralDeg;
-    smooth.insertVertices = false;
-    smooth.isFixed = options.isFixed;
-    volume::VertexImprovementStats s = volume::improveByVertices(mesh, smooth);
-    report.quality.smoothed = s.moved;
-    report.quality.over170 = s.bad;
-    report.quality.over170Left = s.left;
-    if (s.moved > 0) {
-      mesh::VerifyReport smoothed = mesh::verify(mesh);
-      if (!smoothed.ok())
-        throw Error(ErrorKind::Meshing, "thicken: the smoothed mesh is not valid: " + smoothed.summary());
-      report.after = measureThickness(mesh, model, options, &after);
-      log.info("thin sections: " + std::to_string(s.moved) + " vertices smoothed around " +
-               std::to_string(s.bad) + " tets over 170 deg (" + std::to_string(s.left) + " left)");
-    }
-  }
-  for (const OppositeVertex& ov : after.vertices) {
-    if (!ov.deficient(options.through)) continue;
-    RemainingPath r;
-    r.vertex = ov.vertex.index;
-    r.point = mesh.point(ov.vertex);
-    r.face = ov.face;
-    r.shortest = ov.shortest;
-    r.vertexOn = mesh.classification(ov.vertex);
-    r.pathOn = ov.pathEntity;
-    r.reason = reasonFor(ov, mesh, report);
-    if (report.refinement.undone)
-      r.reason += " (the column method was undone here: it would have left the mesh worse)";
-    report.remaining.push_back(r);
-  }
+  if (report.quality.swaps > 0) undoSwapsIfWorse(mesh, *unswapped, model, options, report, after, log);
+  if (refined) smoothLargeDihedrals(mesh, model, options, report, after, log);
+  recordRemainingPaths(mesh, options, after, report);
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   log.info("thicken: " + std::to_string(report.refinement.rebuiltColumns) + " columns rebuilt, " +
            std::to_string(report.after.deficient) + " deficient paths left, " +

@@ -83,7 +83,7 @@ std::string BodyRemesher::keepAcrossEdge(int e, int foreign, const std::function
   if (int(chain.size()) - 1 != n_)
     return what + "has " + std::to_string(chain.size() - 1) + " edges, more than the " +
            std::to_string(n_) + " asked";
-  if ((mesh_.point(chain.back()) - path->points.back().point).norm() > 1e-6 * walls_.thickness + 1e-12)
+  if ((mesh_.point(chain.back()) - path->points.back().point).norm() > 1e-6 * walls_.thickness)
     return what + "does not end at the image of its reference corner";
   path->existing.assign(chain.begin() + 1, chain.end());
   for (int k = 0; k < n_; ++k) {
@@ -177,14 +177,26 @@ int BodyRemesher::layeredTets() const {
 
 std::string BodyRemesher::plan(int region, BodyRemesh& out) {
   if (std::string why = classifyFaces(region, out); !why.empty()) return why;
+  if (std::string why = imprintOppositeWall(region); !why.empty()) return why;
+  std::map<int, Entity> oppVertexHit;  // opposite model vertex -> its reference corner
+  if (std::string why = pathsOfReferenceVertices(region, oppVertexHit); !why.empty()) return why;
+  if (std::string why = takeOppositeCorners(region, oppVertexHit); !why.empty()) return why;
+  if (std::string why = classifyEdgeImages(); !why.empty()) return why;
+  if (std::string why = checkDeletedEdges(region); !why.empty()) return why;
+  return planUntangledColumns(region, out);
+}
+
+void BodyRemesher::saveMesh() {
+  if (!saved_) saved_.emplace(mesh_);
+}
+
+std::string BodyRemesher::imprintOppositeWall(int region) {
   const int layeredBefore = layeredTets();
   for (const OppositeVertex& ov : search_.vertices)
     if (ov.opposite.valid() && walls_.ref.count(ov.face) && (ov.region < 0 || ov.region == region)) oppositeOf_.emplace(ov.vertex, ov.opposite);
   // The opposite wall's vertices and edges that the reference wall lacks are imprinted
   // on it (splits keep a copy of the mesh first, to restore if the plan fails).
-  auto save = [&] {
-    if (!saved_) saved_.emplace(mesh_);
-  };
+  auto save = [this] { saveMesh(); };
   std::map<int, Entity> taken;
   for (Entity v : mesh_.entities(0)) {
     EntityId on = mesh_.classification(v);
@@ -200,6 +212,10 @@ std::string BodyRemesher::plan(int region, BodyRemesh& out) {
     return why;
   if (layeredTets() != layeredBefore)
     return "the imprint of the opposite wall would split boundary-layer tets next to the reference wall";
+  return {};
+}
+
+std::string BodyRemesher::pathsOfReferenceVertices(int region, std::map<int, Entity>& oppVertexHit) {
   // Reference vertices, their images and paths.
   std::set<Entity> refVerts;
   for (Entity f : mesh_.entities(2)) {
@@ -207,7 +223,6 @@ std::string BodyRemesher::plan(int region, BodyRemesh& out) {
     if (on.dim != 2 || !walls_.ref.count(on.tag)) continue;
     for (Entity v : mesh_.vertices(f)) refVerts.insert(v);
   }
-  std::map<int, Entity> oppVertexHit;
   for (Entity v : refVerts) {
     EntityId on = mesh_.classification(v);
     if (onOpp(on)) return "a reference wall touches its opposite wall at " + where(mesh_.point(v));
@@ -227,6 +242,10 @@ std::string BodyRemesher::plan(int region, BodyRemesh& out) {
     }
     paths_[v] = makePath(v, *img, region);
   }
+  return {};
+}
+
+std::string BodyRemesher::takeOppositeCorners(int region, std::map<int, Entity>& oppVertexHit) {
   // An opposite corner with no reference corner (the walls' topology differs there):
   // the reference vertex whose image is closest takes it, if it is close.
   for (int w = 0; w < model_.count(0); ++w) {
@@ -262,6 +281,10 @@ std::string BodyRemesher::plan(int region, BodyRemesh& out) {
     }
     oppVertexHit[w] = best;
   }
+  return {};
+}
+
+std::string BodyRemesher::classifyEdgeImages() {
   // The image of every reference edge is classified, and covers every opposite edge.
   std::set<int> covered, straddled;
   int straddling = 0;
@@ -298,6 +321,10 @@ std::string BodyRemesher::plan(int region, BodyRemesh& out) {
   for (int e = 0; e < model_.count(1); ++e)
     if (onOpp({1, e}) && !onRef({1, e}) && !covered.count(e) && model_.measure({1, e}) > 0)
       return "opposite model edge " + std::to_string(e) + " gets no image of a reference edge";
+  return {};
+}
+
+std::string BodyRemesher::checkDeletedEdges(int region) {
   // Everything deleted must belong to this body alone, but for the seams (opposite model
   // edges that keep their vertices) and the refilled side strips.
   for (int e = 0; e < model_.count(1); ++e) {
@@ -312,10 +339,14 @@ std::string BodyRemesher::plan(int region, BodyRemesh& out) {
     if (onOpp({1, e})) continue;
     for (int f : model_.upward({1, e}))
       if (!walls_.faces.count(f)) {
-        if (std::string why = keepAcrossEdge(e, f, save); !why.empty()) return why;
+        if (std::string why = keepAcrossEdge(e, f, [this] { saveMesh(); }); !why.empty()) return why;
         break;
       }
   }
+  return {};
+}
+
+std::string BodyRemesher::planUntangledColumns(int region, BodyRemesh& out) {
   // Columns; where a few fold over, their images are untangled and the columns made again.
   for (int round = 0;; ++round) {
     std::set<Entity> tangled;

@@ -379,17 +379,150 @@ std::string imprintOppositeVertices(Mesh& mesh, const model::Model& model, const
   return "";
 }
 
+namespace {
+
+// True if mesh entity e lies on the reference wall (and not on the opposite one).
+bool onWall(const Mesh& mesh, const BodyWalls& walls, Entity e) {
+  EntityId on = mesh.classification(e);
+  return on.dim == 2 ? walls.ref.count(on.tag) > 0 : on.dim < 2 && walls.onRef(on) && !walls.onOpp(on);
+}
+
+// True if an image is on opposite model edge `edge` or one of its corners.
+bool standsFor(const model::Model& model, const Located& img, int edge) {
+  if (img.on == EntityId{1, edge}) return true;
+  if (img.on.dim != 0) return false;
+  const auto& ends = model.boundary({1, edge});
+  return std::find(ends.begin(), ends.end(), img.on.tag) != ends.end();
+}
+
+// Where along a reference edge its image crosses an opposite model edge.
+struct ImageChange {
+  double t;  // along the edge, 0 at its first vertex
+  int edge;  // the opposite model edge crossed
+};
+
+// The crossings along reference edge (a, b), whose ends have images ia and ib, in order
+// along it; those at an end whose image already stands for that edge are dropped.
+std::vector<ImageChange> imageChangesAlong(const Mesh& mesh, const model::Model& model,
+                                           const BodyWalls& walls, Entity a, Entity b,
+                                           const Located& ia, const Located& ib) {
+  // Where along the edge the image changes face (or crosses a seam): nested bisection
+  // on the straight edge, whose points' images are taken on the faces either end can see,
+  // finds every change (a narrow opposite face gives two).
+  std::set<int> candidates = walls.candidatesFor(mesh.classification(a));
+  for (int g : walls.candidatesFor(mesh.classification(b))) candidates.insert(g);
+  const Vec3 pa = mesh.point(a), pb = mesh.point(b);
+  std::vector<ImageChange> changes;
+  // Guesses for the bisection's projections: the parameters of the edge's first end.
+  std::map<int, Vec2> hints;
+  for (int g : candidates) hints[g] = model.closestPointOnFace(g, pa).param;
+  std::function<void(double, const Located&, double, const Located&)> bisect =
+      [&](double t0, const Located& g0, double t1, const Located& g1) {
+        if (g0.on == g1.on && !acrossSeam(model, g0, g1)) return;
+        if (t1 - t0 < 1e-4) {
+          const double tc = 0.5 * (t0 + t1);
+          for (int E : crossedEdges(model, walls, g0.on.tag, g1.on.tag, pa + tc * (pb - pa)))
+            changes.push_back({tc, E});
+          return;
+        }
+        const double tm = 0.5 * (t0 + t1);
+        Located gm = faceImage(model, candidates, pa + tm * (pb - pa), &hints);
+        bisect(t0, g0, tm, gm);
+        bisect(tm, gm, t1, g1);
+      };
+  // An end whose image is an opposite vertex or edge starts on the face around it that
+  // is closest (it need not be the face the end itself is closest to).
+  auto endFace = [&](const Located& img, const Vec3& p) {
+    if (img.on.dim == 2) return faceImage(model, candidates, p);
+    std::set<int> around;
+    for (int g : walls.closure->facesAt(img.on))
+      if (walls.opp.count(g)) around.insert(g);
+    return faceImage(model, around.empty() ? candidates : around, p);
+  };
+  bisect(0, endFace(ia, pa), 1, endFace(ib, pb));
+  // A change at an end whose image is already on that edge (or its corner) is done.
+  while (!changes.empty() && standsFor(model, ia, changes.front().edge)) changes.erase(changes.begin());
+  while (!changes.empty() && standsFor(model, ib, changes.back().edge)) changes.pop_back();
+  return changes;
+}
+
+// An end within a twentieth of the edge of the crossing of opposite edge E takes E as its
+// image instead (no needle triangle), unless it is an imprinted or real corner, or a
+// triangle would get all three images on the edge (a flat column). Its edges go back on
+// the queue (the edge may cross a second opposite edge). True if it snapped.
+bool snapToCrossing(const Mesh& mesh, const model::Model& model, const BodyWalls& walls,
+                    const ImageOf& image, ForcedImages& forced, Entity v, EntityId E,
+                    std::deque<Entity>& edges) {
+  if (mesh.classification(v).dim == 0 || forced.count(v)) return false;
+  // Not where a triangle would get all three images on the edge (a flat column).
+  for (Entity f : facesAround(mesh, v)) {
+    EntityId fon = mesh.classification(f);
+    if (fon.dim != 2 || !walls.ref.count(fon.tag)) continue;
+    int onE = 0;
+    for (Entity x : mesh.vertices(f))
+      if (x != v)
+        if (std::optional<Located> l = image(x); l && standsFor(model, *l, E.tag)) ++onE;
+    if (onE == 2) return false;
+  }
+  forced[v] = E;
+  // Its edges are looked at again (e itself may cross a second opposite edge).
+  for (Entity f : mesh.up(v))
+    if (onWall(mesh, walls, f)) edges.push_back(f);
+  return true;
+}
+
+// A triangle whose three images fall on one opposite edge would give a flat column: the
+// middle of the three along the edge (else another imprinted one) takes its own image on
+// the faces instead, where that joins its neighbours.
+void unflattenColumns(const Mesh& mesh, const model::Model& model, const BodyWalls& walls,
+                      const ImageOf& image, ForcedImages& forced) {
+for (Entity f : mesh.entities(2)) {
+  EntityId on = mesh.classification(f);
+  if (on.dim != 2 || !walls.ref.count(on.tag)) continue;
+  mesh::EntityList v = mesh.vertices(f);
+  std::optional<Located> im[3] = {image(v[0]), image(v[1]), image(v[2])};
+  if (!im[0] || !im[1] || !im[2]) continue;
+  if (im[0]->on.dim > 1 || im[1]->on.dim > 1 || im[2]->on.dim > 1) continue;
+  std::optional<EntityId> along = commonOpposite(model, walls, im[0]->on, im[1]->on, 1);
+  if (!along || !commonOpposite(model, walls, *along, im[2]->on, 1)) continue;
+  double u[3];
+  for (int i = 0; i < 3; ++i) u[i] = model.closestPointOnEdge(along->tag, im[i]->point).param.x();
+  // The middle one first, then any other imprinted one.
+  std::vector<int> order;
+  for (int i = 0; i < 3; ++i) {
+    double lo = std::min(u[(i + 1) % 3], u[(i + 2) % 3]), hi = std::max(u[(i + 1) % 3], u[(i + 2) % 3]);
+    if (u[i] >= lo && u[i] <= hi) order.insert(order.begin(), i);
+    else order.push_back(i);
+  }
+  for (int i : order) {
+    auto it = forced.find(v[i]);
+    if (it == forced.end() || it->second.dim != 1) continue;
+    // (Only where its own image joins all its neighbours'.)
+    const EntityId was = it->second;
+    forced.erase(it);
+    std::optional<Located> own = image(v[i]);
+    bool joins = own.has_value();
+    for (Entity e : mesh.up(v[i])) {
+      if (!joins) break;
+      if (!onWall(mesh, walls, e)) continue;
+      std::optional<Located> other = image(otherVertex(mesh, e, v[i]));
+      joins = other && joinable(model, walls, *own, *other);
+    }
+    if (joins) break;
+    forced[v[i]] = was;
+  }
+}
+}
+
+}  // namespace
+
 int imprintOppositeEdges(Mesh& mesh, const model::Model& model, const BodyWalls& walls,
                          const ImageOf& image, ForcedImages& forced,
                          const std::function<void()>& beforeChange) {
   int splits = 0;
-  auto onWall = [&](Entity e) {
-    EntityId on = mesh.classification(e);
-    return on.dim == 2 ? walls.ref.count(on.tag) > 0 : on.dim < 2 && walls.onRef(on) && !walls.onOpp(on);
-  };
   std::deque<Entity> edges;
   for (Entity e : mesh.entities(1))
-    if (onWall(e)) edges.push_back(e);
+    if (onWall(mesh, walls, e)) edges.push_back(e);
   // The pieces of a split edge go back in the queue: an edge may cross several opposite
   // edges (a narrow opposite face). Each split halves an edge, so this ends.
   while (!edges.empty()) {
@@ -399,82 +532,18 @@ int imprintOppositeEdges(Mesh& mesh, const model::Model& model, const BodyWalls&
     const Entity a = mesh.down(e, 0), b = mesh.down(e, 1);
     std::optional<Located> ia = image(a), ib = image(b);
     if (!ia || !ib || joinable(model, walls, *ia, *ib)) continue;
-    // Where along the edge the image changes face (or crosses a seam): nested bisection
-    // on the straight edge, whose points' images are taken on the faces either end can see,
-    // finds every change (a narrow opposite face gives two).
-    std::set<int> candidates = walls.candidatesFor(mesh.classification(a));
-    for (int g : walls.candidatesFor(mesh.classification(b))) candidates.insert(g);
-    const Vec3 pa = mesh.point(a), pb = mesh.point(b);
-    struct Change {
-      double t;
-      int edge;
-    };
-    std::vector<Change> changes;
-    // Guesses for the bisection's projections: the parameters of the edge's first end.
-    std::map<int, Vec2> hints;
-    for (int g : candidates) hints[g] = model.closestPointOnFace(g, pa).param;
-    std::function<void(double, const Located&, double, const Located&)> bisect =
-        [&](double t0, const Located& g0, double t1, const Located& g1) {
-          if (g0.on == g1.on && !acrossSeam(model, g0, g1)) return;
-          if (t1 - t0 < 1e-4) {
-            const double tc = 0.5 * (t0 + t1);
-            for (int E : crossedEdges(model, walls, g0.on.tag, g1.on.tag, pa + tc * (pb - pa)))
-              changes.push_back({tc, E});
-            return;
-          }
-          const double tm = 0.5 * (t0 + t1);
-          Located gm = faceImage(model, candidates, pa + tm * (pb - pa), &hints);
-          bisect(t0, g0, tm, gm);
-          bisect(tm, gm, t1, g1);
-        };
-    // An end whose image is an opposite vertex or edge starts on the face around it that
-    // is closest (it need not be the face the end itself is closest to).
-    auto endFace = [&](const Located& img, const Vec3& p) {
-      if (img.on.dim == 2) return faceImage(model, candidates, p);
-      std::set<int> around;
-      for (int g : walls.closure->facesAt(img.on))
-        if (walls.opp.count(g)) around.insert(g);
-      return faceImage(model, around.empty() ? candidates : around, p);
-    };
-    bisect(0, endFace(*ia, pa), 1, endFace(*ib, pb));
-    // A change at an end whose image is already on that edge (or its corner) is done.
-    auto standsFor = [&](const Located& img, int edge) {
-      if (img.on == EntityId{1, edge}) return true;
-      if (img.on.dim != 0) return false;
-      const auto& ends = model.boundary({1, edge});
-      return std::find(ends.begin(), ends.end(), img.on.tag) != ends.end();
-    };
-    while (!changes.empty() && standsFor(*ia, changes.front().edge)) changes.erase(changes.begin());
-    while (!changes.empty() && standsFor(*ib, changes.back().edge)) changes.pop_back();
+    const std::vector<ImageChange> changes = imageChangesAlong(mesh, model, walls, a, b, *ia, *ib);
     if (changes.empty()) continue;  // unresolved: the plan reports it
     const double t = changes.front().t;
+    const Vec3 pa = mesh.point(a), pb = mesh.point(b);
     // (A split is kept a fiftieth of the edge away from its ends. Not more: beside CAD
     // sliver faces 0.01 mm wide, crossings moved by a tenth of a 0.3 mm edge landed on the
     // wrong side of their neighbours and the columns folded.)
     const Vec3 x = pa + std::clamp(t, 0.02, 0.98) * (pb - pa);
     const EntityId E{1, changes.front().edge};
-    // An end within a twentieth of the edge of the crossing takes the edge as its image
-    // instead (no needle triangle), unless it is an imprinted or real corner.
-    auto snap = [&](Entity v) {
-      if (mesh.classification(v).dim == 0 || forced.count(v)) return false;
-      // Not where a triangle would get all three images on the edge (a flat column).
-      for (Entity f : facesAround(mesh, v)) {
-        EntityId fon = mesh.classification(f);
-        if (fon.dim != 2 || !walls.ref.count(fon.tag)) continue;
-        int onE = 0;
-        for (Entity x : mesh.vertices(f))
-          if (x != v)
-            if (std::optional<Located> l = image(x); l && standsFor(*l, E.tag)) ++onE;
-        if (onE == 2) return false;
-      }
-      forced[v] = E;
-      // Its edges are looked at again (e itself may cross a second opposite edge).
-      for (Entity f : mesh.up(v))
-        if (onWall(f)) edges.push_back(f);
-      return true;
-    };
-    if (t < 0.05 && snap(a)) continue;
-    if (t > 0.95 && changes.size() == 1 && snap(b)) continue;
+    if (t < 0.05 && snapToCrossing(mesh, model, walls, image, forced, a, E, edges)) continue;
+    if (t > 0.95 && changes.size() == 1 && snapToCrossing(mesh, model, walls, image, forced, b, E, edges))
+      continue;
     beforeChange();
     model::ClosestPoint c = onEntity(mesh, model, mesh.classification(e), x, a);
     std::optional<Entity> nv = mesh::splitEdge(mesh, e, c.point, c.param);
@@ -482,47 +551,9 @@ int imprintOppositeEdges(Mesh& mesh, const model::Model& model, const BodyWalls&
     forced[*nv] = E;
     ++splits;
     for (Entity f : mesh.up(*nv))
-      if (onWall(f)) edges.push_back(f);
+      if (onWall(mesh, walls, f)) edges.push_back(f);
   }
-  // A triangle whose three images fall on one opposite edge would give a flat column: the
-  // middle of the three along the edge (else another imprinted one) takes its own image on
-  // the faces instead, where that joins its neighbours.
-  for (Entity f : mesh.entities(2)) {
-    EntityId on = mesh.classification(f);
-    if (on.dim != 2 || !walls.ref.count(on.tag)) continue;
-    mesh::EntityList v = mesh.vertices(f);
-    std::optional<Located> im[3] = {image(v[0]), image(v[1]), image(v[2])};
-    if (!im[0] || !im[1] || !im[2]) continue;
-    if (im[0]->on.dim > 1 || im[1]->on.dim > 1 || im[2]->on.dim > 1) continue;
-    std::optional<EntityId> along = commonOpposite(model, walls, im[0]->on, im[1]->on, 1);
-    if (!along || !commonOpposite(model, walls, *along, im[2]->on, 1)) continue;
-    double u[3];
-    for (int i = 0; i < 3; ++i) u[i] = model.closestPointOnEdge(along->tag, im[i]->point).param.x();
-    // The middle one first, then any other imprinted one.
-    std::vector<int> order;
-    for (int i = 0; i < 3; ++i) {
-      double lo = std::min(u[(i + 1) % 3], u[(i + 2) % 3]), hi = std::max(u[(i + 1) % 3], u[(i + 2) % 3]);
-      if (u[i] >= lo && u[i] <= hi) order.insert(order.begin(), i);
-      else order.push_back(i);
-    }
-    for (int i : order) {
-      auto it = forced.find(v[i]);
-      if (it == forced.end() || it->second.dim != 1) continue;
-      // (Only where its own image joins all its neighbours'.)
-      const EntityId was = it->second;
-      forced.erase(it);
-      std::optional<Located> own = image(v[i]);
-      bool joins = own.has_value();
-      for (Entity e : mesh.up(v[i])) {
-        if (!joins) break;
-        if (!onWall(e)) continue;
-        std::optional<Located> other = image(otherVertex(mesh, e, v[i]));
-        joins = other && joinable(model, walls, *own, *other);
-      }
-      if (joins) break;
-      forced[v[i]] = was;
-    }
-  }
+  unflattenColumns(mesh, model, walls, image, forced);
   return splits;
 }
 
