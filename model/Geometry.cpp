@@ -34,9 +34,7 @@ Vec3 ModelImpl::faceNormal(int face, double u, double v) const {
   gp_Vec du, dv;
   g.surface->D1(u, v, p, du, dv);
   Vec3 n = toVec(du.Crossed(dv));
-  // Both sides scale as a length squared (on surfaces parametrised by length), so the
-  // test does not depend on the model's units.
-  if (n.norm() <= 1e-14 * (du.SquareMagnitude() + dv.SquareMagnitude())) {
+  if (n.norm() < 1e-14 * std::max(1.0, du.Magnitude() + dv.Magnitude())) {
     // Singular point (a pole or an apex): the normal of a point a little toward the face's
     // middle is the limit that a mesh there needs.
     const double uc = 0.5 * (g.umin + g.umax), vc = 0.5 * (g.vmin + g.vmax);
@@ -155,7 +153,7 @@ ClosestPoint Model::closestPointOnFace(int face, const Vec3& p,
   try {
     // ShapeAnalysis_Surface is robust at singularities and fast with a previous guess.
     ShapeAnalysis_Surface analysis(g.surface);
-    const double precision = std::max(g.tolerance, 1e-9 * m.box.diagonal());
+    const double precision = std::max(g.tolerance, 1e-9 * std::max(1.0, m.box.diagonal()));
     const gp_Pnt P = toPnt(p);
     gp_Pnt2d uv = guess ? analysis.NextValueOfUV(occ::toPnt2d(*guess), P, precision)
                         : analysis.ValueOfUV(P, precision);

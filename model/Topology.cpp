@@ -161,12 +161,8 @@ void ModelImpl::buildGeometry() {
     g.curve = BRep_Tool::Curve(edge, g.first, g.last);
     if (g.curve.IsNull()) BRep_Tool::Range(edge, g.first, g.last);
   }
-  // The box of the geometry itself, without the tolerance gap BRepBndLib adds: the gap
-  // does not scale with the model (the bracket at 2^-10 of its size had a diagonal 4e-6
-  // longer, relatively), and sizes and tolerances relative to the box must.
   Bnd_Box b;
   BRepBndLib::Add(shape, b, false);
-  b.SetGap(0.0);
   if (!b.IsVoid()) {
     double x0, y0, z0, x1, y1, z1;
     b.Get(x0, y0, z0, x1, y1, z1);

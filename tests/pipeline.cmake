@@ -26,5 +26,5 @@ else()
   message(STATUS "cgnscheck (Debian cgns-convert) not found: the CGNS writer's cgnscheck tests are not built")
 endif()
 galm_test(bulk_build_tests BulkBuildTest.cpp LIBS driver)
-# The same part at 1e-3, 1 and 1e3 of its size meshes alike (model/Scaled.h).
-galm_test(scale_tests ScaleInvarianceTest.cpp LIBS driver attrib surface model)
+# A model at another scale (model/Scaled.h).
+galm_test(scale_tests ScaleInvarianceTest.cpp LIBS model)

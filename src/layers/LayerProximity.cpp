@@ -37,19 +37,13 @@ std::vector<double> distancesToWalls(const mesh::Mesh& m, const std::vector<Wall
   std::vector<double> out(rays.size(), std::numeric_limits<double>::infinity());
   if (triangles.empty()) return out;
   Tree tree(triangles.begin(), triangles.end());
-  // CGAL keeps a ray as two points, the source and the source plus its vector: a unit
-  // vector would put that point one model unit away, which rounds differently in metres
-  // and in millimetres. A vector as long as the walls' box scales with the model.
-  const CGAL::Bbox_3 box = tree.bbox();
-  const double reach = std::sqrt(CGAL::square(box.xmax() - box.xmin()) + CGAL::square(box.ymax() - box.ymin()) +
-                                 CGAL::square(box.zmax() - box.zmin()));
   for (size_t i = 0; i < rays.size(); ++i) {
     const WallRay& r = rays[i];
     // The ray starts a little off the wall (one from a model edge or corner runs in the
     // plane of the faces there, which must not count as hit at distance 0).
     const Vec3 start = r.origin + r.offset * r.direction;
-    const Vec3 along = reach * r.direction;
-    const K::Ray_3 ray(toCgal(start), K::Vector_3(along.x(), along.y(), along.z()));
+    const K::Ray_3 ray(toCgal(start), K::Vector_3(r.direction.x(), r.direction.y(),
+                                                  r.direction.z()));
     // The base vertex's own triangles touch the ray at its origin, and a triangle in the
     // ray's plane runs along it: neither is a wall across.
     const K::Point_3 ahead = ray.point(1);

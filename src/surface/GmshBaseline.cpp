@@ -148,9 +148,7 @@ struct LayerOptionsGuard {
 
 BaselineResult meshWithGmshAlone(const model::Model& model, double size) {
   GmshSession session;
-  // Gmsh as a user would run it: on the model at its own scale.
-  const model::ScaledShape shape(model, 1.0);
-  importModel(model, shape);
+  importModel(model);
   gmsh::option::setNumber("Mesh.MeshSizeMax", size);
   gmsh::option::setNumber("Mesh.MeshSizeMin", size / 20.0);
   gmsh::option::setNumber("Mesh.MeshSizeFromCurvature", 0);

@@ -5,8 +5,7 @@
 namespace galm::surface {
 
 void copyEntityNodes(int dim, int gmshTag, EntityId on, mesh::Mesh& mesh,
-                     std::vector<mesh::Entity>& vertexOfNode, const model::ScaledShape* scaled) {
-  const double inverse = scaled ? 1.0 / scaled->factor() : 1.0;
+                     std::vector<mesh::Entity>& vertexOfNode) {
   std::vector<size_t> nodes;
   std::vector<double> xyz, par;
   gmsh::model::mesh::getNodes(nodes, xyz, par, dim, gmshTag, false, true);
@@ -14,11 +13,9 @@ void copyEntityNodes(int dim, int gmshTag, EntityId on, mesh::Mesh& mesh,
     Vec2 uv = Vec2::Zero();
     if (dim == 1 && par.size() == nodes.size()) uv = Vec2(par[i], 0.0);
     if (dim == 2 && par.size() == 2 * nodes.size()) uv = Vec2(par[2 * i], par[2 * i + 1]);
-    if (scaled && dim == 1) uv.x() = scaled->modelEdgeParam(on.tag, uv.x());
-    if (scaled && dim == 2) uv = scaled->modelFaceParam(on.tag, uv);
     if (nodes[i] >= vertexOfNode.size()) vertexOfNode.resize(nodes[i] + 1);
     vertexOfNode[nodes[i]] =
-        mesh.createVertex(inverse * Vec3(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]), on, uv);
+        mesh.createVertex(Vec3(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]), on, uv);
   }
 }
 

@@ -194,13 +194,8 @@ bool faceNeedsFlip(const model::Model& model, const mesh::Mesh& m, int face,
 }  // namespace
 
 mesh::Mesh meshSurface(const model::Model& model, const SurfaceOptions& opt, const Logger& log) {
-  // Gmsh meshes a copy scaled to a unit diagonal: its tolerances are absolute, and the
-  // same part in metres and in millimetres must mesh alike. Sizes go to Gmsh scaled, and
-  // the nodes come back in the model's coordinates and parameters.
-  const model::ScaledShape shape(model, model::normalisingFactor(model));
-  const double s = shape.factor();
   GmshSession session;
-  TagMap map = importModel(model, shape);
+  TagMap map = importModel(model);
   session.throwIfGmshFailed(model.sourceName() + ": importing the model into Gmsh");
 
   double global = opt.size > 0 ? opt.size : model.boundingBox().diagonal() / 40.0;
@@ -213,8 +208,8 @@ mesh::Mesh meshSurface(const model::Model& model, const SurfaceOptions& opt, con
   double hmax = sizes.varying() ? 1e22 : sizes.largest();
   double gmshMin = sizes.varying() ? 0.0 : std::min(hmin, sizes.smallest());
 
-  gmsh::option::setNumber("Mesh.MeshSizeMax", s * hmax);
-  gmsh::option::setNumber("Mesh.MeshSizeMin", s * gmshMin);
+  gmsh::option::setNumber("Mesh.MeshSizeMax", hmax);
+  gmsh::option::setNumber("Mesh.MeshSizeMin", gmshMin);
   // Curvature sizing is galm's own (CurvatureSizing.h), passed through the size callback.
   gmsh::option::setNumber("Mesh.MeshSizeFromCurvature", 0);
   // Interior sizes come from the callback alone: extending boundary sizes inwards would
@@ -225,8 +220,8 @@ mesh::Mesh meshSurface(const model::Model& model, const SurfaceOptions& opt, con
   gmsh::option::setNumber("Mesh.ElementOrder", 1);
   gmsh::option::setNumber("Mesh.RecombineAll", 0);
 
-  gmsh::model::mesh::setSizeCallback([&sizes, s](int dim, int tag, double x, double y, double z) {
-    return s * sizes(dim, tag, Vec3(x, y, z) / s);
+  gmsh::model::mesh::setSizeCallback([&sizes](int dim, int tag, double x, double y, double z) {
+    return sizes(dim, tag, Vec3(x, y, z));
   });
 
   try {
@@ -254,7 +249,7 @@ mesh::Mesh meshSurface(const model::Model& model, const SurfaceOptions& opt, con
   // on, with its parameters there.
   for (int dim = 0; dim <= 2; ++dim)
     for (int tag = 0; tag < model.count(dim); ++tag)
-      copyEntityNodes(dim, map.gmshOfModel[dim][tag], EntityId{dim, tag}, m, vertexOfNode, &shape);
+      copyEntityNodes(dim, map.gmshOfModel[dim][tag], EntityId{dim, tag}, m, vertexOfNode);
 
   // Edges on model edges.
   for (int tag = 0; tag < model.count(1); ++tag) {

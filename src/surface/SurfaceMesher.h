@@ -12,7 +12,6 @@
 #include "common/Log.h"
 #include "mesh/Mesh.h"
 #include "model/Model.h"
-#include "model/Scaled.h"
 
 namespace galm::surface {
 
@@ -51,10 +50,10 @@ struct TagMap {
   std::array<std::vector<int>, 4> gmshOfModel;  ///< [dim][modelTag] -> Gmsh tag
 };
 
-/// Imports `shape` (the model's shape, possibly scaled) into the current Gmsh session and
-/// maps Gmsh tags to model tags. Requires a live GmshSession; `shape` must outlive it.
-/// Throws Error(Meshing) if the entities do not map one to one.
-TagMap importModel(const model::Model& model, const model::ScaledShape& shape);
+/// Imports the model's shape into the current Gmsh session and maps Gmsh tags to model
+/// tags. Requires a live GmshSession. Throws Error(Meshing) if the entities do not map one
+/// to one.
+TagMap importModel(const model::Model& model);
 
 /// Meshes the surfaces of `model` with Gmsh and returns the classified surface mesh.
 /// Throws Error(Meshing) naming the model face if a face gets no triangles.

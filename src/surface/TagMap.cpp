@@ -21,7 +21,7 @@ struct Signature {
   double measure = 0.0;
 };
 
-Signature gmshSignatureScaled(int dim, int tag) {
+Signature gmshSignature(int dim, int tag) {
   Signature s;
   if (dim == 0) {
     std::vector<double> xyz;
@@ -43,14 +43,6 @@ Signature gmshSignatureScaled(int dim, int tag) {
   return s;
 }
 
-// Gmsh's signature of an entity, in model units (Gmsh has the copy scaled by `factor`).
-Signature gmshSignature(int dim, int tag, double factor) {
-  Signature s = gmshSignatureScaled(dim, tag);
-  s.centre /= factor;
-  s.measure /= std::pow(factor, dim);
-  return s;
-}
-
 Signature modelSignature(const model::Model& model, int dim, int tag) {
   Signature s;
   if (dim == 0) {
@@ -64,10 +56,10 @@ Signature modelSignature(const model::Model& model, int dim, int tag) {
 
 }  // namespace
 
-TagMap importModel(const model::Model& model, const model::ScaledShape& shape) {
+TagMap importModel(const model::Model& model) {
   gmsh::vectorpair out;
   try {
-    gmsh::model::occ::importShapesNativePointer(shape.nativeShape(), out, false);
+    gmsh::model::occ::importShapesNativePointer(model.nativeShape(), out, false);
     gmsh::model::occ::synchronize();
   } catch (const std::exception& e) {
     throwMeshing(model.sourceName() + ": Gmsh could not import the model: " + e.what());
@@ -91,7 +83,7 @@ TagMap importModel(const model::Model& model, const model::ScaledShape& shape) {
     map.modelOfGmsh[dim].assign(maxTag + 1, -1);
     map.gmshOfModel[dim].assign(n, -1);
     for (auto& [d, gtag] : ents) {
-      Signature g = gmshSignature(dim, gtag, shape.factor());
+      Signature g = gmshSignature(dim, gtag);
       // Try the conventional 1-based order first: it is right almost always and O(1).
       auto cost = [&](int t) {
         double scale = dim == 1 ? diag : dim == 2 ? diag * diag : diag * diag * diag;

@@ -111,8 +111,7 @@ bool ColumnRefiner::moveTowards(Entity x, const Vec3& to, const ModelGeometry& g
   if (on.dim == 0 || on.dim == 3) return false;
   model::ClosestPoint c = on.dim == 2 ? model_.closestPointOnFace(on.tag, to, mesh_.param(x))
                                       : model_.closestPointOnEdge(on.tag, to);
-  // (Already there, up to round-off at the model's size.)
-  if ((c.point - mesh_.point(x)).norm() < 1e-12 * model_.boundingBox().diagonal()) return true;
+  if ((c.point - mesh_.point(x)).norm() < 1e-12) return true;
   return mesh::repositionVertex(mesh_, x, c.point, c.param, &geometry);
 }
 
