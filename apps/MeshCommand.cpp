@@ -61,6 +61,7 @@ struct MeshArgs {
   double fillSlabAspect = layers::FillSizingOptions{}.maxSlabAspect;
   std::string elements = "tets";
   bool ascii = false;
+  bool scaleInvariant = false;
   int threads = 0;  // 0: every core
   std::string dumpSurface;
   std::string dumpTetgen;
@@ -192,6 +193,7 @@ int runMesh(const MeshArgs& a) {
   }
   options.strictLayers = !a.allowNoLayers;
   options.surface.size = a.size;
+  options.surface.scaleInvariant = options.volume.scaleInvariant = a.scaleInvariant;
   options.surface.elementsPerCircle = a.elementsPerCircle;
   options.surface.minSize = a.minSize;
   options.volume.maxRadiusEdgeRatio = a.quality;
@@ -325,6 +327,10 @@ Command addMeshCommand(CLI::App& app) {
       ->check(CLI::IsMember({"tets", "hybrid"}))
       ->capture_default_str();
   sub->add_flag("--ascii", args->ascii, "Write MSH and VTU files as text (default: binary MSH 4.1 and appended raw VTU, smaller and faster)");
+  sub->add_flag("--scale-invariant", args->scaleInvariant,
+                "Give Gmsh and TetGen the model scaled by a power of two to a canonical size, so that "
+                "the mesh is the same up to the scale whatever unit the part is drawn in (see the "
+                "README's Units; not yet the default)");
   sub->add_option("--threads", args->threads,
                   "Threads for the parallel parts of the run (0: every core); the mesh is the same "
                   "whatever the count")

@@ -9,6 +9,9 @@
 #include <BRepBndLib.hxx>
 #include <BRepClass3d_SolidClassifier.hxx>
 #include <BRepGProp.hxx>
+#include <BRep_TEdge.hxx>
+#include <BRep_TFace.hxx>
+#include <BRep_TVertex.hxx>
 #include <BRep_Tool.hxx>
 #include <Bnd_Box.hxx>
 #include <GProp_GProps.hxx>
@@ -34,7 +37,10 @@ Vec3 ModelImpl::faceNormal(int face, double u, double v) const {
   gp_Vec du, dv;
   g.surface->D1(u, v, p, du, dv);
   Vec3 n = toVec(du.Crossed(dv));
-  if (n.norm() < 1e-14 * std::max(1.0, du.Magnitude() + dv.Magnitude())) {
+  // Relative to the derivatives' own size (a length per parameter unit), so that a model
+  // and its scaled copy find the same points singular.
+  const double scale = du.Magnitude() + dv.Magnitude();
+  if (n.norm() < 1e-14 * scale * scale) {
     // Singular point (a pole or an apex): the normal of a point a little toward the face's
     // middle is the limit that a mesh there needs.
     const double uc = 0.5 * (g.umin + g.umax), vc = 0.5 * (g.vmin + g.vmax);
@@ -153,7 +159,7 @@ ClosestPoint Model::closestPointOnFace(int face, const Vec3& p,
   try {
     // ShapeAnalysis_Surface is robust at singularities and fast with a previous guess.
     ShapeAnalysis_Surface analysis(g.surface);
-    const double precision = std::max(g.tolerance, 1e-9 * std::max(1.0, m.box.diagonal()));
+    const double precision = std::max(g.tolerance, 1e-9 * m.box.diagonal());
     const gp_Pnt P = toPnt(p);
     gp_Pnt2d uv = guess ? analysis.NextValueOfUV(occ::toPnt2d(*guess), P, precision)
                         : analysis.ValueOfUV(P, precision);
@@ -243,11 +249,21 @@ Curvature Model::curvature(int face, const Vec2& uv) const {
   return c;
 }
 
+double storedTolerance(const TopoDS_Shape& s) {
+  if (s.IsNull()) return 0.0;
+  switch (s.ShapeType()) {
+    case TopAbs_VERTEX: return Handle(BRep_TVertex)::DownCast(s.TShape())->Tolerance();
+    case TopAbs_EDGE: return Handle(BRep_TEdge)::DownCast(s.TShape())->Tolerance();
+    case TopAbs_FACE: return Handle(BRep_TFace)::DownCast(s.TShape())->Tolerance();
+    default: return 0.0;
+  }
+}
+
 double Model::tolerance(EntityId e) const {
   const TopoDS_Shape& s = impl_->shapeOf(e);
   switch (e.dim) {
-    case 0: return BRep_Tool::Tolerance(TopoDS::Vertex(s));
-    case 1: return BRep_Tool::Tolerance(TopoDS::Edge(s));
+    case 0:
+    case 1: return storedTolerance(s);
     case 2: return impl_->faces[e.tag].tolerance;
     default: {
       double tol = 0;
@@ -298,7 +314,7 @@ double Model::measure(EntityId e) const {
 bool Model::regionContains(int region, const Vec3& p) const {
   impl_->check({3, region}, 3);
   try {
-    const double tol = std::max(1e-9 * impl_->box.diagonal(), 1e-12);
+    const double tol = 1e-9 * impl_->box.diagonal();
     BRepClass3d_SolidClassifier classifier(impl_->maps[3].FindKey(region + 1), toPnt(p), tol);
     const TopAbs_State state = classifier.State();
     return impl_->regionInverted[region] ? state == TopAbs_OUT : state == TopAbs_IN;

@@ -159,7 +159,8 @@ class Model {
   ParamRange paramRange(EntityId e) const;
   /// Principal curvatures of a face at (u, v).
   Curvature curvature(int face, const Vec2& uv) const;
-  /// Geometric tolerance of a vertex, edge or face (OCCT's BRep_Tool::Tolerance).
+  /// Geometric tolerance of a vertex, edge or face, as stored on the shape (not raised to
+  /// OCCT's absolute 1e-7 as BRep_Tool::Tolerance reads it, so that it scales with the model).
   double tolerance(EntityId e) const;
   /// Bounding box of an entity; of the whole model for EntityId{} (none).
   Box boundingBox(EntityId e = {}) const;

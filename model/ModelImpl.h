@@ -78,8 +78,13 @@ struct FaceGeom {
   std::shared_ptr<std::once_flag> classifierOnce = std::make_shared<std::once_flag>();
   double sign = 1.0;             ///< -1 if the stored face is TopAbs_REVERSED
   double umin = 0, umax = 0, vmin = 0, vmax = 0;  ///< UV bounds of the trimmed face
-  double tolerance = 1e-7;       ///< BRep_Tool::Tolerance of the face
+  double tolerance = 1e-7;       ///< storedTolerance of the face
 };
+
+/// The tolerance stored on a vertex, edge or face, as it is: BRep_Tool::Tolerance raises
+/// what it reads to Precision::Confusion() (an absolute 1e-7), so that a part scaled down
+/// would keep tolerances that did not scale. 0 for other shapes.
+double storedTolerance(const TopoDS_Shape& s);
 
 /// Per-edge geometry prepared once.
 struct EdgeGeom {

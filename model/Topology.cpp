@@ -151,7 +151,7 @@ void ModelImpl::buildGeometry() {
     g.surface = BRep_Tool::Surface(face);
     g.sign = isReversed(face.Orientation()) ? -1.0 : 1.0;
     BRepTools::UVBounds(face, g.umin, g.umax, g.vmin, g.vmax);
-    g.tolerance = BRep_Tool::Tolerance(face);
+    g.tolerance = storedTolerance(face);
   }
   edges.resize(maps[1].Extent());
   for (int e = 0; e < maps[1].Extent(); ++e) {
@@ -163,6 +163,9 @@ void ModelImpl::buildGeometry() {
   }
   Bnd_Box b;
   BRepBndLib::Add(shape, b, false);
+  // Get() would widen the box by OCCT's gap, an absolute length (Precision::Confusion()
+  // at least): the box, and the sizes derived from it, would then not scale with the model.
+  b.SetGap(0.0);
   if (!b.IsVoid()) {
     double x0, y0, z0, x1, y1, z1;
     b.Get(x0, y0, z0, x1, y1, z1);

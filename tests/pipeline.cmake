@@ -26,5 +26,5 @@ else()
   message(STATUS "cgnscheck (Debian cgns-convert) not found: the CGNS writer's cgnscheck tests are not built")
 endif()
 galm_test(bulk_build_tests BulkBuildTest.cpp LIBS driver)
-# A model at another scale (model/Scaled.h).
-galm_test(scale_tests ScaleInvarianceTest.cpp LIBS model)
+# Scale invariance: a model at another scale (model/Scaled.h), meshed alike.
+galm_test(scale_tests ScaleInvarianceTest.cpp LIBS driver attrib model TIMEOUT 1200)

@@ -25,4 +25,8 @@ inline constexpr double kSliverDihedralDeg = 165.0;
 /// Quality swaps (13.2) work around tets whose largest dihedral angle exceeds this.
 inline constexpr double kSwapDihedralDeg = 150.0;
 
+/// Two points closer than this fraction of the model's bounding-box diagonal are the same
+/// point up to round-off (a relative bound: a model in metres and in millimetres alike).
+inline constexpr double kRoundOffRelative = 1e-12;
+
 }  // namespace galm

@@ -37,13 +37,19 @@ std::vector<double> distancesToWalls(const mesh::Mesh& m, const std::vector<Wall
   std::vector<double> out(rays.size(), std::numeric_limits<double>::infinity());
   if (triangles.empty()) return out;
   Tree tree(triangles.begin(), triangles.end());
+  const auto box = tree.bbox();
+  const double reach = std::max(std::sqrt(CGAL::square(box.xmax() - box.xmin()) + CGAL::square(box.ymax() - box.ymin()) +
+                                          CGAL::square(box.zmax() - box.zmin())),
+                                std::numeric_limits<double>::min());
   for (size_t i = 0; i < rays.size(); ++i) {
     const WallRay& r = rays[i];
     // The ray starts a little off the wall (one from a model edge or corner runs in the
     // plane of the faces there, which must not count as hit at distance 0).
     const Vec3 start = r.origin + r.offset * r.direction;
-    const K::Ray_3 ray(toCgal(start), K::Vector_3(r.direction.x(), r.direction.y(),
-                                                  r.direction.z()));
+    // The ray's vector as long as the walls' box: a unit vector would put CGAL's second
+    // point one model unit away, rounded differently at every scale of the model.
+    const Vec3 reachVector = reach * r.direction;
+    const K::Ray_3 ray(toCgal(start), K::Vector_3(reachVector.x(), reachVector.y(), reachVector.z()));
     // The base vertex's own triangles touch the ray at its origin, and a triangle in the
     // ray's plane runs along it: neither is a wall across.
     const K::Point_3 ahead = ray.point(1);

@@ -5,8 +5,11 @@
 #include <algorithm>
 #include <cstdio>
 #include <limits>
+#include <optional>
 
 #include "common/Error.h"
+#include "common/Normalise.h"
+#include "model/Scaled.h"
 #include "surface/CurvatureSizing.h"
 #include "surface/GmshNodes.h"
 #include "surface/GmshSession.h"
@@ -195,7 +198,13 @@ bool faceNeedsFlip(const model::Model& model, const mesh::Mesh& m, int face,
 
 mesh::Mesh meshSurface(const model::Model& model, const SurfaceOptions& opt, const Logger& log) {
   GmshSession session;
-  TagMap map = importModel(model);
+  // With scaleInvariant, Gmsh meshes the model's canonical copy (common/Normalise.h): the
+  // nodes come back at exactly the points Gmsh made, divided by the factor.
+  const double factor = opt.scaleInvariant ? normalisingFactor(model.boundingBox().diagonal()) : 1.0;
+  std::optional<model::Model> normalised;
+  if (factor != 1.0) normalised.emplace(model::scaledModel(model, factor));
+  const model::Model& meshed = normalised ? *normalised : model;
+  TagMap map = importModel(meshed);
   session.throwIfGmshFailed(model.sourceName() + ": importing the model into Gmsh");
 
   double global = opt.size > 0 ? opt.size : model.boundingBox().diagonal() / 40.0;
@@ -205,8 +214,9 @@ mesh::Mesh meshSurface(const model::Model& model, const SurfaceOptions& opt, con
   SizeField sizes(model, map, opt, global, hmin);
   // Sizes that vary in space are known only at the points Gmsh asks about: leave Gmsh's
   // clamps open then (the attribute file validated them positive and finite).
-  double hmax = sizes.varying() ? 1e22 : sizes.largest();
-  double gmshMin = sizes.varying() ? 0.0 : std::min(hmin, sizes.smallest());
+  // (Gmsh's clamps are in the normalised copy's units.)
+  const double hmax = sizes.varying() ? 1e22 : factor * sizes.largest();
+  const double gmshMin = sizes.varying() ? 0.0 : factor * std::min(hmin, sizes.smallest());
 
   gmsh::option::setNumber("Mesh.MeshSizeMax", hmax);
   gmsh::option::setNumber("Mesh.MeshSizeMin", gmshMin);
@@ -220,8 +230,10 @@ mesh::Mesh meshSurface(const model::Model& model, const SurfaceOptions& opt, con
   gmsh::option::setNumber("Mesh.ElementOrder", 1);
   gmsh::option::setNumber("Mesh.RecombineAll", 0);
 
-  gmsh::model::mesh::setSizeCallback([&sizes](int dim, int tag, double x, double y, double z) {
-    return sizes(dim, tag, Vec3(x, y, z));
+  // Gmsh asks at points of the normalised copy; sizes are the model's, scaled alike.
+  const double back = 1.0 / factor;
+  gmsh::model::mesh::setSizeCallback([&sizes, factor, back](int dim, int tag, double x, double y, double z) {
+    return factor * sizes(dim, tag, back * Vec3(x, y, z));
   });
 
   try {
@@ -250,6 +262,12 @@ mesh::Mesh meshSurface(const model::Model& model, const SurfaceOptions& opt, con
   for (int dim = 0; dim <= 2; ++dim)
     for (int tag = 0; tag < model.count(dim); ++tag)
       copyEntityNodes(dim, map.gmshOfModel[dim][tag], EntityId{dim, tag}, m, vertexOfNode);
+  if (normalised)
+    for (mesh::Entity v : m.entities(0)) {
+      const EntityId on = m.classification(v);
+      m.setPoint(v, back * m.point(v),
+                 on.dim == 1 || on.dim == 2 ? model::unscaledParam(meshed, on, m.param(v), factor) : m.param(v));
+    }
 
   // Edges on model edges.
   for (int tag = 0; tag < model.count(1); ++tag) {

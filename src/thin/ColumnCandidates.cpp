@@ -11,6 +11,7 @@
 
 #include "common/Check.h"
 #include "common/Predicates.h"
+#include "common/Thresholds.h"
 #include "mesh/Modify.h"
 #include "mesh/Quality.h"
 #include "thin/CentroidSplit.h"
@@ -111,7 +112,7 @@ bool ColumnRefiner::moveTowards(Entity x, const Vec3& to, const ModelGeometry& g
   if (on.dim == 0 || on.dim == 3) return false;
   model::ClosestPoint c = on.dim == 2 ? model_.closestPointOnFace(on.tag, to, mesh_.param(x))
                                       : model_.closestPointOnEdge(on.tag, to);
-  if ((c.point - mesh_.point(x)).norm() < 1e-12) return true;
+  if ((c.point - mesh_.point(x)).norm() <= kRoundOffRelative * model_.boundingBox().diagonal()) return true;
   return mesh::repositionVertex(mesh_, x, c.point, c.param, &geometry);
 }
 

@@ -263,7 +263,7 @@ class Searcher {
     const Vec3& x = mesh_.point(v);
     Vec2 uv = mesh_.param(v);
     if (mesh_.classification(v) != EntityId{2, face} ||
-        (model_.facePoint(face, uv) - x).norm() > 1e-6 * (1.0 + x.norm()))
+        (model_.facePoint(face, uv) - x).norm() > model_.tolerance(EntityId{2, face}))
       uv = model_.closestPointOnFace(face, x, paramGuess(mesh_, v, face)).param;
     Vec3 n = model_.normal(FaceUse{face, +1}, uv);
     if (!std::isfinite(n.x()) || n.squaredNorm() < 0.5) return discrete;

@@ -83,7 +83,7 @@ std::string BodyRemesher::keepAcrossEdge(int e, int foreign, const std::function
   if (int(chain.size()) - 1 != n_)
     return what + "has " + std::to_string(chain.size() - 1) + " edges, more than the " +
            std::to_string(n_) + " asked";
-  if ((mesh_.point(chain.back()) - path->points.back().point).norm() > 1e-6 * walls_.thickness + 1e-12)
+  if ((mesh_.point(chain.back()) - path->points.back().point).norm() > 1e-6 * walls_.thickness)
     return what + "does not end at the image of its reference corner";
   path->existing.assign(chain.begin() + 1, chain.end());
   for (int k = 0; k < n_; ++k) {

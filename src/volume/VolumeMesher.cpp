@@ -13,6 +13,7 @@
 
 #include "common/Check.h"
 #include "common/Error.h"
+#include "common/Normalise.h"
 #include "common/Parallel.h"
 #include "volume/TetGenRun.h"
 #include "common/Predicates.h"
@@ -172,6 +173,17 @@ void fillTetGenInput(const mesh::Mesh& m, const CavityBoundary& b, tetgenio& in)
   }
 }
 
+// Scales TetGen's input points into the canonical range by a power of two; returns the factor.
+double normaliseTetGenInput(tetgenio& in) {
+  Eigen::AlignedBox3d box;
+  for (int i = 0; i < in.numberofpoints; ++i)
+    box.extend(Vec3(in.pointlist[3 * i], in.pointlist[3 * i + 1], in.pointlist[3 * i + 2]));
+  const double factor = box.isEmpty() ? 1.0 : normalisingFactor(box.diagonal().norm());
+  if (factor != 1.0)
+    for (int i = 0; i < 3 * in.numberofpoints; ++i) in.pointlist[i] *= factor;
+  return factor;
+}
+
 // TetGen's switches: a PLC kept as given (Y), neighbours (n), 0-based (z), quality bounds.
 std::string tetgenSwitches(const VolumeOptions& opt) {
   std::string sw = "pYnz";
@@ -292,10 +304,11 @@ std::vector<int> regionsOfTets(const mesh::Mesh& m, const std::vector<CavityFace
   return region;
 }
 
-// Adds the vertices TetGen inserted and the tets inside regions, classified on their
-// region; returns the number of tets made.
+// Adds the vertices TetGen inserted (its points times `back`, the inverse of the input's
+// scaling) and the tets inside regions, classified on their region; returns the number of
+// tets made.
 size_t addFillTets(mesh::Mesh& m, const TetGenOutput& out, const std::vector<Entity>& vertexOfPoint,
-                   const std::vector<int>& region) {
+                   const std::vector<int>& region, double back) {
   const int inputPoints = int(vertexOfPoint.size()), nt = out.tetCount();
   const int* tv = out.tets.data();
   std::vector<Entity> vertexOf(out.pointCount());
@@ -306,7 +319,7 @@ size_t addFillTets(mesh::Mesh& m, const TetGenOutput& out, const std::vector<Ent
       for (int j = 0; j < 4; ++j) regionOfPoint[tv[4 * t + j]] = region[t];
   for (int p = inputPoints; p < out.pointCount(); ++p)
     if (regionOfPoint[p] >= 0)
-      vertexOf[p] = m.createVertex(Vec3(out.points[3 * p], out.points[3 * p + 1], out.points[3 * p + 2]),
+      vertexOf[p] = m.createVertex(back * Vec3(out.points[3 * p], out.points[3 * p + 1], out.points[3 * p + 2]),
                                    EntityId{3, regionOfPoint[p]});
   // The tets inside regions, positively ordered (in parallel), then made all at once.
   std::vector<int> keptTets;
@@ -378,13 +391,19 @@ void fillCavity(mesh::Mesh& m, const std::vector<CavityFace>& cavityFaces,
   const CavityBoundary boundary = cavityBoundary(m, faces);
   tetgenio in;
   fillTetGenInput(m, boundary, in);
-  const std::string sw = tetgenSwitches(opt);
-  if (!opt.dumpInput.empty()) dumpTetGenInput(in, opt.dumpInput, sw, log);
+  if (!opt.dumpInput.empty()) dumpTetGenInput(in, opt.dumpInput, tetgenSwitches(opt), log);
+  // With scaleInvariant, TetGen fills the cavity's canonical copy (common/Normalise.h): its
+  // absolute constants would otherwise make a part in metres and in millimetres fill
+  // differently.
+  const double factor = opt.scaleInvariant ? normaliseTetGenInput(in) : 1.0, back = 1.0 / factor;
+  VolumeOptions scaled = opt;
+  if (scaled.maxVolume > 0) scaled.maxVolume *= factor * factor * factor;
+  const std::string sw = tetgenSwitches(scaled);
   const TetGenOutput out = runTetGen(sw, in);
   if (out.tetCount() == 0) throwMeshing("volume: TetGen made no tetrahedra");
   checkInputPointsKept(out, in);
   const std::vector<int> region = regionsOfTets(m, faces, boundary.tris, out);
-  const size_t kept = addFillTets(m, out, boundary.vertexOfPoint, region);
+  const size_t kept = addFillTets(m, out, boundary.vertexOfPoint, region, back);
   if (kept == 0) throwMeshing("volume: no tetrahedron lies inside a model region");
   repairFill(m, opt, hadTets, firstNewTet, log);
   if (opt.verbose)
