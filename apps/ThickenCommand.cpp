@@ -23,6 +23,7 @@ struct ThickenArgs {
   int through = thin::ThickenOptions{}.through;
   double wallRatio = thin::ThickenOptions{}.wallRatio;
   double swapAbove = thin::ThickenOptions{}.swapAboveDeg;
+  bool scaleInvariant = thin::ThickenOptions{}.scaleInvariant;
   bool quiet = false;
 };
 
@@ -85,6 +86,7 @@ int runThicken(const ThickenArgs& a) {
   options.through = a.through;
   options.wallRatio = a.wallRatio;
   options.swapAboveDeg = a.swapAbove;
+  options.scaleInvariant = a.scaleInvariant;
   StageTimer thickenTimer(log, "thicken");
   thin::ThickenReport report = thin::thicken(contents.mesh, model, options, log);
   thickenTimer.done(std::to_string(report.after.tets) + " tets");
@@ -126,6 +128,9 @@ Command addThickenCommand(CLI::App& app) {
                   "many degrees (180 turns them off)")
       ->check(CLI::Range(90.0, 180.0))
       ->capture_default_str();
+  sub->add_flag("--scale-invariant", args->scaleInvariant,
+                "TetGen refills beside rebuilt bodies on the cavity scaled by a power of two to a "
+                "canonical size, as galm mesh --scale-invariant does");
   sub->add_flag("-q,--quiet", args->quiet, "No progress lines");
   return [args] { return runThicken(*args); };
 }

@@ -53,6 +53,7 @@ void applyThicknessRequests(const model::Model& model, const PipelineOptions& op
     StageTimer timer(log, "thickness");
     thin::ThickenOptions o;
     o.through = elements;
+    o.scaleInvariant = options.volume.scaleInvariant;
     o.faces.assign(faces.begin(), faces.end());
     if (!layerOfKey.empty())
       o.isFixed = [&](mesh::Entity t) { return layerOfKey.count(key(t)) > 0; };

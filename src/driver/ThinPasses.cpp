@@ -58,6 +58,7 @@ std::vector<thin::PathSplitStats> splitPathsLeft(const model::Model& model, cons
     if (r.after.deficient == 0 || !facesFor.count(r.through)) continue;
     thin::ThickenOptions to;
     to.through = r.through;
+    to.scaleInvariant = options.volume.scaleInvariant;
     to.faces.assign(facesFor.at(r.through).begin(), facesFor.at(r.through).end());
     thin::OppositeOptions so;
     so.through = to.through;
@@ -318,6 +319,7 @@ void cutThinWalls(const model::Model& model, const PipelineOptions& options,
       StageTimer timer(log, "thickness");
       thin::ThickenOptions to;
       to.through = elements;
+      to.scaleInvariant = options.volume.scaleInvariant;
       for (int f = 0; f < split->model.count(2); ++f) {
         const EntityId on = split->origin[2][size_t(f)];
         if (on.dim == 2 && faces.count(on.tag)) to.faces.push_back(f);
@@ -354,6 +356,7 @@ void cutThinWalls(const model::Model& model, const PipelineOptions& options,
     thin::ThickenReport& r = reports[i++];
     thin::ThickenOptions to;
     to.through = elements;
+    to.scaleInvariant = options.volume.scaleInvariant;
     to.faces.assign(faces.begin(), faces.end());
     // The walls rebuilt on the cut model, as faces of the model.
     std::set<int> rebuilt;

@@ -52,10 +52,11 @@ class BodyRemesher {
  public:
   /// A rebuild of regions of `mesh` from `search` (made on this mesh) with n elements
   /// through and node levels `levels`; `otherSide` takes the side with fewer faces as the
-  /// reference; `rebuilt` are the regions rebuilt before, `layered` those whose tets stay.
+  /// reference; `rebuilt` are the regions rebuilt before, `layered` those whose tets stay;
+  /// `scaleInvariant`: the neighbours' refill on TetGen's canonical copy.
   BodyRemesher(mesh::Mesh& mesh, const model::Model& model, const OppositeSearch& search, int n,
                const std::vector<double>& levels, bool otherSide, const std::set<int>& rebuilt,
-               const std::set<int>& layered);
+               const std::set<int>& layered, bool scaleInvariant = false);
 
   /// Plans and, if the plan holds, commits the rebuild of `region`; the mesh is as it was
   /// if it does not (the reason says why).
@@ -190,6 +191,7 @@ class BodyRemesher {
   bool otherSide_;                ///< the reference side is the one with fewer faces
   const std::set<int>& rebuilt_;  ///< regions rebuilt before this one
   const std::set<int>& layered_;  ///< regions with boundary layers (every tet stays)
+  bool scaleInvariant_;            ///< the neighbours' refill on TetGen's canonical copy
   std::set<int> refill_;          ///< side strips shared with a neighbour, whose tets are made again
   ReusedImages reused_;           ///< reference vertex -> the existing seam vertex that is its image
   int region_ = -1;               ///< the region being rebuilt

@@ -254,7 +254,7 @@ NeighbourCavity openNeighbours(Mesh& mesh, const ModelClosure& closure, const st
   return out;
 }
 
-void refillNeighbours(Mesh& mesh, const NeighbourCavity& cavity, int body) {
+void refillNeighbours(Mesh& mesh, const NeighbourCavity& cavity, int body, bool scaleInvariant) {
   std::vector<volume::CavityFace> faces;
   for (const NeighbourCavity::Face& f : cavity.faces) {
     Entity t = mesh.findEntity(Topo::Triangle, f.vertices);
@@ -282,6 +282,7 @@ void refillNeighbours(Mesh& mesh, const NeighbourCavity& cavity, int body) {
                               : volume::CavityFace{t, -1, beyond->second});
   }
   volume::VolumeOptions options;
+  options.scaleInvariant = scaleInvariant;
   options.flatTriangles.maxAngleDeg = 0;  // the hole's faces are shared with kept tets
   volume::fillCavity(mesh, faces, options);
 }

@@ -64,7 +64,8 @@ NeighbourCavity openNeighbours(mesh::Mesh& mesh, const ModelClosure& closure,
 
 /// Fills the hole of `cavity` again with TetGen, between the faces that stayed and the new
 /// triangles on the re-made faces (classified on them, with the rebuilt body's tet on their
-/// other side). Throws Error(Meshing) if TetGen cannot.
-void refillNeighbours(mesh::Mesh& mesh, const NeighbourCavity& cavity, int body);
+/// other side). Throws Error(Meshing) if TetGen cannot. `scaleInvariant`: TetGen fills the
+/// hole's canonical copy (volume::VolumeOptions::scaleInvariant).
+void refillNeighbours(mesh::Mesh& mesh, const NeighbourCavity& cavity, int body, bool scaleInvariant = false);
 
 }  // namespace galm::thin

@@ -168,7 +168,7 @@ bool remeshBodies(mesh::Mesh& mesh, const model::Model& model, const ThickenOpti
   report.bodies = remeshThinBodies(mesh, model, search, options.through,
                                    pathLevels(options.through, options.wallRatio),
                                    [&] { return findOppositeVertices(mesh, model, searchOptions(options)); },
-                                   layered);
+                                   layered, options.scaleInvariant);
   bool remeshed = false;
   for (const BodyRemesh& b : report.bodies) {
     remeshed |= b.remeshed;

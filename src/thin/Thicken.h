@@ -27,6 +27,9 @@ struct ThickenOptions {
   std::vector<int> faces;  ///< reference model faces (empty: every face)
   /// 13.2 quality swaps around tets whose largest dihedral exceeds this (degrees; 180: off).
   double swapAboveDeg = kSwapDihedralDeg;
+  /// TetGen refills beside a rebuilt body's side strips on the cavity's canonical copy
+  /// (volume::VolumeOptions::scaleInvariant).
+  bool scaleInvariant = false;
   /// Tets that must stay as they are (boundary-layer tets). Regions that hold any are not
   /// rebuilt, nor bodies whose rebuild would change their faces; where there are any, the
   /// column method and the quality swaps (which change tets anywhere) are not run, and the

@@ -102,7 +102,7 @@ int BodyRemesher::commit(int region) {
   }
   if (!hole) return 0;
   const int before = mesh_.count(Topo::Tet);
-  refillNeighbours(mesh_, *hole, region);
+  refillNeighbours(mesh_, *hole, region, scaleInvariant_);
   return mesh_.count(Topo::Tet) - before;
 }
 }  // namespace galm::thin

@@ -14,9 +14,10 @@ using mesh::Mesh;
 
 BodyRemesher::BodyRemesher(Mesh& mesh, const model::Model& model, const OppositeSearch& search,
                            int n, const std::vector<double>& levels, bool otherSide,
-                           const std::set<int>& rebuilt, const std::set<int>& layered)
+                           const std::set<int>& rebuilt, const std::set<int>& layered,
+                           bool scaleInvariant)
     : mesh_(mesh), model_(model), search_(search), n_(n), levels_(levels), closure_(model),
-      otherSide_(otherSide), rebuilt_(rebuilt), layered_(layered) {
+      otherSide_(otherSide), rebuilt_(rebuilt), layered_(layered), scaleInvariant_(scaleInvariant) {
   walls_.closure = &closure_;
 }
 
@@ -54,19 +55,21 @@ std::vector<BodyRemesh> remeshThinBodies(Mesh& mesh, const model::Model& model,
                                          const OppositeSearch& search, int through,
                                          const std::vector<double>& levels,
                                          const std::function<OppositeSearch()>& searchAgain,
-                                         const std::set<int>& layered) {
+                                         const std::set<int>& layered, bool scaleInvariant) {
   std::vector<BodyRemesh> out;
   std::set<int> rebuilt;
   std::optional<OppositeSearch> fresh;  // after a neighbour's tets were made again
   for (int r = 0; r < model.count(3); ++r) {
     const OppositeSearch& current = fresh ? *fresh : search;
-    BodyRemesh first = BodyRemesher(mesh, model, current, through, levels, false, rebuilt, layered).run(r);
+    BodyRemesh first =
+        BodyRemesher(mesh, model, current, through, levels, false, rebuilt, layered, scaleInvariant).run(r);
     // Where the walls' CAD faces differ too much for one side's imprint, the other side
     // may serve as the reference. (Not where the topology was made to match and only the
     // geometry failed: projecting the other way rarely unfolds what folds one way, and the
     // imprint costs as much again.)
     if (!first.remeshed && !first.opposite.empty() && !first.folded) {
-      BodyRemesh second = BodyRemesher(mesh, model, current, through, levels, true, rebuilt, layered).run(r);
+      BodyRemesh second =
+          BodyRemesher(mesh, model, current, through, levels, true, rebuilt, layered, scaleInvariant).run(r);
       if (second.remeshed)
         first = second;
       else

@@ -43,10 +43,11 @@ struct BodyRemesh {
 /// `searchAgain` then gives the search on the changed mesh, for the regions after it.
 /// Regions in `layered` (with boundary-layer tets) keep every tet: they are not rebuilt,
 /// refilled or split along seams, so a body that would change them is left as it was.
+/// `scaleInvariant`: the refills run on TetGen's canonical copy (VolumeOptions).
 std::vector<BodyRemesh> remeshThinBodies(mesh::Mesh& mesh, const model::Model& model,
                                          const OppositeSearch& search, int through,
                                          const std::vector<double>& levels,
                                          const std::function<OppositeSearch()>& searchAgain = {},
-                                         const std::set<int>& layered = {});
+                                         const std::set<int>& layered = {}, bool scaleInvariant = false);
 
 }  // namespace galm::thin
