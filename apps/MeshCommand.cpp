@@ -61,7 +61,7 @@ struct MeshArgs {
   double fillSlabAspect = layers::FillSizingOptions{}.maxSlabAspect;
   std::string elements = "tets";
   bool ascii = false;
-  bool scaleInvariant = false;
+  bool scaleInvariant = driver::PipelineOptions{}.volume.scaleInvariant;
   int threads = 0;  // 0: every core
   std::string dumpSurface;
   std::string dumpTetgen;
@@ -327,10 +327,11 @@ Command addMeshCommand(CLI::App& app) {
       ->check(CLI::IsMember({"tets", "hybrid"}))
       ->capture_default_str();
   sub->add_flag("--ascii", args->ascii, "Write MSH and VTU files as text (default: binary MSH 4.1 and appended raw VTU, smaller and faster)");
-  sub->add_flag("--scale-invariant", args->scaleInvariant,
+  sub->add_flag("--scale-invariant,!--no-scale-invariant", args->scaleInvariant,
                 "Give Gmsh and TetGen the model scaled by a power of two to a canonical size, so that "
                 "the mesh is the same up to the scale whatever unit the part is drawn in (see the "
-                "README's Units; not yet the default)");
+                "README's Units); --no-scale-invariant meshes at the model's own scale")
+      ->capture_default_str();
   sub->add_option("--threads", args->threads,
                   "Threads for the parallel parts of the run (0: every core); the mesh is the same "
                   "whatever the count")

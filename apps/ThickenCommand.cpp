@@ -128,9 +128,10 @@ Command addThickenCommand(CLI::App& app) {
                   "many degrees (180 turns them off)")
       ->check(CLI::Range(90.0, 180.0))
       ->capture_default_str();
-  sub->add_flag("--scale-invariant", args->scaleInvariant,
+  sub->add_flag("--scale-invariant,!--no-scale-invariant", args->scaleInvariant,
                 "TetGen refills beside rebuilt bodies on the cavity scaled by a power of two to a "
-                "canonical size, as galm mesh --scale-invariant does");
+                "canonical size, as galm mesh does by default")
+      ->capture_default_str();
   sub->add_flag("-q,--quiet", args->quiet, "No progress lines");
   return [args] { return runThicken(*args); };
 }

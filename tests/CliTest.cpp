@@ -4,6 +4,8 @@
 
 #include "CliRun.h"
 #include "model/Construct.h"
+#include "model/Model.h"
+#include "model/Scaled.h"
 
 #include <array>
 #include <cmath>
@@ -326,4 +328,38 @@ TEST(Cli, HybridLayersAreWrittenAsPrismsAndPyramids) {
   std::getline(f, first);
   std::getline(f, second);
   EXPECT_EQ(second, "NDIME= 3");
+}
+
+namespace {
+
+// The "counts" object of `galm check --json` on a mesh file.
+std::string countsOf(const std::string& mesh) {
+  CliRun c = run("check " + mesh + " --json");
+  EXPECT_EQ(c.code, 0) << c.output;
+  std::smatch m;
+  return std::regex_search(c.output, m, std::regex("\"counts\":\\s*\\{[^}]*\\}")) ? m.str() : c.output;
+}
+
+}  // namespace
+
+// The bracket drawn 1024 times smaller (a power of two: the copy is exact) meshes by
+// default exactly as the sample, count for count, because Gmsh and TetGen get both at one
+// canonical scale (README, Units); --no-scale-invariant hands Gmsh the part at its own
+// scale, where Gmsh's absolute constants give another mesh (4624 vertices against 4554,
+// ScaleInvarianceTest), still a valid one.
+TEST(Cli, ScaleInvarianceIsTheDefaultAndCanBeTurnedOff) {
+  const std::string unit = tmp("bracket_1.brep"), small = tmp("bracket_2m10.brep"), ref = tmp("scale_ref.msh"),
+                    def = tmp("scale_def.msh"), off = tmp("scale_off.msh");
+  // Both through the same reader: the part as read from the sample, and 1024 times smaller.
+  const galm::model::Model part = galm::model::Model::load(sample());
+  galm::model::writeBrep(part, unit);
+  galm::model::writeBrep(galm::model::scaledModel(part, 1.0 / 1024), small);
+  ASSERT_EQ(run("mesh " + unit + " -o " + ref + " -q").code, 0);
+  CliRun d = run("mesh " + small + " -o " + def + " -q");
+  ASSERT_EQ(d.code, 0) << d.output;
+  EXPECT_EQ(countsOf(def), countsOf(ref));
+  CliRun o = run("mesh " + small + " --no-scale-invariant -o " + off + " -q");
+  ASSERT_EQ(o.code, 0) << o.output;
+  EXPECT_NE(countsOf(off), countsOf(ref));
+  EXPECT_NE(run("check " + off).output.find("verify: valid"), std::string::npos);
 }

@@ -116,6 +116,29 @@ TEST(LayerCells, VertexBlendStartsWithOneTet) {
   EXPECT_TRUE(checkCell(c, t, 1).valid);
 }
 
+// An edge blend's cell at a wing's tip (a convex edge of about 90 degrees, the numbers of
+// LayerJunction.WingStubOnASymmetryPlane): two curves of vertex A's fan, the tip's normal
+// (made first, index 0) and the fan's last step 7.5 degrees from it (made with the blends,
+// index 2), and the neighbouring vertex B's curve 11 degrees from the normal (index 1). By
+// curve index B's curve would sit between the fan's two and set the quads' diagonals
+// crosswise: cell 1 then splits into a 176-degree sliver. The vertex-ID order keeps a
+// vertex's curves together, whichever of A and B comes first, and every cell is valid.
+TEST(LayerCells, ABlendCellOrdersItsLoneCurveOutsideTheFan) {
+  const Vec3 a(0.349863, -0.4, 0.0198844), b(0.339838, -0.4, 0.0210857);
+  const std::vector<double> heights = {0.01, 0.022, 0.0364, 0.05368, 0.074416};  // ratio 1.2
+  for (const auto& [vertexA, vertexB] : {std::pair{5, 4}, std::pair{4, 5}}) {
+    std::vector<GrowthCurve> c = {curve(vertexA, a, {0, 1, 0}, heights),
+                                  curve(vertexB, b, {0.0230985, 0.980784, 0.193724}, heights),
+                                  curve(vertexA, a, {0.0156263, 0.991443, 0.129605}, heights)};
+    const std::array<int, 3> t = {2, 0, 1};
+    for (int l = 0; l < 5; ++l) {
+      const PrismCheck check = checkCell(c, t, l);
+      EXPECT_TRUE(check.valid) << "A " << vertexA << ", B " << vertexB << ", cell " << l << ": "
+                               << check.maxDihedralDeg << " degrees";
+    }
+  }
+}
+
 // Curves without layers at a shared vertex are one node: a blend between them vanishes.
 TEST(LayerCells, CurvesWithoutLayersAreOneNode) {
   std::vector<GrowthCurve> c = {curve(0, {0, 0, 0}, {0, 0, 1}, {}), curve(0, {0, 0, 0}, {1, 0, 0}, {}),

@@ -343,9 +343,9 @@ TEST(LayerJunction, WingStubOnASymmetryPlaneKeepsItsLayersAtTheRoot) {
     blendsOnThePlane += run.layers.isBlendCurve[c] && run.layers.curves[c].layerCount() > 0 &&
                         run.layers.curves[c].classification[1].dim == 2;
   EXPECT_GT(blendsOnThePlane, 0);
-  // Over all wall vertices the 95% of issue 4: the sharp trailing edge and the flat tip
-  // prune a few cells, away from the root.
-  expectFirstHeights(run.result, m, wing, 0.95, 0.95);
+  // Over all wall vertices as on the other cases: the edge blends around the flat tip keep
+  // their cells valid, as long as the tip's fans are ordered by vertex (LayerCells.cpp).
+  expectFirstHeights(run.result, m, wing, 0.95, 0.98);
 }
 
 // A wall continued by a face without layers at a wide angle: a floor creased by 10 degrees

@@ -8,6 +8,7 @@ galm_test(layer_gap_tests LayerGapTest.cpp LIBS driver layers)
 galm_test(layer_collision_cases_tests LayerCollisionCasesTest.cpp LIBS driver layers)
 # The collision index of the local re-checks against whole checks.
 galm_test(collision_index_tests CollisionIndexTest.cpp LIBS layers)
+galm_test(folded_faces_tests FoldedFacesTest.cpp LIBS layers)
 # Layers meeting faces without layers (issue 17): a box on a floor, a cylinder through a
 # plane at 90 and 60 degrees, a pipe with inlet and outlet; boundary growth curves on those
 # faces and the faces retriangulated around them.

@@ -34,10 +34,19 @@ std::vector<CellTet> cellTets(const std::vector<GrowthCurve>& curves,
                               const std::array<int, 3>& t, int layer) {
   std::array<NodeKey, 6> keys;
   std::array<const Vec3*, 6> points;
+  // The order of the vertex-ID rule: base vertices by index, then curve nodes by their base
+  // vertex, curve and level. Keeping the curves of one vertex together (a blend's fan among
+  // them, whose curves are made after every other) puts a blend cell's lone curve before or
+  // after both curves of the fan; between them it would set the quads' diagonals crosswise,
+  // and that split leaves a sliver (176 degrees at the first fan step of a wing's tip) where
+  // the other two are fine.
+  std::array<std::array<int, 4>, 6> order;
   for (int i = 0; i < 6; ++i) {
     const int level = layer + i / 3;
     keys[i] = nodeKeyOf(curves, t[i % 3], level);
     points[i] = &nodePointOf(curves, t[i % 3], level);
+    order[i] = keys[i].curve < 0 ? std::array<int, 4>{0, keys[i].level, 0, 0}
+                                 : std::array<int, 4>{1, curves[t[i % 3]].base.index, keys[i].curve, keys[i].level};
   }
   // The cell's faces, oriented outwards (bottom 0 1 2 is counter-clockwise seen from the
   // top): bottom, top, and the side over each base edge.
@@ -63,7 +72,7 @@ std::vector<CellTet> cellTets(const std::vector<GrowthCurve>& curves,
       // neighbouring cell splits it the same way.
       int k = 0;
       for (int i = 1; i < 4; ++i)
-        if (keys[poly[i]] < keys[poly[k]]) k = i;
+        if (order[poly[i]] < order[poly[k]]) k = i;
       boundary[boundaryCount++] = {poly[k], poly[(k + 1) % 4], poly[(k + 2) % 4]};
       boundary[boundaryCount++] = {poly[k], poly[(k + 2) % 4], poly[(k + 3) % 4]};
     }
@@ -86,7 +95,7 @@ std::vector<CellTet> cellTets(const std::vector<GrowthCurve>& curves,
   // the transition and blend tets.
   int star = 0;
   for (int i = 1; i < 6; ++i)
-    if (keys[i] < keys[star]) star = i;
+    if (order[i] < order[star]) star = i;
   std::vector<CellTet> out;
   out.reserve(3);
   for (int i = 0; i < boundaryCount; ++i) {

@@ -7,10 +7,11 @@
 /// l of the column stands between level l and level l + 1 of the three curves, where a curve
 /// with fewer than l + 1 layers stays at its top node (it is *clamped*). Corners that are the
 /// same node are merged; each remaining side quad is split by the diagonal from its smallest
-/// node (NodeKey order: base vertices by index, then curve nodes by curve and level), and
-/// the cell is the cone from its smallest node over its boundary triangles. Curve indices
-/// follow their base vertices' indices, so for a plain prism this is the vertex-ID rule of
-/// 7.3/7.7 with the two templates of Fig. 7.8, and the diagonals of a stack are parallel.
+/// node (the vertex-ID order: base vertices by index, then curve nodes by their base
+/// vertex's index, curve and level), and the cell is the cone from its smallest node over
+/// its boundary triangles. For a plain prism this is the vertex-ID rule of 7.3/7.7 with the
+/// two templates of Fig. 7.8, and the diagonals of a stack are parallel; the curves of one
+/// vertex (a blend's fan) are consecutive in the order, whatever their indices.
 /// This gives, by one rule:
 ///
 ///  - prisms (three tets) where all three curves rise;

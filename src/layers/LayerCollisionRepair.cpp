@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <tuple>
 
 #include "common/Error.h"
 #include "layers/BoundaryCurves.h"
@@ -169,7 +170,103 @@ bool flatTop(const std::vector<GrowthCurve>& curves, const CurveTriangle& t,
   return largestAngleDeg(base) <= kFlatTopDeg;
 }
 
+// Two exposed faces that share an edge and meet at less than this through the cavity are
+// folded: the wedge between them can only be filled with a sliver of about 180 degrees less
+// this (the same margin as kFlatTopDeg).
+constexpr double kFoldedTopsDeg = 180.0 - kFlatTopDeg;
+
+// The layer tops (indices below layerTops) folded against another exposed face across an
+// edge (kFoldedTopsDeg) where the faces under them are not: the fill would keep a sliver
+// between them, which no repair after it can remove since both faces are kept.
+std::set<int> foldedTops(const CollisionIndex& index, int layerTops,
+                         const std::vector<GrowthCurve>& curves,
+                         const std::vector<CurveTriangle>& triangles,
+                         const std::vector<char>& active) {
+  // The points under a face: a top's base points (none for a blend's, which collapses at
+  // the wall), a model triangle's own.
+  auto baseOf = [&](int i, CheckedTriangle& out) {
+    out = index.triangle(i);
+    if (i >= layerTops) return true;
+    const auto& c = triangles[size_t(i)].curves;
+    for (int k = 0; k < 3; ++k) out.points[size_t(k)] = curves[size_t(c[size_t(k)])].nodes.front();
+    return curves[size_t(c[0])].base != curves[size_t(c[1])].base &&
+           curves[size_t(c[1])].base != curves[size_t(c[2])].base &&
+           curves[size_t(c[0])].base != curves[size_t(c[2])].base;
+  };
+  std::set<int> out;
+  const auto face = [&](int i) -> const CheckedTriangle& { return index.triangle(i); };
+  for (const auto& [a, b] : foldedFacePairs(index.size(), face, active, kFoldedTopsDeg)) {
+    if (a >= layerTops && b >= layerTops) continue;  // the model's own faces
+    // Where the wall folds there too (a knife edge of the model), the tops follow it.
+    std::array<CheckedTriangle, 2> base;
+    if (baseOf(a, base[0]) && baseOf(b, base[1])) {
+      std::vector<char> both(2, 1);
+      base[0].nodes = index.triangle(a).nodes, base[1].nodes = index.triangle(b).nodes;
+      if (!foldedFacePairs(2, [&](int k) -> const CheckedTriangle& { return base[size_t(k)]; }, both,
+                           kFoldedTopsDeg).empty())
+        continue;
+    }
+    if (a < layerTops) out.insert(a);
+    if (b < layerTops) out.insert(b);
+  }
+  return out;
+}
+
 }  // namespace
+
+std::vector<std::pair<int, int>> foldedFacePairs(int count,
+                                                 const std::function<const CheckedTriangle&(int)>& face,
+                                                 const std::vector<char>& active, double maxDeg) {
+  struct Side {
+    std::pair<int64_t, int64_t> edge;
+    int face, corner;  // the face and its corner off the edge
+  };
+  std::vector<Side> sides;
+  for (int i = 0; i < count; ++i) {
+    if (!active[size_t(i)]) continue;
+    const CheckedTriangle& t = face(i);
+    for (int k = 0; k < 3; ++k) {
+      const int64_t a = t.nodes[size_t((k + 1) % 3)], b = t.nodes[size_t((k + 2) % 3)];
+      sides.push_back({{std::min(a, b), std::max(a, b)}, i, k});
+    }
+  }
+  std::sort(sides.begin(), sides.end(), [](const Side& x, const Side& y) {
+    return std::tie(x.edge, x.face, x.corner) < std::tie(y.edge, y.face, y.corner);
+  });
+  std::vector<std::pair<int, int>> out;
+  for (size_t k = 0; k < sides.size();) {
+    size_t end = k + 1;
+    while (end < sides.size() && sides[end].edge == sides[k].edge) ++end;
+    for (size_t a = k; a < end && end - k > 1; ++a) {
+      const Side& x = sides[a];
+      const CheckedTriangle& t = face(x.face);
+      const Vec3 &p = t.points[size_t((x.corner + 1) % 3)], &q = t.points[size_t((x.corner + 2) % 3)];
+      const Vec3 e = (q - p).normalized();
+      Vec3 u = t.points[size_t(x.corner)] - p;
+      Vec3 n = (t.points[1] - t.points[0]).cross(t.points[2] - t.points[0]);
+      u -= u.dot(e) * e;
+      n -= n.dot(e) * e;
+      if (!(u.norm() > 0) || !(n.norm() > 0)) continue;
+      u.normalize(), n.normalize();
+      double nearest = 360.0;
+      int next = -1;
+      for (size_t b = k; b < end; ++b) {
+        if (sides[b].face == x.face) continue;
+        Vec3 w = face(sides[b].face).points[size_t(sides[b].corner)] - p;
+        w -= w.dot(e) * e;
+        if (!(w.norm() > 0)) continue;
+        double turn = std::atan2(w.dot(n), w.dot(u)) * 180.0 / M_PI;
+        if (turn <= 0) turn += 360.0;
+        if (turn < nearest) nearest = turn, next = sides[b].face;
+      }
+      if (next >= 0 && nearest < maxDeg) out.emplace_back(x.face, next);
+    }
+    k = end;
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
 
 bool anyCollisions(const mesh::Mesh& m, const model::Model& model,
                    const std::vector<GrowthCurve>& curves,
@@ -201,6 +298,7 @@ CollisionRepairStats repairCollisions(const mesh::Mesh& m, const model::Model& m
   const std::vector<int> faceOf = faces.faceOf;
   const int layerTops = faces.layerTops;
   stats.checkedFaces = int(faces.checked.size());
+  std::vector<char> activeNow = faces.active;  // as in the index, kept up to date likewise
   CollisionIndex index(std::move(faces.checked), bounds, std::move(faces.active));
   // Pairs of two triangles of the surface mesh are the surface mesher's and the volume
   // fill's business (TetGen merges the duplicate nodes of a seam and reports real
@@ -214,12 +312,14 @@ CollisionRepairStats repairCollisions(const mesh::Mesh& m, const model::Model& m
   };
   std::vector<std::pair<int, int>> pairs = withTops(index.all(kMaxPairs));
   stats.firstPairs = int(pairs.size());
-  std::set<int> flat;  // the flat tops, kept up to date as tops move
+  std::set<int> flat;  // the flat tops, kept up to date as tops move, and the folded ones
   for (int i = 0; i < layerTops; ++i) {
     const ColumnTop top = columnTop(curves, triangles[i].curves);
     if (!top.degenerate && flatTop(curves, triangles[i], index.triangle(i))) flat.insert(i);
   }
   stats.flatTops = int(flat.size());
+  for (int i : foldedTops(index, layerTops, curves, triangles, activeNow)) flat.insert(i);
+  stats.foldedTops = int(flat.size()) - stats.flatTops;
 
   std::set<int> changed;
   std::vector<int> countBefore(curves.size());
@@ -228,8 +328,12 @@ CollisionRepairStats repairCollisions(const mesh::Mesh& m, const model::Model& m
   for (int round = 0;; ++round) {
     if (pairs.empty() && flat.empty()) {
       if (round == 0) break;         // nothing to repair
-      pairs = withTops(index.all(kMaxPairs));  // the global pass: what the local checks missed
-      if (pairs.empty()) break;
+      // The global pass: what the local checks missed. Folds are found only here: a fold is
+      // a pair of faces, which the moves of one round can make and unmake elsewhere.
+      pairs = withTops(index.all(kMaxPairs));
+      flat = foldedTops(index, layerTops, curves, triangles, activeNow);
+      stats.foldedTops += int(flat.size());
+      if (pairs.empty() && flat.empty()) break;
     }
     ++stats.rounds;
     std::set<int> seeds;
@@ -282,6 +386,7 @@ CollisionRepairStats repairCollisions(const mesh::Mesh& m, const model::Model& m
       bool active = false;
       const CheckedTriangle top = topOf(model, curves, triangles[i], clearance, active);
       index.update(i, top, active);
+      activeNow[size_t(i)] = active;
       if (active && flatTop(curves, triangles[i], top))
         flat.insert(i);
       else

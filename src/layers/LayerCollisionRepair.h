@@ -1,13 +1,15 @@
 #pragma once
 /// \file LayerCollisionRepair.h
 /// Thesis 8.3: layers whose exposed faces run into each other, into the model or closer
-/// than their clearance, or whose tops are flatter than their bases by over 170 degrees,
+/// than their clearance, whose tops are flatter than their bases by over 170 degrees, or
+/// whose tops fold against another exposed face across an edge (at under 10 degrees),
 /// are lowered until none do. The exposed faces are checked once as a
 /// whole; after each repair only the faces that moved are checked again (the local queue),
 /// with a global pass at the end to confirm. Lowering thins the upper layers first (the
 /// first height and the count kept), with the neighbour gradation of 6.4; where a curve can
 /// be lowered no more, its top layer is pruned (6.5's rule keeps neighbours within a level).
 
+#include <functional>
 #include <set>
 #include <utility>
 #include <vector>
@@ -15,6 +17,7 @@
 #include "common/EntityId.h"
 #include "layers/GrowthCurve.h"
 #include "layers/GrowthCurveRepair.h"
+#include "layers/LayerCollisions.h"
 #include "layers/LayerConstructs.h"
 #include "mesh/Mesh.h"
 #include "model/Model.h"
@@ -28,6 +31,9 @@ struct CollisionRepairStats {
   int firstPairs = 0;      ///< colliding pairs of the first, whole check
   int flatTops = 0;        ///< layer tops with an angle over 170 degrees (on a base
                            ///< without one) at first: lowered too, a fill tet on one folds
+  int foldedTops = 0;      ///< layer tops found folded against an exposed face across an
+                           ///< edge (on bases that are not), summed over the whole checks:
+                           ///< lowered too, for the same reason
   int checkedFaces = 0;    ///< exposed faces of the whole check
   int recheckedFaces = 0;  ///< faces checked again by the local re-checks, summed
   int passes = 0;          ///< calls of repairCollisions (growLayers alternates it with
@@ -45,6 +51,15 @@ CollisionRepairStats repairCollisions(const mesh::Mesh& mesh, const model::Model
                                       const LayeredTriangles& topo,
                                       const std::set<FaceUse>& layered,
                                       const RepairOptions& repair, double clearance);
+
+/// Exposed faces folded against each other: for every edge, the faces on it (by corner
+/// identity) stand around it like the pages of a book, and the cavity in front of face a
+/// (the side its right-hand normal points to) reaches the next page b turning from a
+/// towards that normal; (a, b) is listed if that turn is under `maxDeg`. Faces with
+/// `active[i]` false are left out. Sorted, each pair once per front face.
+std::vector<std::pair<int, int>> foldedFacePairs(int count,
+                                                 const std::function<const CheckedTriangle&(int)>& face,
+                                                 const std::vector<char>& active, double maxDeg);
 
 /// True if some exposed faces still collide (a whole check, as the repair's first).
 bool anyCollisions(const mesh::Mesh& mesh, const model::Model& model,

@@ -532,6 +532,7 @@ void LayerGrower::repairCurves(const LayeredTriangles& topo) {
       all.checkedFaces = c.checkedFaces;
       all.flatTops = c.flatTops;
     }
+    all.foldedTops += c.foldedTops;
     all.changedCurves += c.changedCurves;
     all.rounds += c.rounds;
     all.recheckedFaces += c.recheckedFaces;

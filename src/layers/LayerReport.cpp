@@ -190,6 +190,7 @@ nlohmann::ordered_json toObject(const LayerReport& r) {
   j["collisions"] = {{"checkedFaces", k.checkedFaces},
                      {"firstPairs", k.firstPairs},
                      {"flatTops", k.flatTops},
+                     {"foldedTops", k.foldedTops},
                      {"rounds", k.rounds},
                      {"passes", k.passes},
                      {"recheckedFaces", k.recheckedFaces},
@@ -417,7 +418,7 @@ std::string toText(const LayerReport& r) {
   const CollisionRepairStats& k = r.collisions;
   out += "  collisions: " + std::to_string(k.firstPairs) + " pairs of the " +
          std::to_string(k.checkedFaces) + " exposed faces and " + std::to_string(k.flatTops) +
-         " flat tops at first, cleared in " +
+         " flat tops at first, " + std::to_string(k.foldedTops) + " folded tops, cleared in " +
          std::to_string(k.rounds) + " rounds (" + std::to_string(k.recheckedFaces) +
          " faces re-checked locally; " + std::to_string(k.passes) +
          " passes alternating with the validity repair)\n";

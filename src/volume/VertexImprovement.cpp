@@ -30,7 +30,8 @@ constexpr size_t kMaxCavityTets = 48;
 /// A cavity grows across a face whose star tet would be worse than this: a fold of about
 /// 166 degrees or a flat angle of about 1.7 degrees.
 constexpr double kGrowBelow = 0.03;
-/// Cavities searched for the best vertex position, of the up to 18 tried per tet.
+/// Cavities searched for the best vertex position, of the up to 18 tried per tet, before
+/// the rest are searched too (only if none of these gives a better star).
 constexpr size_t kSearched = 6;
 /// Evaluations of one pattern search.
 constexpr int kMaxEvaluations = 300;
@@ -352,8 +353,12 @@ class Improver {
     std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
       return a.value != b.value ? a.value > b.value : a.order < b.order;
     });
-    if (candidates.size() > kSearched) candidates.resize(kSearched);
-    for (const Candidate& k : candidates) {
+    // The best starts first; the others only if none of those helps: a start's value says
+    // little where the cavity on the good side must grow past tets that are bad now (a
+    // sliver in a shallow valley of kept faces, whose cavity off the faces starts inverted).
+    for (size_t i = 0; i < candidates.size(); ++i) {
+      if (i == kSearched && !best.tets.empty()) break;
+      const Candidate& k = candidates[i];
       Vec3 x = k.x;
       if (!grow(t, x, k.growBelow, c)) continue;
       // Search, then regrow for the position found, and search again.
