@@ -57,9 +57,11 @@ struct JunctionRun {
   layers::LayerResult layers;  // growLayers on the same surface mesh, for its curves
 };
 
-JunctionRun meshWithLayers(const model::Model& m, const std::set<int>& layered, double size) {
+JunctionRun meshWithLayers(const model::Model& m, const std::set<int>& layered, double size,
+                           bool scaleInvariant = false) {
   driver::PipelineOptions opt;
   opt.surface.size = size;
+  opt.surface.scaleInvariant = opt.volume.scaleInvariant = scaleInvariant;
   opt.attributes = std::make_shared<const attrib::AttributeSet>(
       attrib::parseAttributes(layersOn(layered), "case.yaml", m));
   JunctionRun run;
@@ -330,22 +332,26 @@ TEST(LayerJunction, WingStubOnASymmetryPlaneKeepsItsLayersAtTheRoot) {
     return std::abs(c.x()) < 0.9 * h && std::abs(c.z()) < 0.9 * h && c.y() > -h + 1e-9 && c.y() < 0.9 * h;
   });
   ASSERT_GE(wing.size(), 2u);  // the wing's surface and its tip
-  const JunctionRun run = meshWithLayers(m, wing, 0.05);
-  const layers::LayerReport& report = *run.result.layerReport;
-  EXPECT_EQ(report.counts.endedCurves, 0);
-  EXPECT_EQ(report.counts.retriangulatedFaces, 1);
-  EXPECT_TRUE(report.peeledFaces.empty());
-  EXPECT_GT(report.counts.edgeBlends, 0);  // around the trailing edge
-  // The root's perimeter (about 2 chords) at size 0.05: some 40 wall vertices.
-  EXPECT_GE(expectBoundaryCurvesOnTheirFaces(m, run.layers), 36);
-  int blendsOnThePlane = 0;
-  for (size_t c = 0; c < run.layers.curves.size(); ++c)
-    blendsOnThePlane += run.layers.isBlendCurve[c] && run.layers.curves[c].layerCount() > 0 &&
-                        run.layers.curves[c].classification[1].dim == 2;
-  EXPECT_GT(blendsOnThePlane, 0);
-  // Over all wall vertices as on the other cases: the edge blends around the flat tip keep
-  // their cells valid, as long as the tip's fans are ordered by vertex (LayerCells.cpp).
-  expectFirstHeights(run.result, m, wing, 0.95, 0.98);
+  for (bool canonical : {false, true}) {  // Gmsh's mesh at the model's scale, and at 32 times
+    SCOPED_TRACE(canonical ? "scale invariant" : "at the model's own scale");
+    const JunctionRun run = meshWithLayers(m, wing, 0.05, canonical);
+    const layers::LayerReport& report = *run.result.layerReport;
+    EXPECT_EQ(report.counts.endedCurves, 0);
+    EXPECT_EQ(report.counts.retriangulatedFaces, 1);
+    EXPECT_TRUE(report.peeledFaces.empty());
+    EXPECT_GT(report.counts.edgeBlends, 0);  // around the trailing edge
+    // The root's perimeter (about 2 chords) at size 0.05: some 40 wall vertices.
+    EXPECT_GE(expectBoundaryCurvesOnTheirFaces(m, run.layers), 36);
+    int blendsOnThePlane = 0;
+    for (size_t c = 0; c < run.layers.curves.size(); ++c)
+      blendsOnThePlane += run.layers.isBlendCurve[c] && run.layers.curves[c].layerCount() > 0 &&
+                          run.layers.curves[c].classification[1].dim == 2;
+    EXPECT_GT(blendsOnThePlane, 0);
+    // Over all wall vertices as on the other cases: the edge blends around the flat tip keep
+    // their cells valid, the tip's fans being ordered by vertex (LayerCells.cpp), on either
+    // surface mesh (with the fans ordered by curve index, 93.8% on the second).
+    expectFirstHeights(run.result, m, wing, 0.95, 0.98);
+  }
 }
 
 // A wall continued by a face without layers at a wide angle: a floor creased by 10 degrees
