@@ -330,7 +330,7 @@ Command addMeshCommand(CLI::App& app) {
   sub->add_flag("--scale-invariant,!--no-scale-invariant", args->scaleInvariant,
                 "Give Gmsh and TetGen the model scaled by a power of two to a canonical size, so that "
                 "the mesh is the same up to the scale whatever unit the part is drawn in (see the "
-                "README's Units; not yet the default); --no-scale-invariant meshes at the model's own scale")
+                "README's Units); --no-scale-invariant meshes at the model's own scale")
       ->capture_default_str();
   sub->add_option("--threads", args->threads,
                   "Threads for the parallel parts of the run (0: every core); the mesh is the same "

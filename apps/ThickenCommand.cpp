@@ -130,7 +130,7 @@ Command addThickenCommand(CLI::App& app) {
       ->capture_default_str();
   sub->add_flag("--scale-invariant,!--no-scale-invariant", args->scaleInvariant,
                 "TetGen refills beside rebuilt bodies on the cavity scaled by a power of two to a "
-                "canonical size, as galm mesh --scale-invariant does")
+                "canonical size, as galm mesh does by default")
       ->capture_default_str();
   sub->add_flag("-q,--quiet", args->quiet, "No progress lines");
   return [args] { return runThicken(*args); };

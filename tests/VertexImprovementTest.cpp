@@ -1,6 +1,7 @@
 // Vertex improvement of the volume fill on meshes built in code: a fold against a kept
 // crease of the boundary that only an inserted vertex removes, a badly placed interior
-// vertex smoothed back into its star, and fixed (boundary layer) tets left alone.
+// vertex smoothed back into its star, fixed (boundary layer) tets left alone, and a cap
+// over a kept triangle split under its apex (with the tet across, and undone if that fails).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -149,4 +150,152 @@ TEST(VertexImprovement, FoldQualityIsLowForFoldsAndSmallAngles) {
   const double fold = volume::foldQuality(a, b, c, cap);
   EXPECT_GT(fold, 0.0);
   EXPECT_LT(fold, 0.01);
+}
+
+namespace {
+
+// A cap over a triangle of an interface: abc on model face 1 (z = 0) between region 0
+// above and region 1 below. Above, the single tet abcd with d a hair over the foot
+// (0.3, 0.3); its other faces are on model face 0, and d is on them, so nothing moves or
+// can be inserted there (a star inside a cap is capped too). Below: the tets given.
+struct CapOverInterface {
+  mesh::Mesh m;
+  Entity a, b, c, d;
+  explicit CapOverInterface(double h) {
+    const EntityId top{2, 0}, interface{2, 1};
+    // The triangle's corners and sides are the model's vertices and edges, where the
+    // interface meets the faces above and below.
+    a = m.createVertex(Vec3(0, 0, 0), EntityId{0, 0});
+    b = m.createVertex(Vec3(1, 0, 0), EntityId{0, 1});
+    c = m.createVertex(Vec3(0, 1, 0), EntityId{0, 2});
+    d = m.createVertex(Vec3(0.3, 0.3, h), top);
+    m.buildEntity(Topo::Edge, EntityId{1, 0}, std::array{a, b});
+    m.buildEntity(Topo::Edge, EntityId{1, 1}, std::array{b, c});
+    m.buildEntity(Topo::Edge, EntityId{1, 2}, std::array{c, a});
+    m.buildEntity(Topo::Triangle, interface, std::array{a, b, c});
+    for (const auto& t : {std::array{a, b, d}, {b, c, d}, {c, a, d}})
+      m.buildEntity(Topo::Triangle, top, t);
+    addTetIn(a, b, c, d, 0);
+  }
+  void addTetIn(Entity p, Entity q, Entity r, Entity s, int region) {
+    std::array<Entity, 4> v{p, q, r, s};
+    if (orient3d(m.point(p), m.point(q), m.point(r), m.point(s)) < 0) std::swap(v[1], v[2]);
+    m.buildEntity(Topo::Tet, EntityId{3, region}, v);
+  }
+  // The outer faces below, on model face 2.
+  void addBelow(std::initializer_list<std::array<Entity, 3>> tris) {
+    for (const auto& t : tris) m.buildEntity(Topo::Triangle, EntityId{2, 2}, t);
+  }
+  // The CAD plane of the interface.
+  static volume::VertexImprovementOptions options() {
+    volume::VertexImprovementOptions o;
+    o.closestPoint = [](EntityId on, const Vec3& y, Vec3& point, Vec2& param) {
+      EXPECT_EQ(on, (EntityId{2, 1})) << "only the interface is split";
+      point = Vec3(y.x(), y.y(), 0);
+      param = Vec2(y.x(), y.y());
+      return true;
+    };
+    return o;
+  }
+  // The vertices on the interface other than a, b, c.
+  std::vector<Entity> splitPoints() const {
+    std::vector<Entity> out;
+    for (Entity v : m.entities(0))
+      if (m.classification(v) == EntityId{2, 1} && v != a && v != b && v != c) out.push_back(v);
+    return out;
+  }
+  int interfaceTriangles() const {
+    int n = 0;
+    for (Entity f : m.entities(2)) n += m.classification(f) == EntityId{2, 1};
+    return n;
+  }
+};
+
+}  // namespace
+
+TEST(VertexImprovement, CapOverAKeptTriangleIsSplitUnderItsApex) {
+  // Below, one tet to a vertex far under the triangle: the split at d's foot is good on
+  // both sides.
+  CapOverInterface x(0.01);
+  const Entity w = x.m.createVertex(Vec3(0.3, 0.3, -1), EntityId{2, 2});
+  x.addBelow({{x.a, x.b, w}, {x.b, x.c, w}, {x.c, x.a, w}});
+  x.addTetIn(x.a, x.b, x.c, w, 1);
+  ASSERT_GT(maxDihedral(x.m), 175.0) << "the case must start with a cap";
+  const double before = meshVolume(x.m);
+  const volume::VertexImprovementStats s = volume::improveByVertices(x.m, x.options());
+  EXPECT_EQ(s.bad, 1);
+  EXPECT_EQ(s.moved, 0);
+  EXPECT_EQ(s.inserted, 0);
+  EXPECT_EQ(s.splitFaces, 1);
+  EXPECT_EQ(s.left, 0);
+  EXPECT_LT(maxDihedral(x.m), 170.0);
+  EXPECT_NEAR(meshVolume(x.m), before, 1e-12);
+  // abc is three triangles on the interface around one new vertex there, under d.
+  EXPECT_FALSE(x.m.findEntity(Topo::Triangle, std::array{x.a, x.b, x.c}).valid());
+  EXPECT_EQ(x.interfaceTriangles(), 3);
+  const std::vector<Entity> split = x.splitPoints();
+  ASSERT_EQ(split.size(), 1u);
+  EXPECT_EQ(x.m.point(split[0]).z(), 0.0);
+  EXPECT_EQ(x.m.param(split[0]), Vec2(x.m.point(split[0]).x(), x.m.point(split[0]).y()));
+  EXPECT_EQ(x.m.count(Topo::Tet), 6);
+  const mesh::VerifyReport r = mesh::verify(x.m);
+  EXPECT_TRUE(r.ok()) << r.summary();
+}
+
+TEST(VertexImprovement, CapSplitWithoutGeometryOrOverAFixedTetIsLeft) {
+  for (const bool geometry : {false, true}) {
+    CapOverInterface x(0.01);
+    const Entity w = x.m.createVertex(Vec3(0.3, 0.3, -1), EntityId{2, 2});
+    x.addBelow({{x.a, x.b, w}, {x.b, x.c, w}, {x.c, x.a, w}});
+    x.addTetIn(x.a, x.b, x.c, w, 1);
+    volume::VertexImprovementOptions o = geometry ? x.options() : volume::VertexImprovementOptions{};
+    // With geometry, the tet below is a boundary layer's: the triangle on it must stay.
+    const Entity below = x.m.entities(3)[1];
+    if (geometry) o.isFixed = [below](Entity t) { return t == below; };
+    const volume::VertexImprovementStats s = volume::improveByVertices(x.m, o);
+    EXPECT_EQ(s.bad, 1) << geometry;
+    EXPECT_EQ(s.splitFaces, 0) << geometry;
+    EXPECT_EQ(s.left, 1) << geometry;
+    EXPECT_TRUE(x.m.findEntity(Topo::Triangle, std::array{x.a, x.b, x.c}).valid()) << geometry;
+  }
+}
+
+TEST(VertexImprovement, CapSplitCappingTheTetAcrossInsertsAVertexThere) {
+  // Below, the first node w of a layer under corner b: any split point inside abc caps
+  // the new tet a-x-c-w (x lies inside the triangle a, c, w seen from above). Region 1
+  // goes on below face acw to z, so a vertex inserted there takes that cap out.
+  CapOverInterface x(0.01);
+  const Entity w = x.m.createVertex(Vec3(1, 0, -0.02), EntityId{2, 2});
+  const Entity z = x.m.createVertex(Vec3(0.3, 0.3, -1), EntityId{2, 2});
+  x.addBelow({{x.a, x.b, w}, {x.b, x.c, w}, {x.a, w, z}, {x.c, w, z}, {x.a, x.c, z}});
+  x.addTetIn(x.a, x.b, x.c, w, 1);
+  x.addTetIn(x.a, x.c, w, z, 1);
+  ASSERT_GT(maxDihedral(x.m), 175.0);
+  const double before = meshVolume(x.m);
+  const volume::VertexImprovementStats s = volume::improveByVertices(x.m, x.options());
+  EXPECT_EQ(s.splitFaces, 1);
+  EXPECT_GE(s.inserted, 1);
+  EXPECT_EQ(s.left, 0);
+  EXPECT_LT(maxDihedral(x.m), 170.0);
+  EXPECT_NEAR(meshVolume(x.m), before, 1e-12);
+  EXPECT_EQ(x.interfaceTriangles(), 3);
+  const mesh::VerifyReport r = mesh::verify(x.m);
+  EXPECT_TRUE(r.ok()) << r.summary();
+}
+
+TEST(VertexImprovement, CapSplitThatCapsTheTetAcrossIsUndoneWithoutAnInsertionThatHelps) {
+  // As above, but region 1 is the one tet abcw, all its other faces kept: no vertex
+  // inserted below can take the new cap out, so the split is undone and abc is back.
+  CapOverInterface x(0.01);
+  const Entity w = x.m.createVertex(Vec3(1, 0, -0.02), EntityId{2, 2});
+  x.addBelow({{x.a, x.b, w}, {x.b, x.c, w}, {x.c, x.a, w}});
+  x.addTetIn(x.a, x.b, x.c, w, 1);
+  const volume::VertexImprovementStats s = volume::improveByVertices(x.m, x.options());
+  EXPECT_EQ(s.splitFaces, 0);
+  EXPECT_EQ(s.left, 1);
+  EXPECT_TRUE(x.m.findEntity(Topo::Triangle, std::array{x.a, x.b, x.c}).valid());
+  EXPECT_TRUE(x.splitPoints().empty());
+  EXPECT_EQ(x.m.count(Topo::Tet), 2);
+  const mesh::VerifyReport r = mesh::verify(x.m);
+  EXPECT_TRUE(r.ok()) << r.summary();
 }

@@ -1,7 +1,7 @@
 #pragma once
 /// \file Normalise.h
-/// The power-of-two scaling under which galm hands geometry to Gmsh and TetGen when asked
-/// to (SurfaceOptions and VolumeOptions::scaleInvariant, `--scale-invariant`). Both hold
+/// The power-of-two scaling under which galm hands geometry to Gmsh and TetGen (by default:
+/// SurfaceOptions and VolumeOptions::scaleInvariant, `--no-scale-invariant`). Both hold
 /// absolute constants, so that the same part drawn in millimetres and in metres would get
 /// different meshes; they are given a copy scaled into one canonical range instead, and
 /// what they return is scaled back. A power of two keeps both scalings exact in floating

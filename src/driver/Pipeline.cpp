@@ -194,16 +194,19 @@ namespace {
 
 // One pass of surface mesh, volume fill and checks with the surface options in `result`.
 // The volume options with the model's closest-point query, so that the flat-triangle
-// repair can split a model edge or face and put the new vertex on the CAD geometry.
+// repair and the fold repair can split a model edge or face and put the new vertex on the
+// CAD geometry.
 volume::VolumeOptions volumeOptionsFor(const model::Model& model, volume::VolumeOptions o) {
-  if (!o.flatTriangles.closestPoint)
-    o.flatTriangles.closestPoint = [&model](EntityId on, const Vec3& x, Vec3& point, Vec2& param) {
-      const model::ClosestPoint c =
-          on.dim == 1 ? model.closestPointOnEdge(on.tag, x) : model.closestPointOnFace(on.tag, x);
-      point = c.point;
-      param = c.param;
-      return true;
-    };
+  const volume::ClosestPointFn closest = [&model](EntityId on, const Vec3& x, Vec3& point,
+                                                  Vec2& param) {
+    const model::ClosestPoint c =
+        on.dim == 1 ? model.closestPointOnEdge(on.tag, x) : model.closestPointOnFace(on.tag, x);
+    point = c.point;
+    param = c.param;
+    return true;
+  };
+  if (!o.flatTriangles.closestPoint) o.flatTriangles.closestPoint = closest;
+  if (!o.vertices.closestPoint) o.vertices.closestPoint = closest;
   return o;
 }
 

@@ -20,9 +20,8 @@ struct SurfaceOptions {
   double size = 0.0;             ///< global target edge length; 0: bounding-box diagonal / 40
   /// Gmsh meshes the model's canonical copy, scaled by a power of two (common/Normalise.h),
   /// so that the mesh is the same up to the scale whatever unit the part is drawn in
-  /// (README, *Units*). Off by default for now: one external case's fill keeps a cap tet
-  /// at the canonical size (README, *Units*).
-  bool scaleInvariant = false;
+  /// (README, *Units*). On by default; off, Gmsh meshes the model at its own scale.
+  bool scaleInvariant = true;
   double minSize = 0.0;          ///< smallest edge length curvature sizing may ask for; 0: size / 20
   /// Curvature sizing: edges per 2*pi of curvature (0: off). 32 keeps the volume lost by
   /// chords on a circular section under 0.7% (1 - sin(t)/t with t = 2*pi/32).

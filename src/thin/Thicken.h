@@ -29,7 +29,7 @@ struct ThickenOptions {
   double swapAboveDeg = kSwapDihedralDeg;
   /// TetGen refills beside a rebuilt body's side strips on the cavity's canonical copy
   /// (volume::VolumeOptions::scaleInvariant).
-  bool scaleInvariant = false;
+  bool scaleInvariant = true;
   /// Tets that must stay as they are (boundary-layer tets). Regions that hold any are not
   /// rebuilt, nor bodies whose rebuild would change their faces; where there are any, the
   /// column method and the quality swaps (which change tets anywhere) are not run, and the

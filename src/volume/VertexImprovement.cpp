@@ -5,8 +5,10 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 
+#include "common/Check.h"
 #include "common/Predicates.h"
 #include "mesh/Modify.h"
 #include "mesh/Quality.h"
@@ -33,6 +35,10 @@ constexpr double kGrowBelow = 0.03;
 /// Cavities searched for the best vertex position, of the up to 18 tried per tet, before
 /// the rest are searched too (only if none of these gives a better star).
 constexpr size_t kSearched = 6;
+/// A kept face is split under a cap's apex only if the apex's foot is this far inside it
+/// (its smallest barycentric coordinate): nearer an edge, the split's triangles would be
+/// needles, and the fold lies along that edge, not over the face.
+constexpr double kMinFootBarycentric = 0.05;
 /// Evaluations of one pattern search.
 constexpr int kMaxEvaluations = 300;
 
@@ -333,7 +339,8 @@ class Improver {
   }
 
   /// Inserts a vertex in the best cavity around t; false if none improves on its tets.
-  bool insertAt(Entity t) {
+  /// With atLeast: only if its star's worst is at least that good.
+  bool insertAt(Entity t, double atLeast = 0) {
     Cavity best, c;
     Vec3 bestX = Vec3::Zero();
     double bestGain = 0;
@@ -366,7 +373,7 @@ class Improver {
       if (!grow(t, x, k.growBelow, c)) continue;
       patternSearch([&](const Vec3& y) { return starQuality(c, y); }, x, 0.1 * sizeOf(c));
       const double after = starQuality(c, x), before = worstOf(c);
-      if (after > before * (1.0 + 1e-6) && after - before > bestGain)
+      if (after > before * (1.0 + 1e-6) && after >= atLeast && after - before > bestGain)
         bestGain = after - before, best = c, bestX = x;
     }
     if (best.tets.empty()) return false;
@@ -374,7 +381,101 @@ class Improver {
     return true;
   }
 
-  /// Smooths t's interior vertices, then inserts a vertex if t is still bad.
+  // --- Kept face split ---------------------------------------------------------------
+
+  /// The barycentric coordinates of x's projection onto the plane of triangle (a, b, c).
+  static Vec3 barycentric(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& x) {
+    const Vec3 n = (b - a).cross(c - a);
+    const double nn = n.squaredNorm();
+    if (nn == 0) return Vec3(-1, -1, -1);
+    return Vec3((c - b).cross(x - b).dot(n), (a - c).cross(x - c).dot(n),
+                (b - a).cross(x - a).dot(n)) / nn;
+  }
+
+  /// Splits the model-face triangle that t's opposite vertex stands over (face split,
+  /// A.2), with the tets on both sides of it; false if t has no such triangle free of
+  /// fixed tets or the split does not raise t's worst foldQuality without lowering the
+  /// worst of the tets across. A cap whose apex may not move, over a triangle that must
+  /// stay, has no other fix: its folds are at the apex's edges, and a split under the apex
+  /// turns them into the base's corner angles there. The split point starts at the apex's
+  /// foot and is searched on the CAD face for the best worst tet on t's side. Across the
+  /// face, one new tet may come out worse (the split point caps it where the vertex across
+  /// stands over a corner of the triangle, as a layer's first node does): a vertex is then
+  /// inserted there, and without one that helps, the split is undone by collapsing it.
+  bool splitKeptFace(Entity t, VertexImprovementStats& stats) {
+    if (!o_.closestPoint) return false;
+    const auto tv = m_.vertices(t);
+    const double before = quality(t);
+    for (Entity f : m_.downs(t)) {
+      const EntityId on = m_.classification(f);
+      if (on.dim != 2) continue;
+      const auto up = m_.up(f);
+      if (!std::all_of(up.begin(), up.end(), [&](Entity u) { return free(u); })) continue;
+      const auto fv = m_.vertices(f);
+      Entity apex;
+      for (Entity v : tv)
+        if (v != fv[0] && v != fv[1] && v != fv[2]) apex = v;
+      const Vec3 &a = m_.point(fv[0]), &b = m_.point(fv[1]), &c = m_.point(fv[2]);
+      const Vec3 n = (b - a).cross(c - a).normalized();
+      const Vec3 foot = m_.point(apex) - n.dot(m_.point(apex) - a) * n;
+      if (barycentric(a, b, c, foot).minCoeff() < kMinFootBarycentric) continue;
+      // The split at y's image x on the CAD face: each tet on f becomes three, one per
+      // corner of f replaced by x (same orientation). Its value is the worst of t's three
+      // (below -1 outside the triangle's inner part, so that the search walks back in);
+      // `worseAcross` counts the new tets across f below min(their tet's, t's quality).
+      int worseAcross = 0;
+      auto splitQuality = [&](const Vec3& y, Vec3& x, Vec2& param) {
+        const Vec3 inPlane = y - n.dot(y - a) * n;
+        if (!o_.closestPoint(on, inPlane, x, param)) return -kInf;
+        const double margin = barycentric(a, b, c, x).minCoeff() - kMinFootBarycentric;
+        if (margin < 0) return -1.0 + margin;
+        double value = kInf;
+        worseAcross = 0;
+        for (Entity u : up) {
+          const auto uv = m_.vertices(u);
+          const double floor = std::min(quality(u), before) * (1.0 - 1e-9);
+          for (Entity corner : fv) {
+            Vec3 p[4];
+            for (int k = 0; k < 4; ++k) p[k] = uv[k] == corner ? x : m_.point(uv[k]);
+            const double q = foldQuality(p[0], p[1], p[2], p[3]);
+            if (u == t)
+              value = std::min(value, q);
+            else
+              worseAcross += q < floor;
+          }
+        }
+        return value;
+      };
+      Vec3 y = foot, x;
+      Vec2 param;
+      const double size = ((b - a).norm() + (c - b).norm() + (a - c).norm()) / 3.0;
+      patternSearch([&](const Vec3& z) { return splitQuality(z, x, param); }, y, 0.1 * size);
+      if (!(splitQuality(y, x, param) > before * (1.0 + 1e-6)) || worseAcross > 1) continue;
+      double floor = before;
+      for (Entity u : up) floor = std::min(floor, quality(u));
+      floor *= 1.0 - 1e-9;
+      const std::optional<Entity> split = mesh::splitFace(m_, f, x, param);
+      if (!split) continue;
+      if (worseAcross == 0) return true;
+      Entity worse;
+      for (Entity u : m_.computeAdjacent(*split, 3)) {
+        const auto uv = m_.vertices(u);
+        if (std::find(uv.begin(), uv.end(), apex) == uv.end() && quality(u) < floor) worse = u;
+      }
+      if (worse.valid() && insertAt(worse, floor)) {
+        ++stats.inserted;
+        return true;
+      }
+      // Undone: x merges into a corner, which gives back f and its tets.
+      GALM_CHECK(mesh::collapseEdge(m_, m_.findEdge(*split, fv[0]), *split),
+                 "a kept face split could not be undone");
+      return false;
+    }
+    return false;
+  }
+
+  /// Smooths t's interior vertices, then inserts a vertex if t is still bad, then splits
+  /// a kept face under it if it is still bad.
   int improve(Entity t, VertexImprovementStats& stats) {
     int changes = 0;
     for (Entity v : m_.vertices(t)) {
@@ -382,6 +483,7 @@ class Improver {
       if (smooth(v)) ++stats.moved, ++changes;
     }
     if (o_.insertVertices && m_.alive(t) && bad(t) && insertAt(t)) ++stats.inserted, ++changes;
+    if (m_.alive(t) && bad(t) && splitKeptFace(t, stats)) ++stats.splitFaces, ++changes;
     return changes;
   }
 

@@ -10,12 +10,16 @@
 /// - Insertion: a new interior vertex is placed off the kept triangles and the cavity of
 ///   the tets it would make bad is retetrahedralised as its star (the region split of
 ///   Appendix A generalised to a cavity; Klingner and Shewchuk's cavity insertion).
+/// - Kept face split: where neither helps because the folded tet is a cap whose apex may not
+///   move (a layer node, a boundary vertex) over a triangle on a model face, that triangle
+///   is split at the apex's foot on the CAD face (A.2), with the tets on both its sides.
 /// The quality is tetDihedralQuality with obtuse angles weighted for folds.
 
 #include <functional>
 
 #include "common/Thresholds.h"
 #include "mesh/Mesh.h"
+#include "volume/FlatTriangles.h"
 
 namespace galm::volume {
 
@@ -30,6 +34,8 @@ struct VertexImprovementOptions {
   /// Tets that must stay as they are (boundary-layer tets): never changed, and their
   /// vertices never move.
   std::function<bool(mesh::Entity tet)> isFixed;
+  /// The model's geometry for kept face splits; empty: model faces are never split.
+  ClosestPointFn closestPoint;
 };
 
 /// What vertex improvement did.
@@ -37,6 +43,7 @@ struct VertexImprovementStats {
   int bad = 0;       ///< tets above the angle bound before the first pass
   int moved = 0;     ///< interior vertices moved
   int inserted = 0;  ///< vertices inserted
+  int splitFaces = 0;  ///< model-face triangles split under a cap
   int left = 0;      ///< tets above the bound after the last pass
   /// Of those left, the tets with a kept triangle that itself has an angle above the
   /// bound: no interior change can fix them (the boundary triangulation must change).
@@ -53,9 +60,11 @@ inline constexpr double kFoldWeight = 0.125;
 
 /// For each free tet above the angle bound: first its interior vertices are smoothed,
 /// then, if still bad, a vertex is inserted in the best cavity found from a few starting
-/// positions (never across a model face or a fixed tet, so the boundary triangulation is
-/// kept); each change is made only if it raises the worst foldQuality of the tets it
-/// replaces. Interior vertices the cavity encloses are removed. Deterministic.
+/// positions (never across a model face or a fixed tet), then, if still bad and
+/// options.closestPoint is set, a model-face triangle of the tet is split under its
+/// opposite vertex (only if no fixed tet is on it); each change is made only if it raises
+/// the worst foldQuality of the tets it replaces. Interior vertices the cavity encloses
+/// are removed. Deterministic.
 VertexImprovementStats improveByVertices(mesh::Mesh& mesh,
                                          const VertexImprovementOptions& options = {});
 

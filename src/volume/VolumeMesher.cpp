@@ -365,19 +365,21 @@ void repairFill(mesh::Mesh& m, const VolumeOptions& opt, bool hadTets, int32_t f
   // does; it may still trade a near-zero angle for a fold, which a last round of vertex
   // improvement takes out.
   sliverOptions.obtuseWeight = kFoldWeight;
-  if (folded.moved + folded.inserted > 0) {
+  if (folded.moved + folded.inserted + folded.splitFaces > 0) {
     removeSlivers(m, sliverOptions);
     const VertexImprovementStats again = improveByVertices(m, vertexOptions);
     folded.moved += again.moved;
     folded.inserted += again.inserted;
+    folded.splitFaces += again.splitFaces;
     folded.left = again.left;
     folded.leftOnFlatBoundaryTriangles = again.leftOnFlatBoundaryTriangles;
   }
   std::snprintf(line, sizeof line,
                 "folded tets: %d with a dihedral angle over %g deg, %d vertices moved, %d "
-                "inserted, %d left (%d on a kept triangle with an angle over %g deg)",
+                "inserted, %d model-face triangles split under caps, %d left (%d on a kept "
+                "triangle with an angle over %g deg)",
                 folded.bad, opt.vertices.minLargeDihedralToFixDeg, folded.moved, folded.inserted,
-                folded.left, folded.leftOnFlatBoundaryTriangles, opt.vertices.minLargeDihedralToFixDeg);
+                folded.splitFaces, folded.left, folded.leftOnFlatBoundaryTriangles, opt.vertices.minLargeDihedralToFixDeg);
   log.info(line);
 }
 

@@ -21,9 +21,8 @@ namespace galm::volume {
 /// Options of the volume fill (TetGen switches in brackets).
 struct VolumeOptions {
   /// TetGen fills the cavity's canonical copy, scaled by a power of two
-  /// (common/Normalise.h), as SurfaceOptions::scaleInvariant does for Gmsh; off by default
-  /// for now, as that is.
-  bool scaleInvariant = false;
+  /// (common/Normalise.h), as SurfaceOptions::scaleInvariant does for Gmsh. On by default.
+  bool scaleInvariant = true;
   double maxRadiusEdgeRatio = 1.5;  ///< quality bound on circumradius / shortest edge [q]; 0: off
   double minDihedralDeg = 10.0;     ///< quality bound on the smallest dihedral angle [q/..]
   double maxVolume = 0.0;           ///< largest tet volume [a]; 0: none (grade from boundary)
