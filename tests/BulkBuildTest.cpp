@@ -1,4 +1,5 @@
-// Mesh::buildTets gives exactly the mesh that buildEntity on each tet in turn gives.
+// Mesh::buildTets gives exactly the mesh that buildEntity on each tet in turn gives, with
+// its stores grown at once (no free slot) or slot by slot (a free slot to reuse).
 #include <gtest/gtest.h>
 
 #include <array>
@@ -100,6 +101,27 @@ TEST(BulkBuild, BuildTetsMakesTheMeshBuildEntityMakesWhateverTheThreadCount) {
     expectSameMesh(oneByOne, bulk);
   }
   setThreadCount(0);
+}
+
+// A store with a free slot (an entity destroyed) is filled one by one, reusing the slot
+// first as buildEntity does; the bulk pass (every store grown at once) runs only without.
+TEST(BulkBuild, AFreeSlotIsReusedAsBuildEntityReusesIt) {
+  const Rebuild parts = twoBoxesApart();
+  mesh::Mesh withHole = parts.surface;
+  // An edge between two vertices that share none, made and destroyed: its slot is free.
+  const std::vector<Entity> vs = withHole.entities(0);
+  Entity far;
+  for (Entity v : vs)
+    if (!withHole.findEdge(vs[0], v).valid() && v != vs[0]) far = v;
+  ASSERT_TRUE(far.valid());
+  const Entity hole = withHole.buildEntity(Topo::Edge, EntityId{3, 0}, std::array{vs[0], far});
+  withHole.destroy(hole);
+  mesh::Mesh oneByOne = withHole;
+  for (size_t t = 0; t < parts.tets.size(); ++t) oneByOne.buildEntity(Topo::Tet, parts.on[t], parts.tets[t]);
+  mesh::Mesh bulk = withHole;
+  bulk.buildTets(parts.tets, parts.on);
+  expectSameMesh(oneByOne, bulk);
+  EXPECT_TRUE(bulk.alive(Entity{Topo::Edge, hole.index})) << "the free slot is used again";
 }
 
 TEST(BulkBuild, ATetTwiceIsRefusedAsBuildEntityRefusesIt) {

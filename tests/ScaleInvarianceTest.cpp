@@ -167,12 +167,18 @@ void checkCase(const Case& c) {
   }
 }
 
-// A factor such as 1e-3 is not exact in floating point: the scaled CAD differs from the
-// part in the last bits of its coordinates, and a surface mesher's discrete choices (which
-// point to insert next, which edge to swap) flip on such round-off here and there, so the
-// meshes cannot be equal entity for entity. Each flip moves a few vertices locally; a length
-// that galm or Gmsh took as absolute would change the sizes, and the counts, by a power of
-// the factor. kRoundOffCountShare separates the two.
+// A factor such as 1e-3 is not a power of two, and the meshes cannot be equal entity for
+// entity, for two reasons. The scaled CAD differs from the part in the last bits of its
+// coordinates, and a surface mesher's discrete choices (which point to insert next, which
+// edge to swap) flip on such round-off here and there: the layered bracket scaled by 1e-3
+// and back by 1e3 meshes with 27821 vertices against 27782 (0.14%). And the canonical copy
+// (common/Normalise.h) is scaled by a power of two, so the copy of a part at 1e-3 is 1.024
+// times the part's own copy (1e-3 * 2^10), where Gmsh's absolute constants act slightly
+// differently (0.4% on the bracket, 0.6% on the washer at 1e3). No canonical form can be
+// exact for both factors of 2 and of 10 (their products are dense in the reals), and only
+// a power of two makes a scaling exact both ways, which the tests above need. Each of
+// these moves vertices locally; a length that galm or Gmsh took as absolute would change
+// the sizes, and the counts, by a power of the factor. kRoundOffCountShare separates the two.
 constexpr double kRoundOffCountShare = 0.02;
 
 void checkCaseInOtherUnits(const Case& c, std::initializer_list<double> scales = {1e-3, 1e3}) {

@@ -155,12 +155,14 @@ TEST(VertexImprovement, FoldQualityIsLowForFoldsAndSmallAngles) {
 namespace {
 
 // A cap over a triangle of an interface: abc on model face 1 (z = 0) between region 0
-// above and region 1 below. Above, the single tet abcd with d a hair over the foot
-// (0.3, 0.3); its other faces are on model face 0, and d is on them, so nothing moves or
-// can be inserted there (a star inside a cap is capped too). Below: the tets given.
+// above and region 1 below. Above, the tet abce (its other faces on model face 0) is the
+// star of a layer node d a hair over the foot (0.3, 0.3): the cap abcd and three layer
+// tets (fixed) on d's other faces. So d cannot move, and a vertex inserted in the cap can
+// only cap again. Below: the tets given.
 struct CapOverInterface {
   mesh::Mesh m;
-  Entity a, b, c, d;
+  Entity a, b, c, d, e;
+  std::vector<Entity> layer;
   explicit CapOverInterface(double h) {
     const EntityId top{2, 0}, interface{2, 1};
     // The triangle's corners and sides are the model's vertices and edges, where the
@@ -168,27 +170,29 @@ struct CapOverInterface {
     a = m.createVertex(Vec3(0, 0, 0), EntityId{0, 0});
     b = m.createVertex(Vec3(1, 0, 0), EntityId{0, 1});
     c = m.createVertex(Vec3(0, 1, 0), EntityId{0, 2});
-    d = m.createVertex(Vec3(0.3, 0.3, h), top);
+    e = m.createVertex(Vec3(0.3, 0.3, 0.8), top);
+    d = m.createVertex(Vec3(0.3, 0.3, h), EntityId{3, 0});
     m.buildEntity(Topo::Edge, EntityId{1, 0}, std::array{a, b});
     m.buildEntity(Topo::Edge, EntityId{1, 1}, std::array{b, c});
     m.buildEntity(Topo::Edge, EntityId{1, 2}, std::array{c, a});
     m.buildEntity(Topo::Triangle, interface, std::array{a, b, c});
-    for (const auto& t : {std::array{a, b, d}, {b, c, d}, {c, a, d}})
-      m.buildEntity(Topo::Triangle, top, t);
+    for (const auto& t : {std::array{a, b, e}, {b, c, e}, {c, a, e}}) m.buildEntity(Topo::Triangle, top, t);
     addTetIn(a, b, c, d, 0);
+    for (const auto& [p, q] : {std::pair{a, b}, {b, c}, {c, a}}) layer.push_back(addTetIn(p, q, d, e, 0));
   }
-  void addTetIn(Entity p, Entity q, Entity r, Entity s, int region) {
+  Entity addTetIn(Entity p, Entity q, Entity r, Entity s, int region) {
     std::array<Entity, 4> v{p, q, r, s};
     if (orient3d(m.point(p), m.point(q), m.point(r), m.point(s)) < 0) std::swap(v[1], v[2]);
-    m.buildEntity(Topo::Tet, EntityId{3, region}, v);
+    return m.buildEntity(Topo::Tet, EntityId{3, region}, v);
   }
   // The outer faces below, on model face 2.
   void addBelow(std::initializer_list<std::array<Entity, 3>> tris) {
     for (const auto& t : tris) m.buildEntity(Topo::Triangle, EntityId{2, 2}, t);
   }
-  // The CAD plane of the interface.
-  static volume::VertexImprovementOptions options() {
+  // The CAD plane of the interface, and the layer's tet fixed.
+  volume::VertexImprovementOptions options() const {
     volume::VertexImprovementOptions o;
+    o.isFixed = [l = layer](Entity t) { return std::find(l.begin(), l.end(), t) != l.end(); };
     o.closestPoint = [](EntityId on, const Vec3& y, Vec3& point, Vec2& param) {
       EXPECT_EQ(on, (EntityId{2, 1})) << "only the interface is split";
       point = Vec3(y.x(), y.y(), 0);
@@ -237,26 +241,34 @@ TEST(VertexImprovement, CapOverAKeptTriangleIsSplitUnderItsApex) {
   ASSERT_EQ(split.size(), 1u);
   EXPECT_EQ(x.m.point(split[0]).z(), 0.0);
   EXPECT_EQ(x.m.param(split[0]), Vec2(x.m.point(split[0]).x(), x.m.point(split[0]).y()));
-  EXPECT_EQ(x.m.count(Topo::Tet), 6);
+  EXPECT_EQ(x.m.count(Topo::Tet), 9);  // the three layer tets, and three on each side
   const mesh::VerifyReport r = mesh::verify(x.m);
   EXPECT_TRUE(r.ok()) << r.summary();
 }
 
-TEST(VertexImprovement, CapSplitWithoutGeometryOrOverAFixedTetIsLeft) {
-  for (const bool geometry : {false, true}) {
+TEST(VertexImprovement, CapSplitNeedsGeometryLayersAndNoFixedTetAcross) {
+  enum Variant { kNoGeometry, kNoLayers, kFixedAcross };
+  for (const Variant variant : {kNoGeometry, kNoLayers, kFixedAcross}) {
     CapOverInterface x(0.01);
     const Entity w = x.m.createVertex(Vec3(0.3, 0.3, -1), EntityId{2, 2});
     x.addBelow({{x.a, x.b, w}, {x.b, x.c, w}, {x.c, x.a, w}});
-    x.addTetIn(x.a, x.b, x.c, w, 1);
-    volume::VertexImprovementOptions o = geometry ? x.options() : volume::VertexImprovementOptions{};
-    // With geometry, the tet below is a boundary layer's: the triangle on it must stay.
-    const Entity below = x.m.entities(3)[1];
-    if (geometry) o.isFixed = [below](Entity t) { return t == below; };
+    const Entity below = x.addTetIn(x.a, x.b, x.c, w, 1);
+    volume::VertexImprovementOptions o = x.options();
+    if (variant == kNoGeometry) o.closestPoint = {};
+    // A fill without layers keeps the walls as Gmsh made them (d is free to move then).
+    if (variant == kNoLayers) o.isFixed = {};
+    // The tet below is a boundary layer's too: the triangle on it must stay.
+    if (variant == kFixedAcross) {
+      std::vector<Entity> fixed = x.layer;
+      fixed.push_back(below);
+      o.isFixed = [fixed](Entity t) { return std::find(fixed.begin(), fixed.end(), t) != fixed.end(); };
+    }
     const volume::VertexImprovementStats s = volume::improveByVertices(x.m, o);
-    EXPECT_EQ(s.bad, 1) << geometry;
-    EXPECT_EQ(s.splitFaces, 0) << geometry;
-    EXPECT_EQ(s.left, 1) << geometry;
-    EXPECT_TRUE(x.m.findEntity(Topo::Triangle, std::array{x.a, x.b, x.c}).valid()) << geometry;
+    EXPECT_GE(s.bad, 1) << variant;
+    EXPECT_EQ(s.splitFaces, 0) << variant;
+    if (variant != kNoLayers) EXPECT_GE(s.left, 1) << variant;
+    EXPECT_TRUE(x.m.findEntity(Topo::Triangle, std::array{x.a, x.b, x.c}).valid()) << variant;
+    EXPECT_TRUE(x.splitPoints().empty()) << variant;
   }
 }
 
@@ -295,7 +307,7 @@ TEST(VertexImprovement, CapSplitThatCapsTheTetAcrossIsUndoneWithoutAnInsertionTh
   EXPECT_EQ(s.left, 1);
   EXPECT_TRUE(x.m.findEntity(Topo::Triangle, std::array{x.a, x.b, x.c}).valid());
   EXPECT_TRUE(x.splitPoints().empty());
-  EXPECT_EQ(x.m.count(Topo::Tet), 2);
+  EXPECT_EQ(x.m.count(Topo::Tet), 5);
   const mesh::VerifyReport r = mesh::verify(x.m);
   EXPECT_TRUE(r.ok()) << r.summary();
 }

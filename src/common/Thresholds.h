@@ -22,6 +22,12 @@ inline constexpr double kFlatDihedralDeg = 175.0;
 /// swaps), and a thin-path split (ch. 12) may not make one.
 inline constexpr double kSliverDihedralDeg = 165.0;
 
+/// A surface triangle with a corner angle above this is flat: every tet on it has a
+/// dihedral angle near it (at the edge from that corner to its fourth vertex), so the
+/// flat-triangle repair removes such triangles before the fill, and no later change to a
+/// model face's triangulation may make one.
+inline constexpr double kFlatTriangleAngleDeg = 165.0;
+
 /// Quality swaps (13.2) work around tets whose largest dihedral angle exceeds this.
 inline constexpr double kSwapDihedralDeg = 150.0;
 

@@ -11,6 +11,7 @@
 #include <functional>
 #include <vector>
 
+#include "common/Thresholds.h"
 #include "mesh/Mesh.h"
 
 namespace galm::volume {
@@ -21,7 +22,7 @@ using ClosestPointFn = std::function<bool(EntityId on, const Vec3& x, Vec3& poin
 
 /// Options of the flat triangle repair.
 struct FlatTriangleOptions {
-  double maxAngleDeg = 165.0;  ///< triangles with a corner angle above this are repaired; 0: off
+  double maxAngleDeg = kFlatTriangleAngleDeg;  ///< triangles with a corner angle above this are repaired; 0: off
   int passes = 4;              ///< sweeps over the remaining flat triangles
   /// The model's geometry for edge splits; empty: long edges are only swapped.
   ClosestPointFn closestPoint;

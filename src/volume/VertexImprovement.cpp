@@ -393,17 +393,23 @@ class Improver {
   }
 
   /// Splits the model-face triangle that t's opposite vertex stands over (face split,
-  /// A.2), with the tets on both sides of it; false if t has no such triangle free of
-  /// fixed tets or the split does not raise t's worst foldQuality without lowering the
-  /// worst of the tets across. A cap whose apex may not move, over a triangle that must
-  /// stay, has no other fix: its folds are at the apex's edges, and a split under the apex
-  /// turns them into the base's corner angles there. The split point starts at the apex's
-  /// foot and is searched on the CAD face for the best worst tet on t's side. Across the
-  /// face, one new tet may come out worse (the split point caps it where the vertex across
-  /// stands over a corner of the triangle, as a layer's first node does): a vertex is then
-  /// inserted there, and without one that helps, the split is undone by collapsing it.
+  /// A.2), with the tets on both sides of it; false if the fill has no fixed tets, t has
+  /// no such triangle free of fixed tets, its opposite vertex is not interior, or the
+  /// split does not raise t's worst foldQuality without lowering the worst of the tets
+  /// across. Beside boundary layers, an interior vertex can be held a hair over a face (a
+  /// layer node, or a fill vertex whose star is squeezed between the layers and the face)
+  /// over a triangle that must stay: that cap has no other fix, its folds are at the
+  /// apex's edges, and a split under the apex turns them into the base's corner angles
+  /// there. (Without layers, or with the apex on a model face, the cap lies in a thin gap
+  /// between two walls, which the thin-section method rebuilds from the walls' triangles
+  /// as Gmsh made them: a split would put obtuse triangles into them.) The split point starts at the apex's foot and is
+  /// searched on the CAD face for the best worst tet on t's side, with no new triangle
+  /// flat (maxSplitTriangleAngleDeg). Across the face, one new tet may come out worse
+  /// (the split point caps it where the vertex across stands over a corner of the
+  /// triangle, as a layer's first node does): a vertex is then inserted there, and without
+  /// one that helps, the split is undone by collapsing it.
   bool splitKeptFace(Entity t, VertexImprovementStats& stats) {
-    if (!o_.closestPoint) return false;
+    if (!o_.closestPoint || !o_.isFixed) return false;
     const auto tv = m_.vertices(t);
     const double before = quality(t);
     for (Entity f : m_.downs(t)) {
@@ -415,6 +421,7 @@ class Improver {
       Entity apex;
       for (Entity v : tv)
         if (v != fv[0] && v != fv[1] && v != fv[2]) apex = v;
+      if (m_.classification(apex).dim != 3) continue;
       const Vec3 &a = m_.point(fv[0]), &b = m_.point(fv[1]), &c = m_.point(fv[2]);
       const Vec3 n = (b - a).cross(c - a).normalized();
       const Vec3 foot = m_.point(apex) - n.dot(m_.point(apex) - a) * n;
@@ -429,6 +436,10 @@ class Improver {
         if (!o_.closestPoint(on, inPlane, x, param)) return -kInf;
         const double margin = barycentric(a, b, c, x).minCoeff() - kMinFootBarycentric;
         if (margin < 0) return -1.0 + margin;
+        const double flat = std::max({maxTriangleAngleDeg(a, b, x), maxTriangleAngleDeg(b, c, x),
+                                      maxTriangleAngleDeg(c, a, x)}) -
+                            o_.maxSplitTriangleAngleDeg;
+        if (flat > 0) return -1.0 - flat;
         double value = kInf;
         worseAcross = 0;
         for (Entity u : up) {
@@ -501,12 +512,38 @@ VertexImprovementStats improveByVertices(mesh::Mesh& m, const VertexImprovementO
   std::vector<Entity> bad = improver.badTets();
   stats.bad = int(bad.size());
   const int passes = options.passes;
+  // Tets that a pass could not change, with their neighbours (by vertices: the tet's and
+  // each neighbour's across a face): the next passes skip them while those stay, as the
+  // same search would fail again (every start searched, for every pass, on folds no
+  // interior change can remove, such as a thin wall one tet through). A change next to one
+  // gives it another try.
+  std::set<std::array<int32_t, 8>> unchanged;
+  auto key = [&m](Entity t) {
+    const auto v = m.vertices(t);
+    std::array<int32_t, 8> k{v[0].index, v[1].index, v[2].index, v[3].index, -1, -1, -1, -1};
+    std::sort(k.begin(), k.begin() + 4);
+    int i = 4;
+    for (Entity f : m.downs(t)) {
+      for (Entity u : m.up(f)) {
+        if (u == t) continue;
+        for (Entity w : m.vertices(u))
+          if (w != v[0] && w != v[1] && w != v[2] && w != v[3]) k[size_t(i)] = w.index;
+      }
+      ++i;
+    }
+    std::sort(k.begin() + 4, k.end());
+    return k;
+  };
   for (int pass = 0; pass < passes && !bad.empty(); ++pass) {
     int made = 0;
     for (Entity t : bad) {
       // An earlier change may have replaced this tet (or reused its slot).
       if (!m.alive(t) || !improver.bad(t)) continue;
-      made += improver.improve(t, stats);
+      const std::array<int32_t, 8> k = key(t);
+      if (unchanged.count(k)) continue;
+      const int changes = improver.improve(t, stats);
+      if (changes == 0) unchanged.insert(k);
+      made += changes;
     }
     bad = improver.badTets();
     if (made == 0) break;

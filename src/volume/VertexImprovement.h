@@ -10,9 +10,10 @@
 /// - Insertion: a new interior vertex is placed off the kept triangles and the cavity of
 ///   the tets it would make bad is retetrahedralised as its star (the region split of
 ///   Appendix A generalised to a cavity; Klingner and Shewchuk's cavity insertion).
-/// - Kept face split: where neither helps because the folded tet is a cap whose apex may not
-///   move (a layer node, a boundary vertex) over a triangle on a model face, that triangle
-///   is split at the apex's foot on the CAD face (A.2), with the tets on both its sides.
+/// - Kept face split: beside boundary layers, where neither helps because the folded tet is
+///   a cap whose apex (a layer node, or a vertex squeezed between the layers and a face) is
+///   held over a triangle on a model face, that triangle is split at the apex's foot on the
+///   CAD face (A.2), with the tets on both its sides.
 /// The quality is tetDihedralQuality with obtuse angles weighted for folds.
 
 #include <functional>
@@ -36,6 +37,8 @@ struct VertexImprovementOptions {
   std::function<bool(mesh::Entity tet)> isFixed;
   /// The model's geometry for kept face splits; empty: model faces are never split.
   ClosestPointFn closestPoint;
+  /// A kept face split may not make a model-face triangle with a corner angle above this.
+  double maxSplitTriangleAngleDeg = kFlatTriangleAngleDeg;
 };
 
 /// What vertex improvement did.
@@ -61,8 +64,9 @@ inline constexpr double kFoldWeight = 0.125;
 /// For each free tet above the angle bound: first its interior vertices are smoothed,
 /// then, if still bad, a vertex is inserted in the best cavity found from a few starting
 /// positions (never across a model face or a fixed tet), then, if still bad and
-/// options.closestPoint is set, a model-face triangle of the tet is split under its
-/// opposite vertex (only if no fixed tet is on it); each change is made only if it raises
+/// options.closestPoint and options.isFixed are set, a model-face triangle of the tet is
+/// split under its opposite vertex where that is interior (only if no fixed tet is on the
+/// triangle); each change is made only if it raises
 /// the worst foldQuality of the tets it replaces. Interior vertices the cavity encloses
 /// are removed. Deterministic.
 VertexImprovementStats improveByVertices(mesh::Mesh& mesh,
