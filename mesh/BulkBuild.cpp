@@ -12,12 +12,6 @@
 // and the new faces in the order of their first appearance among the tets' faces; each
 // store's slots are allocated in that order, and each upward list only ever receives
 // entities of one dimension, appended in the order they are made.
-//
-// Where no store has a free slot to reuse (the common case: a fill or a layer build into a
-// mesh that has not yet lost elements), each store grows by its new entities at once and
-// their records are written in parallel; the upward links are then sorted by their target
-// and each target's list appended by one thread, in index order: the same lists as one by
-// one, whatever the thread count.
 #include <algorithm>
 #include <array>
 #include <string>
@@ -139,108 +133,50 @@ void Mesh::buildTetBatch(std::span<const std::array<Entity, 4>> tets, std::span<
   });
 
   // Creation, in buildEntity's order: the new edges, the new faces, the tets.
-  std::vector<uint32_t> newEdges;  // their first slots, in order
-  for (uint32_t s = 0; s < edgeOfSlot.size(); ++s)
-    if (firstEdge[s] == s && !edgeOfSlot[s].valid()) newEdges.push_back(s);
-  const bool bulk = store(Topo::Edge).freeList.empty() && store(Topo::Triangle).freeList.empty() &&
-                    store(Topo::Tet).freeList.empty();
-  if (bulk) {
-    // No slot to reuse: each store grows by its new entities at once, their data written in
-    // parallel, then linked upward as one by one (linkUpRange).
-    const int32_t e0 = allocateRange(Topo::Edge, newEdges.size());
-    Store& es = store(Topo::Edge);
-    parallelFor(newEdges.size(), kChunk, [&](size_t k) {
-      const uint32_t s = newEdges[k];
-      const std::array<Entity, 2> v = edgeVertices(s);
-      const size_t e = size_t(e0) + k;
-      es.on[e] = packOn(on[newFaces[s / 3] / 4]);
-      for (size_t i = 0; i < 2; ++i) es.down[e * 2 + i] = es.verts[e * 2 + i] = v[i].index;
-      edgeOfSlot[s] = Entity{Topo::Edge, int32_t(e)};
-    });
-    linkUpRange(Topo::Edge, e0, newEdges.size());
-    const int32_t f0 = allocateRange(Topo::Triangle, newFaces.size());
-    Store& fs = store(Topo::Triangle);
-    parallelFor(newFaces.size(), kChunk, [&](size_t k) {
-      const uint32_t slot = newFaces[k];
-      const std::array<Entity, 3> v = faceVertices(slot);
-      const size_t f = size_t(f0) + k;
-      fs.on[f] = packOn(on[slot / 4]);
-      for (size_t i = 0; i < 3; ++i) {
-        fs.down[f * 3 + i] = edgeOfSlot[firstEdge[3 * k + i]].index;
-        fs.verts[f * 3 + i] = v[i].index;
-      }
-      faceOfSlot[slot] = Entity{Topo::Triangle, int32_t(f)};
-    });
-    linkUpRange(Topo::Triangle, f0, newFaces.size());
-  } else {
-    for (const uint32_t s : newEdges) {
-      const std::array<Entity, 2> v = edgeVertices(s);
-      const Entity e{Topo::Edge, allocate(Topo::Edge)};
-      Store& st = store(Topo::Edge);
-      st.on[size_t(e.index)] = packOn(on[newFaces[s / 3] / 4]);
-      for (int i = 0; i < 2; ++i) {
-        st.down[size_t(e.index) * 2 + size_t(i)] = v[size_t(i)].index;
-        st.verts[size_t(e.index) * 2 + size_t(i)] = v[size_t(i)].index;
-      }
-      linkUp(e);
-      edgeOfSlot[s] = e;
+  for (uint32_t s = 0; s < edgeOfSlot.size(); ++s) {
+    if (firstEdge[s] != s || edgeOfSlot[s].valid()) continue;
+    const std::array<Entity, 2> v = edgeVertices(s);
+    const Entity e{Topo::Edge, allocate(Topo::Edge)};
+    Store& st = store(Topo::Edge);
+    st.on[size_t(e.index)] = packOn(on[newFaces[s / 3] / 4]);
+    for (int i = 0; i < 2; ++i) {
+      st.down[size_t(e.index) * 2 + size_t(i)] = v[size_t(i)].index;
+      st.verts[size_t(e.index) * 2 + size_t(i)] = v[size_t(i)].index;
     }
-    for (size_t f = 0; f < newFaces.size(); ++f) {
-      const uint32_t slot = newFaces[f];
-      const std::array<Entity, 3> v = faceVertices(slot);
-      const Entity e{Topo::Triangle, allocate(Topo::Triangle)};
-      Store& st = store(Topo::Triangle);
-      st.on[size_t(e.index)] = packOn(on[slot / 4]);
-      for (int i = 0; i < 3; ++i) {
-        st.down[size_t(e.index) * 3 + size_t(i)] = edgeOfSlot[firstEdge[3 * f + size_t(i)]].index;
-        st.verts[size_t(e.index) * 3 + size_t(i)] = v[size_t(i)].index;
-      }
-      linkUp(e);
-      faceOfSlot[slot] = e;
-    }
+    linkUp(e);
+    edgeOfSlot[s] = e;
   }
-  // A tet none of whose faces was first made for it may repeat a tet already there (in the
-  // mesh, or earlier in the batch): the tets on its first face are compared with it.
-  auto checkNotThere = [&](size_t t, const std::array<Entity, 4>& down) {
-    for (int i = 0; i < 4; ++i) {
-      const uint32_t slot = uint32_t(4 * t + size_t(i));
-      if (firstFace[slot] == slot && std::binary_search(newFaces.begin(), newFaces.end(), slot)) return;
+  for (size_t f = 0; f < newFaces.size(); ++f) {
+    const uint32_t slot = newFaces[f];
+    const std::array<Entity, 3> v = faceVertices(slot);
+    const Entity e{Topo::Triangle, allocate(Topo::Triangle)};
+    Store& st = store(Topo::Triangle);
+    st.on[size_t(e.index)] = packOn(on[slot / 4]);
+    for (int i = 0; i < 3; ++i) {
+      st.down[size_t(e.index) * 3 + size_t(i)] = edgeOfSlot[firstEdge[3 * f + size_t(i)]].index;
+      st.verts[size_t(e.index) * 3 + size_t(i)] = v[size_t(i)].index;
     }
-    std::array<Entity, 4> sorted = tets[t];
-    std::sort(sorted.begin(), sorted.end());
-    for (Entity u : up(down[0])) {
-      if (u.topo != Topo::Tet || (made[t].valid() && u == made[t])) continue;
-      EntityList uv = vertices(u);
-      std::sort(uv.items.begin(), uv.items.begin() + uv.count);
-      GALM_CHECK(!std::equal(sorted.begin(), sorted.end(), uv.begin()), "a tet with these vertices already exists");
-    }
-  };
-  auto downOf = [&](size_t t) {
-    std::array<Entity, 4> down;
-    for (int i = 0; i < 4; ++i) down[size_t(i)] = faceOfSlot[firstFace[4 * t + size_t(i)]];
-    return down;
-  };
-  if (bulk) {
-    const int32_t t0 = allocateRange(Topo::Tet, n);
-    Store& ts = store(Topo::Tet);
-    parallelFor(n, kChunk, [&](size_t t) {
-      const std::array<Entity, 4> down = downOf(t);
-      const size_t e = size_t(t0) + t;
-      ts.on[e] = packOn(on[t]);
-      for (size_t i = 0; i < 4; ++i) {
-        ts.down[e * 4 + i] = down[i].index;
-        ts.verts[e * 4 + i] = tets[t][i].index;
-      }
-      made[t] = Entity{Topo::Tet, int32_t(e)};
-    });
-    linkUpRange(Topo::Tet, t0, n);
-    // After linking, a repeat within the batch is on its twin's first face too.
-    parallelFor(n, kChunk, [&](size_t t) { checkNotThere(t, downOf(t)); });
-    return;
+    linkUp(e);
+    faceOfSlot[slot] = e;
   }
   for (size_t t = 0; t < n; ++t) {
-    const std::array<Entity, 4> down = downOf(t);
-    checkNotThere(t, down);
+    std::array<Entity, 4> down;
+    bool madeDown = false;  // a face first made for this tet: no twin can exist
+    for (int i = 0; i < 4; ++i) {
+      const uint32_t slot = uint32_t(4 * t + size_t(i));
+      down[size_t(i)] = faceOfSlot[firstFace[slot]];
+      madeDown = madeDown || (firstFace[slot] == slot && std::binary_search(newFaces.begin(), newFaces.end(), slot));
+    }
+    if (!madeDown) {
+      std::array<Entity, 4> sorted = tets[t];
+      std::sort(sorted.begin(), sorted.end());
+      for (Entity u : up(down[0])) {
+        if (u.topo != Topo::Tet) continue;
+        EntityList uv = vertices(u);
+        std::sort(uv.items.begin(), uv.items.begin() + uv.count);
+        GALM_CHECK(!std::equal(sorted.begin(), sorted.end(), uv.begin()), "a tet with these vertices already exists");
+      }
+    }
     const Entity e{Topo::Tet, allocate(Topo::Tet)};
     Store& st = store(Topo::Tet);
     st.on[size_t(e.index)] = packOn(on[t]);
@@ -251,30 +187,6 @@ void Mesh::buildTetBatch(std::span<const std::array<Entity, 4>> tets, std::span<
     linkUp(e);
     made[t] = e;
   }
-}
-
-void Mesh::linkUpRange(Topo t, int32_t first, size_t count) {
-  if (count == 0) return;
-  const size_t n = size_t(downCountOf(t));
-  const Topo downTopo = down(Entity{t, first}, 0).topo;
-  const Store& s = store(t);
-  // (target, source) in 8 bytes: sorted, a target's sources come in index order.
-  std::vector<uint64_t> links(count * n);
-  parallelFor(count, kChunk, [&](size_t k) {
-    const size_t e = size_t(first) + k;
-    for (size_t i = 0; i < n; ++i) links[k * n + i] = (uint64_t(uint32_t(s.down[e * n + i])) << 32) | uint32_t(e);
-  });
-  parallelSort(links);
-  Store& d = store(downTopo);
-  auto target = [&](size_t i) { return uint32_t(links[i] >> 32); };
-  parallelChunks(links.size(), kChunk, [&](size_t begin, size_t end) {
-    // Each target's links are appended by the chunk where the first of them lies.
-    while (begin > 0 && begin < end && target(begin) == target(begin - 1)) ++begin;
-    if (begin == end) return;
-    while (end < links.size() && target(end) == target(end - 1)) ++end;
-    for (size_t i = begin; i < end; ++i)
-      d.up[target(i)].push_back(packEntity(Entity{t, int32_t(uint32_t(links[i]))}));
-  });
 }
 
 }  // namespace galm::mesh

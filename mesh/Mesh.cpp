@@ -49,25 +49,6 @@ int32_t Mesh::allocate(Topo t) {
   return index;
 }
 
-int32_t Mesh::allocateRange(Topo t, size_t count) {
-  Store& s = store(t);
-  if (!s.freeList.empty()) return -1;
-  const size_t first = s.alive.size();
-  GALM_CHECK(first + count <= (size_t(1) << kPackedIndexBits), "a mesh beyond 2^29 entities of one topology");
-  const size_t end = first + count;
-  s.down.resize(end * size_t(downCountOf(t)), -1);
-  s.verts.resize(end * size_t(t == Topo::Vertex ? 0 : vertexCountOf(t)), -1);
-  s.on.resize(end, packOn(EntityId{}));
-  s.up.resize(end);
-  s.alive.resize(end, 1);
-  if (t == Topo::Vertex) {
-    points_.resize(end, Vec3::Zero());
-    params_.resize(end, Vec2::Zero());
-  }
-  s.live += int(count);
-  return int32_t(first);
-}
-
 void Mesh::linkUp(Entity e) {
   const int n = downCountOf(e.topo);
   for (int i = 0; i < n; ++i) {

@@ -195,14 +195,6 @@ class Mesh {
     return on == ~uint32_t(0) ? EntityId{} : EntityId{int(on >> 30), int(on & 0x3FFFFFFFu)};
   }
   int32_t allocate(Topo t);
-  // `count` consecutive new slots of topology t at the end of its store, live, their data
-  // unset (the bulk build fills them in parallel); the first index, or -1 if the store has
-  // free slots to reuse first (allocate's order must then be kept one by one).
-  int32_t allocateRange(Topo t, size_t count);
-  // Links `count` consecutive new entities of topology t from `first` into their down
-  // entities' upward lists, as linkUp on each in index order would (in parallel: the
-  // links sorted by target, each target's list appended by one thread).
-  void linkUpRange(Topo t, int32_t first, size_t count);
   // One batch of buildTets; the tets made go to made[0 .. tets.size()).
   void buildTetBatch(std::span<const std::array<Entity, 4>> tets, std::span<const EntityId> on, Entity* made);
   // buildEntity after its argument checks (recursion on the sub-entities skips them).

@@ -1,5 +1,5 @@
-// Mesh::buildTets gives exactly the mesh that buildEntity on each tet in turn gives, with
-// its stores grown at once (no free slot) or slot by slot (a free slot to reuse).
+// Mesh::buildTets gives exactly the mesh that buildEntity on each tet in turn gives, into a
+// mesh with no free slot or with one to reuse.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -103,8 +103,8 @@ TEST(BulkBuild, BuildTetsMakesTheMeshBuildEntityMakesWhateverTheThreadCount) {
   setThreadCount(0);
 }
 
-// A store with a free slot (an entity destroyed) is filled one by one, reusing the slot
-// first as buildEntity does; the bulk pass (every store grown at once) runs only without.
+// A store with a free slot (an entity destroyed) has it reused first, as buildEntity
+// reuses it.
 TEST(BulkBuild, AFreeSlotIsReusedAsBuildEntityReusesIt) {
   const Rebuild parts = twoBoxesApart();
   mesh::Mesh withHole = parts.surface;
