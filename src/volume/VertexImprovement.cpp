@@ -402,12 +402,12 @@ class Improver {
   /// apex's edges, and a split under the apex turns them into the base's corner angles
   /// there. (Without layers, or with the apex on a model face, the cap lies in a thin gap
   /// between two walls, which the thin-section method rebuilds from the walls' triangles
-  /// as Gmsh made them: a split would put obtuse triangles into them.) The split point starts at the apex's foot and is
-  /// searched on the CAD face for the best worst tet on t's side, with no new triangle
-  /// flat (maxSplitTriangleAngleDeg). Across the face, one new tet may come out worse
-  /// (the split point caps it where the vertex across stands over a corner of the
-  /// triangle, as a layer's first node does): a vertex is then inserted there, and without
-  /// one that helps, the split is undone by collapsing it.
+  /// as Gmsh made them: a split would put obtuse triangles into them.) The split point
+  /// starts at the apex's foot and is searched on the CAD face for the best worst tet on
+  /// t's side, with no new triangle flat (maxSplitTriangleAngleDeg). Across the face, one
+  /// new tet may come out worse (the split point caps it where the vertex across stands
+  /// over a corner of the triangle, as a layer's first node does): a vertex is then
+  /// inserted there, and without one that helps, the split is undone by collapsing it.
   bool splitKeptFace(Entity t, VertexImprovementStats& stats) {
     if (!o_.closestPoint || !o_.isFixed) return false;
     const auto tv = m_.vertices(t);
