@@ -485,14 +485,15 @@ class Improver {
     return false;
   }
 
-  /// Smooths t's interior vertices, then inserts a vertex if t is still bad, then splits
-  /// a kept face under it if it is still bad.
-  int improve(Entity t, VertexImprovementStats& stats) {
+  /// Smooths t's interior vertices, then (with `search`) inserts a vertex if t is still
+  /// bad, then splits a kept face under it if it is still bad.
+  int improve(Entity t, VertexImprovementStats& stats, bool search) {
     int changes = 0;
     for (Entity v : m_.vertices(t)) {
       if (!m_.alive(t)) break;
       if (smooth(v)) ++stats.moved, ++changes;
     }
+    if (!search) return changes;
     if (o_.insertVertices && m_.alive(t) && bad(t) && insertAt(t)) ++stats.inserted, ++changes;
     if (m_.alive(t) && bad(t) && splitKeptFace(t, stats)) ++stats.splitFaces, ++changes;
     return changes;
@@ -513,10 +514,11 @@ VertexImprovementStats improveByVertices(mesh::Mesh& m, const VertexImprovementO
   stats.bad = int(bad.size());
   const int passes = options.passes;
   // Tets that a pass could not change, with their neighbours (by vertices: the tet's and
-  // each neighbour's across a face): the next passes skip them while those stay, as the
-  // same search would fail again (every start searched, for every pass, on folds no
-  // interior change can remove, such as a thin wall one tet through). A change next to one
-  // gives it another try.
+  // each neighbour's across a face): the next passes only smooth them while those stay,
+  // without the cavity searches (every start searched, for every pass, on folds no
+  // interior change can remove, such as a thin wall one tet through), which would fail
+  // again; a change next to one gives it the searches again. Smoothing is always tried:
+  // it depends on where the neighbours' vertices have moved since.
   std::set<std::array<int32_t, 8>> unchanged;
   auto key = [&m](Entity t) {
     const auto v = m.vertices(t);
@@ -540,8 +542,7 @@ VertexImprovementStats improveByVertices(mesh::Mesh& m, const VertexImprovementO
       // An earlier change may have replaced this tet (or reused its slot).
       if (!m.alive(t) || !improver.bad(t)) continue;
       const std::array<int32_t, 8> k = key(t);
-      if (unchanged.count(k)) continue;
-      const int changes = improver.improve(t, stats);
+      const int changes = improver.improve(t, stats, unchanged.count(k) == 0);
       if (changes == 0) unchanged.insert(k);
       made += changes;
     }
