@@ -66,9 +66,10 @@ inline constexpr double kFoldWeight = 0.125;
 /// positions (never across a model face or a fixed tet), then, if still bad and
 /// options.closestPoint and options.isFixed are set, a model-face triangle of the tet is
 /// split under its opposite vertex where that is interior (only if no fixed tet is on the
-/// triangle); each change is made only if it raises
-/// the worst foldQuality of the tets it replaces. Interior vertices the cavity encloses
-/// are removed. Deterministic.
+/// triangle); each change is made only if it raises the worst foldQuality of the tets it
+/// replaces. Interior vertices the cavity encloses are removed. A tet that a pass could
+/// not change is only smoothed in later passes while it and its neighbours stay the same.
+/// Deterministic.
 VertexImprovementStats improveByVertices(mesh::Mesh& mesh,
                                          const VertexImprovementOptions& options = {});
 
