@@ -328,7 +328,7 @@ Command addMeshCommand(CLI::App& app) {
       ->capture_default_str();
   sub->add_flag("--ascii", args->ascii, "Write MSH and VTU files as text (default: binary MSH 4.1 and appended raw VTU, smaller and faster)");
   sub->add_flag("--scale-invariant,!--no-scale-invariant", args->scaleInvariant,
-                "Give Gmsh and TetGen the model scaled by a power of two to a canonical size, so that "
+                "Give Gmsh and TetGen the model scaled to a canonical size and rounded there, so that "
                 "the mesh is the same up to the scale whatever unit the part is drawn in (see the "
                 "README's Units); --no-scale-invariant meshes at the model's own scale")
       ->capture_default_str();

@@ -129,8 +129,8 @@ Command addThickenCommand(CLI::App& app) {
       ->check(CLI::Range(90.0, 180.0))
       ->capture_default_str();
   sub->add_flag("--scale-invariant,!--no-scale-invariant", args->scaleInvariant,
-                "TetGen refills beside rebuilt bodies on the cavity scaled by a power of two to a "
-                "canonical size, as galm mesh does by default")
+                "TetGen refills beside rebuilt bodies on the cavity scaled to a canonical size and "
+                "rounded there, as galm mesh does by default")
       ->capture_default_str();
   sub->add_flag("-q,--quiet", args->quiet, "No progress lines");
   return [args] { return runThicken(*args); };

@@ -342,12 +342,11 @@ std::string countsOf(const std::string& mesh) {
 
 }  // namespace
 
-// The bracket drawn 1024 times smaller (a power of two: the copy is exact) meshes by
-// default, and with --scale-invariant, exactly as the part at its own size, count for
-// count, because Gmsh and TetGen get both at one canonical scale (README, Units; the
-// part's own size, in mm, is in the canonical range); --no-scale-invariant hands Gmsh the
-// part at its own scale, where Gmsh's absolute constants give another mesh (4624 vertices
-// against 4554, ScaleInvarianceTest), still a valid one.
+// The bracket drawn 1024 times smaller meshes by default, and with --scale-invariant,
+// exactly as the part at its own size, count for count, because Gmsh and TetGen get both in
+// one canonical frame (README, Units); --no-scale-invariant hands Gmsh the part at its own
+// scale, where Gmsh's absolute constants give another mesh (4624 vertices against 4554 at
+// the part's own size, ScaleInvarianceTest), still a valid one.
 TEST(Cli, ScaleInvarianceIsTheDefaultAndCanBeTurnedOff) {
   const std::string unit = tmp("bracket_1.brep"), small = tmp("bracket_2m10.brep"), ref = tmp("scale_ref.msh"),
                     inv = tmp("scale_inv.msh"), off = tmp("scale_off.msh");
@@ -355,7 +354,7 @@ TEST(Cli, ScaleInvarianceIsTheDefaultAndCanBeTurnedOff) {
   const galm::model::Model part = galm::model::Model::load(sample());
   galm::model::writeBrep(part, unit);
   galm::model::writeBrep(galm::model::scaledModel(part, 1.0 / 1024), small);
-  ASSERT_EQ(run("mesh " + unit + " --no-scale-invariant -o " + ref + " -q").code, 0);
+  ASSERT_EQ(run("mesh " + unit + " -o " + ref + " -q").code, 0);
   for (const std::string flag : {"", " --scale-invariant"}) {
     CliRun on = run("mesh " + small + flag + " -o " + inv + " -q");
     ASSERT_EQ(on.code, 0) << on.output;

@@ -2,6 +2,9 @@
 // (7.8) and blend cells (7.9) with conforming faces and positive tets.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <set>
 #include <vector>
 
@@ -165,4 +168,45 @@ TEST(LayerCells, CurvePolygonTriangulation) {
   for (const auto& t : tris) EXPECT_GT(d[t[0]].dot(d[t[1]].cross(d[t[2]])), 0);
   // Clockwise: no ear.
   EXPECT_TRUE(triangulateCurvePolygon({3, 2, 1, 0}, d).size() < 2);
+}
+
+// The vertex blend where the wing stub's trailing edge meets its symmetry plane (the growth
+// directions galm made there): two chains on great circles, the trailing edge's fan (from
+// 242 through 1505..1509 to 243) and the plane's (240, 2492, 2493, 241). Directions a few
+// units in the last place off, as the same part in other units gives them, triangulate the
+// same, and without a flat triangle (round-off had chosen between ears tied in openness, and
+// between a direction on an ear's side being in it or not).
+TEST(LayerCells, CurvePolygonTriangulationIgnoresRoundOff) {
+  const std::vector<Vec3> at = {
+      {-0.75504881501607146, -0.31435826249893956, 0.57539566364500383},    // 243
+      {-0.87097054135187657, -0.16115025825297991, 0.46415612714066073},    // 2481
+      {-0.94396668167224218, 0, 0.33004076095642476},                       // 240
+      {-0.99372162846723588, 0, 0.1118808523225702},                        // 2492
+      {-0.99372162846723466, 0, -0.11188085232258221},                      // 2493
+      {-0.94396668167223818, 0, -0.33004076095643614},                      // 241
+      {-0.87097054135186902, -0.16115025825300014, -0.46415612714066778},   // 3440
+      {-0.75504881501605559, -0.31435826249897797, -0.57539566364500339},   // 242
+      {-0.84713915145413554, -0.35269930426989743, -0.39743988078839987},   // 1505
+      {-0.90397246606547443, -0.37636137972510003, -0.20294307686374505},   // 1506
+      {-0.92318341732347808, -0.3843596986924423, 2.7755575615628948e-16},  // 1507
+      {-0.90397246606547987, -0.37636137972508649, 0.2029430768637456},     // 1508
+      {-0.84713915145414631, -0.35269930426987084, 0.39743988078840053}};   // 1509
+  std::vector<int> polygon;
+  for (int i = 0; i < int(at.size()); ++i) polygon.push_back(i);
+  const auto reference = triangulateCurvePolygon(polygon, at);
+  ASSERT_EQ(reference.size(), at.size() - 2);
+  unsigned seed = 12345;
+  for (int trial = 0; trial < 40; ++trial) {
+    std::vector<Vec3> d = at;
+    for (Vec3& x : d)
+      for (int k = 0; k < 3; ++k) {
+        seed = seed * 1103515245u + 12345u;
+        const int ulps = int((seed >> 16) % 9) - 4;  // -4 .. 4 units in the last place
+        x[k] *= 1 + ulps * std::numeric_limits<double>::epsilon();
+      }
+    const auto tris = triangulateCurvePolygon(polygon, d);
+    EXPECT_EQ(tris, reference) << "trial " << trial;
+    for (const auto& t : tris)
+      EXPECT_GT(d[t[0]].dot(d[t[1]].cross(d[t[2]])), 1e-3) << "trial " << trial << ": " << t[0] << " " << t[1] << " " << t[2];
+  }
 }

@@ -132,7 +132,9 @@ TEST(LayerCollisionCases, ParallelPlatesMeetHalfway) {
 // recess's face nearest `probe` keeps its first height and is mostly thinned. Returns that
 // face's report.
 layers::FaceLayerReport recessCase(double width, double length, double depth, int count,
-                                   double total, const Vec3& probe) {
+                                   double total, const Vec3& probe,
+                                   const std::vector<Vec3>& otherProbes = {},
+                                   std::vector<layers::FaceLayerReport>* others = nullptr) {
   const model::Model m = model::makeRecessedCubeInBox(0.5, width, length, depth, 1.0);
   const double w = width / 2 + 0.01, l = std::min(length / 2, 0.5) + 0.1;
   char yaml[512];
@@ -151,6 +153,11 @@ layers::FaceLayerReport recessCase(double width, double length, double depth, in
   if (!face) return {};
   EXPECT_NEAR(face->first.median, 0.002, 0.002 * 0.01) << face->name;
   EXPECT_GT(face->thinnedShare, 0.5) << face->name;
+  for (const Vec3& at : otherProbes) {
+    const layers::FaceLayerReport* other = faceReport(report, faceNear(m, at));
+    EXPECT_NE(other, nullptr) << at.transpose();
+    if (other && others) others->push_back(*other);
+  }
   return *face;
 }
 
@@ -193,10 +200,21 @@ TEST(LayerCollisionCases, SphereNearAWall) {
 }
 
 // A pocket 0.2 wide and 0.2 deep in a cube's top face, layers of 0.15 on every face: its
-// four walls and its bottom all run into each other.
+// four walls and its bottom all run into each other. The walls face each other across 0.2,
+// so their layers keep to the proximity rule's share of it (the median: the rims' curves
+// lean out of the pocket). The bottom is 0.7 under the box's top, which the rule would let
+// it fill to 0.315: it is lowered only where its top runs into the walls' layers, which in
+// a pocket 0.2 wide is nearly everywhere, by as much as the walls take (which side of a
+// crossing gives way is the collision repair's choice, 8.3: both are lowered in turn).
 TEST(LayerCollisionCases, ConcavePocket) {
-  const layers::FaceLayerReport bottom = recessCase(0.2, 0.2, 0.2, 6, 0.15, Vec3(0, 0, 0.3));
-  EXPECT_LE(bottom.total.max, 0.45 * 0.2 * (1 + 1e-9)) << "the pocket's bottom fits";
+  std::vector<layers::FaceLayerReport> walls;
+  const layers::FaceLayerReport bottom =
+      recessCase(0.2, 0.2, 0.2, 6, 0.15, Vec3(0, 0, 0.3),
+                 {Vec3(-0.1, 0, 0.4), Vec3(0.1, 0, 0.4), Vec3(0, -0.1, 0.4), Vec3(0, 0.1, 0.4)}, &walls);
+  ASSERT_EQ(walls.size(), 4u);
+  for (const layers::FaceLayerReport& w : walls)
+    EXPECT_LE(w.total.median, 0.45 * 0.2 * (1 + 1e-9)) << w.name << ": the pocket's walls fit";
+  EXPECT_LT(bottom.total.max, 0.15 * (1 - 1e-9)) << "the pocket's bottom is lowered everywhere";
   EXPECT_GT(bottom.thinnedShare, 0.9);
 }
 

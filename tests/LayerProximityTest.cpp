@@ -113,6 +113,22 @@ TEST(LayerProximity, WallDistancesByRayCasting) {
   EXPECT_NEAR(d2[3], 0.3 * std::sqrt(2.0), 1e-9);
 }
 
+// A ray along a plane face of the wall is no hit, where the plane's triangles lie in it
+// only up to round-off (a symmetry plane's nodes in other units): the ray would otherwise
+// cross a triangle tilted by 1e-15, at a distance that is only the round-off's.
+TEST(LayerProximity, ARayAlongItsPlaneUpToRoundOffHitsNothing) {
+  mesh::Mesh m;
+  const EntityId plane{2, 0};
+  const mesh::Entity a = m.createVertex(Vec3(-1, -1, 0), plane), b = m.createVertex(Vec3(0, 0, 0), plane);
+  const mesh::Entity c = m.createVertex(Vec3(-1, 1, 0), plane);
+  const mesh::Entity p = m.createVertex(Vec3(2, -1, 1e-15), plane), q = m.createVertex(Vec3(2, 1, 1e-15), plane);
+  const mesh::Entity r = m.createVertex(Vec3(3, 0, -1e-15), plane);
+  m.buildEntity(mesh::Topo::Triangle, plane, std::array{a, b, c});
+  m.buildEntity(mesh::Topo::Triangle, plane, std::array{p, r, q});
+  const std::vector<layers::WallRay> rays = {{b, Vec3(0, 0, 0), Vec3(1, 0, 0), 1e-6}};
+  EXPECT_TRUE(std::isinf(layers::distancesToWalls(m, rays)[0]));
+}
+
 namespace {
 
 CheckedTriangle tri(double z, bool up, int64_t firstNode, double clearance) {

@@ -1,13 +1,18 @@
 // Scale invariance (issue 22, item 6): a model at another scale (model/Scaled.h) keeps its
-// numbering, names and measures; a bad factor is a clear error; the normalising factor is a
-// power of two; and the pipeline meshes a part at 2^-10 and 2^10 of its size alike.
+// numbering, names and measures; a bad factor is a clear error; the canonical frame
+// (common/Normalise.h) and the canonical copy (model/Canonical.h) are the same for a part
+// in any units; and the pipeline gives the same mesh, up to the scale, for a part at 2^-10,
+// 2^10, 1e-3 and 1e3 of its size.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <functional>
 #include <initializer_list>
 #include <limits>
+#include <map>
 #include <memory>
 #include <string>
 
@@ -16,6 +21,7 @@
 #include "common/Normalise.h"
 #include "driver/Pipeline.h"
 #include "mesh/Quality.h"
+#include "model/Canonical.h"
 #include "model/Construct.h"
 #include "model/Scaled.h"
 
@@ -45,18 +51,55 @@ TEST(ScaleInvariance, ScaledModelKeepsNumberingNamesAndMeasures) {
   }
 }
 
-TEST(ScaleInvariance, NormalisingFactorIsThePowerOfTwoIntoTheNormalisedRange) {
-  const double hi = std::ldexp(1.0, kNormalisedDiagonalExponent), lo = hi / 2;
+TEST(ScaleInvariance, NormalisingFactorBringsEveryDiagonalToTheCanonicalOne) {
   for (double d : {1e-9, 0.3, 0.5, 0.99, 1.0, 7.0, 64.0, 127.9, 1e3, 4096.0, 1e12}) {
     const double f = normalisingFactor(d);
-    int e = 0;
-    EXPECT_EQ(std::frexp(f, &e), 0.5) << d;  // a power of two
-    EXPECT_GE(d * f, lo) << d;
-    EXPECT_LT(d * f, hi) << d;
-    EXPECT_EQ(normalisingFactor(d * 1024), f / 1024) << d;
+    EXPECT_NEAR(d * f, kNormalisedDiagonal, 1e-15 * kNormalisedDiagonal) << d;
+    EXPECT_EQ(normalisingFactor(d * 1024), f / 1024) << d;  // exact under powers of two
   }
   EXPECT_EQ(normalisingFactor(0.0), 1.0);
   EXPECT_EQ(normalisingFactor(std::numeric_limits<double>::infinity()), 1.0);
+}
+
+TEST(ScaleInvariance, CanonicalRoundingMakesNeighbouringRealsEqual) {
+  // Two values a few units in the last place apart round to the same bits, unless they
+  // straddle a rounding boundary (one in 2^20 or so: these do not).
+  for (double v : {1.0 / 3, 12.5 * 1.1, -97.123456789, 1e-7 * 3.3, 4.2e5}) {
+    const double w = v * (1 + 4 * std::numeric_limits<double>::epsilon());
+    EXPECT_EQ(canonicalReal(w), canonicalReal(v)) << v;
+    EXPECT_NEAR(canonicalReal(v), v, std::ldexp(std::abs(v), -kCanonicalBits)) << v;
+    EXPECT_EQ(canonicalCoordinate(v + 1e-14), canonicalCoordinate(v)) << v;
+    EXPECT_NEAR(canonicalCoordinate(v), v, std::ldexp(kNormalisedDiagonal, -kCanonicalBits)) << v;
+  }
+  EXPECT_EQ(canonicalReal(3.0), 3.0);  // integers keep their value (BREP indices)
+  EXPECT_EQ(canonicalReal(-1234567.0), -1234567.0);
+  EXPECT_EQ(canonicalReal(3e-17), 0.0);  // the residue of a cancelled sum
+  EXPECT_EQ(canonicalReal(0.0), 0.0);
+}
+
+TEST(ScaleInvariance, CanonicalCopyIsTheScaledModelRoundedAndNumberedAlike) {
+  model::Model m = bracket();
+  const double f = normalisingFactor(m.boundingBox().diagonal());
+  model::CanonicalCopy c = model::canonicalModel(m, f);
+  EXPECT_EQ(c.unrounded, "");
+  model::Model s = model::scaledModel(m, f);
+  for (int d = 0; d < 4; ++d) ASSERT_EQ(c.model.count(d), m.count(d));
+  for (int d = 1; d < 4; ++d)
+    for (int t = 0; t < m.count(d); ++t) {
+      const double expect = s.measure(EntityId{d, t});
+      EXPECT_NEAR(c.model.measure(EntityId{d, t}), expect, 1e-8 * expect) << toString(EntityId{d, t});
+      EXPECT_EQ(c.model.name(EntityId{d, t}), m.name(EntityId{d, t}));
+    }
+  // The part in metres (1e-3, with round-off) has the same canonical copy, bit for bit:
+  // the same vertices and the same surface points at the same parameters.
+  model::Model metres = model::scaledModel(m, 1e-3);
+  model::CanonicalCopy k = model::canonicalModel(metres, normalisingFactor(metres.boundingBox().diagonal()));
+  EXPECT_EQ(k.unrounded, "");
+  for (int v = 0; v < m.count(0); ++v) EXPECT_EQ(k.model.vertexPoint(v), c.model.vertexPoint(v)) << v;
+  for (int t = 0; t < m.count(2); ++t) {
+    const Vec2 uv = c.model.closestPointOnFace(t, c.model.centroid(EntityId{2, t})).param;
+    EXPECT_EQ(k.model.facePoint(t, uv), c.model.facePoint(t, uv)) << "face " << t;
+  }
 }
 
 TEST(ScaleInvariance, ScaledModelRejectsABadFactor) {
@@ -72,10 +115,13 @@ TEST(ScaleInvariance, ScaledModelRejectsABadFactor) {
 }
 
 // ---------------------------------------------------------------------------------------
-// The whole pipeline at 2^-10 and 2^10 of a part's size, every length of the request scaled
-// alike, against the part at its own size. Powers of two scale exactly in floating point,
-// so any difference comes from an absolute constant somewhere in galm or in what it calls:
-// the mesh must be the same up to the scale, entity for entity.
+// The whole pipeline at 2^-10, 2^10, 1e-3 and 1e3 of a part's size, every length of the
+// request scaled alike, against the part at its own size. Powers of two scale exactly in
+// floating point; 1e-3 does not (and OCCT rebuilds some scaled curves with round-off), but
+// Gmsh and TetGen mesh a canonical copy rounded to the same bits, and the repairs run in the
+// canonical frame (common/Normalise.h). So any difference comes from an absolute constant
+// somewhere in galm or in what it calls, or from a choice made by round-off: the mesh must
+// be the same up to the scale, entity for entity.
 
 namespace {
 
@@ -119,17 +165,44 @@ void expectSameUpToScale(const mesh::Mesh& a, const mesh::Mesh& b, double s, dou
     if ((b.point(vb[i]) - s * a.point(va[i])).norm() > 1e-9 * s * diag) ++moved;
   }
   EXPECT_EQ(moved, 0) << "vertices not at the scaled points, at scale " << s;
-  const auto ta = a.entities(3), tb = b.entities(3);
+  // The same tets, each by its vertices, with the same dihedral angles. Their slots may
+  // come in another order: the wing stub at 1e3 numbers its triangles otherwise from the
+  // layer stage on, and 3 of its 130k tets then take one another's slots in the fill's
+  // repair, which reuses the slots of the tets it replaces.
+  auto sortedCorners = [](const mesh::Mesh& m, mesh::Entity t) {
+    std::array<mesh::Entity, 4> v;
+    const auto vs = m.vertices(t);
+    for (int k = 0; k < 4; ++k) v[size_t(k)] = vs[k];
+    std::sort(v.begin(), v.end(), [](mesh::Entity x, mesh::Entity y) { return x.index < y.index; });
+    return v;
+  };
+  auto key = [](const std::array<mesh::Entity, 4>& v) {
+    return std::array<int, 4>{v[0].index, v[1].index, v[2].index, v[3].index};
+  };
+  std::map<std::array<int, 4>, mesh::Entity> tetOf;
+  for (mesh::Entity t : a.entities(3)) tetOf.emplace(key(sortedCorners(a, t)), t);
+  int unmatched = 0;
   double worst = 0;
-  for (size_t i = 0; i < ta.size(); ++i) {
-    auto p = a.vertices(ta[i]), q = b.vertices(tb[i]);
+  for (mesh::Entity t : b.entities(3)) {
+    const auto q = sortedCorners(b, t);
+    const auto hit = tetOf.find(key(q));
+    if (hit == tetOf.end()) {
+      ++unmatched;
+      continue;
+    }
+    const auto p = sortedCorners(a, hit->second);
     double da[6], db[6];
     mesh::tetDihedralAngles(a.point(p[0]), a.point(p[1]), a.point(p[2]), a.point(p[3]), da);
     mesh::tetDihedralAngles(b.point(q[0]), b.point(q[1]), b.point(q[2]), b.point(q[3]), db);
     for (int k = 0; k < 6; ++k) worst = std::max(worst, std::abs(da[k] - db[k]));
   }
+  EXPECT_EQ(unmatched, 0) << "tets with other vertices at scale " << s;
   EXPECT_LE(worst, 1e-6) << "largest change of a dihedral angle (degrees) at scale " << s;
 }
+
+// The factors: powers of two (exact in floating point) and of ten (the part in metres and
+// in micrometres, with round-off).
+constexpr double kPipelineScales[] = {1.0 / 1024, 1024.0, 1e-3, 1e3};
 
 void checkCase(const Case& c) {
   model::Model unit = c.load();
@@ -137,7 +210,7 @@ void checkCase(const Case& c) {
   driver::PipelineResult ref = meshAt(unit, c, 1.0);
   ASSERT_GT(ref.mesh.count(mesh::Topo::Tet), 0);
   c.expectDone(ref);
-  for (double s : kScales) {
+  for (double s : kPipelineScales) {
     SCOPED_TRACE(c.file + " at scale " + num(s));
     model::Model scaled = model::scaledModel(unit, s);
     driver::PipelineResult r = meshAt(unit, c, s);
@@ -163,38 +236,6 @@ void checkCase(const Case& c) {
       ASSERT_EQ(r.thickness[k].bodies.size(), ref.thickness[k].bodies.size());
       for (size_t b = 0; b < ref.thickness[k].bodies.size(); ++b)
         EXPECT_EQ(r.thickness[k].bodies[b].remeshed, ref.thickness[k].bodies[b].remeshed);
-    }
-  }
-}
-
-// A factor such as 1e-3 is not a power of two, and the meshes cannot be equal entity for
-// entity, for two reasons. The scaled CAD differs from the part in the last bits of its
-// coordinates, and a surface mesher's discrete choices (which point to insert next, which
-// edge to swap) flip on such round-off here and there: the layered bracket scaled by 1e-3
-// and back by 1e3 meshes with 27821 vertices against 27782 (0.14%). And the canonical copy
-// (common/Normalise.h) is scaled by a power of two, so the copy of a part at 1e-3 is 1.024
-// times the part's own copy (1e-3 * 2^10), where Gmsh's absolute constants act slightly
-// differently (0.4% on the bracket, 0.6% on the washer at 1e3). No canonical form can be
-// exact for both factors of 2 and of 10 (their products are dense in the reals), and only
-// a power of two makes a scaling exact both ways, which the tests above need. Each of
-// these moves vertices locally; a length that galm or Gmsh took as absolute would change
-// the sizes, and the counts, by a power of the factor. kRoundOffCountShare separates the two.
-constexpr double kRoundOffCountShare = 0.02;
-
-void checkCaseInOtherUnits(const Case& c, std::initializer_list<double> scales = {1e-3, 1e3}) {
-  model::Model unit = c.load();
-  driver::PipelineResult ref = meshAt(unit, c, 1.0);
-  for (double s : scales) {
-    SCOPED_TRACE(c.file + " at scale " + num(s));
-    driver::PipelineResult r = meshAt(unit, c, s);
-    c.expectDone(r);
-    for (mesh::Topo t : {mesh::Topo::Vertex, mesh::Topo::Triangle, mesh::Topo::Tet}) {
-      const double n = ref.mesh.count(t);
-      EXPECT_LE(std::abs(r.mesh.count(t) - n), kRoundOffCountShare * n) << "topology " << int(t);
-    }
-    ASSERT_EQ(r.layerReport.has_value(), ref.layerReport.has_value());
-    if (ref.layerReport) {
-      EXPECT_NEAR(r.layerReport->coverage, ref.layerReport->coverage, kRoundOffCountShare);
     }
   }
 }
@@ -258,24 +299,19 @@ Case layeredWingStub() {
 
 }  // namespace
 
-// OCCT does not scale the wing stub exactly: its tip edges (B-splines of the profile moved
-// along the span) come back from 2^-10 and 2^10 of their size 5.5e-14 off, so the scaled
-// stub is the part only up to round-off, as at 1e-3, and is compared as there.
-TEST(ScaleInvariance, LayeredWingStubMeshesAlikeAtEveryScale) {
-  checkCaseInOtherUnits(layeredWingStub(), {1.0 / 1024, 1024.0, 1e-3, 1e3});
-}
+// The wing stub's tip edges (B-splines of the profile moved along the span) come back from
+// OCCT's scaling, by 2^-10 and 2^10 as well, 5.5e-14 off: its canonical copy is the same
+// all the same. Its vertex blends at the trailing edge on the symmetry plane hold chains of
+// directions on one great circle, whose triangulation round-off once chose.
+TEST(ScaleInvariance, LayeredWingStubGivesTheSameMeshAtEveryScale) { checkCase(layeredWingStub()); }
 
-TEST(ScaleInvariance, BracketMeshesAlikeAtEveryScale) {
+TEST(ScaleInvariance, BracketGivesTheSameMeshAtEveryScale) {
   // The default size (a fraction of the bounding-box diagonal) and curvature sizing.
   checkCase({"bracket.step", [](double) { return std::string(); },
              [](const driver::PipelineResult& r) { EXPECT_FALSE(r.layerReport.has_value()); },
              {}});
 }
 
-TEST(ScaleInvariance, LayeredBracketMeshesAlikeAtEveryScale) { checkCase(layeredBracket()); }
+TEST(ScaleInvariance, LayeredBracketGivesTheSameMeshAtEveryScale) { checkCase(layeredBracket()); }
 
-TEST(ScaleInvariance, WasherRebuiltWithFourThroughAtEveryScale) { checkCase(thickenedWasher()); }
-
-TEST(ScaleInvariance, LayeredBracketInMetresAndMicrometresMeshesAlike) { checkCaseInOtherUnits(layeredBracket()); }
-
-TEST(ScaleInvariance, WasherInMetresAndMicrometresRebuiltAlike) { checkCaseInOtherUnits(thickenedWasher()); }
+TEST(ScaleInvariance, WasherRebuiltWithFourThroughGivesTheSameMeshAtEveryScale) { checkCase(thickenedWasher()); }

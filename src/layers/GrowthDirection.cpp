@@ -42,7 +42,11 @@ Vec3 anyPerpendicular(const Vec3& n) {
 }
 
 // Keeps the best candidate: larger min dot, ties (within tolerance) broken towards the
-// average normal so that symmetric inputs give the symmetric answer.
+// average normal so that symmetric inputs give the symmetric answer. The closeness to the
+// average is compared within the tolerance too: candidates a round-off apart in it (the
+// average and a triple's circumcentre over three nearly equal normals, 1e-8 apart) would
+// otherwise be chosen by round-off, and the same part in other units would grow its
+// curves 1e-8 apart; the earlier candidate (the average first) stays.
 struct Best {
   const std::vector<Vec3>& units;
   Vec3 average;  // unit average normal, or zero
@@ -57,7 +61,7 @@ struct Best {
     const double score = minDotWith(d, units);
     const double close = d.dot(average);
     if (score > result.minDot + tie ||
-        (score >= result.minDot - tie && close > closeness)) {
+        (score >= result.minDot - tie && close > closeness + tie)) {
       result.direction = d;
       result.minDot = score;
       closeness = close;

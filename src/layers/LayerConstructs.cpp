@@ -123,35 +123,74 @@ std::vector<int> cleanPolygon(std::vector<int> p) {
 
 double det3(const Vec3& a, const Vec3& b, const Vec3& c) { return a.dot(b.cross(c)); }
 
+// The round-off of det3 over unit vectors (at most 1 in magnitude) and of the openness
+// ratios made of it: values closer than this are equal, a determinant within it of zero
+// is flat (as GrowthOptions::tieTolerance ties growth directions).
+constexpr double kEarRoundOff = 1e-12;
+
+// Whether polygon p without its vertex `skip` is flat: all its directions on one great
+// circle, up to kEarRoundOff (or all parallel).
+bool flatWithout(const std::vector<int>& p, size_t skip, const std::vector<Vec3>& d) {
+  const size_t first = skip == 0 ? 1 : 0;
+  Vec3 normal = Vec3::Zero();
+  for (size_t j = 0; j < p.size() && normal.isZero(); ++j) {
+    if (j == skip || j == first) continue;
+    const Vec3 n = d[p[first]].cross(d[p[j]]);
+    if (n.norm() > kEarRoundOff) normal = n.normalized();
+  }
+  if (normal.isZero()) return true;
+  for (size_t j = 0; j < p.size(); ++j)
+    if (j != skip && std::abs(normal.dot(d[p[j]])) > kEarRoundOff) return false;
+  return true;
+}
+
 }  // namespace
 
 std::vector<std::array<int, 3>> triangulateCurvePolygon(const std::vector<int>& polygon,
                                                         const std::vector<Vec3>& d) {
   std::vector<std::array<int, 3>> out;
   std::vector<int> p = polygon;
-  while (p.size() > 3) {
+  // The most open ear of p whose determinant exceeds `least` (and, with `keepArea`, whose
+  // clipping leaves a polygon that is not flat), or -1.
+  auto bestEar = [&](double least, bool keepArea) {
     const size_t n = p.size();
     int best = -1;
     double bestScore = 0;
     for (size_t i = 0; i < n; ++i) {
       const int a = p[(i + n - 1) % n], b = p[i], c = p[(i + 1) % n];
       const double o = det3(d[a], d[b], d[c]);
-      if (!(o > 0)) continue;
+      if (!(o > least)) continue;
+      // Only a direction inside the ear beyond round-off blocks it: one on its side (the
+      // fan of a blend lies on a great circle) is inside or not by round-off alone.
       bool empty = true;
       for (size_t j = 0; j < n && empty; ++j) {
         const int x = p[j];
         if (x == a || x == b || x == c) continue;
-        if (det3(d[a], d[b], d[x]) > 0 && det3(d[b], d[c], d[x]) > 0 &&
-            det3(d[c], d[a], d[x]) > 0)
+        if (det3(d[a], d[b], d[x]) > kEarRoundOff && det3(d[b], d[c], d[x]) > kEarRoundOff &&
+            det3(d[c], d[a], d[x]) > kEarRoundOff)
           empty = false;
       }
-      if (!empty) continue;
-      // Openness: the determinant over the product of the two sides' lengths on the sphere.
-      const double score = o / ((d[a] - d[b]).norm() * (d[c] - d[b]).norm() + 1e-300);
-      if (best < 0 || score > bestScore) best = int(i), bestScore = score;
+      if (!empty || (keepArea && flatWithout(p, i, d))) continue;
+      // Openness: the determinant over the product of the two sides' lengths on the sphere
+      // (a flat ear's counts as 0). Ears a round-off apart in it (the mirror images of a
+      // symmetric vertex) are tied, and the first stays: round-off would otherwise pick,
+      // and the same part in other units would get another blend.
+      const double score = std::max(o, 0.0) / ((d[a] - d[b]).norm() * (d[c] - d[b]).norm() + 1e-300);
+      if (best < 0 || score > bestScore + kEarRoundOff) best = int(i), bestScore = score;
     }
+    return best;
+  };
+  while (p.size() > 3) {
+    // A convex ear that leaves a polygon with area; else any convex ear; a flat one (three
+    // directions on a great circle, up to round-off) only when every ear left is flat.
+    // What a convex ear can leave flat is a blend fan's chain of directions on one great
+    // circle, cut off by a diagonal along it: avoiding that, each direction of the chain
+    // gets a triangle with a direction off the chain, and no cell of the blend is flat.
+    int best = bestEar(kEarRoundOff, true);
+    if (best < 0) best = bestEar(kEarRoundOff, false);
+    if (best < 0) best = bestEar(-kEarRoundOff, false);
     if (best < 0) return out;
-    const size_t i = size_t(best);
+    const size_t i = size_t(best), n = p.size();
     out.push_back({p[(i + n - 1) % n], p[i], p[(i + 1) % n]});
     p.erase(p.begin() + long(i));
   }

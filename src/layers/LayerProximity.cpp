@@ -3,11 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
 #include <CGAL/AABB_triangle_primitive.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
+#include "common/Thresholds.h"
 
 namespace galm::layers {
 
@@ -26,6 +29,7 @@ K::Point_3 toCgal(const Vec3& p) { return K::Point_3(p.x(), p.y(), p.z()); }
 std::vector<double> distancesToWalls(const mesh::Mesh& m, const std::vector<WallRay>& rays) {
   Triangles triangles;
   std::vector<std::array<mesh::Entity, 3>> corners;
+  std::vector<std::pair<Vec3, Vec3>> planes;  // by triangle: a corner and the unit normal
   for (mesh::Entity t : m.entities(2)) {
     if (m.classification(t).dim != 2) continue;
     auto v = m.vertices(t);
@@ -33,6 +37,8 @@ std::vector<double> distancesToWalls(const mesh::Mesh& m, const std::vector<Wall
     if (tri.is_degenerate()) continue;
     triangles.push_back(tri);
     corners.push_back({v[0], v[1], v[2]});
+    const Vec3 &a = m.point(v[0]), &b = m.point(v[1]), &c = m.point(v[2]);
+    planes.push_back({a, (b - a).cross(c - a).normalized()});
   }
   std::vector<double> out(rays.size(), std::numeric_limits<double>::infinity());
   if (triangles.empty()) return out;
@@ -51,13 +57,20 @@ std::vector<double> distancesToWalls(const mesh::Mesh& m, const std::vector<Wall
     const Vec3 reachVector = reach * r.direction;
     const K::Ray_3 ray(toCgal(start), K::Vector_3(reachVector.x(), reachVector.y(), reachVector.z()));
     // The base vertex's own triangles touch the ray at its origin, and a triangle in the
-    // ray's plane runs along it: neither is a wall across.
-    const K::Point_3 ahead = ray.point(1);
+    // ray's plane runs along it: neither is a wall across. In the plane means up to
+    // round-off (kRoundOffRelative of the walls' box, at both ends of the ray): a ray grown
+    // along a symmetry plane lies in it only up to the round-off of its direction and of
+    // the plane's nodes, which differs with the part's units, and would otherwise graze the
+    // plane's next triangle at a distance of zero.
+    const Vec3 ahead = start + reachVector;
+    const double inPlane = kRoundOffRelative * reach;
     auto skip = [&](Triangles::const_iterator id) {
-      const auto& c = corners[size_t(id - triangles.cbegin())];
+      const size_t k = size_t(id - triangles.cbegin());
+      const auto& c = corners[k];
       if (c[0] == r.base || c[1] == r.base || c[2] == r.base) return true;
-      return CGAL::coplanar((*id)[0], (*id)[1], (*id)[2], ray.source()) &&
-             CGAL::coplanar((*id)[0], (*id)[1], (*id)[2], ahead);
+      const Vec3& a = planes[k].first;
+      const Vec3& n = planes[k].second;
+      return std::abs(n.dot(start - a)) <= inPlane && std::abs(n.dot(ahead - a)) <= inPlane;
     };
     const auto hit = tree.first_intersection(ray, skip);
     if (!hit) continue;

@@ -9,6 +9,7 @@
 
 #include "common/Error.h"
 #include "common/Normalise.h"
+#include "model/Canonical.h"
 #include "model/Scaled.h"
 #include "surface/CurvatureSizing.h"
 #include "surface/GmshNodes.h"
@@ -198,11 +199,17 @@ bool faceNeedsFlip(const model::Model& model, const mesh::Mesh& m, int face,
 
 mesh::Mesh meshSurface(const model::Model& model, const SurfaceOptions& opt, const Logger& log) {
   GmshSession session;
-  // With scaleInvariant, Gmsh meshes the model's canonical copy (common/Normalise.h): the
-  // nodes come back at exactly the points Gmsh made, divided by the factor.
+  // With scaleInvariant, Gmsh meshes the model's canonical copy (common/Normalise.h,
+  // model/Canonical.h); the nodes come back onto the model at their parameters.
   const double factor = opt.scaleInvariant ? normalisingFactor(model.boundingBox().diagonal()) : 1.0;
   std::optional<model::Model> normalised;
-  if (factor != 1.0) normalised.emplace(model::scaledModel(model, factor));
+  if (opt.scaleInvariant) {
+    model::CanonicalCopy copy = model::canonicalModel(model, factor);
+    if (!copy.unrounded.empty())
+      log.warn(model.sourceName() + ": the canonical copy for Gmsh is scaled but not rounded (" + copy.unrounded +
+               "): the part in other units meshes alike, not equal");
+    normalised.emplace(std::move(copy.model));
+  }
   const model::Model& meshed = normalised ? *normalised : model;
   TagMap map = importModel(meshed);
   session.throwIfGmshFailed(model.sourceName() + ": importing the model into Gmsh");
@@ -215,8 +222,11 @@ mesh::Mesh meshSurface(const model::Model& model, const SurfaceOptions& opt, con
   // Sizes that vary in space are known only at the points Gmsh asks about: leave Gmsh's
   // clamps open then (the attribute file validated them positive and finite).
   // (Gmsh's clamps are in the normalised copy's units.)
-  const double hmax = sizes.varying() ? 1e22 : factor * sizes.largest();
-  const double gmshMin = sizes.varying() ? 0.0 : factor * std::min(hmin, sizes.smallest());
+  // Sizes in the canonical frame are rounded like its geometry (common/Normalise.h), so
+  // that Gmsh sees the same numbers for the part in any units.
+  const auto canonical = [&opt](double v) { return opt.scaleInvariant ? canonicalReal(v) : v; };
+  const double hmax = sizes.varying() ? 1e22 : canonical(factor * sizes.largest());
+  const double gmshMin = sizes.varying() ? 0.0 : canonical(factor * std::min(hmin, sizes.smallest()));
 
   gmsh::option::setNumber("Mesh.MeshSizeMax", hmax);
   gmsh::option::setNumber("Mesh.MeshSizeMin", gmshMin);
@@ -232,8 +242,8 @@ mesh::Mesh meshSurface(const model::Model& model, const SurfaceOptions& opt, con
 
   // Gmsh asks at points of the normalised copy; sizes are the model's, scaled alike.
   const double back = 1.0 / factor;
-  gmsh::model::mesh::setSizeCallback([&sizes, factor, back](int dim, int tag, double x, double y, double z) {
-    return factor * sizes(dim, tag, back * Vec3(x, y, z));
+  gmsh::model::mesh::setSizeCallback([&sizes, &canonical, factor, back](int dim, int tag, double x, double y, double z) {
+    return canonical(factor * sizes(dim, tag, back * Vec3(x, y, z)));
   });
 
   try {
@@ -262,11 +272,21 @@ mesh::Mesh meshSurface(const model::Model& model, const SurfaceOptions& opt, con
   for (int dim = 0; dim <= 2; ++dim)
     for (int tag = 0; tag < model.count(dim); ++tag)
       copyEntityNodes(dim, map.gmshOfModel[dim][tag], EntityId{dim, tag}, m, vertexOfNode);
+  // Back from the canonical copy: the parameters through OCCT's parametric transformation,
+  // and the point of the model itself there (the copy's geometry is rounded, 2^-32 of its
+  // size off the model's: a node stays on the model's true face or edge, consistent with
+  // its parameters).
   if (normalised)
     for (mesh::Entity v : m.entities(0)) {
       const EntityId on = m.classification(v);
-      m.setPoint(v, back * m.point(v),
-                 on.dim == 1 || on.dim == 2 ? model::unscaledParam(meshed, on, m.param(v), factor) : m.param(v));
+      if (on.dim == 0) {
+        m.setPoint(v, model.vertexPoint(on.tag), m.param(v));
+      } else if (on.dim == 1 || on.dim == 2) {
+        const Vec2 uv = model::unscaledParam(meshed, on, m.param(v), factor);
+        m.setPoint(v, on.dim == 1 ? model.edgePoint(on.tag, uv.x()) : model.facePoint(on.tag, uv), uv);
+      } else {
+        m.setPoint(v, back * m.point(v), m.param(v));
+      }
     }
 
   // Edges on model edges.

@@ -18,7 +18,7 @@ namespace galm::surface {
 /// Options of the surface mesher. Sizes are in model units.
 struct SurfaceOptions {
   double size = 0.0;             ///< global target edge length; 0: bounding-box diagonal / 40
-  /// Gmsh meshes the model's canonical copy, scaled by a power of two (common/Normalise.h),
+  /// Gmsh meshes the model's canonical copy, scaled and rounded (model/Canonical.h),
   /// so that the mesh is the same up to the scale whatever unit the part is drawn in
   /// (README, *Units*). On by default; off, Gmsh meshes the model at its own scale.
   bool scaleInvariant = true;

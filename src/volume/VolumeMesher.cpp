@@ -5,8 +5,10 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <deque>
 #include <string>
 #include <unordered_map>
@@ -15,6 +17,7 @@
 #include "common/Error.h"
 #include "common/Normalise.h"
 #include "common/Parallel.h"
+#include "volume/CanonicalFrame.h"
 #include "volume/TetGenRun.h"
 #include "common/Predicates.h"
 
@@ -93,7 +96,19 @@ std::vector<CavityFace> repairCavityFaces(mesh::Mesh& m, const std::vector<Cavit
     else
       kept.push_back(f);
   }
-  FlatTriangleStats st = repairFlatTriangles(m, changeable, opt.flatTriangles);
+  // In the canonical frame of the faces' box, as the fill's repair (CanonicalFrame.h): its
+  // swaps and splits are discrete choices that round-off of the part's units would flip.
+  FlatTriangleOptions flat = opt.flatTriangles;
+  std::optional<CanonicalFrame> frame;
+  if (opt.scaleInvariant && !faces.empty()) {
+    Eigen::AlignedBox3d box;
+    for (const CavityFace& f : faces)
+      for (mesh::Entity v : m.vertices(f.face)) box.extend(m.point(v));
+    frame.emplace(m, normalisingFactor(box.diagonal().norm()));
+    flat.closestPoint = frame->inFrame(flat.closestPoint);
+  }
+  const FlatTriangleStats st = repairFlatTriangles(m, changeable, flat);
+  if (frame) frame->restore();
   if (st.flat > 0) {
     char line[200];
     std::snprintf(line, sizeof line,
@@ -151,6 +166,27 @@ CavityBoundary cavityBoundary(const mesh::Mesh& m, const std::vector<CavityFace>
   return b;
 }
 
+// The cavity faces ordered by their vertices (the sorted triple of vertex numbers). TetGen's
+// result depends on the order of its input (points are numbered as faces meet them), and
+// the order in which the stages before handed the faces over depends on the order of
+// their local changes, which round-off can swap without changing the faces themselves
+// (the same part in other units: common/Normalise.h).
+std::vector<CavityFace> inVertexOrder(const mesh::Mesh& m, std::vector<CavityFace> faces) {
+  auto key = [&m](const CavityFace& f) {
+    std::array<int32_t, 3> k{};
+    const auto vs = m.vertices(f.face);
+    for (int i = 0; i < 3; ++i) k[size_t(i)] = vs[i].index;
+    std::sort(k.begin(), k.end());
+    return k;
+  };
+  std::vector<std::pair<std::array<int32_t, 3>, size_t>> order(faces.size());
+  for (size_t i = 0; i < faces.size(); ++i) order[i] = {key(faces[i]), i};
+  std::sort(order.begin(), order.end());
+  std::vector<CavityFace> sorted(faces.size());
+  for (size_t i = 0; i < faces.size(); ++i) sorted[i] = faces[order[i].second];
+  return sorted;
+}
+
 // TetGen's piecewise linear complex of the boundary; facet markers are cavity face + 1.
 void fillTetGenInput(const mesh::Mesh& m, const CavityBoundary& b, tetgenio& in) {
   in.firstnumber = 0;
@@ -173,14 +209,16 @@ void fillTetGenInput(const mesh::Mesh& m, const CavityBoundary& b, tetgenio& in)
   }
 }
 
-// Scales TetGen's input points into the canonical range by a power of two; returns the factor.
+// Scales TetGen's input points to the canonical size and rounds them to the canonical grid
+// (common/Normalise.h), so that the cavity of a part in any units gives TetGen the same
+// points, bit for bit; returns the factor. The rounding moves a point by half of
+// kCanonicalGridStep (1e-10 of the canonical diagonal) at most, far below any edge of a valid cavity.
 double normaliseTetGenInput(tetgenio& in) {
   Eigen::AlignedBox3d box;
   for (int i = 0; i < in.numberofpoints; ++i)
     box.extend(Vec3(in.pointlist[3 * i], in.pointlist[3 * i + 1], in.pointlist[3 * i + 2]));
   const double factor = box.isEmpty() ? 1.0 : normalisingFactor(box.diagonal().norm());
-  if (factor != 1.0)
-    for (int i = 0; i < 3 * in.numberofpoints; ++i) in.pointlist[i] *= factor;
+  for (int i = 0; i < 3 * in.numberofpoints; ++i) in.pointlist[i] = canonicalCoordinate(factor * in.pointlist[i]);
   return factor;
 }
 
@@ -387,7 +425,7 @@ void repairFill(mesh::Mesh& m, const VolumeOptions& opt, bool hadTets, int32_t f
 
 void fillCavity(mesh::Mesh& m, const std::vector<CavityFace>& cavityFaces,
                 const VolumeOptions& opt, const Logger& log) {
-  const std::vector<CavityFace> faces = repairCavityFaces(m, cavityFaces, opt, log);
+  const std::vector<CavityFace> faces = inVertexOrder(m, repairCavityFaces(m, cavityFaces, opt, log));
   const bool hadTets = m.count(Topo::Tet) > 0;
   const int32_t firstNewTet = m.capacity(Topo::Tet);
   const CavityBoundary boundary = cavityBoundary(m, faces);
@@ -399,15 +437,24 @@ void fillCavity(mesh::Mesh& m, const std::vector<CavityFace>& cavityFaces,
   // differently.
   const double factor = opt.scaleInvariant ? normaliseTetGenInput(in) : 1.0, back = 1.0 / factor;
   VolumeOptions scaled = opt;
-  if (scaled.maxVolume > 0) scaled.maxVolume *= factor * factor * factor;
+  if (scaled.maxVolume > 0 && opt.scaleInvariant) scaled.maxVolume = canonicalReal(scaled.maxVolume * factor * factor * factor);
   const std::string sw = tetgenSwitches(scaled);
   const TetGenOutput out = runTetGen(sw, in);
   if (out.tetCount() == 0) throwMeshing("volume: TetGen made no tetrahedra");
   checkInputPointsKept(out, in);
   const std::vector<int> region = regionsOfTets(m, faces, boundary.tris, out);
-  const size_t kept = addFillTets(m, out, boundary.vertexOfPoint, region, back);
+  // The fill's tets are made and repaired in the canonical frame, where TetGen made them
+  // (CanonicalFrame.h); the frame moves the mesh back when it goes, on an error too.
+  std::optional<CanonicalFrame> frame;
+  VolumeOptions repair = opt;
+  if (opt.scaleInvariant) {
+    frame.emplace(m, factor);
+    repair.vertices.closestPoint = frame->inFrame(opt.vertices.closestPoint);
+  }
+  const size_t kept = addFillTets(m, out, boundary.vertexOfPoint, region, frame ? 1.0 : back);
   if (kept == 0) throwMeshing("volume: no tetrahedron lies inside a model region");
-  repairFill(m, opt, hadTets, firstNewTet, log);
+  repairFill(m, repair, hadTets, firstNewTet, log);
+  if (frame) frame->restore();
   if (opt.verbose)
     log.info("volume: TetGen -" + sw + ": " + std::to_string(kept) + " tets, " +
              std::to_string(out.pointCount() - in.numberofpoints) + " interior points");

@@ -20,8 +20,9 @@ namespace galm::volume {
 
 /// Options of the volume fill (TetGen switches in brackets).
 struct VolumeOptions {
-  /// TetGen fills the cavity's canonical copy, scaled by a power of two
-  /// (common/Normalise.h), as SurfaceOptions::scaleInvariant does for Gmsh. On by default.
+  /// TetGen fills the cavity's canonical copy, scaled to the canonical size and rounded,
+  /// and the fill's repairs run in that frame (common/Normalise.h, CanonicalFrame.h), as
+  /// SurfaceOptions::scaleInvariant does for Gmsh. On by default.
   bool scaleInvariant = true;
   double maxRadiusEdgeRatio = 1.5;  ///< quality bound on circumradius / shortest edge [q]; 0: off
   double minDihedralDeg = 10.0;     ///< quality bound on the smallest dihedral angle [q/..]
