@@ -41,14 +41,21 @@ double shareUnder(const mesh::Mesh& m, double deg) {
 }
 
 // The thickness an isotropic mesh must resolve to have 4 through every wall that is
-// deficient on the isotropic mesh: its thinnest walls'. The 10th percentile of the lengths
-// of the deficient paths (a robust minimum: a few paths cut corners).
+// deficient on the isotropic mesh: its thinnest walls'. At each deficient path's start, the
+// CAD's distance across the wall: from the vertex to the opposite model face (the straight
+// line to the opposite vertex runs aslant wherever that vertex is not straight across, and
+// overstates the thickness by how the mesh falls: 2.12 against the exhaust manifold's 2 mm
+// walls, and 2.11 on another surface mesh of the same part). The 10th percentile (a robust
+// minimum: a few vertices at the walls' ends see the opposite face closer).
 double deficientThickness(const mesh::Mesh& m, const model::Model& model) {
   thin::OppositeOptions o;
   o.through = kThrough;
   std::vector<double> t;
   for (const thin::OppositeVertex& v : thin::findOppositeVertices(m, model, o).vertices)
-    if (v.deficient(kThrough)) t.push_back((m.point(v.opposite) - m.point(v.vertex)).norm());
+    if (v.deficient(kThrough) && v.oppositeFace >= 0) {
+      const Vec3 p = m.point(v.vertex);
+      t.push_back((model.closestPointOnFace(v.oppositeFace, p).point - p).norm());
+    }
   std::sort(t.begin(), t.end());
   return t.empty() ? 0 : t[t.size() / 10];
 }
