@@ -121,7 +121,7 @@ TEST(ScaleInvariance, ScaledModelRejectsABadFactor) {
 // Gmsh and TetGen mesh a canonical copy rounded to the same bits, and the repairs run in the
 // canonical frame (common/Normalise.h). So any difference comes from an absolute constant
 // somewhere in galm or in what it calls, or from a choice made by round-off: the mesh must
-// be the same up to the scale, entity for entity.
+// be the same up to the scale, entity for entity (the tets by their vertices).
 
 namespace {
 
