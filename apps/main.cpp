@@ -11,6 +11,7 @@
 
 #include "apps/Commands.h"
 #include "common/Error.h"
+#include "common/HugePages.h"
 #include "common/Log.h"
 #include "common/Version.h"
 
@@ -53,6 +54,7 @@ namespace {
 }  // namespace
 
 int main(int argc, char** argv) {
+  galm::useHugePages(argv);  // first: it may re-exec the process
   std::set_terminate(onTerminate);
   CLI::App app{"galm: CAD-integrated anisotropic tetrahedral mesher"};
   app.require_subcommand(1);

@@ -1,9 +1,10 @@
 // Mesh::buildTets: many tets at once, giving exactly the mesh that buildEntity called on each
 // in turn gives (the same indices, vertex orders, classifications and upward lists), at a
 // fraction of its cost. buildEntity finds each face and edge by walking the vertices'
-// upward lists, one tet at a time; here the faces and edges of all the tets are sorted by
-// their vertices (in parallel chunks), so that each distinct one is looked up in the mesh
-// once, and only then are the new ones created, in the order buildEntity would create them.
+// upward lists, one tet at a time; here the faces and edges of a batch of tets are grouped
+// by their vertices (bucketed by the smallest), so that each distinct one is looked up in
+// the mesh once, and only then are the new ones created, in the order buildEntity would
+// create them: their indices taken first, their records written in parallel.
 //
 // Why the order is the same: buildEntity makes a tet's missing faces in its local face
 // order, and a face's missing edges in its local edge order, just before the face. A new
@@ -11,7 +12,9 @@
 // the new edges are made in the order of their first appearance among the new faces' edges,
 // and the new faces in the order of their first appearance among the tets' faces; each
 // store's slots are allocated in that order, and each upward list only ever receives
-// entities of one dimension, appended in the order they are made.
+// entities of one dimension, appended in the order they are made. A tet that repeats
+// another one (of the mesh or of the batch) is refused as buildEntity refuses it, found
+// after the upward lists are filled: the other one is then upward of its first face.
 #include <algorithm>
 #include <array>
 #include <string>
@@ -27,19 +30,6 @@ namespace {
 // Items per parallel chunk of the key and lookup passes.
 constexpr size_t kChunk = 16384;
 
-// A face or edge occurrence: its sorted vertex indices and its position in the sequence
-// buildEntity would visit (tet * 4 + local face, or new face * 3 + local edge).
-template <int N>
-struct Occurrence {
-  std::array<int32_t, N> key;
-  uint32_t slot;
-  bool operator<(const Occurrence& o) const {
-    for (int i = 0; i < N; ++i)
-      if (key[i] != o.key[i]) return key[i] < o.key[i];
-    return slot < o.slot;
-  }
-};
-
 template <int N>
 std::array<int32_t, N> sortedKey(std::array<int32_t, N> k) {
   for (int a = 1; a < N; ++a)
@@ -47,16 +37,39 @@ std::array<int32_t, N> sortedKey(std::array<int32_t, N> k) {
   return k;
 }
 
-// For each slot: the index of the first slot with the same key (itself if it is first).
-// `occurrences` is sorted by (key, slot), so a group's first entry is its first slot.
-template <int N>
-std::vector<uint32_t> firstSlots(const std::vector<Occurrence<N>>& occurrences) {
-  std::vector<uint32_t> first(occurrences.size());
-  size_t group = 0;
-  for (size_t i = 0; i < occurrences.size(); ++i) {
-    if (!std::equal(occurrences[i].key.begin(), occurrences[i].key.end(), occurrences[group].key.begin())) group = i;
-    first[occurrences[i].slot] = occurrences[group].slot;
+// For each slot (a face or edge occurrence, in the order buildEntity would visit them: tet
+// * 4 + local face, or new face * 3 + local edge): the first slot with the same key (its
+// sorted vertex indices), itself if it is first. Keys are bucketed by their smallest vertex,
+// each bucket a chain of the distinct keys seen so far, so that a slot is compared only with
+// the few that share that vertex (its faces or edges in the batch, a dozen or two), not
+// sorted with the whole batch. headOf: per vertex index, the chain's newest entry; all -1
+// on entry, and left so.
+template <size_t N>
+std::vector<uint32_t> firstSlots(const std::vector<std::array<int32_t, N>>& keys, std::vector<int32_t>& headOf) {
+  struct Distinct {
+    std::array<int32_t, N - 1> rest;  // the key after its smallest vertex
+    uint32_t slot;                    // its first slot
+    int32_t next;                     // the bucket's previous distinct key, or -1
+  };
+  std::vector<Distinct> distinct;
+  distinct.reserve(keys.size() / 2 + 1);
+  std::vector<uint32_t> first(keys.size());
+  for (uint32_t s = 0; s < keys.size(); ++s) {
+    const std::array<int32_t, N>& k = keys[s];
+    int32_t& head = headOf[size_t(k[0])];
+    int32_t d = head;
+    while (d >= 0 && !std::equal(k.begin() + 1, k.end(), distinct[size_t(d)].rest.begin())) d = distinct[size_t(d)].next;
+    if (d >= 0) {
+      first[s] = distinct[size_t(d)].slot;
+      continue;
+    }
+    Distinct entry{{}, s, head};
+    std::copy(k.begin() + 1, k.end(), entry.rest.begin());
+    distinct.push_back(entry);
+    head = int32_t(distinct.size() - 1);
+    first[s] = s;
   }
+  for (const Distinct& d : distinct) headOf[size_t(keys[d.slot][0])] = -1;
   return first;
 }
 
@@ -67,15 +80,26 @@ std::vector<Entity> Mesh::buildTets(std::span<const std::array<Entity, 4>> tets,
   // Batches in order are the same as one: each sees the mesh its predecessors left. They
   // bound the working arrays (about 120 bytes per tet of a batch).
   constexpr size_t kBatch = size_t(1) << 16;
+  // The stores grown once for the whole call rather than doubled batch after batch (each
+  // doubling copies the store and faults in fresh pages for it): the tets exactly, the faces
+  // and edges by what a tet mesh has per tet (a tet's four faces are shared by two tets,
+  // and a tet mesh has about 1.2 edges per tet), with some room. Past that the stores grow
+  // as vectors do.
+  const size_t n = tets.size();
+  reserve(Topo::Tet, n);
+  reserve(Topo::Triangle, 2 * n + n / 4);
+  reserve(Topo::Edge, n + n / 2);
   std::vector<Entity> made(tets.size());
+  std::vector<int32_t> headOf(size_t(capacity(Topo::Vertex)), -1);
   for (size_t first = 0; first < tets.size(); first += kBatch) {
     const size_t count = std::min(kBatch, tets.size() - first);
-    buildTetBatch(tets.subspan(first, count), on.subspan(first, count), made.data() + first);
+    buildTetBatch(tets.subspan(first, count), on.subspan(first, count), made.data() + first, headOf);
   }
   return made;
 }
 
-void Mesh::buildTetBatch(std::span<const std::array<Entity, 4>> tets, std::span<const EntityId> on, Entity* made) {
+void Mesh::buildTetBatch(std::span<const std::array<Entity, 4>> tets, std::span<const EntityId> on, Entity* made,
+                         std::vector<int32_t>& headOf) {
   const size_t n = tets.size();
   for (size_t t = 0; t < n; ++t) {
     GALM_CHECK(on[t].valid() && on[t].dim >= 3, "a tet must be classified on dimension >= its own");
@@ -91,19 +115,22 @@ void Mesh::buildTetBatch(std::span<const std::array<Entity, 4>> tets, std::span<
     const std::array<Entity, 4>& v = tets[slot / 4];
     return std::array<Entity, 3>{v[local[0]], v[local[1]], v[local[2]]};
   };
-  std::vector<Occurrence<3>> faceOcc(4 * n);
-  parallelFor(faceOcc.size(), kChunk, [&](size_t s) {
+  std::vector<std::array<int32_t, 3>> faceKeys(4 * n);
+  parallelFor(faceKeys.size(), kChunk, [&](size_t s) {
     const std::array<Entity, 3> f = faceVertices(uint32_t(s));
-    faceOcc[s] = {sortedKey<3>({f[0].index, f[1].index, f[2].index}), uint32_t(s)};
+    faceKeys[s] = sortedKey<3>({f[0].index, f[1].index, f[2].index});
   });
-  parallelSort(faceOcc);
-  const std::vector<uint32_t> firstFace = firstSlots(faceOcc);
-  faceOcc = {};
+  const std::vector<uint32_t> firstFace = firstSlots(faceKeys, headOf);
+  faceKeys = {};
   // Each distinct face looked up in the mesh as it is now, once (at its first slot).
   std::vector<Entity> faceOfSlot(4 * n);
   parallelFor(faceOfSlot.size(), kChunk, [&](size_t s) {
     if (firstFace[s] != s) return;
     const std::array<Entity, 3> f = faceVertices(uint32_t(s));
+    // A face exists only if each of its vertices has an edge already (a vertex first used
+    // in this batch has none): a cheap test that spares the batch's inner faces the search.
+    for (const Entity v : f)
+      if (up(v).empty()) return;
     faceOfSlot[s] = findEntity(Topo::Triangle, f);
   });
   // The new faces, in the order of their first slots.
@@ -117,14 +144,13 @@ void Mesh::buildTetBatch(std::span<const std::array<Entity, 4>> tets, std::span<
     const int j = int(slot % 3);
     return std::array<Entity, 2>{f[size_t(j)], f[size_t((j + 1) % 3)]};
   };
-  std::vector<Occurrence<2>> edgeOcc(3 * newFaces.size());
-  parallelFor(edgeOcc.size(), kChunk, [&](size_t s) {
+  std::vector<std::array<int32_t, 2>> edgeKeys(3 * newFaces.size());
+  parallelFor(edgeKeys.size(), kChunk, [&](size_t s) {
     const std::array<Entity, 2> e = edgeVertices(uint32_t(s));
-    edgeOcc[s] = {sortedKey<2>({e[0].index, e[1].index}), uint32_t(s)};
+    edgeKeys[s] = sortedKey<2>({e[0].index, e[1].index});
   });
-  parallelSort(edgeOcc);
-  const std::vector<uint32_t> firstEdge = firstSlots(edgeOcc);
-  edgeOcc = {};
+  const std::vector<uint32_t> firstEdge = firstSlots(edgeKeys, headOf);
+  edgeKeys = {};
   std::vector<Entity> edgeOfSlot(3 * newFaces.size());
   parallelFor(edgeOfSlot.size(), kChunk, [&](size_t s) {
     if (firstEdge[s] != s) return;
@@ -132,61 +158,72 @@ void Mesh::buildTetBatch(std::span<const std::array<Entity, 4>> tets, std::span<
     edgeOfSlot[s] = findEdge(e[0], e[1]);
   });
 
-  // Creation, in buildEntity's order: the new edges, the new faces, the tets.
-  for (uint32_t s = 0; s < edgeOfSlot.size(); ++s) {
-    if (firstEdge[s] != s || edgeOfSlot[s].valid()) continue;
-    const std::array<Entity, 2> v = edgeVertices(s);
-    const Entity e{Topo::Edge, allocate(Topo::Edge)};
+  // Creation, in buildEntity's order: the new edges, the new faces, the tets. Their indices
+  // are taken first, as allocate one at a time would give them; then the records are written
+  // in parallel (each entity's own slots), and the upward lists filled in creation order.
+  std::vector<uint32_t> newEdges;  // first slots of the new edges, in creation order
+  for (uint32_t s = 0; s < edgeOfSlot.size(); ++s)
+    if (firstEdge[s] == s && !edgeOfSlot[s].valid()) newEdges.push_back(s);
+  const std::vector<int32_t> edgeIndex = allocateMany(Topo::Edge, newEdges.size());
+  const std::vector<int32_t> faceIndex = allocateMany(Topo::Triangle, newFaces.size());
+  const std::vector<int32_t> tetIndex = allocateMany(Topo::Tet, n);
+  {
     Store& st = store(Topo::Edge);
-    st.on[size_t(e.index)] = packOn(on[newFaces[s / 3] / 4]);
-    for (int i = 0; i < 2; ++i) {
-      st.down[size_t(e.index) * 2 + size_t(i)] = v[size_t(i)].index;
-      st.verts[size_t(e.index) * 2 + size_t(i)] = v[size_t(i)].index;
-    }
-    linkUp(e);
-    edgeOfSlot[s] = e;
+    parallelFor(newEdges.size(), kChunk, [&](size_t k) {
+      const uint32_t s = newEdges[k];
+      const std::array<Entity, 2> v = edgeVertices(s);
+      const size_t e = size_t(edgeIndex[k]);
+      st.on[e] = packOn(on[newFaces[s / 3] / 4]);
+      for (int i = 0; i < 2; ++i) st.down[e * 2 + size_t(i)] = st.verts[e * 2 + size_t(i)] = v[size_t(i)].index;
+      edgeOfSlot[s] = Entity{Topo::Edge, edgeIndex[k]};
+    });
   }
-  for (size_t f = 0; f < newFaces.size(); ++f) {
-    const uint32_t slot = newFaces[f];
-    const std::array<Entity, 3> v = faceVertices(slot);
-    const Entity e{Topo::Triangle, allocate(Topo::Triangle)};
+  {
     Store& st = store(Topo::Triangle);
-    st.on[size_t(e.index)] = packOn(on[slot / 4]);
-    for (int i = 0; i < 3; ++i) {
-      st.down[size_t(e.index) * 3 + size_t(i)] = edgeOfSlot[firstEdge[3 * f + size_t(i)]].index;
-      st.verts[size_t(e.index) * 3 + size_t(i)] = v[size_t(i)].index;
-    }
-    linkUp(e);
-    faceOfSlot[slot] = e;
+    parallelFor(newFaces.size(), kChunk, [&](size_t f) {
+      const uint32_t slot = newFaces[f];
+      const std::array<Entity, 3> v = faceVertices(slot);
+      const size_t e = size_t(faceIndex[f]);
+      st.on[e] = packOn(on[slot / 4]);
+      for (int i = 0; i < 3; ++i) {
+        st.down[e * 3 + size_t(i)] = edgeOfSlot[firstEdge[3 * f + size_t(i)]].index;
+        st.verts[e * 3 + size_t(i)] = v[size_t(i)].index;
+      }
+      faceOfSlot[slot] = Entity{Topo::Triangle, faceIndex[f]};
+    });
   }
-  for (size_t t = 0; t < n; ++t) {
-    std::array<Entity, 4> down;
-    bool madeDown = false;  // a face first made for this tet: no twin can exist
-    for (int i = 0; i < 4; ++i) {
-      const uint32_t slot = uint32_t(4 * t + size_t(i));
-      down[size_t(i)] = faceOfSlot[firstFace[slot]];
-      madeDown = madeDown || (firstFace[slot] == slot && std::binary_search(newFaces.begin(), newFaces.end(), slot));
-    }
-    if (!madeDown) {
+  {
+    Store& st = store(Topo::Tet);
+    parallelFor(n, kChunk, [&](size_t t) {
+      const size_t e = size_t(tetIndex[t]);
+      st.on[e] = packOn(on[t]);
+      for (int i = 0; i < 4; ++i) {
+        st.down[e * 4 + size_t(i)] = faceOfSlot[firstFace[4 * t + size_t(i)]].index;
+        st.verts[e * 4 + size_t(i)] = tets[t][size_t(i)].index;
+      }
+      made[t] = Entity{Topo::Tet, tetIndex[t]};
+    });
+  }
+  for (const int32_t e : edgeIndex) linkUp(Entity{Topo::Edge, e});
+  for (const int32_t f : faceIndex) linkUp(Entity{Topo::Triangle, f});
+  for (const Entity t : std::span<const Entity>(made, n)) linkUp(t);
+  // A tet whose four faces all existed before it may repeat another tet (one of this batch
+  // or an earlier one): that one is then upward of its first face too.
+  std::vector<char> hasNewFace(n, 0);
+  for (const uint32_t slot : newFaces) hasNewFace[slot / 4] = 1;
+  parallelChunks(n, kChunk, [&](size_t begin, size_t end) {
+    for (size_t t = begin; t < end; ++t) {
+      if (hasNewFace[t]) continue;
       std::array<Entity, 4> sorted = tets[t];
       std::sort(sorted.begin(), sorted.end());
-      for (Entity u : up(down[0])) {
-        if (u.topo != Topo::Tet) continue;
+      for (Entity u : up(Entity{Topo::Triangle, faceOfSlot[firstFace[4 * t]].index})) {
+        if (u.topo != Topo::Tet || u == made[t]) continue;
         EntityList uv = vertices(u);
         std::sort(uv.items.begin(), uv.items.begin() + uv.count);
         GALM_CHECK(!std::equal(sorted.begin(), sorted.end(), uv.begin()), "a tet with these vertices already exists");
       }
     }
-    const Entity e{Topo::Tet, allocate(Topo::Tet)};
-    Store& st = store(Topo::Tet);
-    st.on[size_t(e.index)] = packOn(on[t]);
-    for (int i = 0; i < 4; ++i) {
-      st.down[size_t(e.index) * 4 + size_t(i)] = down[size_t(i)].index;
-      st.verts[size_t(e.index) * 4 + size_t(i)] = tets[t][size_t(i)].index;
-    }
-    linkUp(e);
-    made[t] = e;
-  }
+  });
 }
 
 }  // namespace galm::mesh

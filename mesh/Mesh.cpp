@@ -49,6 +49,42 @@ int32_t Mesh::allocate(Topo t) {
   return index;
 }
 
+std::vector<int32_t> Mesh::allocateMany(Topo t, size_t k) {
+  Store& s = store(t);
+  std::vector<int32_t> out;
+  out.reserve(k);
+  while (out.size() < k && !s.freeList.empty()) {
+    out.push_back(s.freeList.back());
+    s.freeList.pop_back();
+  }
+  const size_t fresh = k - out.size(), first = s.alive.size();
+  GALM_CHECK(first + fresh <= (size_t(1) << kPackedIndexBits), "a mesh beyond 2^29 entities of one topology");
+  s.down.resize(s.down.size() + fresh * size_t(downCountOf(t)), -1);
+  s.verts.resize(s.verts.size() + (t == Topo::Vertex ? 0 : fresh * size_t(vertexCountOf(t))), -1);
+  s.on.resize(s.on.size() + fresh, packOn(EntityId{}));
+  s.up.resize(s.up.size() + fresh);
+  s.alive.resize(s.alive.size() + fresh, 0);
+  if (t == Topo::Vertex) {
+    points_.resize(points_.size() + fresh, Vec3::Zero());
+    params_.resize(params_.size() + fresh, Vec2::Zero());
+  }
+  for (size_t i = 0; i < fresh; ++i) out.push_back(int32_t(first + i));
+  for (const int32_t i : out) s.alive[size_t(i)] = 1;
+  s.live += int(k);
+  return out;
+}
+
+void Mesh::reserve(Topo t, size_t extra) {
+  Store& s = store(t);
+  const size_t want = s.alive.size() + (extra > s.freeList.size() ? extra - s.freeList.size() : 0);
+  if (want <= s.alive.capacity()) return;
+  s.down.reserve(want * size_t(downCountOf(t)));
+  if (t != Topo::Vertex) s.verts.reserve(want * size_t(vertexCountOf(t)));
+  s.on.reserve(want);
+  s.up.reserve(want);
+  s.alive.reserve(want);
+}
+
 void Mesh::linkUp(Entity e) {
   const int n = downCountOf(e.topo);
   for (int i = 0; i < n; ++i) {

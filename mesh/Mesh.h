@@ -125,8 +125,9 @@ class Mesh {
   Entity buildEntity(Topo t, EntityId on, std::span<const Entity> vertices);
   /// Creates tets from their vertices in canonical order (tets[i] classified on on[i]),
   /// with their missing faces and edges: exactly what buildEntity on each in turn makes
-  /// (the same indices, orders and classifications), with the faces and edges found by
-  /// sorting (mesh/BulkBuild.cpp) instead of walking upward lists one tet at a time.
+  /// (the same indices, orders and classifications), with the faces and edges grouped by
+  /// their vertices (mesh/BulkBuild.cpp) instead of found by walking upward lists one tet
+  /// at a time. A tet order compact in space (SpatialOrder.h) makes it fastest.
   /// Returns the tets in input order. Throws an internal Error as buildEntity would.
   std::vector<Entity> buildTets(std::span<const std::array<Entity, 4>> tets, std::span<const EntityId> on);
   /// Deletes an entity; it must have no upward adjacency (delete elements before faces).
@@ -195,8 +196,15 @@ class Mesh {
     return on == ~uint32_t(0) ? EntityId{} : EntityId{int(on >> 30), int(on & 0x3FFFFFFFu)};
   }
   int32_t allocate(Topo t);
-  // One batch of buildTets; the tets made go to made[0 .. tets.size()).
-  void buildTetBatch(std::span<const std::array<Entity, 4>> tets, std::span<const EntityId> on, Entity* made);
+  // The indices k calls of allocate(t) would give, in that order (the free list's last
+  // first, then fresh slots), with each of the store's arrays grown once.
+  std::vector<int32_t> allocateMany(Topo t, size_t k);
+  // Room for `extra` more entities of topology t without regrowing the store.
+  void reserve(Topo t, size_t extra);
+  // One batch of buildTets; the tets made go to made[0 .. tets.size()). headOf: scratch,
+  // one -1 per vertex index, kept so between batches.
+  void buildTetBatch(std::span<const std::array<Entity, 4>> tets, std::span<const EntityId> on, Entity* made,
+                     std::vector<int32_t>& headOf);
   // buildEntity after its argument checks (recursion on the sub-entities skips them).
   Entity buildChecked(Topo t, EntityId on, std::span<const Entity> vertices);
   void linkUp(Entity e);

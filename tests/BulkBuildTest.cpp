@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
 #include <vector>
 
 #include "common/Error.h"
@@ -136,4 +137,54 @@ TEST(BulkBuild, ATetTwiceIsRefusedAsBuildEntityRefusesIt) {
   for (int i = 0; i < 4; ++i) fresh.createVertex(p[i], EntityId{3, 0});
   const std::vector<std::array<Entity, 4>> repeated = {{v[0], v[1], v[1], v[3]}};
   EXPECT_THROW(fresh.buildTets(repeated, std::vector<EntityId>{EntityId{3, 0}}), Error);
+}
+
+namespace {
+
+// A strip of tets, each sharing a face with the one before (tet i has vertices i .. i + 3),
+// long enough to cross buildTets' batches: faces and edges made by one batch are found by
+// the next.
+struct Strip {
+  mesh::Mesh vertices;
+  std::vector<std::array<Entity, 4>> tets;
+  std::vector<EntityId> on;
+};
+
+Strip stripOf(int tetCount) {
+  Strip s;
+  std::vector<Entity> v;
+  for (int i = 0; i < tetCount + 3; ++i)  // on a helix, so that no four are coplanar
+    v.push_back(s.vertices.createVertex(Vec3(std::cos(0.7 * i), std::sin(0.7 * i), 0.05 * i), EntityId{3, 0}));
+  for (int i = 0; i < tetCount; ++i) {
+    s.tets.push_back({v[size_t(i)], v[size_t(i + 1)], v[size_t(i + 2)], v[size_t(i + 3)]});
+    s.on.push_back(EntityId{3, 0});
+  }
+  return s;
+}
+
+// More tets than one batch of buildTets takes (2^16).
+constexpr int kPastOneBatch = 70000;
+
+}  // namespace
+
+TEST(BulkBuild, TetsAcrossBatchesShareFacesAndEdgesAsBuildEntityMakesThem) {
+  const Strip s = stripOf(kPastOneBatch);
+  mesh::Mesh oneByOne = s.vertices;
+  for (size_t t = 0; t < s.tets.size(); ++t) oneByOne.buildEntity(Topo::Tet, s.on[t], s.tets[t]);
+  mesh::Mesh bulk = s.vertices;
+  bulk.buildTets(s.tets, s.on);
+  expectSameMesh(oneByOne, bulk);
+  // The first tet has 4 faces and 6 edges; each next one brings one new vertex, with its
+  // three edges to the shared face and three new faces.
+  EXPECT_EQ(bulk.count(Topo::Triangle), 4 + 3 * (kPastOneBatch - 1));
+  EXPECT_EQ(bulk.count(Topo::Edge), 6 + 3 * (kPastOneBatch - 1));
+}
+
+TEST(BulkBuild, ATetRepeatedInALaterBatchIsRefused) {
+  Strip s = stripOf(kPastOneBatch);
+  const std::array<Entity, 4> first = s.tets[0];
+  s.tets.push_back({first[2], first[0], first[1], first[3]});
+  s.on.push_back(EntityId{3, 0});
+  mesh::Mesh bulk = s.vertices;
+  EXPECT_THROW(bulk.buildTets(s.tets, s.on), Error);
 }

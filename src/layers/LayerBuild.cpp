@@ -6,6 +6,7 @@
 
 #include "common/Parallel.h"
 #include "common/Predicates.h"
+#include "common/SpatialOrder.h"
 #include "layers/LayerCells.h"
 
 namespace galm::layers {
@@ -50,52 +51,89 @@ std::vector<Entity> buildCellTets(mesh::Mesh& m, const std::vector<CurveTriangle
   // The cells' tets from their templates in parallel, a block of triangles at a time (to
   // bound the memory); the mesh takes them in order.
   constexpr size_t kTemplateBlock = 16384;
+  // The columns in Morton order of their base triangles' centroids: the surface mesher's
+  // triangle order need not be compact in space, and in a scattered order most faces of a
+  // batch of the bulk build would be searched for among the earlier batches' faces.
+  std::vector<Vec3> centroid(triangles.size());
+  parallelFor(triangles.size(), 4096, [&](size_t ti) {
+    Vec3 c = Vec3::Zero();
+    for (const int k : triangles[ti].curves) c += m.point(curves[size_t(k)].base);
+    centroid[ti] = c / 3.0;
+  });
+  const std::vector<size_t> order = mortonOrder(centroid);
+  // What one column adds besides its tets: counted in parallel, summed in column order.
+  struct ColumnTally {
+    int prisms = 0, layerCells = 0, transitionCells = 0, typeI = 0, typeII = 0;
+    std::vector<std::pair<std::array<Entity, 6>, int>> prismCells;
+  };
   std::vector<std::vector<std::vector<CellTet>>> tetsOfCell;
-  for (size_t ti = 0; ti < triangles.size(); ++ti) {
-    if (ti % kTemplateBlock == 0) {
-      tetsOfCell.assign(std::min(kTemplateBlock, triangles.size() - ti), {});
-      parallelFor(tetsOfCell.size(), 1024, [&](size_t k) {
-        const std::array<int, 3>& tc = triangles[ti + k].curves;
-        for (int l = 0; l < cellCount(curves, tc); ++l) tetsOfCell[k].push_back(cellTets(curves, tc, l));
-      });
+  std::vector<ColumnTally> tally;
+  std::vector<size_t> offset;  // per column of the block: its first tet's position
+  for (size_t block = 0; block < order.size(); block += kTemplateBlock) {
+    const size_t count = std::min(kTemplateBlock, order.size() - block);
+    tetsOfCell.assign(count, {});
+    tally.assign(count, {});
+    parallelFor(count, 1024, [&](size_t k) {
+      const std::array<int, 3>& tc = triangles[order[block + k]].curves;
+      for (int l = 0; l < cellCount(curves, tc); ++l) tetsOfCell[k].push_back(cellTets(curves, tc, l));
+    });
+    offset.assign(count + 1, tetVertices.size());
+    for (size_t k = 0; k < count; ++k) {
+      size_t tetsHere = 0;
+      for (const std::vector<CellTet>& cell : tetsOfCell[k]) tetsHere += cell.size();
+      offset[k + 1] = offset[k] + tetsHere;
     }
-    const CurveTriangle& t = triangles[ti];
-    const std::vector<std::vector<CellTet>>& cells = tetsOfCell[ti % kTemplateBlock];
-    const int n = int(cells.size());
-    for (int l = 0; l < n; ++l) {
-      const std::vector<CellTet>& tets = cells[size_t(l)];
-      for (const CellTet& ct : tets) {
-        const Entity vs[4] = {vertexOf(ct.keys[0]), vertexOf(ct.keys[1]), vertexOf(ct.keys[2]),
-                              vertexOf(ct.keys[3])};
-        tetVertices.push_back({vs[0], vs[1], vs[2], vs[3]});
-        tetRegion.push_back(EntityId{3, t.region});
-        tetLayer.push_back(l);
-      }
-      if (t.kind == ConstructKind::Prism && isFullPrism(curves, t.curves, l)) ++result.prisms;
-      if (!tets.empty()) ++result.layerCells;
-      if (tets.size() == 3) {
-        std::array<NodeKey, 6> keys;
-        bool rising = true;
-        for (int i = 0; i < 3; ++i) {
-          keys[size_t(i)] = nodeKeyOf(curves, t.curves[size_t(i)], l);
-          keys[size_t(3 + i)] = nodeKeyOf(curves, t.curves[size_t(i)], l + 1);
-          rising = rising && curves[size_t(t.curves[size_t(i)])].layerCount() > l;
+    tetVertices.resize(offset[count]);
+    tetRegion.resize(offset[count]);
+    tetLayer.resize(offset[count]);
+    parallelFor(count, 1024, [&](size_t k) {
+      const CurveTriangle& t = triangles[order[block + k]];
+      const std::vector<std::vector<CellTet>>& cells = tetsOfCell[k];
+      ColumnTally& c = tally[k];
+      size_t at = offset[k];
+      const int n = int(cells.size());
+      for (int l = 0; l < n; ++l) {
+        const std::vector<CellTet>& tets = cells[size_t(l)];
+        for (const CellTet& ct : tets) {
+          tetVertices[at] = {vertexOf(ct.keys[0]), vertexOf(ct.keys[1]), vertexOf(ct.keys[2]), vertexOf(ct.keys[3])};
+          tetRegion[at] = EntityId{3, t.region};
+          tetLayer[at] = l;
+          ++at;
         }
-        std::array<NodeKey, 6> sorted = keys;
-        std::sort(sorted.begin(), sorted.end());
-        if (rising && std::adjacent_find(sorted.begin(), sorted.end()) == sorted.end()) {
-          std::array<Entity, 6> cell;
-          for (int i = 0; i < 6; ++i) cell[size_t(i)] = vertexOf(keys[size_t(i)]);
-          result.prismCells.emplace_back(cell, l);
+        if (t.kind == ConstructKind::Prism && isFullPrism(curves, t.curves, l)) ++c.prisms;
+        if (!tets.empty()) ++c.layerCells;
+        if (tets.size() == 3) {
+          std::array<NodeKey, 6> keys;
+          bool rising = true;
+          for (int i = 0; i < 3; ++i) {
+            keys[size_t(i)] = nodeKeyOf(curves, t.curves[size_t(i)], l);
+            keys[size_t(3 + i)] = nodeKeyOf(curves, t.curves[size_t(i)], l + 1);
+            rising = rising && curves[size_t(t.curves[size_t(i)])].layerCount() > l;
+          }
+          std::array<NodeKey, 6> sorted = keys;
+          std::sort(sorted.begin(), sorted.end());
+          if (rising && std::adjacent_find(sorted.begin(), sorted.end()) == sorted.end()) {
+            std::array<Entity, 6> cell;
+            for (int i = 0; i < 6; ++i) cell[size_t(i)] = vertexOf(keys[size_t(i)]);
+            c.prismCells.emplace_back(cell, l);
+          }
+        }
+        int clamped = 0;  // curves already at their top: a transition cell (7.8)
+        for (int cv : t.curves) clamped += curves[cv].layerCount() <= l;
+        if (clamped > 0 && !tets.empty()) {
+          ++c.transitionCells;
+          c.typeI += clamped == 2 && tets.size() == 1;
+          c.typeII += clamped == 1 && tets.size() == 2;
         }
       }
-      int clamped = 0;  // curves already at their top: a transition cell (7.8)
-      for (int c : t.curves) clamped += curves[c].layerCount() <= l;
-      if (clamped > 0 && !tets.empty()) {
-        ++result.counts.transitionCells;
-        result.counts.transitionsTypeI += clamped == 2 && tets.size() == 1;
-        result.counts.transitionsTypeII += clamped == 1 && tets.size() == 2;
-      }
+    });
+    for (const ColumnTally& c : tally) {
+      result.prisms += c.prisms;
+      result.layerCells += c.layerCells;
+      result.counts.transitionCells += c.transitionCells;
+      result.counts.transitionsTypeI += c.typeI;
+      result.counts.transitionsTypeII += c.typeII;
+      result.prismCells.insert(result.prismCells.end(), c.prismCells.begin(), c.prismCells.end());
     }
   }
   const std::vector<Entity> madeTets = m.buildTets(tetVertices, tetRegion);

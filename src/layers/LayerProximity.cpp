@@ -10,6 +10,7 @@
 #include <CGAL/AABB_triangle_primitive.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
+#include "common/Parallel.h"
 #include "common/Thresholds.h"
 
 namespace galm::layers {
@@ -47,7 +48,10 @@ std::vector<double> distancesToWalls(const mesh::Mesh& m, const std::vector<Wall
   const double reach = std::max(std::sqrt(CGAL::square(box.xmax() - box.xmin()) + CGAL::square(box.ymax() - box.ymin()) +
                                           CGAL::square(box.zmax() - box.zmin())),
                                 std::numeric_limits<double>::min());
-  for (size_t i = 0; i < rays.size(); ++i) {
+  // The tree is built now, before the rays run at once: CGAL builds it lazily on the first
+  // query otherwise, which concurrent queries must not race to do.
+  tree.build();
+  parallelFor(rays.size(), 512, [&](size_t i) {
     const WallRay& r = rays[i];
     // The ray starts a little off the wall (one from a model edge or corner runs in the
     // plane of the faces there, which must not count as hit at distance 0).
@@ -73,7 +77,7 @@ std::vector<double> distancesToWalls(const mesh::Mesh& m, const std::vector<Wall
       return std::abs(n.dot(start - a)) <= inPlane && std::abs(n.dot(ahead - a)) <= inPlane;
     };
     const auto hit = tree.first_intersection(ray, skip);
-    if (!hit) continue;
+    if (!hit) return;
     double d = std::numeric_limits<double>::infinity();
     if (const K::Point_3* p = boost::get<K::Point_3>(&hit->first))
       d = std::sqrt(CGAL::to_double(CGAL::squared_distance(*p, ray.source())));
@@ -81,7 +85,7 @@ std::vector<double> distancesToWalls(const mesh::Mesh& m, const std::vector<Wall
       d = std::sqrt(std::min(CGAL::to_double(CGAL::squared_distance(s->source(), ray.source())),
                              CGAL::to_double(CGAL::squared_distance(s->target(), ray.source()))));
     out[i] = d + r.offset;
-  }
+  });
   return out;
 }
 
