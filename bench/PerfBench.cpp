@@ -38,6 +38,7 @@
 
 #include "attrib/SpacingLaws.h"
 #include "common/Error.h"
+#include "common/HugePages.h"
 #include "model/Construct.h"
 #include "model/Model.h"
 #include "surface/GmshBaseline.h"
@@ -236,6 +237,9 @@ std::string cell(double v, const char* f = "%.2f") { return v > 0 ? fmt(f, v) : 
 }  // namespace
 
 int main(int argc, char** argv) {
+  // The baselines run with the allocator galm runs with (huge pages where galm asks for
+  // them): they are children of this process and inherit its environment.
+  useHugePages(argv);
   if (argc == 4 && std::string(argv[1]) == "--tetgen-alone") return tetgenAlone(argv[2], argv[3]);
   if (argc == 5 && std::string(argv[1]) == "--gmsh-extrusion") return gmshExtrusion(argv[2], argv[3], argv[4]);
 

@@ -50,26 +50,56 @@ void tetDihedralAngles(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& 
   }
 }
 
-double tetMaxDihedralAngle(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+namespace {
+
+// The cosines of tetDihedralAngles' six angles, at once: the smallest and the largest, and
+// whether an edge or an opposite vertex was degenerate (tetDihedralAngles gives 0 there).
+struct DihedralCosines {
+  double smallest = 1.0, largest = -1.0;
+  bool degenerate = false;
+};
+
+DihedralCosines dihedralCosines(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   const Vec3 p[4] = {a, b, c, d};
   static constexpr int kEdges[6][4] = {{0, 1, 2, 3}, {1, 2, 0, 3}, {2, 0, 1, 3},
                                        {0, 3, 1, 2}, {1, 3, 0, 2}, {2, 3, 0, 1}};
-  // As tetDihedralAngles, with one arc cosine: the largest angle has the smallest cosine.
-  double smallest = 1.0;
+  DihedralCosines out;
   for (const auto& e : kEdges) {
     const Vec3& o = p[e[0]];
     Vec3 axis = p[e[1]] - o;
     const double len = axis.norm();
-    if (len == 0.0) continue;
+    if (len == 0.0) {
+      out.degenerate = true;
+      continue;
+    }
     axis /= len;
     Vec3 u = p[e[2]] - o, w = p[e[3]] - o;
     u -= axis * axis.dot(u);
     w -= axis * axis.dot(w);
     const double nu = u.norm(), nw = w.norm();
-    if (nu == 0.0 || nw == 0.0) continue;
-    smallest = std::min(smallest, std::clamp(u.dot(w) / (nu * nw), -1.0, 1.0));
+    if (nu == 0.0 || nw == 0.0) {
+      out.degenerate = true;
+      continue;
+    }
+    const double cosine = std::clamp(u.dot(w) / (nu * nw), -1.0, 1.0);
+    out.smallest = std::min(out.smallest, cosine);
+    out.largest = std::max(out.largest, cosine);
   }
-  return std::acos(smallest) * 180.0 / M_PI;
+  return out;
+}
+
+}  // namespace
+
+double tetMaxDihedralAngle(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  // The largest angle has the smallest cosine (arc cosine decreases, so this is exactly
+  // the largest of tetDihedralAngles' values).
+  return std::acos(dihedralCosines(a, b, c, d).smallest) * 180.0 / M_PI;
+}
+
+DihedralRange tetDihedralRange(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  const DihedralCosines k = dihedralCosines(a, b, c, d);
+  return {k.degenerate ? 0.0 : std::acos(k.largest) * 180.0 / M_PI,
+          std::acos(k.smallest) * 180.0 / M_PI};
 }
 
 double tetAspectRatio(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {

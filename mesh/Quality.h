@@ -17,6 +17,15 @@ void tetDihedralAngles(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& 
 /// computed with one arc cosine).
 double tetMaxDihedralAngle(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
 
+/// The smallest and largest of a tet's dihedral angles, in degrees.
+struct DihedralRange {
+  double minDeg = 0;  ///< smallest angle
+  double maxDeg = 0;  ///< largest angle
+};
+/// The smallest and largest of the six angles of tetDihedralAngles, the same values,
+/// computed with two arc cosines instead of six (the sliver tests' hot path).
+DihedralRange tetDihedralRange(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
+
 /// Aspect ratio of a tet: longest edge over the smallest altitude, scaled so that a
 /// regular tet has 1 (infinite for a flat tet).
 double tetAspectRatio(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);

@@ -14,8 +14,9 @@
 namespace galm {
 
 /// The indices 0 .. points.size()-1 sorted by the Morton code of their point in the points'
-/// bounding box (21 bits an axis), ties by index: a deterministic order, the same for a
-/// point set in any units (the box scales with it).
+/// bounding box (21 bits an axis), ties by index: a deterministic order, and the same for
+/// a point set in other units (the box scales with it; only a point within round-off of a
+/// cell's side, one in about 10^9, could fall to the other side).
 std::vector<size_t> mortonOrder(std::span<const Vec3> points);
 
 }  // namespace galm

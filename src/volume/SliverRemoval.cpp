@@ -71,11 +71,8 @@ class Improver {
   bool bad(Entity t) const {
     if (t.topo != Topo::Tet || (o_.isFixed && o_.isFixed(t))) return false;
     auto v = m_.vertices(t);
-    double a[6];
-    mesh::tetDihedralAngles(m_.point(v[0]), m_.point(v[1]), m_.point(v[2]), m_.point(v[3]), a);
-    return *std::min_element(a, a + 6) < o_.maxDihedralToFixDeg ||
-           (o_.minLargeDihedralToFixDeg > 0 &&
-            *std::max_element(a, a + 6) > o_.minLargeDihedralToFixDeg);
+    const mesh::DihedralRange a = mesh::tetDihedralRange(m_.point(v[0]), m_.point(v[1]), m_.point(v[2]), m_.point(v[3]));
+    return a.minDeg < o_.maxDihedralToFixDeg || (o_.minLargeDihedralToFixDeg > 0 && a.maxDeg > o_.minLargeDihedralToFixDeg);
   }
 
   std::vector<Entity> badTets() const {

@@ -52,9 +52,7 @@ struct Cavity {
 
 double largestDihedral(const mesh::Mesh& m, Entity t) {
   auto v = m.vertices(t);
-  double a[6];
-  mesh::tetDihedralAngles(m.point(v[0]), m.point(v[1]), m.point(v[2]), m.point(v[3]), a);
-  return *std::max_element(a, a + 6);
+  return mesh::tetMaxDihedralAngle(m.point(v[0]), m.point(v[1]), m.point(v[2]), m.point(v[3]));
 }
 
 /// Compass search from x on f (to maximise), steps halving from `step`; returns f(x).
