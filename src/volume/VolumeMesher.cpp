@@ -17,7 +17,6 @@
 #include "common/Error.h"
 #include "common/Normalise.h"
 #include "common/Parallel.h"
-#include "common/SpatialOrder.h"
 #include "volume/CanonicalFrame.h"
 #include "volume/TetGenRun.h"
 #include "common/Predicates.h"
@@ -360,24 +359,14 @@ size_t addFillTets(mesh::Mesh& m, const TetGenOutput& out, const std::vector<Ent
     if (regionOfPoint[p] >= 0)
       vertexOf[p] = m.createVertex(back * Vec3(out.points[3 * p], out.points[3 * p + 1], out.points[3 * p + 2]),
                                    EntityId{3, regionOfPoint[p]});
-  // The tets inside regions, positively ordered (in parallel), then made all at once, in
-  // Morton order of their centroids: TetGen's own order follows its insertions, scattered
-  // over the cavity, and the bulk build is fastest on compact batches (SpatialOrder.h).
-  std::vector<int> insideTets;
-  for (int t = 0; t < nt; ++t)
-    if (region[t] >= 0) insideTets.push_back(t);
-  std::vector<Vec3> centroid(insideTets.size());
-  parallelFor(insideTets.size(), 8192, [&](size_t i) {
-    Vec3 c = Vec3::Zero();
-    for (int j = 0; j < 4; ++j) {
-      const int p = tv[4 * insideTets[i] + j];
-      c += Vec3(out.points[3 * p], out.points[3 * p + 1], out.points[3 * p + 2]);
-    }
-    centroid[i] = 0.25 * c;
-  });
+  // The tets inside regions, positively ordered (in parallel), then made all at once. In
+  // TetGen's order, not a spatial one (SpatialOrder.h), though the bulk build would be a
+  // second faster on the engine block: the fill's repairs visit tets by index, and the
+  // fold repair's outcome depends on that order (in Morton order it left a 176-degree tet
+  // against a flat kept triangle in the thick engine block, LayerExternalThick).
   std::vector<int> keptTets;
-  keptTets.reserve(insideTets.size());
-  for (const size_t i : mortonOrder(centroid)) keptTets.push_back(insideTets[i]);
+  for (int t = 0; t < nt; ++t)
+    if (region[t] >= 0) keptTets.push_back(t);
   std::vector<std::array<Entity, 4>> tetVertices(keptTets.size());
   std::vector<EntityId> tetRegion(keptTets.size());
   parallelFor(keptTets.size(), 8192, [&](size_t i) {
