@@ -305,6 +305,25 @@ TEST(Quality, MaxDihedralAngleIsTheLargestOfTheSix) {
   }
 }
 
+// The sliver test's two arc cosines give exactly the smallest and largest of the six (the
+// same bits: arc cosine is monotone), degenerate tets included (tetDihedralAngles gives 0
+// at a degenerate edge, so the smallest is 0 there).
+TEST(Quality, DihedralRangeIsExactlyTheSmallestAndLargestOfTheSix) {
+  const Vec3 pts[][4] = {
+      {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)},
+      {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(1, 1, 0.01)},        // sliver
+      {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0.5, 1, 0), Vec3(0.5, 0.3, 1e-4)},  // cap
+      {Vec3(0, 0, 0), Vec3(1e-3, 0, 0), Vec3(0, 2, 0), Vec3(0.3, 0.4, 5)},    // needle
+      {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 0, 0), Vec3(0, 0, 1)}};          // an edge of length 0
+  for (const auto& p : pts) {
+    double angles[6];
+    tetDihedralAngles(p[0], p[1], p[2], p[3], angles);
+    const DihedralRange r = tetDihedralRange(p[0], p[1], p[2], p[3]);
+    EXPECT_EQ(r.minDeg, *std::min_element(angles, angles + 6));
+    EXPECT_EQ(r.maxDeg, *std::max_element(angles, angles + 6));
+  }
+}
+
 TEST(Quality, RegularAndDegenerateTets) {
   const Vec3 a(1, 1, 1), b(1, -1, -1), c(-1, -1, 1), d(-1, 1, -1);
   ASSERT_GT(orient3d(a, b, c, d), 0.0);
