@@ -1,6 +1,9 @@
 # End-to-end tests of the surface, volume, MSH and command-line layers.
 galm_test(pipeline_tests GmshTetgenTest.cpp PipelineTest.cpp MshFileTest.cpp
           LIBS driver io surface)
+# Folded surface triangles found and unfolded by edge swaps: fans built in code, and the
+# benchmark's sphere at 800k wall triangles (about a minute).
+galm_test(surface_fold_tests SurfaceFoldsTest.cpp LIBS surface model mesh)
 galm_test(cli_tests CliTest.cpp LIBS model common)
 target_compile_definitions(cli_tests PRIVATE GALM_EXECUTABLE="$<TARGET_FILE:galm>")
 add_dependencies(cli_tests galm)

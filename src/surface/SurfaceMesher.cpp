@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <limits>
 #include <optional>
+#include <unordered_map>
 
 #include "common/Error.h"
 #include "common/Normalise.h"
@@ -14,6 +15,7 @@
 #include "surface/CurvatureSizing.h"
 #include "surface/GmshNodes.h"
 #include "surface/GmshSession.h"
+#include "surface/SurfaceFolds.h"
 
 namespace galm::surface {
 
@@ -195,57 +197,11 @@ bool faceNeedsFlip(const model::Model& model, const mesh::Mesh& m, int face,
   return vote < 0.0;
 }
 
-}  // namespace
+// Gmsh's number of its MeshAdapt algorithm (Mesh.Algorithm).
+constexpr int kMeshAdapt = 1;
 
-mesh::Mesh meshSurface(const model::Model& model, const SurfaceOptions& opt, const Logger& log) {
-  GmshSession session;
-  // With scaleInvariant, Gmsh meshes the model's canonical copy (common/Normalise.h,
-  // model/Canonical.h); the nodes come back onto the model at their parameters.
-  const double factor = opt.scaleInvariant ? normalisingFactor(model.boundingBox().diagonal()) : 1.0;
-  std::optional<model::Model> normalised;
-  if (opt.scaleInvariant) {
-    model::CanonicalCopy copy = model::canonicalModel(model, factor);
-    if (!copy.unrounded.empty())
-      log.warn(model.sourceName() + ": the canonical copy for Gmsh is scaled but not rounded (" + copy.unrounded +
-               "): the part in other units meshes alike, not equal");
-    normalised.emplace(std::move(copy.model));
-  }
-  const model::Model& meshed = normalised ? *normalised : model;
-  TagMap map = importModel(meshed);
-  session.throwIfGmshFailed(model.sourceName() + ": importing the model into Gmsh");
-
-  double global = opt.size > 0 ? opt.size : model.boundingBox().diagonal() / 40.0;
-  if (!(global > 0)) throwInput(model.sourceName() + ": the model is empty");
-  // hmin bounds curvature sizing; explicit face and edge sizes may go below it.
-  const double hmin = opt.minSize > 0 ? opt.minSize : global / 20.0;
-  SizeField sizes(model, map, opt, global, hmin);
-  // Sizes that vary in space are known only at the points Gmsh asks about: leave Gmsh's
-  // clamps open then (the attribute file validated them positive and finite).
-  // (Gmsh's clamps are in the normalised copy's units.)
-  // Sizes in the canonical frame are rounded like its geometry (common/Normalise.h), so
-  // that Gmsh sees the same numbers for the part in any units.
-  const auto canonical = [&opt](double v) { return opt.scaleInvariant ? canonicalReal(v) : v; };
-  const double hmax = sizes.varying() ? 1e22 : canonical(factor * sizes.largest());
-  const double gmshMin = sizes.varying() ? 0.0 : canonical(factor * std::min(hmin, sizes.smallest()));
-
-  gmsh::option::setNumber("Mesh.MeshSizeMax", hmax);
-  gmsh::option::setNumber("Mesh.MeshSizeMin", gmshMin);
-  // Curvature sizing is galm's own (CurvatureSizing.h), passed through the size callback.
-  gmsh::option::setNumber("Mesh.MeshSizeFromCurvature", 0);
-  // Interior sizes come from the callback alone: extending boundary sizes inwards would
-  // spread the small size of one tightly curved edge over the whole of a large face.
-  gmsh::option::setNumber("Mesh.MeshSizeExtendFromBoundary", 0);
-  gmsh::option::setNumber("Mesh.MeshSizeFromPoints", 0);
-  gmsh::option::setNumber("Mesh.Algorithm", opt.algorithm);
-  gmsh::option::setNumber("Mesh.ElementOrder", 1);
-  gmsh::option::setNumber("Mesh.RecombineAll", 0);
-
-  // Gmsh asks at points of the normalised copy; sizes are the model's, scaled alike.
-  const double back = 1.0 / factor;
-  gmsh::model::mesh::setSizeCallback([&sizes, &canonical, factor, back](int dim, int tag, double x, double y, double z) {
-    return canonical(factor * sizes(dim, tag, back * Vec3(x, y, z)));
-  });
-
+// Gmsh's 2D mesh of the entities still to mesh; a Gmsh failure as Error(Meshing).
+void generateOrThrow(const model::Model& model, const GmshSession& session) {
   try {
     gmsh::model::mesh::generate(2);
   } catch (const std::exception& e) {
@@ -254,10 +210,61 @@ mesh::Mesh meshSurface(const model::Model& model, const SurfaceOptions& opt, con
     session.throwIfGmshFailed(model.sourceName() + ": surface meshing");
     throwMeshing(model.sourceName() + ": Gmsh surface meshing failed");
   }
-  gmsh::model::mesh::setSizeCallback(nullptr);
   // Gmsh logs the faces it could not mesh as errors but carries on; treat any as failure.
   session.throwIfGmshFailed(model.sourceName() + ": surface meshing");
+}
 
+std::string faceList(const std::vector<int>& faces) {
+  std::string out;
+  for (int f : faces) out += (out.empty() ? "" : ", ") + std::to_string(f);
+  return out;
+}
+
+// The model faces' +1 normals at the surface mesh's vertices, for the fold test: at a vertex
+// inside the face from its parameters, at a vertex on a model edge from its closest point on
+// the face (cached, as a vertex is on several triangles); none at model vertices, where the
+// face may have none (a sphere's pole, a cone's apex).
+class FaceNormals {
+ public:
+  FaceNormals(const model::Model& model, const mesh::Mesh& m)
+      : model_(model), m_(m), inside_(m.capacity(mesh::Topo::Vertex), Vec3::Constant(kUnset)) {}
+
+  FaceNormalAt function() const {
+    return [this](int face, mesh::Entity v) { return at(face, v); };
+  }
+
+ private:
+  static constexpr double kUnset = 1e300;
+  Vec3 at(int face, mesh::Entity v) const {
+    const EntityId on = m_.classification(v);
+    if (on.dim == 0) return Vec3::Zero();
+    if (on == EntityId{2, face}) {
+      Vec3& n = inside_[v.index];
+      if (n.x() == kUnset) n = model_.normal(FaceUse{face, +1}, m_.param(v));
+      return n;
+    }
+    const auto key = (int64_t(face) << 32) | uint32_t(v.index);
+    auto it = boundary_.find(key);
+    if (it == boundary_.end())
+      it = boundary_.emplace(key, model_.normal(FaceUse{face, +1},
+                                                model_.closestPointOnFace(face, m_.point(v)).param)).first;
+    return it->second;
+  }
+
+  const model::Model& model_;
+  const mesh::Mesh& m_;
+  mutable std::vector<Vec3> inside_;
+  mutable std::unordered_map<int64_t, Vec3> boundary_;
+};
+
+// galm's surface mesh from Gmsh's current one: nodes classified on the model entities
+// Gmsh put them on, back on `model` at their parameters when Gmsh meshed the canonical
+// copy `meshed` (scaled by `factor`), edges on model edges, triangles oriented along each
+// model face's +1 normal.
+mesh::Mesh takeGmshMesh(const model::Model& model, const model::Model& meshed, const TagMap& map,
+                        double factor) {
+  const bool normalised = &meshed != &model;
+  const double back = 1.0 / factor;
   mesh::Mesh m;
   std::vector<mesh::Entity> vertexOfNode;
   auto vertexOf = [&](size_t node) -> mesh::Entity {
@@ -331,6 +338,95 @@ mesh::Mesh meshSurface(const model::Model& model, const SurfaceOptions& opt, con
       m.buildEntity(mesh::Topo::Triangle, EntityId{2, face}, t);
     }
   }
+  return m;
+}
+
+}  // namespace
+
+mesh::Mesh meshSurface(const model::Model& model, const SurfaceOptions& opt, const Logger& log) {
+  GmshSession session;
+  // With scaleInvariant, Gmsh meshes the model's canonical copy (common/Normalise.h,
+  // model/Canonical.h); the nodes come back onto the model at their parameters.
+  const double factor = opt.scaleInvariant ? normalisingFactor(model.boundingBox().diagonal()) : 1.0;
+  std::optional<model::Model> normalised;
+  if (opt.scaleInvariant) {
+    model::CanonicalCopy copy = model::canonicalModel(model, factor);
+    if (!copy.unrounded.empty())
+      log.warn(model.sourceName() + ": the canonical copy for Gmsh is scaled but not rounded (" + copy.unrounded +
+               "): the part in other units meshes alike, not equal");
+    normalised.emplace(std::move(copy.model));
+  }
+  const model::Model& meshed = normalised ? *normalised : model;
+  TagMap map = importModel(meshed);
+  session.throwIfGmshFailed(model.sourceName() + ": importing the model into Gmsh");
+
+  double global = opt.size > 0 ? opt.size : model.boundingBox().diagonal() / 40.0;
+  if (!(global > 0)) throwInput(model.sourceName() + ": the model is empty");
+  // hmin bounds curvature sizing; explicit face and edge sizes may go below it.
+  const double hmin = opt.minSize > 0 ? opt.minSize : global / 20.0;
+  SizeField sizes(model, map, opt, global, hmin);
+  // Sizes that vary in space are known only at the points Gmsh asks about: leave Gmsh's
+  // clamps open then (the attribute file validated them positive and finite).
+  // (Gmsh's clamps are in the normalised copy's units.)
+  // Sizes in the canonical frame are rounded like its geometry (common/Normalise.h), so
+  // that Gmsh sees the same numbers for the part in any units.
+  const auto canonical = [&opt](double v) { return opt.scaleInvariant ? canonicalReal(v) : v; };
+  const double hmax = sizes.varying() ? 1e22 : canonical(factor * sizes.largest());
+  const double gmshMin = sizes.varying() ? 0.0 : canonical(factor * std::min(hmin, sizes.smallest()));
+
+  gmsh::option::setNumber("Mesh.MeshSizeMax", hmax);
+  gmsh::option::setNumber("Mesh.MeshSizeMin", gmshMin);
+  // Curvature sizing is galm's own (CurvatureSizing.h), passed through the size callback.
+  gmsh::option::setNumber("Mesh.MeshSizeFromCurvature", 0);
+  // Interior sizes come from the callback alone: extending boundary sizes inwards would
+  // spread the small size of one tightly curved edge over the whole of a large face.
+  gmsh::option::setNumber("Mesh.MeshSizeExtendFromBoundary", 0);
+  gmsh::option::setNumber("Mesh.MeshSizeFromPoints", 0);
+  gmsh::option::setNumber("Mesh.Algorithm", opt.algorithm);
+  gmsh::option::setNumber("Mesh.ElementOrder", 1);
+  gmsh::option::setNumber("Mesh.RecombineAll", 0);
+  // Gmsh's own remedy for a face mesh it finds folded is MeshAdapt on the whole face, which
+  // takes hours on a face of 10^5-10^6 triangles; galm unfolds locally first (below).
+  gmsh::option::setNumber("Mesh.AlgorithmSwitchOnFailure", 0);
+  gmsh::option::setNumber("Mesh.MeshOnlyEmpty", 0);  // set below only for the MeshAdapt pass
+
+  // Gmsh asks at points of the normalised copy; sizes are the model's, scaled alike.
+  const double back = 1.0 / factor;
+  gmsh::model::mesh::setSizeCallback([&sizes, &canonical, factor, back](int dim, int tag, double x, double y, double z) {
+    return canonical(factor * sizes(dim, tag, back * Vec3(x, y, z)));
+  });
+
+  generateOrThrow(model, session);
+  mesh::Mesh m = takeGmshMesh(model, meshed, map, factor);
+  // Folded triangles (SurfaceFolds.h): unfolded by edge swaps; a face that keeps folds is
+  // meshed again with MeshAdapt, Gmsh's own fallback, and must then be free of them.
+  const FaceNormals normals(model, m);
+  FoldStats folds = unfoldTriangles(m, normals.function(), opt.folds);
+  if (folds.folded > 0)
+    log.info("surface: " + std::to_string(folds.folded) + " folded triangle(s) (facing against their model face), " +
+             std::to_string(folds.swaps) + " unfolded by edge swaps");
+  if (!folds.facesLeft.empty()) {
+    gmsh::vectorpair faces;
+    for (int f : folds.facesLeft) {
+      faces.emplace_back(2, map.gmshOfModel[2][f]);
+      gmsh::model::mesh::setAlgorithm(2, map.gmshOfModel[2][f], kMeshAdapt);
+    }
+    log.info("surface: " + std::to_string(folds.left) + " folded triangle(s) left on model face(s) " +
+             faceList(folds.facesLeft) + ": meshing them again with MeshAdapt");
+    gmsh::model::mesh::clear(faces);
+    gmsh::option::setNumber("Mesh.MeshOnlyEmpty", 1);
+    generateOrThrow(model, session);
+    gmsh::option::setNumber("Mesh.MeshOnlyEmpty", 0);
+    m = takeGmshMesh(model, meshed, map, factor);
+    const FaceNormals again(model, m);
+    folds = unfoldTriangles(m, again.function(), opt.folds);
+    if (!folds.facesLeft.empty())
+      throwMeshing(model.sourceName() + ": the surface mesh of model face(s) " + faceList(folds.facesLeft) + " has " +
+                   std::to_string(folds.left) +
+                   " folded triangle(s) (facing against the face) that neither edge swaps nor MeshAdapt "
+                   "removed; try a slightly different --size");
+  }
+  gmsh::model::mesh::setSizeCallback(nullptr);
   auto warnings = session.takeWarnings();
   if (!warnings.empty())
     log.warn("Gmsh: " + std::to_string(warnings.size()) + " warning(s) while meshing surfaces, the first: " +

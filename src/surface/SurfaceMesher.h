@@ -12,6 +12,7 @@
 #include "common/Log.h"
 #include "mesh/Mesh.h"
 #include "model/Model.h"
+#include "surface/SurfaceFolds.h"
 
 namespace galm::surface {
 
@@ -45,6 +46,9 @@ struct SurfaceOptions {
   /// there. Empty: none.
   std::function<double(int face, const Vec3& p)> faceCapAt;
   int algorithm = 6;             ///< Gmsh 2D algorithm (6: Frontal-Delaunay, 5: Delaunay, 1: MeshAdapt)
+  /// The repair of folded triangles (SurfaceFolds.h); a face it leaves folded is meshed
+  /// again with MeshAdapt.
+  FoldOptions folds;
 };
 
 /// Gmsh entity tag <-> model tag, per dimension (Gmsh tags are 1-based and need not follow
