@@ -75,11 +75,10 @@ std::vector<uint32_t> firstSlots(const std::vector<std::array<int32_t, N>>& keys
 
 }  // namespace
 
-std::vector<Entity> Mesh::buildTets(std::span<const std::array<Entity, 4>> tets, std::span<const EntityId> on) {
+std::vector<Entity> Mesh::buildTets(std::span<const std::array<Entity, 4>> tets, std::span<const EntityId> on,
+                                    size_t batch) {
   GALM_CHECK(on.size() == tets.size(), "buildTets needs one classification per tet");
-  // Batches in order are the same as one: each sees the mesh its predecessors left. They
-  // bound the working arrays (about 120 bytes per tet of a batch).
-  constexpr size_t kBatch = size_t(1) << 16;
+  GALM_CHECK(batch > 0, "buildTets needs a positive batch size");
   // The stores grown once for the whole call rather than doubled batch after batch (each
   // doubling copies the store and faults in fresh pages for it): the tets exactly, the faces
   // and edges by what a tet mesh has per tet (a tet's four faces are shared by two tets,
@@ -91,8 +90,8 @@ std::vector<Entity> Mesh::buildTets(std::span<const std::array<Entity, 4>> tets,
   reserve(Topo::Edge, n + n / 2);
   std::vector<Entity> made(tets.size());
   std::vector<int32_t> headOf(size_t(capacity(Topo::Vertex)), -1);
-  for (size_t first = 0; first < tets.size(); first += kBatch) {
-    const size_t count = std::min(kBatch, tets.size() - first);
+  for (size_t first = 0; first < tets.size(); first += batch) {
+    const size_t count = std::min(batch, tets.size() - first);
     buildTetBatch(tets.subspan(first, count), on.subspan(first, count), made.data() + first, headOf);
   }
   return made;

@@ -128,8 +128,15 @@ class Mesh {
   /// (the same indices, orders and classifications), with the faces and edges grouped by
   /// their vertices (mesh/BulkBuild.cpp) instead of found by walking upward lists one tet
   /// at a time. A tet order compact in space (SpatialOrder.h) makes it fastest.
+  /// Batches of `batch` tets in turn give the same mesh as one: each sees the mesh its
+  /// predecessors left. They bound the working arrays (about 120 bytes per tet of a batch);
+  /// a face shared with an earlier batch is searched for in the mesh, so tets in an order
+  /// that is not compact in space build faster in fewer, larger batches.
   /// Returns the tets in input order. Throws an internal Error as buildEntity would.
-  std::vector<Entity> buildTets(std::span<const std::array<Entity, 4>> tets, std::span<const EntityId> on);
+  std::vector<Entity> buildTets(std::span<const std::array<Entity, 4>> tets, std::span<const EntityId> on,
+                                size_t batch = kBuildBatch);
+  /// buildTets' default batch: 2^16 tets (about 8 MB of working arrays).
+  static constexpr size_t kBuildBatch = size_t(1) << 16;
   /// Deletes an entity; it must have no upward adjacency (delete elements before faces).
   void destroy(Entity e);
 

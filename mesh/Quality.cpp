@@ -21,33 +21,46 @@ double tetQuality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   return sign > 0.0 ? q : -q;
 }
 
+namespace {
+
+// The six edges in tetDihedralAngles' order, each with the two faces on it (by the vertex
+// opposite each face).
+constexpr int kEdgeFaces[6][2] = {{2, 3}, {0, 3}, {1, 3}, {1, 2}, {0, 2}, {0, 1}};
+
+// The cosines of a tet's six dihedral angles, in its edge order, from its faces' normals:
+// the angle at an edge is pi minus the angle between the normals of its two faces, all
+// oriented the same way round (all outward for a positive tet, all inward for a negative
+// one, which gives the same cosines). `degenerate[i]`: a face on edge i has no normal (an
+// edge of zero length or three vertices on a line), its cosine then 1 (angle 0). Four cross
+// products and four square roots, where projecting onto each edge's normal plane takes 18.
+struct FaceNormalCosines {
+  double cosine[6];
+  bool degenerate[6];
+};
+
+FaceNormalCosines faceNormalCosines(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  // Face k is opposite vertex k, its vertices in the tet's boundary orientation.
+  const Vec3 n[4] = {(c - b).cross(d - b), (d - a).cross(c - a), (b - a).cross(d - a), (c - a).cross(b - a)};
+  double inverse[4];
+  for (int k = 0; k < 4; ++k) {
+    const double len = n[k].norm();
+    inverse[k] = len > 0.0 ? 1.0 / len : 0.0;
+  }
+  FaceNormalCosines out;
+  for (int i = 0; i < 6; ++i) {
+    const int k = kEdgeFaces[i][0], l = kEdgeFaces[i][1];
+    out.degenerate[i] = inverse[k] == 0.0 || inverse[l] == 0.0;
+    out.cosine[i] = out.degenerate[i] ? 1.0 : std::clamp(-n[k].dot(n[l]) * inverse[k] * inverse[l], -1.0, 1.0);
+  }
+  return out;
+}
+
+}  // namespace
+
 void tetDihedralAngles(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d,
                        double anglesDeg[6]) {
-  const Vec3 p[4] = {a, b, c, d};
-  static constexpr int kEdges[6][4] = {{0, 1, 2, 3}, {1, 2, 0, 3}, {2, 0, 1, 3},
-                                       {0, 3, 1, 2}, {1, 3, 0, 2}, {2, 3, 0, 1}};
-  for (int i = 0; i < 6; ++i) {
-    const Vec3& o = p[kEdges[i][0]];
-    Vec3 axis = p[kEdges[i][1]] - o;
-    const double len = axis.norm();
-    if (len == 0.0) {
-      anglesDeg[i] = 0.0;
-      continue;
-    }
-    axis /= len;
-    // The dihedral angle is the angle between the two opposite vertices projected onto the
-    // plane normal to the edge.
-    Vec3 u = p[kEdges[i][2]] - o, w = p[kEdges[i][3]] - o;
-    u -= axis * axis.dot(u);
-    w -= axis * axis.dot(w);
-    const double nu = u.norm(), nw = w.norm();
-    if (nu == 0.0 || nw == 0.0) {
-      anglesDeg[i] = 0.0;
-      continue;
-    }
-    const double cosine = std::clamp(u.dot(w) / (nu * nw), -1.0, 1.0);
-    anglesDeg[i] = std::acos(cosine) * 180.0 / M_PI;
-  }
+  const FaceNormalCosines k = faceNormalCosines(a, b, c, d);
+  for (int i = 0; i < 6; ++i) anglesDeg[i] = k.degenerate[i] ? 0.0 : std::acos(k.cosine[i]) * 180.0 / M_PI;
 }
 
 namespace {
@@ -60,30 +73,15 @@ struct DihedralCosines {
 };
 
 DihedralCosines dihedralCosines(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
-  const Vec3 p[4] = {a, b, c, d};
-  static constexpr int kEdges[6][4] = {{0, 1, 2, 3}, {1, 2, 0, 3}, {2, 0, 1, 3},
-                                       {0, 3, 1, 2}, {1, 3, 0, 2}, {2, 3, 0, 1}};
+  const FaceNormalCosines k = faceNormalCosines(a, b, c, d);
   DihedralCosines out;
-  for (const auto& e : kEdges) {
-    const Vec3& o = p[e[0]];
-    Vec3 axis = p[e[1]] - o;
-    const double len = axis.norm();
-    if (len == 0.0) {
+  for (int i = 0; i < 6; ++i) {
+    if (k.degenerate[i]) {
       out.degenerate = true;
       continue;
     }
-    axis /= len;
-    Vec3 u = p[e[2]] - o, w = p[e[3]] - o;
-    u -= axis * axis.dot(u);
-    w -= axis * axis.dot(w);
-    const double nu = u.norm(), nw = w.norm();
-    if (nu == 0.0 || nw == 0.0) {
-      out.degenerate = true;
-      continue;
-    }
-    const double cosine = std::clamp(u.dot(w) / (nu * nw), -1.0, 1.0);
-    out.smallest = std::min(out.smallest, cosine);
-    out.largest = std::max(out.largest, cosine);
+    out.smallest = std::min(out.smallest, k.cosine[i]);
+    out.largest = std::max(out.largest, k.cosine[i]);
   }
   return out;
 }

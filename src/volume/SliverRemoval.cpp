@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <vector>
 
 #include "common/Predicates.h"
 #include "mesh/Modify.h"
@@ -17,31 +19,34 @@ using mesh::Topo;
 double tetDihedralQuality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d,
                           double obtuseWeight) {
   if (orient3d(a, b, c, d) <= 0.0) return -1.0;
-  // sin(angle at edge ij) = 6V |ij| / (4 A_k A_l), A_k: area of the face opposite k; the
-  // angle is obtuse where the outward normals of those faces point the same way.
+  // sin(angle at edge ij) = 6V |ij| / (|n_k| |n_l|), n_k: the normal of the face opposite k
+  // by a cross product (twice its area); the angle is obtuse where the outward normals of
+  // those faces point the same way. Compared squared, so that one square root is taken, not
+  // ten (this is the reconnections' and the vertex searches' inner loop).
   const Vec3 p[4] = {a, b, c, d};
   const double sixV = std::abs((b - a).dot((c - a).cross(d - a)));
   Vec3 normal[4];
-  double area[4];
+  double normSq[4];
   for (int k = 0; k < 4; ++k) {
     const Vec3 &x = p[(k + 1) % 4], &y = p[(k + 2) % 4], &z = p[(k + 3) % 4];
     normal[k] = (y - x).cross(z - x);
     if (normal[k].dot(p[k] - x) > 0) normal[k] = -normal[k];
-    area[k] = 0.5 * normal[k].norm();
+    normSq[k] = normal[k].squaredNorm();
   }
-  double worst = 1.0;
+  const double weightSq = obtuseWeight * obtuseWeight;
+  double worstSq = 1.0;
   for (int i = 0; i < 4; ++i)
     for (int j = i + 1; j < 4; ++j) {
       int k = 0;
       while (k == i || k == j) ++k;
       const int l = 6 - i - j - k;
-      const double den = 4.0 * area[k] * area[l];
+      const double den = normSq[k] * normSq[l];
       if (den <= 0.0) return 0.0;
-      double sine = sixV * (p[j] - p[i]).norm() / den;
-      if (normal[k].dot(normal[l]) > 0) sine *= obtuseWeight;
-      worst = std::min(worst, sine);
+      double sineSq = sixV * sixV * (p[j] - p[i]).squaredNorm() / den;
+      if (normal[k].dot(normal[l]) > 0) sineSq *= weightSq;
+      worstSq = std::min(worstSq, sineSq);
     }
-  return worst;
+  return std::sqrt(worstSq);
 }
 
 namespace {
@@ -75,6 +80,14 @@ class Improver {
     return a.minDeg < o_.maxDihedralToFixDeg || (o_.minLargeDihedralToFixDeg > 0 && a.maxDeg > o_.minLargeDihedralToFixDeg);
   }
 
+  /// The bad ones of sorted tets `among`, in their order.
+  std::vector<Entity> badAmong(const std::vector<Entity>& among) const {
+    std::vector<Entity> out;
+    for (Entity t : among)
+      if (m_.alive(t) && bad(t)) out.push_back(t);
+    return out;
+  }
+
   std::vector<Entity> badTets() const {
     std::vector<Entity> out;
     for (Entity t : m_.entities(3))
@@ -84,77 +97,110 @@ class Improver {
 
   bool free(Entity t) const { return t.topo == Topo::Tet && !(o_.isFixed && o_.isFixed(t)); }
 
+  /// quality(t), remembered for the rest of one improve() (its plans share most tets).
+  double cachedQuality(Entity t) const {
+    for (const auto& [u, value] : qualities_)
+      if (u == t) return value;
+    qualities_.emplace_back(t, quality(t));
+    return qualities_.back().second;
+  }
+
   // Edge removal: the ring q0..q(n-1) of interior edge (a, b), counter-clockwise seen from
   // b, is triangulated (Klincsek's dynamic programme) maximising the worst new tet; each
   // triangle (qi, qj, qk) makes tets (qi, qj, qk, b) and (qi, qk, qj, a).
   bool planEdgeRemoval(Entity edge, Reconnection& r) const {
     if (m_.classification(edge).dim != 3) return false;
     const Entity a = m_.down(edge, 0), b = m_.down(edge, 1);
-    std::vector<Entity> tets;
+    // Fixed-size arrays: this runs some ten times per bad tet, and heap vectors were most
+    // of its cost.
+    std::array<Entity, kMaxRing> tets;
+    int n = 0;
     for (Entity f : m_.up(edge)) {
       if (f.topo != Topo::Triangle || m_.classification(f).dim != 3) return false;
       for (Entity t : m_.up(f))
-        if (std::find(tets.begin(), tets.end(), t) == tets.end()) tets.push_back(t);
+        if (std::find(tets.begin(), tets.begin() + n, t) == tets.begin() + n) {
+          if (n == kMaxRing) return false;
+          tets[size_t(n++)] = t;
+        }
     }
-    const int n = int(tets.size());
-    if (n < 3 || n > kMaxRing) return false;
-    std::vector<std::array<Entity, 2>> pairs;
-    for (Entity t : tets) {
+    if (n < 3) return false;
+    std::array<std::array<Entity, 2>, kMaxRing> pairs;
+    for (int i = 0; i < n; ++i) {
+      const Entity t = tets[size_t(i)];
       if (!free(t)) return false;
       std::array<Entity, 2> cd;
       int k = 0;
       for (Entity v : m_.vertices(t))
-        if (v != a && v != b) cd[k++] = v;
+        if (v != a && v != b) cd[size_t(k++)] = v;
       if (orient3d(m_.point(a), m_.point(b), m_.point(cd[0]), m_.point(cd[1])) < 0)
         std::swap(cd[0], cd[1]);
-      pairs.push_back(cd);
+      pairs[size_t(i)] = cd;
     }
-    std::vector<Entity> q{pairs[0][0]};
+    // The ring: each tet's second vertex is the next one's first.
+    auto next = [&](Entity v) {
+      for (int i = 0; i < n; ++i)
+        if (pairs[size_t(i)][0] == v) return pairs[size_t(i)][1];
+      return Entity{};
+    };
+    std::array<Entity, kMaxRing> q;
+    q[0] = pairs[0][0];
     for (int i = 1; i < n; ++i) {
-      auto it = std::find_if(pairs.begin(), pairs.end(),
-                             [&](const auto& p) { return p[0] == q.back(); });
-      if (it == pairs.end()) return false;
-      q.push_back((*it)[1]);
+      q[size_t(i)] = next(q[size_t(i - 1)]);
+      if (!q[size_t(i)].valid()) return false;
     }
-    {
-      auto it = std::find_if(pairs.begin(), pairs.end(),
-                             [&](const auto& p) { return p[0] == q.back(); });
-      if (it == pairs.end() || (*it)[1] != q[0]) return false;
-    }
+    if (next(q[size_t(n - 1)]) != q[0]) return false;
     for (int i = 0; i < n; ++i)
       for (int j = i + 1; j < n; ++j)
-        if (q[i] == q[j]) return false;
-    // Diagonals that are edges elsewhere would make a non-manifold mesh.
-    std::vector<char> diagonalExists(n * n, 0);
-    for (int i = 0; i < n; ++i)
-      for (int k = i + 2; k < n; ++k)
-        if (!(i == 0 && k == n - 1)) diagonalExists[i * n + k] = m_.findEdge(q[i], q[k]).valid();
-    auto triQuality = [&](int i, int j, int k) {
-      if (diagonalExists[i * n + j] || diagonalExists[j * n + k] || diagonalExists[i * n + k])
-        return -kInf;
+        if (q[size_t(i)] == q[size_t(j)]) return false;
+    // Nothing beats the tets there now unless all its new tets do: `floor`, their worst.
+    // The programme skips what cannot beat it or the best split of the polygon found so far
+    // (sparing most quality evaluations), which leaves every polygon whose best beats the
+    // floor with the same value and split; a ring that cannot beat it is refused.
+    r.old.clear();
+    r.made.clear();
+    r.before = kInf;
+    for (int i = 0; i < n; ++i) r.before = std::min(r.before, cachedQuality(tets[size_t(i)]));
+    const double floor = r.before;
+    // Diagonals that are edges elsewhere would make a non-manifold mesh (looked up when
+    // first needed: 1 exists, 0 not, -1 not known yet).
+    std::array<signed char, kMaxRing * kMaxRing> diagonalExists;
+    diagonalExists.fill(-1);
+    auto diagonal = [&](int i, int k) {
+      if (k == i + 1 || (i == 0 && k == n - 1)) return false;
+      signed char& known = diagonalExists[i * n + k];
+      if (known < 0) known = m_.findEdge(q[i], q[k]).valid();
+      return known == 1;
+    };
+    // The worst of the two tets on triangle (qi, qj, qk), or -inf if that is at most `above`.
+    auto triQuality = [&](int i, int j, int k, double above) {
+      if (diagonal(i, j) || diagonal(j, k) || diagonal(i, k)) return -kInf;
       if (n == 3) {
         const Entity tri[3] = {q[0], q[1], q[2]};
         if (m_.findEntity(Topo::Triangle, tri).valid()) return -kInf;
       }
-      return std::min(quality({q[i], q[j], q[k], b}), quality({q[i], q[k], q[j], a}));
+      const double first = quality({q[i], q[j], q[k], b});
+      if (first <= above) return -kInf;
+      return std::min(first, quality({q[i], q[k], q[j], a}));
     };
-    std::vector<double> best(n * n, kInf);
-    std::vector<int> choice(n * n, -1);
+    std::array<double, kMaxRing * kMaxRing> best;
+    std::array<int, kMaxRing * kMaxRing> choice;
+    best.fill(kInf);
+    choice.fill(-1);
     for (int len = 2; len < n; ++len)
       for (int i = 0; i + len < n; ++i) {
         const int k = i + len;
         double bk = -kInf;
         for (int j = i + 1; j < k; ++j) {
-          const double v = std::min({best[i * n + j], best[j * n + k], triQuality(i, j, k)});
+          const double bound = std::min(best[i * n + j], best[j * n + k]), above = std::max(bk, floor);
+          if (bound <= above) continue;
+          const double v = std::min(bound, triQuality(i, j, k, above));
           if (v > bk) bk = v, choice[i * n + k] = j;
         }
         best[i * n + k] = bk;
       }
-    r = Reconnection{};
     r.after = best[n - 1];
-    if (!(r.after > 0)) return false;
-    r.old = tets;
-    for (Entity t : tets) r.before = std::min(r.before, quality(t));
+    if (!(r.after > 0) || !(r.after > floor)) return false;
+    r.old.assign(tets.begin(), tets.begin() + n);
     std::vector<std::array<int, 2>> stack{{0, n - 1}};
     while (!stack.empty()) {
       auto [i, k] = stack.back();
@@ -187,9 +233,9 @@ class Improver {
     if (orient3d(m_.point(abc[0]), m_.point(abc[1]), m_.point(abc[2]), m_.point(p)) < 0)
       std::swap(abc[1], abc[2]);
     // abc is counter-clockwise seen from p: the ring of edge (q, p).
-    r = Reconnection{};
     r.old = {t0, t1};
-    r.before = std::min(quality(t0), quality(t1));
+    r.made.clear();
+    r.before = std::min(cachedQuality(t0), cachedQuality(t1));
     r.after = kInf;
     for (int i = 0; i < 3; ++i) {
       r.made.push_back({q, p, abc[i], abc[(i + 1) % 3]});
@@ -200,12 +246,60 @@ class Improver {
 
   void apply(const Reconnection& r) {
     const EntityId on = m_.classification(r.old[0]);
+    // The new tets' vertices are all vertices of the old ones, and so are the ends of every
+    // edge made or removed: stamping the old tets' vertices marks every change.
+    ++clock_;
+    for (Entity t : r.old)
+      for (Entity v : m_.vertices(t)) {
+        if (size_t(v.index) >= stamp_.size()) stamp_.resize(size_t(v.index) + 1, 0);
+        stamp_[size_t(v.index)] = clock_;
+      }
     mesh::removeCavity(m_, r.old);
-    for (const auto& t : r.made) m_.buildEntity(Topo::Tet, on, t);
+    for (const auto& t : r.made) created_.push_back(m_.buildEntity(Topo::Tet, on, t));
+  }
+
+  /// Records that improve(t) found nothing now.
+  void failed(Entity t) {
+    if (size_t(t.index) >= failedAt_.size()) failedAt_.resize(size_t(t.index) + 1, 0);
+    failedAt_[size_t(t.index)] = clock_ + 1;
+  }
+
+  /// True if improve(t) failed before and would fail again: nothing it reads has changed
+  /// since. It reads the tets around t's edges and across its faces (each has two of t's
+  /// vertices) and whether edges and triangles exist between the vertices of those rings
+  /// (neighbours of t's vertices); every reconnection since stamped the vertices of what
+  /// it changed, so unchanged stamps on t's vertices and their neighbours mean the same
+  /// answer. (A reused slot's tet has stamped vertices.) Positions do not move here.
+  bool knownToFail(Entity t) const {
+    if (size_t(t.index) >= failedAt_.size() || failedAt_[size_t(t.index)] == 0) return false;
+    const uint64_t since = failedAt_[size_t(t.index)] - 1;
+    auto changed = [&](Entity v) { return size_t(v.index) < stamp_.size() && stamp_[size_t(v.index)] > since; };
+    for (Entity v : m_.vertices(t)) {
+      if (changed(v)) return false;
+      for (Entity e : m_.up(v)) {
+        const Entity w = m_.down(e, 0) == v ? m_.down(e, 1) : m_.down(e, 0);
+        if (changed(w)) return false;
+      }
+    }
+    return true;
+  }
+
+  /// The tets bad now among `before` (the last list) and the tets made since it: exactly
+  /// badTets(), since a tet neither made nor bad before is unchanged (positions do not
+  /// move here), in the same order.
+  std::vector<Entity> stillBad(const std::vector<Entity>& before) {
+    std::vector<Entity> out = before;
+    out.insert(out.end(), created_.begin(), created_.end());
+    created_.clear();
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    std::erase_if(out, [&](Entity t) { return !m_.alive(t) || !bad(t); });
+    return out;
   }
 
   // The best reconnection around tet t that improves its neighbourhood; false if none.
   bool improve(Entity t) {
+    qualities_.clear();
     Reconnection best, cand;
     bool found = false;
     auto consider = [&](bool planned) {
@@ -230,6 +324,11 @@ class Improver {
   static constexpr int kMaxRing = 16;
   mesh::Mesh& m_;
   const SliverOptions& o_;
+  uint64_t clock_ = 0;              // reconnections made so far
+  std::vector<uint64_t> stamp_;     // per vertex: the clock of the last one at it (0: none)
+  std::vector<uint64_t> failedAt_;  // per tet: 1 + the clock when improve failed (0: never)
+  std::vector<Entity> created_;     // tets made since the last stillBad
+  mutable std::vector<std::pair<Entity, double>> qualities_;  // cachedQuality's, this improve()
 };
 
 }  // namespace
@@ -238,20 +337,24 @@ SliverStats removeSlivers(mesh::Mesh& m, const SliverOptions& options) {
   SliverStats stats;
   if (options.maxDihedralToFixDeg <= 0 && options.minLargeDihedralToFixDeg <= 0) return stats;
   Improver improver(m, options);
-  std::vector<Entity> bad = improver.badTets();
+  std::vector<Entity> bad = options.candidates ? improver.badAmong(*options.candidates) : improver.badTets();
   stats.slivers = int(bad.size());
   for (int pass = 0; pass < options.passes && !bad.empty(); ++pass) {
     int made = 0;
     for (Entity t : bad) {
       // An earlier change may have deleted this tet (or reused its slot for a good one).
-      if (!m.alive(t) || !improver.bad(t)) continue;
-      made += improver.improve(t);
+      if (!m.alive(t) || !improver.bad(t) || improver.knownToFail(t)) continue;
+      if (improver.improve(t))
+        ++made;
+      else
+        improver.failed(t);
     }
     stats.swaps += made;
-    bad = improver.badTets();
+    bad = improver.stillBad(bad);
     if (made == 0) break;
   }
   stats.left = int(bad.size());
+  stats.leftTets = std::move(bad);
   return stats;
 }
 

@@ -8,6 +8,7 @@
 /// and for folded (near 180 degree) angles.
 
 #include <functional>
+#include <vector>
 
 #include "common/Thresholds.h"
 #include "mesh/Mesh.h"
@@ -29,6 +30,10 @@ struct SliverOptions {
   /// Tets that must stay as they are (boundary-layer tets are thin by design): they are not
   /// counted as slivers and no entity of theirs is reconnected. Empty: none.
   std::function<bool(mesh::Entity tet)> isFixed;
+  /// Sorted tets that include every bad one (what an earlier pass left and what changed
+  /// since), so that the first list of bad tets is not found by looking at every tet;
+  /// nullptr: every tet is looked at.
+  const std::vector<mesh::Entity>* candidates = nullptr;
 };
 
 /// What sliver removal did.
@@ -36,6 +41,7 @@ struct SliverStats {
   int slivers = 0;  ///< bad tets (either angle bound) before the first pass
   int swaps = 0;    ///< reconnections made (face and edge removals)
   int left = 0;     ///< bad tets after the last pass
+  std::vector<mesh::Entity> leftTets;  ///< those tets, sorted
 };
 
 /// Dihedral quality of tet (a, b, c, d) in (0, 1]: the smallest over its six dihedral

@@ -4,9 +4,9 @@
 #include <array>
 #include <cmath>
 #include <limits>
-#include <map>
 #include <optional>
 #include <set>
+#include <vector>
 
 #include "common/Check.h"
 #include "common/Predicates.h"
@@ -48,6 +48,10 @@ struct Cavity {
   std::vector<Entity> tets;
   std::vector<std::array<Entity, 3>> boundary;
   std::vector<Entity> outside;  ///< the tet across each boundary triangle (or invalid)
+  /// The order in which starQuality visits the boundary (empty: as listed), worst first at
+  /// the search's start, so that a point no better than the best so far is seen to be so
+  /// after a triangle or two.
+  std::vector<int> order;
 };
 
 double largestDihedral(const mesh::Mesh& m, Entity t) {
@@ -56,12 +60,14 @@ double largestDihedral(const mesh::Mesh& m, Entity t) {
 }
 
 /// Compass search from x on f (to maximise), steps halving from `step`; returns f(x).
+/// f(y, above) may return any value at most `above` when f(y) is at most that (the search
+/// only takes a point better than the best so far, so it need not finish evaluating).
 template <class F>
 double patternSearch(const F& f, Vec3& x, double step) {
   static const double kDirections[14][3] = {
       {1, 0, 0},  {-1, 0, 0}, {0, 1, 0},  {0, -1, 0}, {0, 0, 1},   {0, 0, -1},  {1, 1, 1},
       {-1, 1, 1}, {1, -1, 1}, {1, 1, -1}, {-1, -1, 1}, {-1, 1, -1}, {1, -1, -1}, {-1, -1, -1}};
-  double best = f(x);
+  double best = f(x, -kInf);
   const double maxStep = step, minStep = step * 1e-3;
   int evaluations = 0, last = 0;
   while (step > minStep && evaluations < kMaxEvaluations) {
@@ -71,7 +77,7 @@ double patternSearch(const F& f, Vec3& x, double step) {
       const int i = (last + k) % 14;
       const auto& d = kDirections[i];
       const Vec3 y = x + step * Vec3(d[0], d[1], d[2]).normalized();
-      const double v = f(y);
+      const double v = f(y, best);
       ++evaluations;
       if (v > best) best = v, x = y, moved = true, last = i;
     }
@@ -103,6 +109,51 @@ class Improver {
     return foldQuality(m_.point(v[0]), m_.point(v[1]), m_.point(v[2]), m_.point(v[3]));
   }
 
+  /// The tets bad now: exactly badTets() in its order, found among `before` (the last list)
+  /// and the tets at the vertices moved or inserted since, which are the only tets whose
+  /// shape changed or that are new (an insertion's tets all have its vertex); after a kept
+  /// face split, whose changes are not tracked so, by a scan of all tets.
+  std::vector<Entity> stillBad(const std::vector<Entity>& before) {
+    std::vector<Entity> out;
+    if (rescan_) {
+      out = badTets();
+    } else {
+      out = before;
+      addTetsAt(touched_, out);
+      std::erase_if(out, [&](Entity t) { return !m_.alive(t) || !bad(t); });
+    }
+    allTouched_.insert(allTouched_.end(), touched_.begin(), touched_.end());
+    splitAny_ = splitAny_ || rescan_;
+    rescan_ = false;
+    touched_.clear();
+    return out;
+  }
+
+  /// Adds the tets at the live vertices `at` to out, then sorts it and drops repeats.
+  void addTetsAt(const std::vector<Entity>& at, std::vector<Entity>& out) const {
+    for (Entity v : at)
+      if (m_.alive(v))
+        for (Entity e : m_.up(v))
+          for (Entity f : m_.up(e))
+            for (Entity t : m_.up(f)) out.push_back(t);
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+  }
+
+  /// The bad ones of sorted tets `among`, in their order.
+  std::vector<Entity> badAmong(const std::vector<Entity>& among) const {
+    std::vector<Entity> out;
+    for (Entity t : among)
+      if (m_.alive(t) && bad(t)) out.push_back(t);
+    return out;
+  }
+
+  /// What the whole call changed, for VertexImprovementStats (after the last stillBad).
+  void reportChanges(VertexImprovementStats& stats) const {
+    stats.changedAll = splitAny_;
+    if (!splitAny_) addTetsAt(allTouched_, stats.changed);
+  }
+
   /// The tet across face f from tet t, if the fill may change it (same region, free, and
   /// f not on a model face); else invalid.
   Entity changeableAcross(Entity f, Entity t) const {
@@ -132,8 +183,12 @@ class Improver {
   bool computeBoundary(Cavity& c, std::vector<Entity>* defects = nullptr) const {
     c.boundary.clear();
     c.outside.clear();
-    std::map<std::pair<Entity, Entity>, int> edgeUses;
-    std::map<Entity, std::vector<int>> trianglesAt;
+    c.order.clear();
+    // Sorted vectors rather than maps (this runs for every cavity grown): the edges of the
+    // boundary triangles, each once per use, and (vertex, triangle) for every corner; both
+    // visited in the maps' order, so that the defects come out in it.
+    std::vector<std::pair<Entity, Entity>> edgeUses;
+    std::vector<std::pair<Entity, int>> trianglesAt;
     for (Entity x : c.tets) {
       auto xv = m_.vertices(x);
       for (Entity f : m_.downs(x)) {
@@ -150,35 +205,49 @@ class Improver {
                      m_.point(opposite)) < 0)
           std::swap(tri[1], tri[2]);
         for (int k = 0; k < 3; ++k) {
-          ++edgeUses[std::minmax(tri[k], tri[(k + 1) % 3])];
-          trianglesAt[tri[k]].push_back(int(c.boundary.size()));
+          edgeUses.push_back(std::minmax(tri[k], tri[(k + 1) % 3]));
+          trianglesAt.emplace_back(tri[k], int(c.boundary.size()));
         }
         c.boundary.push_back(tri);
         c.outside.push_back(changeableAcross(f, x));
       }
     }
+    std::sort(edgeUses.begin(), edgeUses.end());
+    std::sort(trianglesAt.begin(), trianglesAt.end());
     bool ball = true;
-    for (const auto& [edge, uses] : edgeUses)
-      if (uses != 2) {
+    size_t edges = 0;
+    for (size_t i = 0; i < edgeUses.size();) {
+      size_t j = i;
+      while (j < edgeUses.size() && edgeUses[j] == edgeUses[i]) ++j;
+      ++edges;
+      if (j - i != 2) {
         ball = false;
-        if (defects) defects->push_back(m_.findEdge(edge.first, edge.second));
+        if (defects) defects->push_back(m_.findEdge(edgeUses[i].first, edgeUses[i].second));
       }
+      i = j;
+    }
     if (!ball) return false;
     // The triangles at each vertex must form one fan (connected across their edges).
-    for (const auto& [v, tris] : trianglesAt) {
-      std::vector<int> group(tris.size());
-      for (size_t i = 0; i < tris.size(); ++i) group[i] = int(i);
+    size_t vertices = 0;
+    std::vector<int> tris, group;
+    for (size_t i = 0; i < trianglesAt.size();) {
+      const Entity v = trianglesAt[i].first;
+      tris.clear();
+      for (; i < trianglesAt.size() && trianglesAt[i].first == v; ++i) tris.push_back(trianglesAt[i].second);
+      ++vertices;
+      group.resize(tris.size());
+      for (size_t k = 0; k < tris.size(); ++k) group[k] = int(k);
       bool merged = true;
       while (merged) {
         merged = false;
-        for (size_t i = 0; i < tris.size(); ++i)
-          for (size_t j = i + 1; j < tris.size(); ++j) {
-            if (group[i] == group[j]) continue;
+        for (size_t k = 0; k < tris.size(); ++k)
+          for (size_t l = k + 1; l < tris.size(); ++l) {
+            if (group[k] == group[l]) continue;
             int shared = 0;
-            for (Entity a : c.boundary[tris[i]])
-              for (Entity b : c.boundary[tris[j]]) shared += a == b;
+            for (Entity a : c.boundary[size_t(tris[k])])
+              for (Entity b : c.boundary[size_t(tris[l])]) shared += a == b;
             if (shared < 2) continue;
-            const int from = std::max(group[i], group[j]), to = std::min(group[i], group[j]);
+            const int from = std::max(group[k], group[l]), to = std::min(group[k], group[l]);
             for (int& g : group)
               if (g == from) g = to;
             merged = true;
@@ -190,7 +259,7 @@ class Improver {
       }
     }
     if (!ball) return false;
-    return int(trianglesAt.size()) - int(edgeUses.size()) + int(c.boundary.size()) == 2;
+    return int(vertices) - int(edges) + int(c.boundary.size()) == 2;
   }
 
   /// The changeable tets of t's region around mesh entity e (an edge or a vertex).
@@ -208,20 +277,49 @@ class Improver {
 
   /// The worst foldQuality of the star of x over c's boundary; below -1 (and growing as x
   /// nears their planes) if x is behind some boundary triangles, so that a search walks
-  /// into the cavity's kernel.
-  double starQuality(const Cavity& c, const Vec3& x) const {
-    double worst = kInf, behind = 0;
+  /// into the cavity's kernel. Once the value is known to be at most `above`, what has been
+  /// found so far is returned: the worst only falls as triangles are added, and a triangle
+  /// behind x makes the value negative, below any worst.
+  double starQuality(const Cavity& c, const Vec3& x, double above = -kInf) const {
+    double worst = kInf;
+    const size_t n = c.boundary.size();
+    for (size_t s = 0; s < n; ++s) {
+      const auto& tri = c.boundary[c.order.empty() ? s : size_t(c.order[s])];
+      const Vec3 &a = m_.point(tri[0]), &b = m_.point(tri[1]), &d = m_.point(tri[2]);
+      if (orient3d(a, b, d, x) <= 0) return behindValue(c, x, above);
+      worst = std::min(worst, foldQuality(a, b, d, x));
+      if (worst <= above) return worst;
+    }
+    return worst;
+  }
+
+  /// starQuality where x is behind some boundary triangle: -1 less the sum over those
+  /// triangles, in the boundary's own order (so that the sum does not depend on `order`).
+  double behindValue(const Cavity& c, const Vec3& x, double above) const {
+    double behind = 0;
     for (const auto& tri : c.boundary) {
       const Vec3 &a = m_.point(tri[0]), &b = m_.point(tri[1]), &d = m_.point(tri[2]);
-      if (orient3d(a, b, d, x) <= 0) {
-        const Vec3 n = (b - a).cross(d - a);
-        const double len = n.norm();
-        behind += len > 0 ? 1e-12 + std::max(0.0, -n.dot(x - a) / len) / std::sqrt(len) : 1.0;
-        continue;
-      }
-      worst = std::min(worst, foldQuality(a, b, d, x));
+      if (orient3d(a, b, d, x) > 0) continue;
+      const Vec3 n = (b - a).cross(d - a);
+      const double len = n.norm();
+      behind += len > 0 ? 1e-12 + std::max(0.0, -n.dot(x - a) / len) / std::sqrt(len) : 1.0;
+      if (-1.0 - behind <= above) break;
     }
-    return behind > 0 ? -1.0 - behind : worst;
+    return -1.0 - behind;
+  }
+
+  /// Sets c's order: its boundary triangles by their star tet's foldQuality at x, worst
+  /// (and behind x) first.
+  void orderFrom(Cavity& c, const Vec3& x) const {
+    std::vector<double> value(c.boundary.size());
+    for (size_t i = 0; i < c.boundary.size(); ++i) {
+      const auto& tri = c.boundary[i];
+      const Vec3 &a = m_.point(tri[0]), &b = m_.point(tri[1]), &d = m_.point(tri[2]);
+      value[i] = orient3d(a, b, d, x) <= 0 ? -1.0 : foldQuality(a, b, d, x);
+    }
+    c.order.resize(c.boundary.size());
+    for (size_t i = 0; i < c.order.size(); ++i) c.order[i] = int(i);
+    std::stable_sort(c.order.begin(), c.order.end(), [&](int i, int j) { return value[size_t(i)] < value[size_t(j)]; });
   }
 
   double sizeOf(const Cavity& c) const {
@@ -263,10 +361,13 @@ class Improver {
       }
     const double before = worstOf(star);
     Vec3 x = m_.point(v);
+    orderFrom(star, x);
     const double after =
-        patternSearch([&](const Vec3& y) { return starQuality(star, y); }, x, 0.1 * sizeOf(star));
+        patternSearch([&](const Vec3& y, double above) { return starQuality(star, y, above); }, x,
+                      0.1 * sizeOf(star));
     if (!(after > before * (1.0 + 1e-6))) return false;
     m_.setPoint(v, x, Vec2::Zero());
+    touched_.push_back(v);
     return true;
   }
 
@@ -289,9 +390,15 @@ class Improver {
           const Vec3 &a = m_.point(tri[0]), &b = m_.point(tri[1]), &d = m_.point(tri[2]);
           // Across a face whose star tet would be inverted, or bad and worse than the
           // tet there now (growing into bad tets would not end).
-          if (orient3d(a, b, d, x) <= 0 ||
-              foldQuality(a, b, d, x) < std::min(growBelow, quality(c.outside[i])))
+          // (A star tet that is not inverted has a foldQuality of at least 0, so with
+          // growBelow 0 only the orientation decides.)
+          if (orient3d(a, b, d, x) <= 0) {
             add.push_back(c.outside[i]);
+            continue;
+          }
+          if (growBelow <= 0) continue;
+          const double star = foldQuality(a, b, d, x);
+          if (star < growBelow && star < quality(c.outside[i])) add.push_back(c.outside[i]);
         }
         if (add.empty()) return true;
       }
@@ -334,6 +441,7 @@ class Improver {
       const Entity tet[4] = {tri[0], tri[1], tri[2], p};
       m_.buildEntity(Topo::Tet, region, tet);
     }
+    touched_.push_back(p);
   }
 
   /// Inserts a vertex in the best cavity around t; false if none improves on its tets.
@@ -367,9 +475,11 @@ class Improver {
       Vec3 x = k.x;
       if (!grow(t, x, k.growBelow, c)) continue;
       // Search, then regrow for the position found, and search again.
-      patternSearch([&](const Vec3& y) { return starQuality(c, y); }, x, 0.1 * sizeOf(c));
+      orderFrom(c, x);
+      patternSearch([&](const Vec3& y, double above) { return starQuality(c, y, above); }, x, 0.1 * sizeOf(c));
       if (!grow(t, x, k.growBelow, c)) continue;
-      patternSearch([&](const Vec3& y) { return starQuality(c, y); }, x, 0.1 * sizeOf(c));
+      orderFrom(c, x);
+      patternSearch([&](const Vec3& y, double above) { return starQuality(c, y, above); }, x, 0.1 * sizeOf(c));
       const double after = starQuality(c, x), before = worstOf(c);
       if (after > before * (1.0 + 1e-6) && after >= atLeast && after - before > bestGain)
         bestGain = after - before, best = c, bestX = x;
@@ -458,13 +568,15 @@ class Improver {
       Vec3 y = foot, x;
       Vec2 param;
       const double size = ((b - a).norm() + (c - b).norm() + (a - c).norm()) / 3.0;
-      patternSearch([&](const Vec3& z) { return splitQuality(z, x, param); }, y, 0.1 * size);
+      // Evaluated in full (it also counts worseAcross for the point last evaluated).
+      patternSearch([&](const Vec3& z, double) { return splitQuality(z, x, param); }, y, 0.1 * size);
       if (!(splitQuality(y, x, param) > before * (1.0 + 1e-6)) || worseAcross > 1) continue;
       double floor = before;
       for (Entity u : up) floor = std::min(floor, quality(u));
       floor *= 1.0 - 1e-9;
       const std::optional<Entity> split = mesh::splitFace(m_, f, x, param);
       if (!split) continue;
+      rescan_ = true;
       if (worseAcross == 0) return true;
       Entity worse;
       for (Entity u : m_.computeAdjacent(*split, 3)) {
@@ -500,6 +612,10 @@ class Improver {
  private:
   mesh::Mesh& m_;
   const VertexImprovementOptions& o_;
+  std::vector<Entity> touched_;  // vertices moved or inserted since the last stillBad
+  bool rescan_ = false;          // a kept face was split since then
+  std::vector<Entity> allTouched_;  // touched_ of the stillBad calls so far
+  bool splitAny_ = false;           // rescan_ of the stillBad calls so far
 };
 
 }  // namespace
@@ -508,7 +624,7 @@ VertexImprovementStats improveByVertices(mesh::Mesh& m, const VertexImprovementO
   VertexImprovementStats stats;
   if (options.minLargeDihedralToFixDeg <= 0) return stats;
   Improver improver(m, options);
-  std::vector<Entity> bad = improver.badTets();
+  std::vector<Entity> bad = options.candidates ? improver.badAmong(*options.candidates) : improver.badTets();
   stats.bad = int(bad.size());
   const int passes = options.passes;
   // Tets that a pass could not change, with their neighbours (by vertices: the tet's and
@@ -544,11 +660,13 @@ VertexImprovementStats improveByVertices(mesh::Mesh& m, const VertexImprovementO
       if (changes == 0) unchanged.insert(k);
       made += changes;
     }
-    bad = improver.badTets();
+    bad = improver.stillBad(bad);
     if (made == 0) break;
   }
   stats.left = int(bad.size());
   for (Entity t : bad) stats.leftOnFlatBoundaryTriangles += improver.onFlatBoundaryTriangle(t);
+  stats.leftTets = std::move(bad);
+  improver.reportChanges(stats);
   return stats;
 }
 

@@ -17,6 +17,7 @@
 /// The quality is tetDihedralQuality with obtuse angles weighted for folds.
 
 #include <functional>
+#include <vector>
 
 #include "common/Thresholds.h"
 #include "mesh/Mesh.h"
@@ -39,6 +40,9 @@ struct VertexImprovementOptions {
   ClosestPointFn closestPoint;
   /// A kept face split may not make a model-face triangle with a corner angle above this.
   double maxSplitTriangleAngleDeg = kFlatTriangleAngleDeg;
+  /// Sorted tets that include every bad one, so that the first list of bad tets is not
+  /// found by looking at every tet; nullptr: every tet is looked at.
+  const std::vector<mesh::Entity>* candidates = nullptr;
 };
 
 /// What vertex improvement did.
@@ -51,6 +55,11 @@ struct VertexImprovementStats {
   /// Of those left, the tets with a kept triangle that itself has an angle above the
   /// bound: no interior change can fix them (the boundary triangulation must change).
   int leftOnFlatBoundaryTriangles = 0;
+  std::vector<mesh::Entity> leftTets;  ///< the tets left above the bound, sorted
+  /// Sorted: every live tet that was made or changed shape (all its vertices' tets), unless
+  /// changedAll (a kept face split, whose changes are not tracked).
+  std::vector<mesh::Entity> changed;
+  bool changedAll = false;  ///< see `changed`
 };
 
 /// Quality that vertex improvement maximises: tetDihedralQuality with obtuse angles

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <optional>
 #include <deque>
+#include <iterator>
 #include <string>
 #include <unordered_map>
 
@@ -278,8 +279,10 @@ constexpr int kUnset = -2, kOutside = -1;
 // The region of each of TetGen's tets (kOutside outside every region): seeded where a tet
 // touches a boundary triangle (the side of the triangle it lies on selects the face use,
 // the use gives the region), then flooded across faces that are not boundary triangles.
+// The boundary triangles' points are TetGen's input points, the first `inputPoints`: a face
+// with a point TetGen added is not looked up.
 std::vector<int> regionsOfTets(const mesh::Mesh& m, const std::vector<CavityFace>& faces,
-                               const std::vector<BoundaryTri>& tris, const TetGenOutput& out) {
+                               const std::vector<BoundaryTri>& tris, const TetGenOutput& out, int inputPoints) {
   std::unordered_map<TriKey, int, TriKeyHash> triOfKey;
   triOfKey.reserve(tris.size() * 2);
   for (int i = 0; i < int(tris.size()); ++i)
@@ -293,6 +296,7 @@ std::vector<int> regionsOfTets(const mesh::Mesh& m, const std::vector<CavityFace
   for (int t = 0; t < nt; ++t) {
     for (int j = 0; j < 4; ++j) {
       int a = tv[4 * t + (j + 1) % 4], b = tv[4 * t + (j + 2) % 4], c = tv[4 * t + (j + 3) % 4];
+      if (std::max({a, b, c}) >= inputPoints) continue;
       auto it = triOfKey.find(sortedKey(a, b, c));
       if (it == triOfKey.end()) continue;
       const BoundaryTri& bt = tris[it->second];
@@ -327,7 +331,8 @@ std::vector<int> regionsOfTets(const mesh::Mesh& m, const std::vector<CavityFace
         for (int k = 0; k < 4; ++k) shared += (nv[k] == a) + (nv[k] == b) + (nv[k] == c);
         GALM_CHECK(shared == 3, "unexpected TetGen neighbour convention");
       }
-      if (triOfKey.count(sortedKey(a, b, c))) continue;  // do not cross model faces
+      // Do not cross model faces.
+      if (std::max({a, b, c}) < inputPoints && triOfKey.count(sortedKey(a, b, c))) continue;
       if (region[n] == kUnset) {
         region[n] = region[t];
         queue.push_back(n);
@@ -360,10 +365,10 @@ size_t addFillTets(mesh::Mesh& m, const TetGenOutput& out, const std::vector<Ent
       vertexOf[p] = m.createVertex(back * Vec3(out.points[3 * p], out.points[3 * p + 1], out.points[3 * p + 2]),
                                    EntityId{3, regionOfPoint[p]});
   // The tets inside regions, positively ordered (in parallel), then made all at once. In
-  // TetGen's order, not a spatial one (SpatialOrder.h), though the bulk build would be a
-  // second faster on the engine block: the fill's repairs visit tets by index, and the
-  // fold repair's outcome depends on that order (in Morton order it left a 176-degree tet
-  // against a flat kept triangle in the thick engine block, LayerExternalThick).
+  // TetGen's order, not a spatial one (SpatialOrder.h): the fill's repairs visit tets by
+  // index, and the fold repair's outcome depends on that order (in Morton order it left a
+  // 176-degree tet against a flat kept triangle in the thick engine block,
+  // LayerExternalThick).
   std::vector<int> keptTets;
   for (int t = 0; t < nt; ++t)
     if (region[t] >= 0) keptTets.push_back(t);
@@ -377,7 +382,11 @@ size_t addFillTets(mesh::Mesh& m, const TetGenOutput& out, const std::vector<Ent
     tetVertices[i] = vs;
     tetRegion[i] = EntityId{3, region[t]};
   });
-  m.buildTets(tetVertices, tetRegion);
+  // In one batch: TetGen's order is not compact in space, so smaller batches would share
+  // most of their faces' vertices with earlier ones and search the mesh for those faces
+  // (0.6 s of the engine block's 1.5 s). Its working arrays, about 120 bytes per fill tet,
+  // stay below what TetGen's run took just before.
+  m.buildTets(tetVertices, tetRegion, std::max<size_t>(tetVertices.size(), 1));
   return keptTets.size();
 }
 
@@ -399,8 +408,14 @@ void repairFill(mesh::Mesh& m, const VolumeOptions& opt, bool hadTets, int32_t f
                   opt.slivers.minLargeDihedralToFixDeg, slivers.swaps, slivers.left);
     log.info(line);
   }
+  // Each pass starts from what the one before left bad, with what changed since, instead of
+  // looking at every tet again: a tet vertex improvement treats (largest angle over its
+  // bound) is one that sliver removal treats too, when its bound is not above that one.
+  const bool foldsAreSlivers = opt.slivers.minLargeDihedralToFixDeg > 0 &&
+                               opt.vertices.minLargeDihedralToFixDeg >= opt.slivers.minLargeDihedralToFixDeg;
   VertexImprovementOptions vertexOptions = opt.vertices;
   vertexOptions.isFixed = sliverOptions.isFixed;
+  if (foldsAreSlivers) vertexOptions.candidates = &slivers.leftTets;
   VertexImprovementStats folded = improveByVertices(m, vertexOptions);
   if (folded.bad == 0) return;
   // Reconnection around the moved and new vertices, weighing folds as vertex improvement
@@ -408,13 +423,21 @@ void repairFill(mesh::Mesh& m, const VolumeOptions& opt, bool hadTets, int32_t f
   // improvement takes out.
   sliverOptions.obtuseWeight = kFoldWeight;
   if (folded.moved + folded.inserted + folded.splitFaces > 0) {
-    removeSlivers(m, sliverOptions);
-    const VertexImprovementStats again = improveByVertices(m, vertexOptions);
-    folded.moved += again.moved;
-    folded.inserted += again.inserted;
-    folded.splitFaces += again.splitFaces;
-    folded.left = again.left;
-    folded.leftOnFlatBoundaryTriangles = again.leftOnFlatBoundaryTriangles;
+    std::vector<Entity> candidates;
+    if (!folded.changedAll) {
+      std::merge(slivers.leftTets.begin(), slivers.leftTets.end(), folded.changed.begin(), folded.changed.end(),
+                 std::back_inserter(candidates));
+      candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+      sliverOptions.candidates = &candidates;
+    }
+    const SliverStats again = removeSlivers(m, sliverOptions);
+    vertexOptions.candidates = foldsAreSlivers ? &again.leftTets : nullptr;
+    const VertexImprovementStats last = improveByVertices(m, vertexOptions);
+    folded.moved += last.moved;
+    folded.inserted += last.inserted;
+    folded.splitFaces += last.splitFaces;
+    folded.left = last.left;
+    folded.leftOnFlatBoundaryTriangles = last.leftOnFlatBoundaryTriangles;
   }
   std::snprintf(line, sizeof line,
                 "folded tets: %d with a dihedral angle over %g deg, %d vertices moved, %d "
@@ -446,7 +469,7 @@ void fillCavity(mesh::Mesh& m, const std::vector<CavityFace>& cavityFaces,
   const TetGenOutput out = runTetGen(sw, in);
   if (out.tetCount() == 0) throwMeshing("volume: TetGen made no tetrahedra");
   checkInputPointsKept(out, in);
-  const std::vector<int> region = regionsOfTets(m, faces, boundary.tris, out);
+  const std::vector<int> region = regionsOfTets(m, faces, boundary.tris, out, in.numberofpoints);
   // The fill's tets are made and repaired in the canonical frame, where TetGen made them
   // (CanonicalFrame.h); the frame moves the mesh back when it goes, on an error too.
   std::optional<CanonicalFrame> frame;
