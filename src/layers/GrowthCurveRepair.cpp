@@ -166,7 +166,6 @@ LayeredTriangles makeLayeredTriangles(int curveCount, std::vector<std::array<int
   topo.faceNormals.resize(size_t(curveCount));
   topo.adjacent.resize(size_t(curveCount));
   topo.trianglesOf.resize(size_t(curveCount));
-  std::vector<std::set<int>> adj(static_cast<size_t>(curveCount));
   for (size_t t = 0; t < triangles.size(); ++t) {
     const auto& tri = triangles[t];
     for (int c : tri)
@@ -176,13 +175,18 @@ LayeredTriangles makeLayeredTriangles(int curveCount, std::vector<std::array<int
     if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2])
       throw Error(ErrorKind::Internal, "repair: triangle " + std::to_string(t) +
                                   " repeats a growth curve");
-    for (int a = 0; a < 3; ++a) {
-      topo.trianglesOf[tri[a]].push_back(int(t));
-      for (int b = 0; b < 3; ++b)
-        if (a != b) adj[tri[a]].insert(tri[b]);
-    }
+    for (int a = 0; a < 3; ++a) topo.trianglesOf[tri[a]].push_back(int(t));
   }
-  for (int c = 0; c < curveCount; ++c) topo.adjacent[c].assign(adj[c].begin(), adj[c].end());
+  // Each curve's neighbours, sorted and once each, from its own triangles (per curve, not a
+  // set per curve filled triangle by triangle: a set's nodes were most of this).
+  parallelFor(size_t(curveCount), 4096, [&](size_t c) {
+    std::vector<int>& out = topo.adjacent[c];
+    for (const int t : topo.trianglesOf[c])
+      for (const int d : triangles[size_t(t)])
+        if (d != int(c)) out.push_back(d);
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+  });
   topo.triangles = std::move(triangles);
   return topo;
 }

@@ -5,8 +5,10 @@
 #include <numbers>
 #include <set>
 #include <tuple>
-#include <unordered_map>
+#include <utility>
+#include <vector>
 
+#include "common/Check.h"
 #include "layers/MeshManifolds.h"
 
 namespace galm::layers {
@@ -198,37 +200,31 @@ std::vector<std::array<int, 3>> triangulateCurvePolygon(const std::vector<int>& 
   return out;
 }
 
-namespace {
-
-struct UseHash {
-  size_t operator()(const MeshFaceUse& u) const { return std::hash<int64_t>()(int64_t(u.face.index) * 4 + u.side + 1); }
-};
-struct VertexUseHash {
-  size_t operator()(const std::pair<int, MeshFaceUse>& k) const {
-    return std::hash<int64_t>()((int64_t(k.first) << 32) ^ (int64_t(k.second.face.index) * 4 + k.second.side + 1));
-  }
-};
-
-}  // namespace
-
 BlendResult buildBlends(const mesh::Mesh& mesh, const std::vector<UseColumn>& uses,
                         const std::vector<GrowthCurve>& curves, std::vector<Vec3>& direction,
                         const MakeBlendCurve& make, const BlendOptions& options) {
   BlendResult result;
-  // The curve of each layered use at each of its vertices, and the mean length of the
-  // layered surface's edges at each vertex (h_ave of eq. 7.2).
-  // Hash maps: only looked up, never walked, so their order cannot show in the result.
-  std::unordered_map<std::pair<int, MeshFaceUse>, int, VertexUseHash> curveAt;
-  std::unordered_map<MeshFaceUse, int, UseHash> columnOf;
-  curveAt.reserve(3 * uses.size());
-  columnOf.reserve(uses.size());
+  // The column of each layered use (by triangle and side: an array, not a hash map, as this
+  // runs over every wall triangle), its curve at each of its vertices, and the mean length
+  // of the layered surface's edges at each vertex (h_ave of eq. 7.2).
+  std::vector<int> columnOfSlot(2 * size_t(mesh.capacity(mesh::Topo::Triangle)), -1);
+  auto slotOf = [](const MeshFaceUse& u) { return 2 * size_t(u.face.index) + (u.side > 0 ? 1 : 0); };
+  auto columnOf = [&](const MeshFaceUse& u) { return u.face.valid() ? columnOfSlot[slotOf(u)] : -1; };
+  auto curveAt = [&](int vertex, const MeshFaceUse& use) {
+    const int k = columnOf(use);
+    GALM_CHECK(k >= 0, "a blend asks for the curve of a face use without layers");
+    const UseColumn& c = uses[size_t(k)];
+    for (int i = 0; i < 3; ++i)
+      if (c.vertices[size_t(i)].index == vertex) return c.curves[size_t(i)];
+    GALM_CHECK(false, "a blend asks for a face use's curve at a vertex not its own");
+    return -1;
+  };
   std::vector<double> meshSize(size_t(mesh.capacity(mesh::Topo::Vertex)), 0.0);
   std::vector<int> edgeCount(meshSize.size(), 0);
   for (size_t k = 0; k < uses.size(); ++k) {
     const UseColumn& u = uses[k];
-    columnOf[u.use] = int(k);
+    columnOfSlot[slotOf(u.use)] = int(k);
     for (int i = 0; i < 3; ++i) {
-      curveAt[{u.vertices[i].index, u.use}] = u.curves[i];
       const double len = (mesh.point(u.vertices[(i + 1) % 3]) - mesh.point(u.vertices[i])).norm();
       for (Entity v : {u.vertices[i], u.vertices[(i + 1) % 3]}) {
         meshSize[v.index] += len;
@@ -246,12 +242,12 @@ BlendResult buildBlends(const mesh::Mesh& mesh, const std::vector<UseColumn>& us
     for (int i = 0; i < 3; ++i) {
       const Entity a = u.vertices[i], b = u.vertices[(i + 1) % 3];
       const MeshFaceUse w = nextUseOf(mesh, b, u.use);  // runs b -> a
-      auto wc = columnOf.find(w);
-      if (wc == columnOf.end() || !(u.use < w)) continue;
-      const UseColumn& wu = uses[wc->second];
+      const int wc = columnOf(w);
+      if (wc < 0 || !(u.use < w)) continue;
+      const UseColumn& wu = uses[size_t(wc)];
       if (wu.region != u.region) continue;
       const int ua = u.curves[i], ub = u.curves[(i + 1) % 3];
-      const int wa = curveAt.at({a.index, w}), wb = curveAt.at({b.index, w});
+      const int wa = curveAt(a.index, w), wb = curveAt(b.index, w);
       if (ua == wa && ub == wb) continue;
       // Into the gap: away from u's third vertex, in u's plane (only for folded edges).
       const Vec3 e = (mesh.point(b) - mesh.point(a)).normalized();
@@ -286,28 +282,38 @@ BlendResult buildBlends(const mesh::Mesh& mesh, const std::vector<UseColumn>& us
 
   // Vertex blends: walk each manifold of layered uses around a vertex (nextUseOf crosses
   // the edge a use arrives at the vertex by) and close the polygon of its fans.
-  std::map<int, std::vector<MeshFaceUse>> usesAt;
+  // The uses at each vertex, by vertex and then use: a sorted array rather than a map of
+  // lists, as most vertices (one curve) are skipped at once.
+  std::vector<std::pair<int, MeshFaceUse>> usesAt;
+  usesAt.reserve(3 * uses.size());
   for (const UseColumn& u : uses)
-    for (Entity v : u.vertices) usesAt[v.index].push_back(u.use);
-  for (auto& [vi, list] : usesAt) {
-    std::set<int> distinct;
-    for (const MeshFaceUse& use : list) distinct.insert(curveAt.at({vi, use}));
-    if (distinct.size() < 3) continue;  // two curves: the edge blends meet along one fan
+    for (Entity v : u.vertices) usesAt.emplace_back(v.index, u.use);
+  std::sort(usesAt.begin(), usesAt.end());
+  std::vector<MeshFaceUse> list;
+  std::vector<int> distinct;
+  for (size_t first = 0; first < usesAt.size();) {
+    const int vi = usesAt[first].first;
+    list.clear();
+    for (; first < usesAt.size() && usesAt[first].first == vi; ++first) list.push_back(usesAt[first].second);
+    distinct.clear();
+    for (const MeshFaceUse& use : list) distinct.push_back(curveAt(vi, use));
+    std::sort(distinct.begin(), distinct.end());
+    if (std::unique(distinct.begin(), distinct.end()) - distinct.begin() < 3)
+      continue;  // two curves: the edge blends meet along one fan
     const Entity v{mesh::Topo::Vertex, vi};
-    std::sort(list.begin(), list.end());
     std::set<MeshFaceUse> seen;
     for (const MeshFaceUse& start : list) {
       if (seen.count(start)) continue;
       std::vector<MeshFaceUse> ring;
       MeshFaceUse cur = start;
       bool closed = false;
-      const int region = uses[columnOf.at(start)].region;
+      const int region = uses[size_t(columnOf(start))].region;
       while (true) {
         seen.insert(cur);
         ring.push_back(cur);
         const MeshFaceUse next = nextUseOf(mesh, v, cur);
-        auto nc = columnOf.find(next);
-        if (nc == columnOf.end() || uses[nc->second].region != region) break;
+        const int nc = columnOf(next);
+        if (nc < 0 || uses[size_t(nc)].region != region) break;
         if (next == start) {
           closed = true;
           break;
@@ -318,8 +324,8 @@ BlendResult buildBlends(const mesh::Mesh& mesh, const std::vector<UseColumn>& us
       if (!closed) continue;  // an open run ends at faces without layers: no layers here
       std::vector<int> polygon;
       for (size_t k = 0; k < ring.size(); ++k) {
-        const int a = curveAt.at({vi, ring[k]});
-        const int b = curveAt.at({vi, ring[(k + 1) % ring.size()]});
+        const int a = curveAt(vi, ring[k]);
+        const int b = curveAt(vi, ring[(k + 1) % ring.size()]);
         const std::vector<int> f = fans.between(v, a, b, Vec3::Zero());
         polygon.insert(polygon.end(), f.begin(), f.end() - 1);
       }
@@ -331,7 +337,7 @@ BlendResult buildBlends(const mesh::Mesh& mesh, const std::vector<UseColumn>& us
         t.curves = c;
         t.kind = ConstructKind::VertexBlend;
         t.region = region;
-        t.face = uses[columnOf.at(start)].face;
+        t.face = uses[size_t(columnOf(start))].face;
         result.triangles.push_back(t);
       }
       if (tris.size() + 2 != polygon.size()) result.untriangulated.push_back(v);

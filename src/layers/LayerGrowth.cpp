@@ -1,6 +1,7 @@
 #include "layers/LayerGrowth.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -204,7 +205,24 @@ class LayerGrower {
   std::vector<char> endedHere;                 // curves given no layers (Fig. 7.15)
   std::vector<int> curveRegion;                // model region each curve grows into
   std::vector<std::vector<int>> junctionFaces; // faces without layers each curve borders
-  std::map<std::pair<int, MeshFaceUse>, int> curveAt;  // (vertex, mesh face use) -> curve
+  // (vertex, mesh face use) -> curve: by use (curveSlot), the curve at each of its
+  // triangle's vertices in their order, -1 for none. An array, not a map: it has three
+  // entries per wall triangle, and a map of them took a tenth of the layer stage.
+  std::vector<std::array<int, 3>> curveAt;
+  static size_t curveSlot(MeshFaceUse u) { return 2 * size_t(u.face.index) + (u.side > 0 ? 1 : 0); }
+  // The corner of triangle t at vertex index vi (0, 1 or 2), or -1.
+  int cornerOf(int vi, Entity t) const {
+    const auto vs = m.vertices(t);
+    for (int k = 0; k < 3; ++k)
+      if (vs[k].index == vi) return k;
+    return -1;
+  }
+  // The curve of use u at vertex index vi, or -1.
+  int curveOf(int vi, MeshFaceUse u) const {
+    const size_t slot = curveSlot(u);
+    const int k = cornerOf(vi, u.face);
+    return slot < curveAt.size() && k >= 0 ? curveAt[slot][size_t(k)] : -1;
+  }
 };
 
 LayerGrower::LayerGrower(mesh::Mesh& mesh, const model::Model& model, const LayerSpecSource& specs,
@@ -265,6 +283,7 @@ void LayerGrower::makeGrowthCurves() {
     directionOf[i] = growthDirection(normalsOf[i], options.direction);
   });
   size_t nextSubset = 0;
+  curveAt.assign(2 * size_t(m.capacity(Topo::Triangle)), {-1, -1, -1});
   for (const auto& [vi, list] : subsetsOfVertex) {
     const Entity v{Topo::Vertex, vi};
     const Vec3& x = m.point(v);
@@ -323,7 +342,11 @@ void LayerGrower::makeGrowthCurves() {
       endedHere.push_back(ended ? 1 : 0);
       result.curvesAtBase.push_back(int(list.size()));
       result.isBlendCurve.push_back(0);
-      for (MeshFaceUse u : subset.uses) curveAt[{vi, u}] = c;
+      for (MeshFaceUse u : subset.uses) {
+        const int k = cornerOf(vi, u.face);
+        GALM_CHECK(k >= 0, "a face-use subset has a use whose triangle is not at its vertex");
+        curveAt[curveSlot(u)][size_t(k)] = c;
+      }
     }
   }
 }
@@ -351,8 +374,9 @@ void LayerGrower::shareCurvesAcrossInterfaces() {
           if (result.sharedWith[size_t(b)] >= 0 || curveRegion[size_t(a)] == curveRegion[size_t(b)] ||
               !(direction[size_t(a)].dot(direction[size_t(b)]) > cosTwin))
             continue;
-          for (auto& [use, c] : curveAt)
-            if (c == b) c = a;
+          for (auto& corners : curveAt)
+            for (int& c : corners)
+              if (c == b) c = a;
           seenFrom[size_t(a)].insert(seenFrom[size_t(a)].end(), seenFrom[size_t(b)].begin(),
                                      seenFrom[size_t(b)].end());
           truncateGrowthCurve(curves[size_t(b)], 0);
@@ -427,9 +451,9 @@ void LayerGrower::makeColumns() {
       col.region = *model.regionOf(mu);
       col.face = on.tag;
       for (int i = 0; i < 3; ++i) {
-        auto it = curveAt.find({col.vertices[i].index, use});
-        GALM_CHECK(it != curveAt.end(), "a vertex of a layered triangle has no growth curve");
-        col.curves[i] = it->second;
+        const int c = curveOf(col.vertices[i].index, use);
+        GALM_CHECK(c >= 0, "a vertex of a layered triangle has no growth curve");
+        col.curves[i] = c;
       }
       columns.push_back(col);
       result.faceUses.push_back(LayeredFaceUse{mu, t, col.curves});

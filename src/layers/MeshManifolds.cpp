@@ -70,6 +70,14 @@ MeshFaceUse adjacentUse(const mesh::Mesh& mesh, Entity vertex, MeshFaceUse use, 
   GALM_CHECK(edge.valid(), "face use edge missing from the mesh");
   Entity from = arrive ? vertex : other;  // direction the adjacent use must run along
   Entity to = arrive ? other : vertex;
+  // The cases of none or one other boundary triangle (nearly every edge) without building
+  // the sorted list below: this runs for every edge of the layered surface.
+  Entity only;
+  int others = 0;
+  for (Entity f : mesh.up(edge))
+    if (f.topo == Topo::Triangle && f != use.face && mesh.classification(f).dim == 2) only = f, ++others;
+  if (others == 0) return {use.face, -use.side};
+  if (others == 1) return {only, sideTraversing(mesh, only, from, to)};
   std::vector<MeshFaceUse> choices;
   for (Entity tri : boundaryTrianglesOf(mesh, edge)) {
     if (tri == use.face) continue;
