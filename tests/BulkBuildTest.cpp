@@ -104,6 +104,23 @@ TEST(BulkBuild, BuildTetsMakesTheMeshBuildEntityMakesWhateverTheThreadCount) {
   setThreadCount(0);
 }
 
+// Batches of any size give the same mesh: one tet a batch, a few, the default, and all
+// at once (as the volume fill builds TetGen's tets).
+TEST(BulkBuild, AnyBatchSizeGivesTheMeshBuildEntityMakes) {
+  const Rebuild parts = twoBoxesApart();
+  mesh::Mesh oneByOne = parts.surface;
+  for (size_t t = 0; t < parts.tets.size(); ++t) oneByOne.buildEntity(Topo::Tet, parts.on[t], parts.tets[t]);
+  for (size_t batch : {size_t(1), size_t(7), size_t(1000), mesh::Mesh::kBuildBatch, parts.tets.size()}) {
+    SCOPED_TRACE("batch " + std::to_string(batch));
+    mesh::Mesh bulk = parts.surface;
+    const std::vector<Entity> made = bulk.buildTets(parts.tets, parts.on, batch);
+    EXPECT_EQ(made.size(), parts.tets.size());
+    expectSameMesh(oneByOne, bulk);
+  }
+  mesh::Mesh bulk = parts.surface;
+  EXPECT_THROW(bulk.buildTets(parts.tets, parts.on, 0), Error);
+}
+
 // A store with a free slot (an entity destroyed) has it reused first, as buildEntity
 // reuses it.
 TEST(BulkBuild, AFreeSlotIsReusedAsBuildEntityReusesIt) {
