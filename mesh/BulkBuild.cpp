@@ -18,6 +18,7 @@
 #include <algorithm>
 #include <array>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/Parallel.h"
@@ -80,14 +81,17 @@ std::vector<Entity> Mesh::buildTets(std::span<const std::array<Entity, 4>> tets,
   GALM_CHECK(on.size() == tets.size(), "buildTets needs one classification per tet");
   GALM_CHECK(batch > 0, "buildTets needs a positive batch size");
   // The stores grown once for the whole call rather than doubled batch after batch (each
-  // doubling copies the store and faults in fresh pages for it): the tets exactly, the faces
-  // and edges by what a tet mesh has per tet (a tet's four faces are shared by two tets,
-  // and a tet mesh has about 1.2 edges per tet), with some room. Past that the stores grow
-  // as vectors do.
+  // doubling copies the store and faults in fresh pages for it): for the tets, and for the
+  // faces and edges by what a tet mesh has per tet (a tet's four faces are shared by two
+  // tets, and a tet mesh has about 1.2 edges per tet), with a quarter of the whole store's
+  // size as room, so that a later, smaller build (the fill after the boundary layers) finds
+  // its room there instead of copying the store again. The room is address space only:
+  // its pages are not touched until it is used. Past that the stores grow as vectors do.
   const size_t n = tets.size();
-  reserve(Topo::Tet, n);
-  reserve(Topo::Triangle, 2 * n + n / 4);
-  reserve(Topo::Edge, n + n / 2);
+  auto reserveWithRoom = [&](Topo t, size_t extra) { reserve(t, extra, (size_t(capacity(t)) + extra) / 4); };
+  reserveWithRoom(Topo::Tet, n);
+  reserveWithRoom(Topo::Triangle, 2 * n + n / 4);
+  reserveWithRoom(Topo::Edge, n + n / 2);
   std::vector<Entity> made(tets.size());
   std::vector<int32_t> headOf(size_t(capacity(Topo::Vertex)), -1);
   for (size_t first = 0; first < tets.size(); first += batch) {
@@ -120,18 +124,29 @@ void Mesh::buildTetBatch(std::span<const std::array<Entity, 4>> tets, std::span<
     faceKeys[s] = sortedKey<3>({f[0].index, f[1].index, f[2].index});
   });
   const std::vector<uint32_t> firstFace = firstSlots(faceKeys, headOf);
+  // Each distinct face looked up in the mesh as it is now, once (at its first slot). A face
+  // exists only if each of its vertices has an edge already (a vertex first used in this
+  // batch has none): a cheap test that spares the batch's inner faces the search. The
+  // searches go in the order of their smallest vertex, not the tets' order, so that
+  // neighbouring searches read neighbouring upward lists (0.23 s became 0.15 s on the
+  // engine block's fill); each search's answer does not depend on the order. The test
+  // reads a byte per vertex, not the vertices' 16-byte upward lists.
+  std::vector<char> hasEdge(size_t(capacity(Topo::Vertex)));
+  parallelFor(hasEdge.size(), kChunk, [&](size_t v) { hasEdge[v] = !store(Topo::Vertex).up[v].empty(); });
+  std::vector<std::pair<int32_t, uint32_t>> searches;  // (smallest vertex, first slot)
+  for (uint32_t s = 0; s < faceKeys.size(); ++s) {
+    const std::array<int32_t, 3>& k = faceKeys[s];
+    if (firstFace[s] == s && hasEdge[size_t(k[0])] && hasEdge[size_t(k[1])] && hasEdge[size_t(k[2])])
+      searches.emplace_back(k[0], s);
+  }
   faceKeys = {};
-  // Each distinct face looked up in the mesh as it is now, once (at its first slot).
+  std::sort(searches.begin(), searches.end());
   std::vector<Entity> faceOfSlot(4 * n);
-  parallelFor(faceOfSlot.size(), kChunk, [&](size_t s) {
-    if (firstFace[s] != s) return;
-    const std::array<Entity, 3> f = faceVertices(uint32_t(s));
-    // A face exists only if each of its vertices has an edge already (a vertex first used
-    // in this batch has none): a cheap test that spares the batch's inner faces the search.
-    for (const Entity v : f)
-      if (up(v).empty()) return;
-    faceOfSlot[s] = findEntity(Topo::Triangle, f);
+  parallelFor(searches.size(), kChunk, [&](size_t i) {
+    const uint32_t s = searches[i].second;
+    faceOfSlot[s] = findEntity(Topo::Triangle, faceVertices(s));
   });
+  searches.clear();
   // The new faces, in the order of their first slots.
   std::vector<uint32_t> newFaces;
   for (uint32_t s = 0; s < faceOfSlot.size(); ++s)
@@ -149,13 +164,21 @@ void Mesh::buildTetBatch(std::span<const std::array<Entity, 4>> tets, std::span<
     edgeKeys[s] = sortedKey<2>({e[0].index, e[1].index});
   });
   const std::vector<uint32_t> firstEdge = firstSlots(edgeKeys, headOf);
+  // Each distinct edge looked up once, as the faces were: only between vertices with edges,
+  // in the order of the smaller vertex.
+  for (uint32_t s = 0; s < edgeKeys.size(); ++s) {
+    const std::array<int32_t, 2>& k = edgeKeys[s];
+    if (firstEdge[s] == s && hasEdge[size_t(k[0])] && hasEdge[size_t(k[1])]) searches.emplace_back(k[0], s);
+  }
   edgeKeys = {};
+  hasEdge = {};
+  std::sort(searches.begin(), searches.end());
   std::vector<Entity> edgeOfSlot(3 * newFaces.size());
-  parallelFor(edgeOfSlot.size(), kChunk, [&](size_t s) {
-    if (firstEdge[s] != s) return;
-    const std::array<Entity, 2> e = edgeVertices(uint32_t(s));
-    edgeOfSlot[s] = findEdge(e[0], e[1]);
+  parallelFor(searches.size(), kChunk, [&](size_t i) {
+    const std::array<Entity, 2> e = edgeVertices(searches[i].second);
+    edgeOfSlot[searches[i].second] = findEdge(e[0], e[1]);
   });
+  searches = {};
 
   // Creation, in buildEntity's order: the new edges, the new faces, the tets. Their indices
   // are taken first, as allocate one at a time would give them; then the records are written

@@ -74,10 +74,11 @@ std::vector<int32_t> Mesh::allocateMany(Topo t, size_t k) {
   return out;
 }
 
-void Mesh::reserve(Topo t, size_t extra) {
+void Mesh::reserve(Topo t, size_t extra, size_t room) {
   Store& s = store(t);
-  const size_t want = s.alive.size() + (extra > s.freeList.size() ? extra - s.freeList.size() : 0);
-  if (want <= s.alive.capacity()) return;
+  const size_t need = s.alive.size() + (extra > s.freeList.size() ? extra - s.freeList.size() : 0);
+  if (need <= s.alive.capacity()) return;
+  const size_t want = need + room;
   s.down.reserve(want * size_t(downCountOf(t)));
   if (t != Topo::Vertex) s.verts.reserve(want * size_t(vertexCountOf(t)));
   s.on.reserve(want);

@@ -206,8 +206,9 @@ class Mesh {
   // The indices k calls of allocate(t) would give, in that order (the free list's last
   // first, then fresh slots), with each of the store's arrays grown once.
   std::vector<int32_t> allocateMany(Topo t, size_t k);
-  // Room for `extra` more entities of topology t without regrowing the store.
-  void reserve(Topo t, size_t extra);
+  // Room for `extra` more entities of topology t without regrowing the store; if the store
+  // must grow for them, it grows by `room` entities more.
+  void reserve(Topo t, size_t extra, size_t room = 0);
   // One batch of buildTets; the tets made go to made[0 .. tets.size()). headOf: scratch,
   // one -1 per vertex index, kept so between batches.
   void buildTetBatch(std::span<const std::array<Entity, 4>> tets, std::span<const EntityId> on, Entity* made,

@@ -145,6 +145,27 @@ TEST(FillRepairPasses, SliverRemovalFromCandidatesIsSliverRemovalFromAScan) {
   EXPECT_EQ(int(a.leftTets.size()), a.left);
 }
 
+TEST(FillRepairPasses, SliverRemovalSkippingKnownFailuresIsSliverRemovalRetryingThem) {
+  // A tet that could not be improved is skipped until a reconnection near it stamps what
+  // its improvement reads; retrying every one instead must give the same mesh, in more
+  // attempts. Both obtuse weights the fill uses (the second pass weighs folds more).
+  const Fill f = unrepairedFill(10);
+  for (const double weight : {volume::SliverOptions().obtuseWeight, volume::kFoldWeight}) {
+    mesh::Mesh skipping = f.m, retrying = f.m;
+    volume::SliverOptions o = f.slivers();
+    o.obtuseWeight = weight;
+    const volume::SliverStats a = volume::removeSlivers(skipping, o);
+    o.skipKnownFailures = false;
+    const volume::SliverStats b = volume::removeSlivers(retrying, o);
+    EXPECT_GT(a.swaps, 0);
+    EXPECT_EQ(a.slivers, b.slivers);
+    EXPECT_EQ(a.swaps, b.swaps);
+    EXPECT_EQ(a.leftTets, b.leftTets);
+    expectSameTets(skipping, retrying);
+    EXPECT_LT(a.attempts, b.attempts) << "some failures should have been skipped (weight " << weight << ")";
+  }
+}
+
 TEST(FillRepairPasses, VertexImprovementReportsWhatItLeftAndEveryTetItChanged) {
   // Straight from TetGen, with its folds: sliver removal would take most of them out.
   const Fill f = unrepairedFill(4);

@@ -265,22 +265,42 @@ class Improver {
   }
 
   /// True if improve(t) failed before and would fail again: nothing it reads has changed
-  /// since. It reads the tets around t's edges and across its faces (each has two of t's
-  /// vertices) and whether edges and triangles exist between the vertices of those rings
-  /// (neighbours of t's vertices); every reconnection since stamped the vertices of what
-  /// it changed, so unchanged stamps on t's vertices and their neighbours mean the same
-  /// answer. (A reused slot's tet has stamped vertices.) Positions do not move here.
+  /// since. Positions do not move here, so that is the mesh's connectivity near t, and a
+  /// reconnection changes tets, faces and edges only among its own vertices, which apply()
+  /// stamps. improve(t) reads:
+  /// - the tets around t's edges and across its faces: those with two or three of t's
+  ///   vertices, changed only if two of t's vertices are stamped (a reused slot's tet has
+  ///   all four stamped);
+  /// - whether edges and triangles exist between the vertices of the ring of an edge ab of
+  ///   t (vertices adjacent to both a and b, c and d among them), and the edge from d to
+  ///   the tet across face abc: changed only if two vertices adjacent to both ends of one
+  ///   of t's edges are stamped.
   bool knownToFail(Entity t) const {
     if (size_t(t.index) >= failedAt_.size() || failedAt_[size_t(t.index)] == 0) return false;
     const uint64_t since = failedAt_[size_t(t.index)] - 1;
     auto changed = [&](Entity v) { return size_t(v.index) < stamp_.size() && stamp_[size_t(v.index)] > since; };
-    for (Entity v : m_.vertices(t)) {
-      if (changed(v)) return false;
-      for (Entity e : m_.up(v)) {
-        const Entity w = m_.down(e, 0) == v ? m_.down(e, 1) : m_.down(e, 0);
-        if (changed(w)) return false;
+    const auto tv = m_.vertices(t);
+    int own = 0;
+    for (Entity v : tv) own += changed(v);
+    if (own >= 2) return false;
+    // The stamped neighbours of each of t's vertices (few: most are not stamped).
+    std::array<std::array<int32_t, kMaxStamped>, 4> stamped;
+    std::array<int, 4> count{};
+    for (int i = 0; i < 4; ++i)
+      for (Entity e : m_.up(tv[i])) {
+        const Entity w = m_.down(e, 0) == tv[i] ? m_.down(e, 1) : m_.down(e, 0);
+        if (!changed(w)) continue;
+        if (count[i] == kMaxStamped) return false;  // too many to follow: try again
+        stamped[i][size_t(count[i]++)] = w.index;
       }
-    }
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j) {
+        int common = 0;
+        for (int k = 0; k < count[i]; ++k)
+          common += std::find(stamped[j].begin(), stamped[j].begin() + count[j], stamped[i][size_t(k)]) !=
+                    stamped[j].begin() + count[j];
+        if (common >= 2) return false;
+      }
     return true;
   }
 
@@ -322,6 +342,7 @@ class Improver {
 
  private:
   static constexpr int kMaxRing = 16;
+  static constexpr int kMaxStamped = 32;  // stamped neighbours followed per vertex
   mesh::Mesh& m_;
   const SliverOptions& o_;
   uint64_t clock_ = 0;              // reconnections made so far
@@ -343,7 +364,8 @@ SliverStats removeSlivers(mesh::Mesh& m, const SliverOptions& options) {
     int made = 0;
     for (Entity t : bad) {
       // An earlier change may have deleted this tet (or reused its slot for a good one).
-      if (!m.alive(t) || !improver.bad(t) || improver.knownToFail(t)) continue;
+      if (!m.alive(t) || !improver.bad(t) || (options.skipKnownFailures && improver.knownToFail(t))) continue;
+      ++stats.attempts;
       if (improver.improve(t))
         ++made;
       else

@@ -34,6 +34,10 @@ struct SliverOptions {
   /// since), so that the first list of bad tets is not found by looking at every tet;
   /// nullptr: every tet is looked at.
   const std::vector<mesh::Entity>* candidates = nullptr;
+  /// Whether a tet that could not be improved is passed over until a reconnection changes
+  /// something its improvement reads: the same mesh either way (false tries every bad tet
+  /// in every pass, which the tests compare against).
+  bool skipKnownFailures = true;
 };
 
 /// What sliver removal did.
@@ -41,6 +45,7 @@ struct SliverStats {
   int slivers = 0;  ///< bad tets (either angle bound) before the first pass
   int swaps = 0;    ///< reconnections made (face and edge removals)
   int left = 0;     ///< bad tets after the last pass
+  int attempts = 0; ///< bad tets whose neighbourhood was searched for a reconnection
   std::vector<mesh::Entity> leftTets;  ///< those tets, sorted
 };
 

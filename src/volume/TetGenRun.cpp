@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
 #include <csignal>
 #include <cstdint>
 #include <cstring>
@@ -54,12 +55,13 @@ bool readAll(int fd, void* data, size_t n) {
   return true;
 }
 
-// The child: tetrahedralize, then send a status, the counts and the arrays.
+// The child: tetrahedralize, then send a status, its time, the counts and the arrays.
 [[noreturn]] void runChild(const std::string& switches, tetgenio& in, int fd) {
   tetgenio out;
   std::vector<char> sw(switches.begin(), switches.end());
   sw.push_back('\0');
   int32_t status = 0;
+  const auto start = std::chrono::steady_clock::now();
   try {
     tetrahedralize(sw.data(), &in, &out);
   } catch (int code) {
@@ -67,9 +69,11 @@ bool readAll(int fd, void* data, size_t n) {
   } catch (...) {
     status = 1;  // bad_alloc: out of memory
   }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const int64_t points = status == 0 ? out.numberofpoints : 0;
   const int64_t tets = status == 0 ? out.numberoftetrahedra : 0;
-  bool ok = writeAll(fd, &status, sizeof status) && writeAll(fd, &points, sizeof points) &&
+  bool ok = writeAll(fd, &status, sizeof status) && writeAll(fd, &seconds, sizeof seconds) &&
+            writeAll(fd, &points, sizeof points) &&
             writeAll(fd, &tets, sizeof tets);
   if (ok && points > 0) ok = writeAll(fd, out.pointlist, size_t(points) * 3 * sizeof(REAL));
   if (ok && tets > 0) {
@@ -100,7 +104,8 @@ TetGenOutput runTetGen(const std::string& switches, tetgenio& in) {
   TetGenOutput out;
   int32_t status = -1;
   int64_t points = 0, tets = 0;
-  bool ok = readAll(fds[0], &status, sizeof status) && readAll(fds[0], &points, sizeof points) &&
+  bool ok = readAll(fds[0], &status, sizeof status) && readAll(fds[0], &out.seconds, sizeof out.seconds) &&
+            readAll(fds[0], &points, sizeof points) &&
             readAll(fds[0], &tets, sizeof tets);
   if (ok && status == 0) {
     out.points.resize(size_t(points) * 3);

@@ -22,6 +22,7 @@ struct TetGenOutput {
   std::vector<double> points;      ///< x, y, z per point
   std::vector<int> tets;           ///< 4 point indices per tet
   std::vector<int> neighbours;     ///< 4 per tet: the tet across the face opposite corner j
+  double seconds = 0;              ///< wall time of tetrahedralize() in the child
   int pointCount() const { return int(points.size() / 3); }  ///< points
   int tetCount() const { return int(tets.size() / 4); }      ///< tets
 };

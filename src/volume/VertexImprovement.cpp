@@ -457,12 +457,16 @@ class Improver {
       int order;
       Vec3 x;
       double growBelow;
+      Cavity cavity;  // grown at x, kept for the search
     };
     std::vector<Candidate> candidates;
     for (const Vec3& start : starts(t))
       for (double growBelow : {0.0, kGrowBelow})
-        if (grow(t, start, growBelow, c))
-          candidates.push_back({starQuality(c, start), int(candidates.size()), start, growBelow});
+        if (grow(t, start, growBelow, c)) {
+          const double value = starQuality(c, start);
+          candidates.push_back({value, int(candidates.size()), start, growBelow, std::move(c)});
+          c = Cavity();
+        }
     std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
       return a.value != b.value ? a.value > b.value : a.order < b.order;
     });
@@ -471,9 +475,9 @@ class Improver {
     // sliver in a shallow valley of kept faces, whose cavity off the faces starts inverted).
     for (size_t i = 0; i < candidates.size(); ++i) {
       if (i == kSearched && !best.tets.empty()) break;
-      const Candidate& k = candidates[i];
+      Candidate& k = candidates[i];
       Vec3 x = k.x;
-      if (!grow(t, x, k.growBelow, c)) continue;
+      c = std::move(k.cavity);
       // Search, then regrow for the position found, and search again.
       orderFrom(c, x);
       patternSearch([&](const Vec3& y, double above) { return starQuality(c, y, above); }, x, 0.1 * sizeOf(c));

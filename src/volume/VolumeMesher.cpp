@@ -292,6 +292,9 @@ std::vector<int> regionsOfTets(const mesh::Mesh& m, const std::vector<CavityFace
   const int* tv = out.tets.data();
   auto pointAt = [&](int p) { return Vec3(out.points[3 * p], out.points[3 * p + 1], out.points[3 * p + 2]); };
   std::vector<int> region(nt, kUnset);
+  // Per tet face (tet * 4 + j): whether it is a boundary triangle, found once for the
+  // seeding and kept for the flood.
+  std::vector<char> onBoundary(size_t(nt) * 4, 0);
   std::deque<int> queue;
   for (int t = 0; t < nt; ++t) {
     for (int j = 0; j < 4; ++j) {
@@ -299,6 +302,7 @@ std::vector<int> regionsOfTets(const mesh::Mesh& m, const std::vector<CavityFace
       if (std::max({a, b, c}) >= inputPoints) continue;
       auto it = triOfKey.find(sortedKey(a, b, c));
       if (it == triOfKey.end()) continue;
+      onBoundary[size_t(4 * t + j)] = 1;
       const BoundaryTri& bt = tris[it->second];
       double side = orient3d(pointAt(bt.v[0]), pointAt(bt.v[1]), pointAt(bt.v[2]), pointAt(tv[4 * t + j]));
       GALM_CHECK(side != 0.0, "flat tet on a boundary triangle");
@@ -332,7 +336,7 @@ std::vector<int> regionsOfTets(const mesh::Mesh& m, const std::vector<CavityFace
         GALM_CHECK(shared == 3, "unexpected TetGen neighbour convention");
       }
       // Do not cross model faces.
-      if (std::max({a, b, c}) < inputPoints && triOfKey.count(sortedKey(a, b, c))) continue;
+      if (onBoundary[size_t(4 * t + j)]) continue;
       if (region[n] == kUnset) {
         region[n] = region[t];
         queue.push_back(n);
@@ -348,10 +352,10 @@ std::vector<int> regionsOfTets(const mesh::Mesh& m, const std::vector<CavityFace
 }
 
 // Adds the vertices TetGen inserted (its points times `back`, the inverse of the input's
-// scaling) and the tets inside regions, classified on their region; returns the number of
-// tets made.
-size_t addFillTets(mesh::Mesh& m, const TetGenOutput& out, const std::vector<Entity>& vertexOfPoint,
-                   const std::vector<int>& region, double back) {
+// scaling) and the tets inside regions, classified on their region; returns the tets made,
+// sorted.
+std::vector<Entity> addFillTets(mesh::Mesh& m, const TetGenOutput& out, const std::vector<Entity>& vertexOfPoint,
+                                const std::vector<int>& region, double back) {
   const int inputPoints = int(vertexOfPoint.size()), nt = out.tetCount();
   const int* tv = out.tets.data();
   std::vector<Entity> vertexOf(out.pointCount());
@@ -386,8 +390,9 @@ size_t addFillTets(mesh::Mesh& m, const TetGenOutput& out, const std::vector<Ent
   // most of their faces' vertices with earlier ones and search the mesh for those faces
   // (0.6 s of the engine block's 1.5 s). Its working arrays, about 120 bytes per fill tet,
   // stay below what TetGen's run took just before.
-  m.buildTets(tetVertices, tetRegion, std::max<size_t>(tetVertices.size(), 1));
-  return keptTets.size();
+  std::vector<Entity> made = m.buildTets(tetVertices, tetRegion, std::max<size_t>(tetVertices.size(), 1));
+  std::sort(made.begin(), made.end());
+  return made;
 }
 
 // The fill's repair: slivers reconnected, then folded tets against the kept boundary taken
@@ -395,10 +400,15 @@ size_t addFillTets(mesh::Mesh& m, const TetGenOutput& out, const std::vector<Ent
 // existed before the fill (boundary layers: thin by design) are kept as they are; none is
 // deleted before this point, so they are exactly the indices below firstNewTet, and the
 // swaps' reused slots all lie above it.
-void repairFill(mesh::Mesh& m, const VolumeOptions& opt, bool hadTets, int32_t firstNewTet, const Logger& log) {
+void repairFill(mesh::Mesh& m, const VolumeOptions& opt, bool hadTets, int32_t firstNewTet,
+                const std::vector<Entity>& fillTets, const Logger& log) {
   SliverOptions sliverOptions = opt.slivers;
   if (hadTets) sliverOptions.isFixed = [firstNewTet](Entity t) { return t.index < firstNewTet; };
+  // The fill's tets are every tet that may change: the first pass looks at them, not at the
+  // boundary layers' tets as well.
+  sliverOptions.candidates = &fillTets;
   SliverStats slivers = removeSlivers(m, sliverOptions);
+  sliverOptions.candidates = nullptr;
   char line[300];
   if (slivers.slivers > 0) {
     std::snprintf(line, sizeof line,
@@ -468,6 +478,13 @@ void fillCavity(mesh::Mesh& m, const std::vector<CavityFace>& cavityFaces,
   const std::string sw = tetgenSwitches(scaled);
   const TetGenOutput out = runTetGen(sw, in);
   if (out.tetCount() == 0) throwMeshing("volume: TetGen made no tetrahedra");
+  {
+    // TetGen's own share of the volume stage (the rest is galm's bookkeeping and repairs).
+    char line[160];
+    std::snprintf(line, sizeof line, "tetgen: %d tets, %d points added (%.2f s)", out.tetCount(),
+                  out.pointCount() - in.numberofpoints, out.seconds);
+    log.info(line);
+  }
   checkInputPointsKept(out, in);
   const std::vector<int> region = regionsOfTets(m, faces, boundary.tris, out, in.numberofpoints);
   // The fill's tets are made and repaired in the canonical frame, where TetGen made them
@@ -478,12 +495,12 @@ void fillCavity(mesh::Mesh& m, const std::vector<CavityFace>& cavityFaces,
     frame.emplace(m, factor);
     repair.vertices.closestPoint = frame->inFrame(opt.vertices.closestPoint);
   }
-  const size_t kept = addFillTets(m, out, boundary.vertexOfPoint, region, frame ? 1.0 : back);
-  if (kept == 0) throwMeshing("volume: no tetrahedron lies inside a model region");
-  repairFill(m, repair, hadTets, firstNewTet, log);
+  const std::vector<Entity> fillTets = addFillTets(m, out, boundary.vertexOfPoint, region, frame ? 1.0 : back);
+  if (fillTets.empty()) throwMeshing("volume: no tetrahedron lies inside a model region");
+  repairFill(m, repair, hadTets, firstNewTet, fillTets, log);
   if (frame) frame->restore();
   if (opt.verbose)
-    log.info("volume: TetGen -" + sw + ": " + std::to_string(kept) + " tets, " +
+    log.info("volume: TetGen -" + sw + ": " + std::to_string(fillTets.size()) + " tets, " +
              std::to_string(out.pointCount() - in.numberofpoints) + " interior points");
 }
 
