@@ -282,10 +282,12 @@ int main(int argc, char** argv) {
   std::printf("stage columns: seconds (and tets/s: layer tets for layers, fill tets for volume, all tets for "
               "check and write); tetgen: TetGen alone on galm's fill input with galm's switches; gmsh: "
               "extrudeBoundaryLayer on galm's surface mesh, same heights; tg B/t and gx B/e: their own peak memory "
-              "per tet / layer element\n\n");
-  std::printf("%-12s %7s %8s %8s %7s %15s %15s %14s %14s %7s %8s %6s %8s %6s %6s %8s %6s %6s\n", "case", "wall tr",
-              "tets", "layer t", "surf s", "layers s (t/s)", "volume s (t/s)", "check s (t/s)", "write s (t/s)",
-              "total s", "peak MB", "B/tet", "tetgen s", "vol/tg", "tg B/t", "gmsh x s", "lay/gx", "gx B/e");
+              "per tet / layer element; tg in: TetGen's own time inside galm's volume stage (its 'tetgen:' line), "
+              "the same run's baseline, and vol/in the volume stage over it\n\n");
+  std::printf("%-12s %7s %8s %8s %7s %15s %15s %14s %14s %7s %8s %6s %8s %6s %6s %6s %6s %8s %6s %6s\n", "case",
+              "wall tr", "tets", "layer t", "surf s", "layers s (t/s)", "volume s (t/s)", "check s (t/s)",
+              "write s (t/s)", "total s", "peak MB", "B/tet", "tetgen s", "vol/tg", "tg B/t", "tg in", "vol/in",
+              "gmsh x s", "lay/gx", "gx B/e");
   std::fflush(stdout);
   int status = 0;
   for (const std::string& name : caseNames) {
@@ -353,14 +355,17 @@ int main(int argc, char** argv) {
       const double sec = st[s].seconds;
       return sec > 0 ? fmt("%.2f", sec) + " (" + (n > 0 ? fmt("%.0fk", n / sec / 1e3) : "-") + ")" : "-";
     };
-    std::printf("%-12s %7.0f %8.0f %8.0f %7s %15s %15s %14s %14s %7s %8.0f %6.0f %8s %6s %6s %8s %6s %6s%s\n",
+    const double tetgenInside = st["tetgen"].seconds;
+    std::printf("%-12s %7.0f %8.0f %8.0f %7s %15s %15s %14s %14s %7s %8.0f %6.0f %8s %6s %6s %6s %6s %8s %6s %6s%s\n",
                 name.c_str(),
                 wallTriangles, tets, layerTets, cell(st["surface"].seconds).c_str(),
                 stageCell("layers", layerTets).c_str(), stageCell("volume", fillTets).c_str(),
                 stageCell("check", tets).c_str(), stageCell("write", tets).c_str(), cell(st["total"].seconds).c_str(),
                 g.peakMB, tets > 0 ? g.peakMB * 1.048576e6 / tets : 0.0, cell(tetgenSeconds).c_str(),
                 tetgenSeconds > 0 ? fmt("%.2f", st["volume"].seconds / tetgenSeconds).c_str() : "-",
-                tetgenBytes > 0 ? fmt("%.0f", tetgenBytes).c_str() : "-", cell(gmshSeconds).c_str(),
+                tetgenBytes > 0 ? fmt("%.0f", tetgenBytes).c_str() : "-", cell(tetgenInside).c_str(),
+                tetgenInside > 0 ? fmt("%.2f", st["volume"].seconds / tetgenInside).c_str() : "-",
+                cell(gmshSeconds).c_str(),
                 gmshSeconds > 0 ? fmt("%.2f", st["layers"].seconds / gmshSeconds).c_str() : "-",
                 gmshBytes > 0 ? fmt("%.0f", gmshBytes).c_str() : "-",
                 notes.empty() ? "" : ("  #" + notes).c_str());

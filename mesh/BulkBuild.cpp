@@ -17,7 +17,10 @@
 // after the upward lists are filled: the other one is then upward of its first face.
 #include <algorithm>
 #include <array>
+#include <cstdint>
+#include <optional>
 #include <string>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -74,10 +77,29 @@ std::vector<uint32_t> firstSlots(const std::vector<std::array<int32_t, N>>& keys
   return first;
 }
 
+// A hash of a sorted vertex key (splitmix64's finaliser over the indices).
+struct KeyHash {
+  template <size_t N>
+  size_t operator()(const std::array<int32_t, N>& k) const {
+    uint64_t h = 0x9E3779B97F4A7C15ull;
+    for (const int32_t v : k) {
+      h ^= uint64_t(uint32_t(v)) + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
+      h = (h ^ (h >> 30)) * 0xBF58476D1CE4E5B9ull;
+      h = (h ^ (h >> 27)) * 0x94D049BB133111EBull;
+    }
+    return size_t(h ^ (h >> 31));
+  }
+};
+
 }  // namespace
 
+struct Mesh::SharedEntities {
+  std::unordered_map<std::array<int32_t, 3>, Entity, KeyHash> faces;
+  std::unordered_map<std::array<int32_t, 2>, Entity, KeyHash> edges;
+};
+
 std::vector<Entity> Mesh::buildTets(std::span<const std::array<Entity, 4>> tets, std::span<const EntityId> on,
-                                    size_t batch) {
+                                    size_t batch, std::span<const Entity> shared) {
   GALM_CHECK(on.size() == tets.size(), "buildTets needs one classification per tet");
   GALM_CHECK(batch > 0, "buildTets needs a positive batch size");
   // The stores grown once for the whole call rather than doubled batch after batch (each
@@ -92,17 +114,32 @@ std::vector<Entity> Mesh::buildTets(std::span<const std::array<Entity, 4>> tets,
   reserveWithRoom(Topo::Tet, n);
   reserveWithRoom(Topo::Triangle, 2 * n + n / 4);
   reserveWithRoom(Topo::Edge, n + n / 2);
+  std::optional<SharedEntities> sharedEntities;
+  if (!shared.empty()) {
+    sharedEntities.emplace();
+    sharedEntities->faces.reserve(shared.size());
+    sharedEntities->edges.reserve(shared.size() * 3 / 2 + 1);
+    for (const Entity f : shared) {
+      GALM_CHECK(f.topo == Topo::Triangle && alive(f), "buildTets' shared faces must be live triangles");
+      const auto fv = vertices(f);
+      sharedEntities->faces.emplace(sortedKey<3>({fv[0].index, fv[1].index, fv[2].index}), f);
+      for (const Entity e : downs(f))
+        sharedEntities->edges.emplace(sortedKey<2>({down(e, 0).index, down(e, 1).index}), e);
+    }
+  }
   std::vector<Entity> made(tets.size());
   std::vector<int32_t> headOf(size_t(capacity(Topo::Vertex)), -1);
   for (size_t first = 0; first < tets.size(); first += batch) {
     const size_t count = std::min(batch, tets.size() - first);
-    buildTetBatch(tets.subspan(first, count), on.subspan(first, count), made.data() + first, headOf);
+    // After the first batch, the faces and edges the earlier ones made are in the mesh too.
+    buildTetBatch(tets.subspan(first, count), on.subspan(first, count), made.data() + first, headOf,
+                  sharedEntities && first == 0 ? &*sharedEntities : nullptr);
   }
   return made;
 }
 
 void Mesh::buildTetBatch(std::span<const std::array<Entity, 4>> tets, std::span<const EntityId> on, Entity* made,
-                         std::vector<int32_t>& headOf) {
+                         std::vector<int32_t>& headOf, const SharedEntities* shared) {
   const size_t n = tets.size();
   for (size_t t = 0; t < n; ++t) {
     GALM_CHECK(on[t].valid() && on[t].dim >= 3, "a tet must be classified on dimension >= its own");
@@ -144,7 +181,13 @@ void Mesh::buildTetBatch(std::span<const std::array<Entity, 4>> tets, std::span<
   std::vector<Entity> faceOfSlot(4 * n);
   parallelFor(searches.size(), kChunk, [&](size_t i) {
     const uint32_t s = searches[i].second;
-    faceOfSlot[s] = findEntity(Topo::Triangle, faceVertices(s));
+    const std::array<Entity, 3> f = faceVertices(s);
+    if (!shared) {
+      faceOfSlot[s] = findEntity(Topo::Triangle, f);
+      return;
+    }
+    const auto it = shared->faces.find(sortedKey<3>({f[0].index, f[1].index, f[2].index}));
+    if (it != shared->faces.end()) faceOfSlot[s] = it->second;
   });
   searches.clear();
   // The new faces, in the order of their first slots.
@@ -176,7 +219,12 @@ void Mesh::buildTetBatch(std::span<const std::array<Entity, 4>> tets, std::span<
   std::vector<Entity> edgeOfSlot(3 * newFaces.size());
   parallelFor(searches.size(), kChunk, [&](size_t i) {
     const std::array<Entity, 2> e = edgeVertices(searches[i].second);
-    edgeOfSlot[searches[i].second] = findEdge(e[0], e[1]);
+    if (!shared) {
+      edgeOfSlot[searches[i].second] = findEdge(e[0], e[1]);
+      return;
+    }
+    const auto it = shared->edges.find(sortedKey<2>({e[0].index, e[1].index}));
+    if (it != shared->edges.end()) edgeOfSlot[searches[i].second] = it->second;
   });
   searches = {};
 

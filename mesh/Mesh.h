@@ -132,9 +132,15 @@ class Mesh {
   /// predecessors left. They bound the working arrays (about 120 bytes per tet of a batch);
   /// a face shared with an earlier batch is searched for in the mesh, so tets in an order
   /// that is not compact in space build faster in fewer, larger batches.
+  /// `shared`, if not empty, holds every triangle of the mesh that the tets may have as a
+  /// face (a cavity's boundary, all that a fill of the cavity meets of the mesh): the first
+  /// batch's faces and edges are then looked up among those triangles and their edges, by
+  /// their vertices, instead of searched for in the mesh's upward lists (later batches
+  /// search the mesh, which holds the earlier ones' too). A face or edge of the mesh not
+  /// among them would be made again (verify() reports such a duplicate).
   /// Returns the tets in input order. Throws an internal Error as buildEntity would.
   std::vector<Entity> buildTets(std::span<const std::array<Entity, 4>> tets, std::span<const EntityId> on,
-                                size_t batch = kBuildBatch);
+                                size_t batch = kBuildBatch, std::span<const Entity> shared = {});
   /// buildTets' default batch: 2^16 tets (about 8 MB of working arrays).
   static constexpr size_t kBuildBatch = size_t(1) << 16;
   /// Deletes an entity; it must have no upward adjacency (delete elements before faces).
@@ -209,10 +215,12 @@ class Mesh {
   // Room for `extra` more entities of topology t without regrowing the store; if the store
   // must grow for them, it grows by `room` entities more.
   void reserve(Topo t, size_t extra, size_t room = 0);
+  // The faces and edges of buildTets' `shared` triangles, by their sorted vertex indices.
+  struct SharedEntities;
   // One batch of buildTets; the tets made go to made[0 .. tets.size()). headOf: scratch,
-  // one -1 per vertex index, kept so between batches.
+  // one -1 per vertex index, kept so between batches. shared: nullptr, or buildTets'.
   void buildTetBatch(std::span<const std::array<Entity, 4>> tets, std::span<const EntityId> on, Entity* made,
-                     std::vector<int32_t>& headOf);
+                     std::vector<int32_t>& headOf, const SharedEntities* shared);
   // buildEntity after its argument checks (recursion on the sub-entities skips them).
   Entity buildChecked(Topo t, EntityId on, std::span<const Entity> vertices);
   void linkUp(Entity e);

@@ -121,6 +121,29 @@ TEST(BulkBuild, AnyBatchSizeGivesTheMeshBuildEntityMakes) {
   EXPECT_THROW(bulk.buildTets(parts.tets, parts.on, 0), Error);
 }
 
+// With the mesh's triangles that the tets share given (a fill's cavity boundary), faces and
+// edges are matched among them instead of searched for: the same mesh, in any batch size.
+// A shared triangle left out is made again, which verify() reports.
+TEST(BulkBuild, SharedTrianglesGiveTheMeshBuildEntityMakes) {
+  const Rebuild parts = twoBoxesApart();
+  mesh::Mesh oneByOne = parts.surface;
+  for (size_t t = 0; t < parts.tets.size(); ++t) oneByOne.buildEntity(Topo::Tet, parts.on[t], parts.tets[t]);
+  const std::vector<Entity> boundary = parts.surface.entities(2);
+  ASSERT_GT(boundary.size(), 100u);
+  for (size_t batch : {size_t(7), mesh::Mesh::kBuildBatch, parts.tets.size()}) {
+    SCOPED_TRACE("batch " + std::to_string(batch));
+    mesh::Mesh bulk = parts.surface;
+    bulk.buildTets(parts.tets, parts.on, batch, boundary);
+    expectSameMesh(oneByOne, bulk);
+  }
+  mesh::Mesh missing = parts.surface;
+  missing.buildTets(parts.tets, parts.on, mesh::Mesh::kBuildBatch, std::span(boundary).subspan(1));
+  EXPECT_FALSE(mesh::verify(missing).ok()) << "a boundary triangle made twice should be reported";
+  mesh::Mesh wrong = parts.surface;
+  const std::vector<Entity> notTriangles = parts.surface.entities(1);
+  EXPECT_THROW(wrong.buildTets(parts.tets, parts.on, mesh::Mesh::kBuildBatch, notTriangles), Error);
+}
+
 // A store with a free slot (an entity destroyed) has it reused first, as buildEntity
 // reuses it.
 TEST(BulkBuild, AFreeSlotIsReusedAsBuildEntityReusesIt) {

@@ -355,7 +355,7 @@ std::vector<int> regionsOfTets(const mesh::Mesh& m, const std::vector<CavityFace
 // scaling) and the tets inside regions, classified on their region; returns the tets made,
 // sorted.
 std::vector<Entity> addFillTets(mesh::Mesh& m, const TetGenOutput& out, const std::vector<Entity>& vertexOfPoint,
-                                const std::vector<int>& region, double back) {
+                                const std::vector<int>& region, const std::vector<CavityFace>& faces, double back) {
   const int inputPoints = int(vertexOfPoint.size()), nt = out.tetCount();
   const int* tv = out.tets.data();
   std::vector<Entity> vertexOf(out.pointCount());
@@ -390,7 +390,14 @@ std::vector<Entity> addFillTets(mesh::Mesh& m, const TetGenOutput& out, const st
   // most of their faces' vertices with earlier ones and search the mesh for those faces
   // (0.6 s of the engine block's 1.5 s). Its working arrays, about 120 bytes per fill tet,
   // stay below what TetGen's run took just before.
-  std::vector<Entity> made = m.buildTets(tetVertices, tetRegion, std::max<size_t>(tetVertices.size(), 1));
+  // What the tets share with the mesh is the cavity's boundary: its triangles are matched
+  // by their vertices rather than searched for among the layers' upward lists. (A mesh face
+  // that a fill tet also has lies in the cavity's closure and the layers', so on the
+  // cavity's boundary; so does a shared edge, an edge of a boundary triangle.)
+  std::vector<Entity> boundary;
+  boundary.reserve(faces.size());
+  for (const CavityFace& f : faces) boundary.push_back(f.face);
+  std::vector<Entity> made = m.buildTets(tetVertices, tetRegion, std::max<size_t>(tetVertices.size(), 1), boundary);
   std::sort(made.begin(), made.end());
   return made;
 }
@@ -495,7 +502,7 @@ void fillCavity(mesh::Mesh& m, const std::vector<CavityFace>& cavityFaces,
     frame.emplace(m, factor);
     repair.vertices.closestPoint = frame->inFrame(opt.vertices.closestPoint);
   }
-  const std::vector<Entity> fillTets = addFillTets(m, out, boundary.vertexOfPoint, region, frame ? 1.0 : back);
+  const std::vector<Entity> fillTets = addFillTets(m, out, boundary.vertexOfPoint, region, faces, frame ? 1.0 : back);
   if (fillTets.empty()) throwMeshing("volume: no tetrahedron lies inside a model region");
   repairFill(m, repair, hadTets, firstNewTet, fillTets, log);
   if (frame) frame->restore();
