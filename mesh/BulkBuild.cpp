@@ -4,7 +4,9 @@
 // upward lists, one tet at a time; here the faces and edges of a batch of tets are grouped
 // by their vertices (bucketed by the smallest), so that each distinct one is looked up in
 // the mesh once, and only then are the new ones created, in the order buildEntity would
-// create them: their indices taken first, their records written in parallel.
+// create them: their indices taken first, their records written in parallel. Given the
+// triangles the tets may share with the mesh (a fill's cavity boundary), the first batch
+// looks its faces and edges up in a hash of those instead of in the upward lists.
 //
 // Why the order is the same: buildEntity makes a tet's missing faces in its local face
 // order, and a face's missing edges in its local edge order, just before the face. A new
