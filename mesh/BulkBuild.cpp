@@ -19,6 +19,7 @@
 // after the upward lists are filled: the other one is then upward of its first face.
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -35,6 +36,8 @@ namespace {
 
 // Items per parallel chunk of the key and lookup passes.
 constexpr size_t kChunk = 16384;
+// Items per parallel chunk of the mesh searches, which cost more per item.
+constexpr size_t kSearchChunk = 1024;
 
 template <int N>
 std::array<int32_t, N> sortedKey(std::array<int32_t, N> k) {
@@ -116,6 +119,30 @@ std::vector<Entity> Mesh::buildTets(std::span<const std::array<Entity, 4>> tets,
   reserveWithRoom(Topo::Tet, n);
   reserveWithRoom(Topo::Triangle, 2 * n + n / 4);
   reserveWithRoom(Topo::Edge, n + n / 2);
+  // The pages the call will fill, faulted in on all threads first (see prefault in
+  // Memory.h): as many as Euler's formula gives for a tet mesh of n tets on the vertices
+  // that have no edges yet (F = 2T and E = V + T, up to boundary terms), not the reserve's
+  // safe upper bounds, so that no page is faulted that the call leaves unused. (The layers'
+  // 3M tets fill about 600 MB of store; faulted in by allocateMany on one thread that took
+  // 0.4–0.8 s on this machine.)
+  std::vector<uint8_t> counted(size_t(capacity(Topo::Vertex)), 0);
+  std::vector<size_t> freshOfChunk((n + kChunk - 1) / kChunk, 0);
+  parallelChunks(n, kChunk, [&](size_t begin, size_t end) {
+    size_t fresh = 0;
+    for (size_t t = begin; t < end; ++t)
+      for (const Entity v : tets[t])
+        if (v.topo == Topo::Vertex && v.index >= 0 && size_t(v.index) < counted.size() &&  // checked below
+            store(Topo::Vertex).up[size_t(v.index)].empty() &&
+            !std::atomic_ref<uint8_t>(counted[size_t(v.index)]).exchange(1, std::memory_order_relaxed))
+          ++fresh;
+    freshOfChunk[begin / kChunk] = fresh;
+  });
+  counted = {};
+  size_t freshVertices = 0;
+  for (const size_t f : freshOfChunk) freshVertices += f;
+  prefaultGrowth(Topo::Tet, n);
+  prefaultGrowth(Topo::Triangle, 2 * n);
+  prefaultGrowth(Topo::Edge, freshVertices + n);
   std::optional<SharedEntities> sharedEntities;
   if (!shared.empty()) {
     sharedEntities.emplace();
@@ -181,7 +208,7 @@ void Mesh::buildTetBatch(std::span<const std::array<Entity, 4>> tets, std::span<
   faceKeys = {};
   std::sort(searches.begin(), searches.end());
   std::vector<Entity> faceOfSlot(4 * n);
-  parallelFor(searches.size(), kChunk, [&](size_t i) {
+  parallelFor(searches.size(), kSearchChunk, [&](size_t i) {
     const uint32_t s = searches[i].second;
     const std::array<Entity, 3> f = faceVertices(s);
     if (!shared) {
@@ -219,7 +246,7 @@ void Mesh::buildTetBatch(std::span<const std::array<Entity, 4>> tets, std::span<
   hasEdge = {};
   std::sort(searches.begin(), searches.end());
   std::vector<Entity> edgeOfSlot(3 * newFaces.size());
-  parallelFor(searches.size(), kChunk, [&](size_t i) {
+  parallelFor(searches.size(), kSearchChunk, [&](size_t i) {
     const std::array<Entity, 2> e = edgeVertices(searches[i].second);
     if (!shared) {
       edgeOfSlot[searches[i].second] = findEdge(e[0], e[1]);

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "common/Check.h"
+#include "common/Memory.h"
 
 namespace galm::mesh {
 
@@ -84,6 +85,20 @@ void Mesh::reserve(Topo t, size_t extra, size_t room) {
   s.on.reserve(want);
   s.up.reserve(want);
   s.alive.reserve(want);
+}
+
+void Mesh::prefaultGrowth(Topo t, size_t extra) {
+  Store& s = store(t);
+  // The part of each array's reserved room the next `extra` entities will take.
+  auto grow = [extra](auto& v, size_t perEntity) {
+    const size_t want = std::min(v.capacity(), v.size() + extra * perEntity);
+    if (want > v.size()) prefault(v.data() + v.size(), (want - v.size()) * sizeof(*v.data()));
+  };
+  grow(s.down, size_t(downCountOf(t)));
+  if (t != Topo::Vertex) grow(s.verts, size_t(vertexCountOf(t)));
+  grow(s.on, 1);
+  grow(s.up, 1);
+  grow(s.alive, 1);
 }
 
 void Mesh::linkUp(Entity e) {

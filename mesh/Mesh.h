@@ -215,6 +215,9 @@ class Mesh {
   // Room for `extra` more entities of topology t without regrowing the store; if the store
   // must grow for them, it grows by `room` entities more.
   void reserve(Topo t, size_t extra, size_t room = 0);
+  // Faults in, on all threads, the reserved pages that `extra` more entities of topology t
+  // will fill (see prefault in Memory.h); the store's contents do not change.
+  void prefaultGrowth(Topo t, size_t extra);
   // The faces and edges of buildTets' `shared` triangles, by their sorted vertex indices.
   struct SharedEntities;
   // One batch of buildTets; the tets made go to made[0 .. tets.size()). headOf: scratch,

@@ -8,6 +8,7 @@
 #include <set>
 
 #include "common/Error.h"
+#include "common/Parallel.h"
 #include "layers/LayerCollisions.h"
 
 using namespace galm;
@@ -75,4 +76,45 @@ TEST(CollisionIndex, InactiveTrianglesAreNotTestedAndBoundsAreKept) {
   CheckedTriangle far = b;
   for (Vec3& p : far.points) p.x() += 5;
   EXPECT_THROW(index.update(1, far, true), Error);
+}
+
+// findIntersectingTriangles cuts the boxes into slabs along x above 2 * 16384 triangles and
+// searches the slabs in parallel: the pairs must be those the index's R-tree finds, each
+// once, whatever the thread count, with many triangles at one x (a cut there) included.
+TEST(CollisionIndex, SlabbedSweepFindsTheTreesPairsOnceOnAnyThreadCount) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> where(0, 1), offset(-0.01, 0.01);
+  const int n = 70000;  // four slabs
+  std::vector<CheckedTriangle> tris;
+  std::vector<Box3> bounds;
+  for (int i = 0; i < n; ++i) {
+    Vec3 c(where(rng), where(rng), where(rng));
+    CheckedTriangle t;
+    for (int k = 0; k < 3; ++k) t.points[k] = c + Vec3(offset(rng), offset(rng), offset(rng)), t.nodes[k] = 3 * i + k;
+    if (i % 3 == 0) t.points[0].x() = t.points[1].x() = t.points[2].x() = 0.5;  // a plane of lower x at 0.5
+    t.clearance = 0.002;
+    t.oriented = false;
+    tris.push_back(t);
+    Box3 b{t.points[0], t.points[0]};
+    for (const Vec3& p : t.points) b.lo = b.lo.cwiseMin(p), b.hi = b.hi.cwiseMax(p);
+    b.lo.array() -= t.clearance;
+    b.hi.array() += t.clearance;
+    bounds.push_back(b);
+  }
+  CollisionIndex index(tris, bounds, std::vector<char>(size_t(n), 1));
+  std::vector<int> everyone(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) everyone[size_t(i)] = i;
+  const auto byTree = index.around(everyone, 1 << 30);
+  ASSERT_GT(byTree.size(), 1000u);
+  setThreadCount(1);
+  const auto one = findIntersectingTriangles(tris, 1 << 30);
+  setThreadCount(2);
+  const auto two = findIntersectingTriangles(tris, 1 << 30);
+  setThreadCount(0);
+  EXPECT_EQ(one, byTree);
+  EXPECT_EQ(two, byTree);
+  // Cut short: the smallest pairs.
+  const auto few = findIntersectingTriangles(tris, 10);
+  const std::vector<std::pair<int, int>> smallest(byTree.begin(), byTree.begin() + 10);
+  EXPECT_EQ(few, smallest);
 }

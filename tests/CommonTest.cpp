@@ -1,8 +1,13 @@
 #include <gtest/gtest.h>
 
+#include <cstdint>
+#include <vector>
+
 #include "common/Check.h"
 #include "common/EntityId.h"
 #include "common/Error.h"
+#include "common/Memory.h"
+#include "common/Parallel.h"
 #include "common/Predicates.h"
 
 using namespace galm;
@@ -41,4 +46,29 @@ TEST(EntityIds, Printing) {
   EXPECT_EQ(toString(EntityId{3, 0}), "R0");
   EXPECT_EQ(toString(EntityId{}), "none");
   EXPECT_LT((EntityId{1, 5}), (EntityId{2, 0}));
+}
+
+// prefault faults pages in without changing what they hold: a filled block keeps its
+// bytes (whole, and from an unaligned start), and a vector's reserved room, faulted
+// before it is used, takes its elements as before. Ranges smaller than a page are no-ops.
+TEST(Memory, PrefaultKeepsContentsAndReservedRoomStaysUsable) {
+  std::vector<uint32_t> filled(size_t(6) << 20);
+  for (size_t i = 0; i < filled.size(); ++i) filled[i] = uint32_t(i * 2654435761u);
+  const std::vector<uint32_t> copy = filled;
+  for (int threads : {1, 2}) {
+    setThreadCount(threads);
+    prefault(filled.data(), filled.size() * sizeof(uint32_t));
+    prefault(reinterpret_cast<char*>(filled.data()) + 3, filled.size() * sizeof(uint32_t) - 7);
+    prefault(filled.data() + 5, 17);
+    EXPECT_EQ(filled, copy) << threads << " threads";
+  }
+  setThreadCount(0);
+  std::vector<uint64_t> room;
+  room.reserve(size_t(3) << 20);
+  room.push_back(7);
+  prefault(room.data() + room.size(), (room.capacity() - room.size()) * sizeof(uint64_t));
+  EXPECT_EQ(room[0], 7u);
+  for (uint64_t i = 1; i < room.capacity(); ++i) room.push_back(i);
+  for (uint64_t i = 1; i < room.size(); ++i) ASSERT_EQ(room[size_t(i)], i);
+  prefault(nullptr, 0);
 }

@@ -210,3 +210,24 @@ TEST(LayerCells, CurvePolygonTriangulationIgnoresRoundOff) {
       EXPECT_GT(d[t[0]].dot(d[t[1]].cross(d[t[2]])), 1e-3) << "trial " << trial << ": " << t[0] << " " << t[1] << " " << t[2];
   }
 }
+
+// cellTetKeys (the bulk build's heap-free form) gives cellTets' keys in cellTets' order, for
+// prisms, both transition types, a blend's fan (two curves of one vertex) and collapsed
+// cells alike.
+TEST(LayerCells, CellTetKeysAreCellTetsKeys) {
+  const Vec3 tilt = Vec3(1, 0, 1).normalized();
+  std::vector<GrowthCurve> c = {curve(0, {0, 0, 0}, kUp, {1}),       curve(1, {1, 0, 0}, kUp, {1, 2, 3}),
+                                curve(2, {0, 1, 0}, kUp, {1, 2, 3, 4}), curve(0, {0, 0, 0}, tilt, {1, 2}),
+                                curve(3, {1, 1, 0}, kUp, {}),          curve(1, {1, 0, 0}, tilt, {0.5, 1})};
+  const std::vector<std::array<int, 3>> columns = {{0, 1, 2}, {3, 1, 2}, {0, 3, 1}, {4, 1, 2}, {0, 5, 4}, {1, 5, 3}};
+  int compared = 0;
+  for (const auto& t : columns)
+    for (int l = 0; l < cellCount(c, t) + 1; ++l) {
+      const std::vector<CellTet> tets = cellTets(c, t, l);
+      const CellTetKeys keys = cellTetKeys(c, t, l);
+      ASSERT_EQ(size_t(keys.count), tets.size()) << "layer " << l;
+      for (size_t i = 0; i < tets.size(); ++i) EXPECT_EQ(keys.tets[i], tets[i].keys) << "layer " << l << " tet " << i;
+      compared += keys.count;
+    }
+  EXPECT_GT(compared, 20);
+}

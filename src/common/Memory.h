@@ -10,4 +10,11 @@ namespace galm {
 /// the system does not say).
 size_t peakResidentBytes();
 
+/// Faults in the pages of [begin, begin + bytes) that lie wholly inside it, on the threads
+/// parallel work may use (Parallel.h), without changing what the memory holds. For memory
+/// about to be filled by one thread: under a hypervisor a first touch of a page costs what
+/// the host's own fault costs, and two threads fault twice as fast as one. A no-op where
+/// the kernel cannot (Linux before 5.14, other systems).
+void prefault(void* begin, size_t bytes);
+
 }  // namespace galm

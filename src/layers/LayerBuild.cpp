@@ -44,13 +44,6 @@ std::vector<Entity> buildCellTets(mesh::Mesh& m, const std::vector<CurveTriangle
   auto vertexOf = [&result](const NodeKey& k) {
     return k.curve < 0 ? Entity{Topo::Vertex, k.level} : result.nodeVertices[k.curve][k.level];
   };
-  // The tets of every cell, made all at once after this loop (Mesh::buildTets).
-  std::vector<std::array<Entity, 4>> tetVertices;
-  std::vector<EntityId> tetRegion;
-  std::vector<int> tetLayer;
-  // The cells' tets from their templates in parallel, a block of triangles at a time (to
-  // bound the memory); the mesh takes them in order.
-  constexpr size_t kTemplateBlock = 16384;
   // The columns in Morton order of their base triangles' centroids: the surface mesher's
   // triangle order need not be compact in space, and in a scattered order most faces of a
   // batch of the bulk build would be searched for among the earlier batches' faces.
@@ -61,48 +54,39 @@ std::vector<Entity> buildCellTets(mesh::Mesh& m, const std::vector<CurveTriangle
     centroid[ti] = c / 3.0;
   });
   const std::vector<size_t> order = mortonOrder(centroid);
-  // What one column adds besides its tets: counted in parallel, summed in column order.
-  struct ColumnTally {
+  // The cells' tets from their templates in parallel, a chunk of columns at a time, each
+  // chunk into its own buffers with what its columns add besides their tets; then copied
+  // into the lists the bulk build takes, in column order.
+  constexpr size_t kColumnsPerChunk = 1024;
+  struct ChunkOut {
+    std::vector<std::array<Entity, 4>> tets;
+    std::vector<EntityId> region;
+    std::vector<int> layer;
     int prisms = 0, layerCells = 0, transitionCells = 0, typeI = 0, typeII = 0;
     std::vector<std::pair<std::array<Entity, 6>, int>> prismCells;
   };
-  std::vector<std::vector<std::vector<CellTet>>> tetsOfCell;
-  std::vector<ColumnTally> tally;
-  std::vector<size_t> offset;  // per column of the block: its first tet's position
-  for (size_t block = 0; block < order.size(); block += kTemplateBlock) {
-    const size_t count = std::min(kTemplateBlock, order.size() - block);
-    tetsOfCell.assign(count, {});
-    tally.assign(count, {});
-    parallelFor(count, 1024, [&](size_t k) {
-      const std::array<int, 3>& tc = triangles[order[block + k]].curves;
-      for (int l = 0; l < cellCount(curves, tc); ++l) tetsOfCell[k].push_back(cellTets(curves, tc, l));
-    });
-    offset.assign(count + 1, tetVertices.size());
-    for (size_t k = 0; k < count; ++k) {
-      size_t tetsHere = 0;
-      for (const std::vector<CellTet>& cell : tetsOfCell[k]) tetsHere += cell.size();
-      offset[k + 1] = offset[k] + tetsHere;
-    }
-    tetVertices.resize(offset[count]);
-    tetRegion.resize(offset[count]);
-    tetLayer.resize(offset[count]);
-    parallelFor(count, 1024, [&](size_t k) {
-      const CurveTriangle& t = triangles[order[block + k]];
-      const std::vector<std::vector<CellTet>>& cells = tetsOfCell[k];
-      ColumnTally& c = tally[k];
-      size_t at = offset[k];
-      const int n = int(cells.size());
+  std::vector<ChunkOut> chunks((order.size() + kColumnsPerChunk - 1) / kColumnsPerChunk);
+  parallelChunks(order.size(), kColumnsPerChunk, [&](size_t begin, size_t end) {
+    ChunkOut& c = chunks[begin / kColumnsPerChunk];
+    // Room for three tets a cell, reserved once: growing the buffers by doubling took as
+    // long as the templates (each step a fresh block, its pages faulted in).
+    size_t most = 0;
+    for (size_t k = begin; k < end; ++k) most += 3 * size_t(cellCount(curves, triangles[order[k]].curves));
+    c.tets.reserve(most), c.region.reserve(most), c.layer.reserve(most);
+    for (size_t k = begin; k < end; ++k) {
+      const CurveTriangle& t = triangles[order[k]];
+      const int n = cellCount(curves, t.curves);
       for (int l = 0; l < n; ++l) {
-        const std::vector<CellTet>& tets = cells[size_t(l)];
-        for (const CellTet& ct : tets) {
-          tetVertices[at] = {vertexOf(ct.keys[0]), vertexOf(ct.keys[1]), vertexOf(ct.keys[2]), vertexOf(ct.keys[3])};
-          tetRegion[at] = EntityId{3, t.region};
-          tetLayer[at] = l;
-          ++at;
+        const CellTetKeys tets = cellTetKeys(curves, t.curves, l);
+        for (int i = 0; i < tets.count; ++i) {
+          const auto& keys = tets.tets[size_t(i)];
+          c.tets.push_back({vertexOf(keys[0]), vertexOf(keys[1]), vertexOf(keys[2]), vertexOf(keys[3])});
+          c.region.push_back(EntityId{3, t.region});
+          c.layer.push_back(l);
         }
         if (t.kind == ConstructKind::Prism && isFullPrism(curves, t.curves, l)) ++c.prisms;
-        if (!tets.empty()) ++c.layerCells;
-        if (tets.size() == 3) {
+        if (tets.count > 0) ++c.layerCells;
+        if (tets.count == 3) {
           std::array<NodeKey, 6> keys;
           bool rising = true;
           for (int i = 0; i < 3; ++i) {
@@ -120,22 +104,37 @@ std::vector<Entity> buildCellTets(mesh::Mesh& m, const std::vector<CurveTriangle
         }
         int clamped = 0;  // curves already at their top: a transition cell (7.8)
         for (int cv : t.curves) clamped += curves[cv].layerCount() <= l;
-        if (clamped > 0 && !tets.empty()) {
+        if (clamped > 0 && tets.count > 0) {
           ++c.transitionCells;
-          c.typeI += clamped == 2 && tets.size() == 1;
-          c.typeII += clamped == 1 && tets.size() == 2;
+          c.typeI += clamped == 2 && tets.count == 1;
+          c.typeII += clamped == 1 && tets.count == 2;
         }
       }
-    });
-    for (const ColumnTally& c : tally) {
-      result.prisms += c.prisms;
-      result.layerCells += c.layerCells;
-      result.counts.transitionCells += c.transitionCells;
-      result.counts.transitionsTypeI += c.typeI;
-      result.counts.transitionsTypeII += c.typeII;
-      result.prismCells.insert(result.prismCells.end(), c.prismCells.begin(), c.prismCells.end());
     }
+  });
+
+  std::vector<size_t> offset(chunks.size() + 1, 0);
+  for (size_t k = 0; k < chunks.size(); ++k) offset[k + 1] = offset[k] + chunks[k].tets.size();
+  std::vector<std::array<Entity, 4>> tetVertices(offset.back());
+  std::vector<EntityId> tetRegion(offset.back());
+  std::vector<int> tetLayer(offset.back());
+  parallelFor(chunks.size(), 1, [&](size_t k) {
+    ChunkOut& c = chunks[k];
+    std::copy(c.tets.begin(), c.tets.end(), tetVertices.begin() + ptrdiff_t(offset[k]));
+    std::copy(c.region.begin(), c.region.end(), tetRegion.begin() + ptrdiff_t(offset[k]));
+    std::copy(c.layer.begin(), c.layer.end(), tetLayer.begin() + ptrdiff_t(offset[k]));
+    c.tets = {}, c.region = {}, c.layer = {};
+  });
+
+  for (const ChunkOut& c : chunks) {
+    result.prisms += c.prisms;
+    result.layerCells += c.layerCells;
+    result.counts.transitionCells += c.transitionCells;
+    result.counts.transitionsTypeI += c.typeI;
+    result.counts.transitionsTypeII += c.typeII;
+    result.prismCells.insert(result.prismCells.end(), c.prismCells.begin(), c.prismCells.end());
   }
+  chunks = {};
   const std::vector<Entity> madeTets = m.buildTets(tetVertices, tetRegion);
   for (size_t i = 0; i < madeTets.size(); ++i) {
     const Entity r = madeTets[i];
@@ -153,27 +152,31 @@ void findExposedFaces(const mesh::Mesh& m, const std::vector<UseColumn>& columns
   // on the model (layer tops, and the faces of empty cells passed through to them), and the
   // triangles of layered face uses whose columns carry no tets at all. Taken from the tets
   // themselves, so that however cells collapse nothing is missed.
-  std::vector<char> seen(size_t(m.capacity(Topo::Triangle)), 0);  // by triangle index: a byte, not a tree node
-  for (const Entity tet : madeTets) {
-    for (const Entity f : m.downs(tet)) {
-      if (seen[size_t(f.index)]) continue;
-      seen[size_t(f.index)] = 1;
-      if (m.classification(f).dim == 2) continue;
-      std::vector<Entity> tets;
-      for (const Entity r : m.up(f))
-        if (r.topo == Topo::Tet) tets.push_back(r);
-      if (tets.size() != 1) continue;
-      const auto fv = m.vertices(f);
-      Entity apex{};
-      for (const Entity v : m.vertices(tets[0]))
-        if (v != fv[0] && v != fv[1] && v != fv[2]) apex = v;
-      // The tet lies on the side its apex is on; the cavity on the other.
-      const bool tetAbove =
-          orient3d(m.point(fv[0]), m.point(fv[1]), m.point(fv[2]), m.point(apex)) > 0;
-      result.exposed.push_back(
-          ExposedFace{f, m.classification(tets[0]).tag, tetAbove ? -1 : +1});
+  // A face with one tet upward is a face of that tet only, so each is met once: the tets
+  // are taken in parallel chunks, each chunk's faces kept in its order, joined in order.
+  constexpr size_t kTetsPerChunk = 16384;
+  std::vector<std::vector<ExposedFace>> exposedOfChunk((madeTets.size() + kTetsPerChunk - 1) / kTetsPerChunk);
+  parallelChunks(madeTets.size(), kTetsPerChunk, [&](size_t begin, size_t end) {
+    std::vector<ExposedFace>& out = exposedOfChunk[begin / kTetsPerChunk];
+    for (size_t i = begin; i < end; ++i) {
+      const Entity tet = madeTets[i];
+      for (const Entity f : m.downs(tet)) {
+        if (m.classification(f).dim == 2) continue;
+        int tets = 0;
+        for (const Entity r : m.up(f)) tets += r.topo == Topo::Tet;
+        if (tets != 1) continue;
+        const auto fv = m.vertices(f);
+        Entity apex{};
+        for (const Entity v : m.vertices(tet))
+          if (v != fv[0] && v != fv[1] && v != fv[2]) apex = v;
+        // The tet lies on the side its apex is on; the cavity on the other.
+        const bool tetAbove = orient3d(m.point(fv[0]), m.point(fv[1]), m.point(fv[2]), m.point(apex)) > 0;
+        out.push_back(ExposedFace{f, m.classification(tet).tag, tetAbove ? -1 : +1});
+      }
     }
-  }
+  });
+  for (const std::vector<ExposedFace>& faces : exposedOfChunk)
+    result.exposed.insert(result.exposed.end(), faces.begin(), faces.end());
   for (const UseColumn& col : columns) {
     bool hasTet = false;
     for (const Entity r : m.up(col.use.face))
@@ -204,6 +207,7 @@ void buildLayerMesh(mesh::Mesh& m, const model::Model& model,
   result.footprint = applyFacePlans(m, plans, vertexOf);
   result.counts.retriangulatedFaces = int(plans.plans.size());
   result.counts.footprintTriangles = int(result.footprint.size());
+
   const std::vector<Entity> madeTets = buildCellTets(m, triangles, result);
   findExposedFaces(m, columns, madeTets, result);
   result.layerOfTet.resize(m.capacity(Topo::Tet), -1);

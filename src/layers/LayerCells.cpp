@@ -30,10 +30,21 @@ int cellCount(const std::vector<GrowthCurve>& curves, const std::array<int, 3>& 
                    curves[t[2]].layerCount()});
 }
 
-std::vector<CellTet> cellTets(const std::vector<GrowthCurve>& curves,
-                              const std::array<int, 3>& t, int layer) {
-  std::array<NodeKey, 6> keys;
-  std::array<const Vec3*, 6> points;
+namespace {
+
+// A cell's tets as corners of its six nodes (bottom 0 1 2, top 3 4 5): what cellTets and
+// cellTetKeys both give, without the heap.
+struct CellSplit {
+  std::array<NodeKey, 6> keys;              // the nodes' identities
+  std::array<const Vec3*, 6> points;        // and points
+  std::array<std::array<int, 4>, 8> tets;   // each tet's corners, count of them used
+  int count = 0;
+};
+
+CellSplit splitCell(const std::vector<GrowthCurve>& curves, const std::array<int, 3>& t, int layer) {
+  CellSplit split;
+  std::array<NodeKey, 6>& keys = split.keys;
+  std::array<const Vec3*, 6>& points = split.points;
   // The order of the vertex-ID rule: base vertices by index, then curve nodes by their base
   // vertex, curve and level. Keeping the curves of one vertex together (a blend's fan among
   // them, whose curves are made after every other) puts a blend cell's lone curve before or
@@ -96,23 +107,40 @@ std::vector<CellTet> cellTets(const std::vector<GrowthCurve>& curves,
   int star = 0;
   for (int i = 1; i < 6; ++i)
     if (order[i] < order[star]) star = i;
-  std::vector<CellTet> out;
-  out.reserve(3);
   for (int i = 0; i < boundaryCount; ++i) {
     if (folded[i]) continue;
     const auto& f = boundary[i];
     if (keys[f[0]] == keys[star] || keys[f[1]] == keys[star] || keys[f[2]] == keys[star])
       continue;
-    CellTet ct;
-    const int corner[4] = {star, f[0], f[1], f[2]};
-    for (int v = 0; v < 4; ++v) {
-      ct.keys[v] = keys[corner[v]];
-      ct.points[v] = *points[corner[v]];
-    }
-    out.push_back(ct);
+    split.tets[size_t(split.count++)] = {star, f[0], f[1], f[2]};
   }
+  return split;
+}
+
+}  // namespace
+
+std::vector<CellTet> cellTets(const std::vector<GrowthCurve>& curves,
+                              const std::array<int, 3>& t, int layer) {
+  const CellSplit split = splitCell(curves, t, layer);
+  std::vector<CellTet> out(size_t(split.count));
+  for (int i = 0; i < split.count; ++i)
+    for (int v = 0; v < 4; ++v) {
+      out[size_t(i)].keys[size_t(v)] = split.keys[size_t(split.tets[size_t(i)][size_t(v)])];
+      out[size_t(i)].points[size_t(v)] = *split.points[size_t(split.tets[size_t(i)][size_t(v)])];
+    }
   return out;
 }
+
+CellTetKeys cellTetKeys(const std::vector<GrowthCurve>& curves, const std::array<int, 3>& t, int layer) {
+  const CellSplit split = splitCell(curves, t, layer);
+  CellTetKeys out;
+  out.count = split.count;
+  for (int i = 0; i < split.count; ++i)
+    for (int v = 0; v < 4; ++v)
+      out.tets[size_t(i)][size_t(v)] = split.keys[size_t(split.tets[size_t(i)][size_t(v)])];
+  return out;
+}
+
 
 bool isFullPrism(const std::vector<GrowthCurve>& curves, const std::array<int, 3>& t,
                  int layer) {

@@ -65,6 +65,16 @@ struct CellTet {
 std::vector<CellTet> cellTets(const std::vector<GrowthCurve>& curves,
                               const std::array<int, 3>& triangle, int layer);
 
+/// The corner keys of a cell's tets, as cellTets gives them, in a fixed buffer: for the
+/// bulk build, which makes millions and needs no points.
+struct CellTetKeys {
+  std::array<std::array<NodeKey, 4>, 8> tets;  ///< corner identities, `count` of them used
+  int count = 0;                               ///< number of tets (none to three)
+};
+
+/// The corner keys of the tets of cell `layer` of a column, in cellTets' order.
+CellTetKeys cellTetKeys(const std::vector<GrowthCurve>& curves, const std::array<int, 3>& triangle, int layer);
+
 /// True if every curve of the column rises in this cell and the three bases differ: an
 /// ordinary boundary layer prism (the others are transitions or blends).
 bool isFullPrism(const std::vector<GrowthCurve>& curves, const std::array<int, 3>& triangle,

@@ -1,6 +1,7 @@
 #include "layers/LayerCollisions.h"
 
 #include <algorithm>
+#include <limits>
 #include <set>
 
 #include <boost/geometry.hpp>
@@ -220,23 +221,51 @@ std::vector<std::pair<int, int>> findIntersectingTriangles(
     }
     boxes.emplace_back(lo, hi, int(i));
   }
-  // The candidate pairs in the order the box intersection reports them, then the exact
-  // tests in parallel; the first maxPairs colliding candidates, as one thread would take.
+  // The box intersection by slabs along x, in parallel: slab k owns the boxes whose lower
+  // x lies in [cut[k], cut[k+1]) and also sees those that reach into it from below; a pair
+  // is reported by the slab its x-overlap starts in (the larger of the two lower x), so by
+  // one slab only: the one owning at least one of the two. The cuts are quantiles of the
+  // lower x over a slab count set by the number of boxes alone, whatever the thread count.
+  constexpr size_t kBoxesPerSlab = 16384, kMaxSlabs = 16;
+  const size_t slabs = std::clamp<size_t>(boxes.size() / kBoxesPerSlab, 1, kMaxSlabs);
+  std::vector<double> cut(slabs + 1);
+  {
+    std::vector<double> lowX(boxes.size());
+    for (size_t i = 0; i < boxes.size(); ++i) lowX[i] = boxes[i].min_coord(0);
+    cut.front() = -std::numeric_limits<double>::infinity();
+    cut.back() = std::numeric_limits<double>::infinity();
+    for (size_t k = 1; k < slabs; ++k) {
+      std::nth_element(lowX.begin(), lowX.begin() + ptrdiff_t(k * lowX.size() / slabs), lowX.end());
+      cut[k] = lowX[k * lowX.size() / slabs];
+    }
+    std::sort(cut.begin(), cut.end());
+  }
+  std::vector<std::vector<std::pair<int, int>>> candidatesOfSlab(slabs);
+  parallelFor(slabs, 1, [&](size_t k) {
+    std::vector<Box> seen;
+    for (const Box& b : boxes)
+      if (b.max_coord(0) >= cut[k] && b.min_coord(0) < cut[k + 1]) seen.push_back(b);
+    auto report = [&](const Box& a, const Box& b) {
+      if (a.min_coord(0) < cut[k] && b.min_coord(0) < cut[k]) return;  // both from below
+      const int i = a.info(), j = b.info();
+      candidatesOfSlab[k].emplace_back(std::min(i, j), std::max(i, j));
+    };
+    // Closed boxes: triangles that only touch are still tested (exactly) rather than missed.
+    CGAL::box_self_intersection_d(seen.begin(), seen.end(), report);
+  });
   std::vector<std::pair<int, int>> candidates;
-  auto report = [&](const Box& a, const Box& b) {
-    const int i = a.info(), j = b.info();
-    candidates.emplace_back(std::min(i, j), std::max(i, j));
-  };
-  // Closed boxes: triangles that only touch are still tested (exactly) rather than missed.
-  CGAL::box_self_intersection_d(boxes.begin(), boxes.end(), report);
+  for (const auto& c : candidatesOfSlab) candidates.insert(candidates.end(), c.begin(), c.end());
+  candidatesOfSlab = {};
+  // The exact tests in parallel; of the colliding pairs, the maxPairs smallest.
   std::vector<char> hit(candidates.size(), 0);
   parallelFor(candidates.size(), 4096, [&](size_t k) {
     hit[k] = collide(triangles[size_t(candidates[k].first)], triangles[size_t(candidates[k].second)]) ? 1 : 0;
   });
   std::vector<std::pair<int, int>> pairs;
-  for (size_t k = 0; k < candidates.size() && int(pairs.size()) < maxPairs; ++k)
+  for (size_t k = 0; k < candidates.size(); ++k)
     if (hit[k]) pairs.push_back(candidates[k]);
   std::sort(pairs.begin(), pairs.end());
+  if (pairs.size() > size_t(std::max(maxPairs, 0))) pairs.resize(size_t(std::max(maxPairs, 0)));
   return pairs;
 }
 

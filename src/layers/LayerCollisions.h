@@ -56,8 +56,8 @@ struct CheckedTriangle {
 /// Pairs (i, j), i < j, of triangles that intersect other than in shared nodes and the
 /// edges between them, or that share no node, face each other across the cavity (each in
 /// front of the other, normals more than 60 degrees apart from parallel and the same way)
-/// and are closer than the larger of their clearances; sorted, at most `maxPairs` (the
-/// search stops there).
+/// and are closer than the larger of their clearances; sorted, the `maxPairs` smallest if
+/// there are more.
 std::vector<std::pair<int, int>> findIntersectingTriangles(
     const std::vector<CheckedTriangle>& triangles, int maxPairs = 1000);
 
