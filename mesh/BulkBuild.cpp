@@ -27,6 +27,7 @@
 #include <utility>
 #include <vector>
 
+#include "common/Memory.h"
 #include "common/Parallel.h"
 #include "mesh/Mesh.h"
 
@@ -156,7 +157,8 @@ std::vector<Entity> Mesh::buildTets(std::span<const std::array<Entity, 4>> tets,
         sharedEntities->edges.emplace(sortedKey<2>({down(e, 0).index, down(e, 1).index}), e);
     }
   }
-  std::vector<Entity> made(tets.size());
+  std::vector<Entity> made;
+  resizePrefaulted(made, tets.size());
   std::vector<int32_t> headOf(size_t(capacity(Topo::Vertex)), -1);
   for (size_t first = 0; first < tets.size(); first += batch) {
     const size_t count = std::min(batch, tets.size() - first);

@@ -17,4 +17,13 @@ size_t peakResidentBytes();
 /// the kernel cannot (Linux before 5.14, other systems).
 void prefault(void* begin, size_t bytes);
 
+/// v.resize(n) (or v.resize(n, value)), with the new elements' pages faulted in on all threads first (prefault):
+/// for a large vector that one thread would otherwise first-touch while filling it.
+template <class Vector, class... Value>
+void resizePrefaulted(Vector& v, size_t n, const Value&... value) {
+  if (n > v.capacity()) v.reserve(n);
+  if (n > v.size()) prefault(v.data() + v.size(), (n - v.size()) * sizeof(*v.data()));
+  v.resize(n, value...);
+}
+
 }  // namespace galm

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 
+#include "common/Memory.h"
 #include "common/Parallel.h"
 #include "common/Predicates.h"
 #include "common/SpatialOrder.h"
@@ -115,9 +116,13 @@ std::vector<Entity> buildCellTets(mesh::Mesh& m, const std::vector<CurveTriangle
 
   std::vector<size_t> offset(chunks.size() + 1, 0);
   for (size_t k = 0; k < chunks.size(); ++k) offset[k + 1] = offset[k] + chunks[k].tets.size();
-  std::vector<std::array<Entity, 4>> tetVertices(offset.back());
-  std::vector<EntityId> tetRegion(offset.back());
-  std::vector<int> tetLayer(offset.back());
+  // Faulted in on all threads, then filled in parallel.
+  std::vector<std::array<Entity, 4>> tetVertices;
+  std::vector<EntityId> tetRegion;
+  std::vector<int> tetLayer;
+  resizePrefaulted(tetVertices, offset.back());
+  resizePrefaulted(tetRegion, offset.back());
+  resizePrefaulted(tetLayer, offset.back());
   parallelFor(chunks.size(), 1, [&](size_t k) {
     ChunkOut& c = chunks[k];
     std::copy(c.tets.begin(), c.tets.end(), tetVertices.begin() + ptrdiff_t(offset[k]));
@@ -126,6 +131,11 @@ std::vector<Entity> buildCellTets(mesh::Mesh& m, const std::vector<CurveTriangle
     c.tets = {}, c.region = {}, c.layer = {};
   });
 
+  size_t prismCells = result.prismCells.size();
+  for (const ChunkOut& c : chunks) prismCells += c.prismCells.size();
+  result.prismCells.reserve(prismCells);
+  prefault(result.prismCells.data() + result.prismCells.size(),
+           (prismCells - result.prismCells.size()) * sizeof(result.prismCells[0]));
   for (const ChunkOut& c : chunks) {
     result.prisms += c.prisms;
     result.layerCells += c.layerCells;
@@ -136,12 +146,9 @@ std::vector<Entity> buildCellTets(mesh::Mesh& m, const std::vector<CurveTriangle
   }
   chunks = {};
   const std::vector<Entity> madeTets = m.buildTets(tetVertices, tetRegion);
-  for (size_t i = 0; i < madeTets.size(); ++i) {
-    const Entity r = madeTets[i];
-    if (int(result.layerOfTet.size()) <= r.index) result.layerOfTet.resize(size_t(r.index) + 1, -1);
-    result.layerOfTet[size_t(r.index)] = tetLayer[i];
-    ++result.layerTets;
-  }
+  resizePrefaulted(result.layerOfTet, std::max(result.layerOfTet.size(), size_t(m.capacity(Topo::Tet))), -1);
+  parallelFor(madeTets.size(), 16384, [&](size_t i) { result.layerOfTet[size_t(madeTets[i].index)] = tetLayer[i]; });
+  result.layerTets += int(madeTets.size());
   return madeTets;
 }
 

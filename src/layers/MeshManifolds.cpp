@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 
 #include "common/Check.h"
+#include "common/Parallel.h"
 
 namespace galm::layers {
 
@@ -347,22 +349,34 @@ std::vector<FaceUseSubset> growthCurveSubsetsOfMesh(const mesh::Mesh& mesh,
                                                     const UsablePredicate& usable,
                                                     const SubsetOptions& options) {
   // Mark the vertices of candidate uses first, then visit them by index, so the output
-  // order does not depend on the triangle order.
+  // order does not depend on the triangle order. Both passes in parallel chunks (the
+  // model's queries are thread-safe; Model.h), each chunk's subsets joined in order.
+  const std::vector<Entity> triangles = mesh.entities(2);
+  std::vector<char> candidate(triangles.size(), 0);
+  parallelFor(triangles.size(), 4096, [&](size_t i) {
+    const Entity tri = triangles[i];
+    candidate[i] = tri.topo == Topo::Triangle && mesh.classification(tri).dim == 2 &&
+                   (isCandidateUse(mesh, model, {tri, +1}, usable) || isCandidateUse(mesh, model, {tri, -1}, usable));
+  });
   std::vector<char> layered(size_t(mesh.capacity(Topo::Vertex)), 0);
-  for (Entity tri : mesh.entities(2)) {
-    if (tri.topo != Topo::Triangle || mesh.classification(tri).dim != 2) continue;
-    if (!isCandidateUse(mesh, model, {tri, +1}, usable) &&
-        !isCandidateUse(mesh, model, {tri, -1}, usable)) {
-      continue;
+  for (size_t i = 0; i < triangles.size(); ++i)
+    if (candidate[i])
+      for (Entity v : mesh.vertices(triangles[i])) layered[size_t(v.index)] = 1;
+  constexpr size_t kVerticesPerChunk = 2048;
+  std::vector<std::vector<FaceUseSubset>> subsetsOfChunk((layered.size() + kVerticesPerChunk - 1) / kVerticesPerChunk);
+  parallelChunks(layered.size(), kVerticesPerChunk, [&](size_t begin, size_t end) {
+    std::vector<FaceUseSubset>& out = subsetsOfChunk[begin / kVerticesPerChunk];
+    for (size_t i = begin; i < end; ++i) {
+      if (!layered[i]) continue;
+      auto subsets = growthCurveSubsets(mesh, model, Entity{Topo::Vertex, int(i)}, usable, options);
+      out.insert(out.end(), std::make_move_iterator(subsets.begin()), std::make_move_iterator(subsets.end()));
     }
-    for (Entity v : mesh.vertices(tri)) layered[size_t(v.index)] = 1;
-  }
+  });
   std::vector<FaceUseSubset> result;
-  for (int i = 0; i < int(layered.size()); ++i) {
-    if (!layered[size_t(i)]) continue;
-    auto subsets = growthCurveSubsets(mesh, model, Entity{Topo::Vertex, i}, usable, options);
-    result.insert(result.end(), subsets.begin(), subsets.end());
-  }
+  size_t total = 0;
+  for (const auto& chunk : subsetsOfChunk) total += chunk.size();
+  result.reserve(total);
+  for (auto& chunk : subsetsOfChunk) result.insert(result.end(), std::make_move_iterator(chunk.begin()), std::make_move_iterator(chunk.end()));
   return result;
 }
 

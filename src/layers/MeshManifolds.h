@@ -90,7 +90,8 @@ std::vector<FaceUseSubset> growthCurveSubsets(const mesh::Mesh& mesh, const mode
                                               const UsablePredicate& usable = {},
                                               const SubsetOptions& options = {});
 
-/// growthCurveSubsets for every mesh vertex of a candidate face use, by vertex index.
+/// growthCurveSubsets for every mesh vertex of a candidate face use, by vertex index; the
+/// vertices are taken in parallel, so `usable` may be called from several threads at once.
 std::vector<FaceUseSubset> growthCurveSubsetsOfMesh(const mesh::Mesh& mesh,
                                                     const model::Model& model,
                                                     const UsablePredicate& usable = {},
