@@ -1,6 +1,7 @@
 #include "layers/GrowthCurveRepair.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <deque>
 #include <map>
@@ -32,6 +33,9 @@ StackStatus stackStatus(const Curves& curves, const std::array<int, 3>& t,
 
 // Triangles per parallel chunk of the validity sweeps.
 constexpr size_t kCheckChunk = 2048;
+// Triangles per parallel chunk of a shrink attempt's acceptance check: a few hundred at
+// most, each a stack of cell checks.
+constexpr size_t kAcceptanceChunk = 8;
 
 // The status of every triangle's stack, checked in parallel (each triangle's own slot).
 std::vector<StackStatus> allStatuses(const Curves& curves, const LayeredTriangles& topo,
@@ -388,24 +392,30 @@ ShrinkStats shrinkGrowthCurves(Curves& curves, const LayeredTriangles& topo,
             gradeNeighbours(curves, topo, std::deque<int>(subset.begin(), subset.end()), how,
                             snap, gradedHere);
             // Acceptance: this stack valid, and no previously valid prism made invalid.
-            std::set<int> touched;
+            std::set<int> touchedSet;
             for (const auto& [c, old] : snap.saved)
-              touched.insert(topo.trianglesOf[c].begin(), topo.trianglesOf[c].end());
-            std::map<int, StackStatus> fresh;
-            bool ok = true;
-            for (int u : touched) {
-              StackStatus now = stackStatus(curves, topo.triangles[u], prism);
-              for (size_t k = 0; k < now.size() && ok; ++k)
-                if (status[u][k] && !now[k]) ok = false;
-              if (u == int(t) && !allValid(now)) ok = false;
-              if (!ok) break;
-              fresh.emplace(u, std::move(now));
-            }
-            if (!ok) {
+              touchedSet.insert(topo.trianglesOf[c].begin(), topo.trianglesOf[c].end());
+            // The touched stacks checked in parallel (the curves are not changed meanwhile);
+            // the first failure stops the others from starting. Whether the attempt is
+            // accepted does not depend on which stack failed first.
+            const std::vector<int> touched(touchedSet.begin(), touchedSet.end());
+            std::vector<StackStatus> fresh(touched.size());
+            std::atomic<bool> failed{false};
+            parallelFor(touched.size(), kAcceptanceChunk, [&](size_t i) {
+              if (failed.load(std::memory_order_relaxed)) return;
+              const int u = touched[i];
+              StackStatus now = stackStatus(curves, topo.triangles[size_t(u)], prism);
+              bool good = !(u == int(t) && !allValid(now));
+              for (size_t k = 0; k < now.size() && good; ++k)
+                if (status[size_t(u)][k] && !now[k]) good = false;
+              if (!good) failed.store(true, std::memory_order_relaxed);
+              fresh[i] = std::move(now);
+            });
+            if (failed.load()) {
               snap.restore(curves);
               continue;
             }
-            for (auto& [u, now] : fresh) status[u] = std::move(now);
+            for (size_t i = 0; i < touched.size(); ++i) status[size_t(touched[i])] = std::move(fresh[i]);
             for (const auto& [c, old] : snap.saved) shrunk.insert(c);
             for (int c : gradedHere) graded.insert(c);
             members.insert(subset.begin(), subset.end());

@@ -7,6 +7,7 @@
 #include <tuple>
 
 #include "common/Error.h"
+#include "common/Parallel.h"
 #include "layers/BoundaryCurves.h"
 #include "layers/LayerCells.h"
 #include "layers/LayerCollisions.h"
@@ -80,12 +81,16 @@ ExposedFaces exposedFaces(const mesh::Mesh& m, const model::Model& model,
                           const std::vector<CurveTriangle>& triangles,
                           const std::set<FaceUse>& layered, double clearance) {
   ExposedFaces out;
-  for (const CurveTriangle& t : triangles) {
+  // The tops in parallel, each into its own slot.
+  out.checked.resize(triangles.size());
+  out.active.resize(triangles.size());
+  out.faceOf.resize(triangles.size());
+  parallelFor(triangles.size(), 2048, [&](size_t i) {
     bool active = false;
-    out.checked.push_back(topOf(model, curves, t, clearance, active));
-    out.active.push_back(active ? 1 : 0);
-    out.faceOf.push_back(t.face);
-  }
+    out.checked[i] = topOf(model, curves, triangles[i], clearance, active);
+    out.active[i] = active ? 1 : 0;
+    out.faceOf[i] = triangles[i].face;
+  });
   out.layerTops = int(triangles.size());
   for (Entity t : m.entities(2)) {
     const EntityId on = m.classification(t);
@@ -230,39 +235,50 @@ std::vector<std::pair<int, int>> foldedFacePairs(int count,
       sides.push_back({{std::min(a, b), std::max(a, b)}, i, k});
     }
   }
-  std::sort(sides.begin(), sides.end(), [](const Side& x, const Side& y) {
+  // The keys are distinct, so the parallel sort gives std::sort's order.
+  parallelSort(sides, [](const Side& x, const Side& y) {
     return std::tie(x.edge, x.face, x.corner) < std::tie(y.edge, y.face, y.corner);
   });
-  std::vector<std::pair<int, int>> out;
-  for (size_t k = 0; k < sides.size();) {
-    size_t end = k + 1;
-    while (end < sides.size() && sides[end].edge == sides[k].edge) ++end;
-    for (size_t a = k; a < end && end - k > 1; ++a) {
-      const Side& x = sides[a];
-      const CheckedTriangle& t = face(x.face);
-      const Vec3 &p = t.points[size_t((x.corner + 1) % 3)], &q = t.points[size_t((x.corner + 2) % 3)];
-      const Vec3 e = (q - p).normalized();
-      Vec3 u = t.points[size_t(x.corner)] - p;
-      Vec3 n = (t.points[1] - t.points[0]).cross(t.points[2] - t.points[0]);
-      u -= u.dot(e) * e;
-      n -= n.dot(e) * e;
-      if (!(u.norm() > 0) || !(n.norm() > 0)) continue;
-      u.normalize(), n.normalize();
-      double nearest = 360.0;
-      int next = -1;
-      for (size_t b = k; b < end; ++b) {
-        if (sides[b].face == x.face) continue;
-        Vec3 w = face(sides[b].face).points[size_t(sides[b].corner)] - p;
-        w -= w.dot(e) * e;
-        if (!(w.norm() > 0)) continue;
-        double turn = std::atan2(w.dot(n), w.dot(u)) * 180.0 / M_PI;
-        if (turn <= 0) turn += 360.0;
-        if (turn < nearest) nearest = turn, next = sides[b].face;
+  // The edges' groups in parallel chunks (a chunk takes the groups that start in it); the
+  // pairs are sorted at the end, so the chunks' order does not matter.
+  constexpr size_t kSidesPerChunk = 16384;
+  std::vector<std::vector<std::pair<int, int>>> outOfChunk((sides.size() + kSidesPerChunk - 1) / kSidesPerChunk);
+  parallelChunks(sides.size(), kSidesPerChunk, [&](size_t chunkBegin, size_t chunkEnd) {
+    std::vector<std::pair<int, int>>& out = outOfChunk[chunkBegin / kSidesPerChunk];
+    size_t k = chunkBegin;
+    while (k > 0 && k < chunkEnd && sides[k].edge == sides[k - 1].edge) ++k;
+    while (k < chunkEnd) {
+      size_t end = k + 1;
+      while (end < sides.size() && sides[end].edge == sides[k].edge) ++end;
+      for (size_t a = k; a < end && end - k > 1; ++a) {
+        const Side& x = sides[a];
+        const CheckedTriangle& t = face(x.face);
+        const Vec3 &p = t.points[size_t((x.corner + 1) % 3)], &q = t.points[size_t((x.corner + 2) % 3)];
+        const Vec3 e = (q - p).normalized();
+        Vec3 u = t.points[size_t(x.corner)] - p;
+        Vec3 n = (t.points[1] - t.points[0]).cross(t.points[2] - t.points[0]);
+        u -= u.dot(e) * e;
+        n -= n.dot(e) * e;
+        if (!(u.norm() > 0) || !(n.norm() > 0)) continue;
+        u.normalize(), n.normalize();
+        double nearest = 360.0;
+        int next = -1;
+        for (size_t b = k; b < end; ++b) {
+          if (sides[b].face == x.face) continue;
+          Vec3 w = face(sides[b].face).points[size_t(sides[b].corner)] - p;
+          w -= w.dot(e) * e;
+          if (!(w.norm() > 0)) continue;
+          double turn = std::atan2(w.dot(n), w.dot(u)) * 180.0 / M_PI;
+          if (turn <= 0) turn += 360.0;
+          if (turn < nearest) nearest = turn, next = sides[b].face;
+        }
+        if (next >= 0 && nearest < maxDeg) out.emplace_back(x.face, next);
       }
-      if (next >= 0 && nearest < maxDeg) out.emplace_back(x.face, next);
+      k = end;
     }
-    k = end;
-  }
+  });
+  std::vector<std::pair<int, int>> out;
+  for (const auto& pairs : outOfChunk) out.insert(out.end(), pairs.begin(), pairs.end());
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
   return out;
@@ -291,10 +307,10 @@ CollisionRepairStats repairCollisions(const mesh::Mesh& m, const model::Model& m
                                       const RepairOptions& repair, double clearance) {
   CollisionRepairStats stats;
   ExposedFaces faces = exposedFaces(m, model, curves, triangles, layered, clearance);
-  std::vector<Box3> bounds;
-  for (size_t i = 0; i < faces.checked.size(); ++i)
-    bounds.push_back(int(i) < faces.layerTops ? boundOfTop(curves, triangles[i], clearance)
-                                              : boxOf(faces.checked[i].points));
+  std::vector<Box3> bounds(faces.checked.size());
+  parallelFor(faces.checked.size(), 2048, [&](size_t i) {
+    bounds[i] = int(i) < faces.layerTops ? boundOfTop(curves, triangles[i], clearance) : boxOf(faces.checked[i].points);
+  });
   const std::vector<int> faceOf = faces.faceOf;
   const int layerTops = faces.layerTops;
   stats.checkedFaces = int(faces.checked.size());
