@@ -17,10 +17,14 @@
 // entities of one dimension, appended in the order they are made. A tet that repeats
 // another one (of the mesh or of the batch) is refused as buildEntity refuses it, found
 // after the upward lists are filled: the other one is then upward of its first face.
+//
+// On several threads, a batch's upward lists are filled while the next batch's faces are
+// grouped: the grouping reads only the tets and writes only its scratch.
 #include <algorithm>
 #include <array>
 #include <atomic>
 #include <cstdint>
+#include <exception>
 #include <optional>
 #include <string>
 #include <unordered_map>
@@ -104,6 +108,17 @@ struct Mesh::SharedEntities {
   std::unordered_map<std::array<int32_t, 2>, Entity, KeyHash> edges;
 };
 
+struct Mesh::BatchFaces {
+  std::vector<std::array<int32_t, 3>> keys;  // per slot (tet * 4 + local face): sorted vertices
+  std::vector<uint32_t> first;               // per slot: the first slot with its key
+};
+
+struct Mesh::BatchLinks {
+  std::vector<int32_t> edges, faces;  // the new edges and faces, in creation order
+  std::vector<char> hasNewFace;       // per tet: one of its faces is new
+  std::vector<int32_t> firstFace;     // per tet: its first face's index
+};
+
 std::vector<Entity> Mesh::buildTets(std::span<const std::array<Entity, 4>> tets, std::span<const EntityId> on,
                                     size_t batch, std::span<const Entity> shared) {
   GALM_CHECK(on.size() == tets.size(), "buildTets needs one classification per tet");
@@ -160,17 +175,38 @@ std::vector<Entity> Mesh::buildTets(std::span<const std::array<Entity, 4>> tets,
   std::vector<Entity> made;
   resizePrefaulted(made, tets.size());
   std::vector<int32_t> headOf(size_t(capacity(Topo::Vertex)), -1);
+  auto tetsOf = [&](size_t first) { return tets.subspan(first, std::min(batch, tets.size() - first)); };
+  auto onOf = [&](size_t first) { return on.subspan(first, std::min(batch, tets.size() - first)); };
+  BatchFaces faces = groupBatchFaces(tetsOf(0), onOf(0), headOf);
   for (size_t first = 0; first < tets.size(); first += batch) {
-    const size_t count = std::min(batch, tets.size() - first);
+    const size_t count = std::min(batch, tets.size() - first), next = first + count;
     // After the first batch, the faces and edges the earlier ones made are in the mesh too.
-    buildTetBatch(tets.subspan(first, count), on.subspan(first, count), made.data() + first, headOf,
-                  sharedEntities && first == 0 ? &*sharedEntities : nullptr);
+    const BatchLinks links = buildTetBatch(tetsOf(first), onOf(first), made.data() + first, headOf,
+                                           sharedEntities && first == 0 ? &*sharedEntities : nullptr,
+                                           std::move(faces));
+    const std::span<const Entity> madeHere(made.data() + first, count);
+    if (next < tets.size()) {
+      // A refused tet of the next batch is reported once this batch is linked: an error
+      // escaping parallelInvoke would cancel the linking if it had not started yet.
+      std::exception_ptr refused;
+      parallelInvoke([&] { linkTetBatch(tetsOf(first), madeHere, links); },
+                     [&] {
+                       try {
+                         faces = groupBatchFaces(tetsOf(next), onOf(next), headOf);
+                       } catch (...) {
+                         refused = std::current_exception();
+                       }
+                     });
+      if (refused) std::rethrow_exception(refused);
+    } else {
+      linkTetBatch(tetsOf(first), madeHere, links);
+    }
   }
   return made;
 }
 
-void Mesh::buildTetBatch(std::span<const std::array<Entity, 4>> tets, std::span<const EntityId> on, Entity* made,
-                         std::vector<int32_t>& headOf, const SharedEntities* shared) {
+Mesh::BatchFaces Mesh::groupBatchFaces(std::span<const std::array<Entity, 4>> tets, std::span<const EntityId> on,
+                                       std::vector<int32_t>& headOf) const {
   const size_t n = tets.size();
   for (size_t t = 0; t < n; ++t) {
     GALM_CHECK(on[t].valid() && on[t].dim >= 3, "a tet must be classified on dimension >= its own");
@@ -179,19 +215,29 @@ void Mesh::buildTetBatch(std::span<const std::array<Entity, 4>> tets, std::span<
       for (int j = i + 1; j < 4; ++j) GALM_CHECK(tets[t][i] != tets[t][j], "a tet repeats a vertex");
     }
   }
-
   // Faces: every tet's four, in its local face order.
+  BatchFaces faces;
+  faces.keys.resize(4 * n);
+  parallelFor(faces.keys.size(), kChunk, [&](size_t s) {
+    const std::span<const int8_t> local = downVerticesOf(Topo::Tet, int(s % 4));
+    const std::array<Entity, 4>& v = tets[s / 4];
+    faces.keys[s] = sortedKey<3>({v[local[0]].index, v[local[1]].index, v[local[2]].index});
+  });
+  faces.first = firstSlots(faces.keys, headOf);
+  return faces;
+}
+
+Mesh::BatchLinks Mesh::buildTetBatch(std::span<const std::array<Entity, 4>> tets, std::span<const EntityId> on,
+                                     Entity* made, std::vector<int32_t>& headOf, const SharedEntities* shared,
+                                     BatchFaces faces) {
+  const size_t n = tets.size();
   auto faceVertices = [&](uint32_t slot) {
     const std::span<const int8_t> local = downVerticesOf(Topo::Tet, int(slot % 4));
     const std::array<Entity, 4>& v = tets[slot / 4];
     return std::array<Entity, 3>{v[local[0]], v[local[1]], v[local[2]]};
   };
-  std::vector<std::array<int32_t, 3>> faceKeys(4 * n);
-  parallelFor(faceKeys.size(), kChunk, [&](size_t s) {
-    const std::array<Entity, 3> f = faceVertices(uint32_t(s));
-    faceKeys[s] = sortedKey<3>({f[0].index, f[1].index, f[2].index});
-  });
-  const std::vector<uint32_t> firstFace = firstSlots(faceKeys, headOf);
+  std::vector<std::array<int32_t, 3>>& faceKeys = faces.keys;
+  const std::vector<uint32_t>& firstFace = faces.first;
   // Each distinct face looked up in the mesh as it is now, once (at its first slot). A face
   // exists only if each of its vertices has an edge already (a vertex first used in this
   // batch has none): a cheap test that spares the batch's inner faces the search. The
@@ -265,8 +311,8 @@ void Mesh::buildTetBatch(std::span<const std::array<Entity, 4>> tets, std::span<
   std::vector<uint32_t> newEdges;  // first slots of the new edges, in creation order
   for (uint32_t s = 0; s < edgeOfSlot.size(); ++s)
     if (firstEdge[s] == s && !edgeOfSlot[s].valid()) newEdges.push_back(s);
-  const std::vector<int32_t> edgeIndex = allocateMany(Topo::Edge, newEdges.size());
-  const std::vector<int32_t> faceIndex = allocateMany(Topo::Triangle, newFaces.size());
+  std::vector<int32_t> edgeIndex = allocateMany(Topo::Edge, newEdges.size());
+  std::vector<int32_t> faceIndex = allocateMany(Topo::Triangle, newFaces.size());
   const std::vector<int32_t> tetIndex = allocateMany(Topo::Tet, n);
   {
     Store& st = store(Topo::Edge);
@@ -305,19 +351,29 @@ void Mesh::buildTetBatch(std::span<const std::array<Entity, 4>> tets, std::span<
       made[t] = Entity{Topo::Tet, tetIndex[t]};
     });
   }
-  for (const int32_t e : edgeIndex) linkUp(Entity{Topo::Edge, e});
-  for (const int32_t f : faceIndex) linkUp(Entity{Topo::Triangle, f});
-  for (const Entity t : std::span<const Entity>(made, n)) linkUp(t);
+  BatchLinks links;
+  links.edges = std::move(edgeIndex);
+  links.faces = std::move(faceIndex);
+  links.hasNewFace.assign(n, 0);
+  for (const uint32_t slot : newFaces) links.hasNewFace[slot / 4] = 1;
+  links.firstFace.resize(n);
+  for (size_t t = 0; t < n; ++t) links.firstFace[t] = faceOfSlot[firstFace[4 * t]].index;
+  return links;
+}
+
+void Mesh::linkTetBatch(std::span<const std::array<Entity, 4>> tets, std::span<const Entity> made,
+                        const BatchLinks& links) {
+  for (const int32_t e : links.edges) linkUp(Entity{Topo::Edge, e});
+  for (const int32_t f : links.faces) linkUp(Entity{Topo::Triangle, f});
+  for (const Entity t : made) linkUp(t);
   // A tet whose four faces all existed before it may repeat another tet (one of this batch
   // or an earlier one): that one is then upward of its first face too.
-  std::vector<char> hasNewFace(n, 0);
-  for (const uint32_t slot : newFaces) hasNewFace[slot / 4] = 1;
-  parallelChunks(n, kChunk, [&](size_t begin, size_t end) {
+  parallelChunks(made.size(), kChunk, [&](size_t begin, size_t end) {
     for (size_t t = begin; t < end; ++t) {
-      if (hasNewFace[t]) continue;
+      if (links.hasNewFace[t]) continue;
       std::array<Entity, 4> sorted = tets[t];
       std::sort(sorted.begin(), sorted.end());
-      for (Entity u : up(Entity{Topo::Triangle, faceOfSlot[firstFace[4 * t]].index})) {
+      for (Entity u : up(Entity{Topo::Triangle, links.firstFace[t]})) {
         if (u.topo != Topo::Tet || u == made[t]) continue;
         EntityList uv = vertices(u);
         std::sort(uv.items.begin(), uv.items.begin() + uv.count);

@@ -220,10 +220,19 @@ class Mesh {
   void prefaultGrowth(Topo t, size_t extra);
   // The faces and edges of buildTets' `shared` triangles, by their sorted vertex indices.
   struct SharedEntities;
-  // One batch of buildTets; the tets made go to made[0 .. tets.size()). headOf: scratch,
-  // one -1 per vertex index, kept so between batches. shared: nullptr, or buildTets'.
-  void buildTetBatch(std::span<const std::array<Entity, 4>> tets, std::span<const EntityId> on, Entity* made,
-                     std::vector<int32_t>& headOf, const SharedEntities* shared);
+  // A batch of buildTets in three steps: its faces grouped by their vertices (the batch
+  // alone: checks, keys, first slots); the entities made and their records written (the
+  // mesh as the earlier batches left it); the upward lists filled and repeated tets
+  // refused. The first step of a batch reads nothing the last step of the one before it
+  // writes, so the two run at once. headOf: scratch, one -1 per vertex index, kept so
+  // between batches. shared: nullptr, or buildTets'. made: the batch's tets' slots.
+  struct BatchFaces;
+  struct BatchLinks;
+  BatchFaces groupBatchFaces(std::span<const std::array<Entity, 4>> tets, std::span<const EntityId> on,
+                             std::vector<int32_t>& headOf) const;
+  BatchLinks buildTetBatch(std::span<const std::array<Entity, 4>> tets, std::span<const EntityId> on, Entity* made,
+                           std::vector<int32_t>& headOf, const SharedEntities* shared, BatchFaces faces);
+  void linkTetBatch(std::span<const std::array<Entity, 4>> tets, std::span<const Entity> made, const BatchLinks& links);
   // buildEntity after its argument checks (recursion on the sub-entities skips them).
   Entity buildChecked(Topo t, EntityId on, std::span<const Entity> vertices);
   void linkUp(Entity e);

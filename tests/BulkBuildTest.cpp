@@ -2,8 +2,10 @@
 // mesh with no free slot or with one to reuse.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "common/Error.h"
@@ -227,4 +229,32 @@ TEST(BulkBuild, ATetRepeatedInALaterBatchIsRefused) {
   s.on.push_back(EntityId{3, 0});
   mesh::Mesh bulk = s.vertices;
   EXPECT_THROW(bulk.buildTets(s.tets, s.on), Error);
+}
+
+// On two threads a batch's faces are grouped while the batch before it fills its upward
+// lists: a tet that repeats a vertex in a later batch is still refused, with the message
+// of the check, and the batches before it are built whole (a strip is no closed mesh, so
+// verify() does not apply).
+TEST(BulkBuild, ABadTetInALaterBatchIsRefusedWhileTheBatchBeforeIsLinked) {
+  Strip s = stripOf(50);
+  s.tets[37] = {s.tets[37][0], s.tets[37][1], s.tets[37][1], s.tets[37][3]};
+  for (int threads : {1, 2}) {
+    SCOPED_TRACE(std::to_string(threads) + " threads");
+    setThreadCount(threads);
+    mesh::Mesh bulk = s.vertices;
+    try {
+      bulk.buildTets(s.tets, s.on, 7);
+      ADD_FAILURE() << "not refused";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("repeats a vertex"), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(bulk.count(Topo::Tet), 35) << "the five batches before the bad one";
+    // Their faces each list their tets: the fifth batch was linked, not cut short.
+    for (const Entity t : bulk.entities(3))
+      for (const Entity f : bulk.downs(t)) {
+        const auto up = bulk.up(f);
+        EXPECT_NE(std::find(up.begin(), up.end(), t), up.end());
+      }
+  }
+  setThreadCount(0);
 }

@@ -3,6 +3,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include <algorithm>
 #include <memory>
@@ -27,6 +28,15 @@ void setThreadCount(int threads) {
 
 int threadCount() {
   return int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+}
+
+void parallelInvoke(const std::function<void()>& a, const std::function<void()>& b) {
+  if (threadCount() == 1) {
+    a();
+    b();
+    return;
+  }
+  tbb::parallel_invoke(a, b);
 }
 
 void parallelChunks(size_t n, size_t grain, const std::function<void(size_t, size_t)>& body) {

@@ -24,6 +24,11 @@ int threadCount();
 /// grain. body must only touch what belongs to its own items.
 void parallelChunks(size_t n, size_t grain, const std::function<void(size_t, size_t)>& body);
 
+/// Calls a() and b(), possibly at once on two threads (one thread: a, then b). They must
+/// not touch what the other writes. An exception from one may keep the other from running
+/// at all, and is rethrown here: catch it inside where the other must run.
+void parallelInvoke(const std::function<void()>& a, const std::function<void()>& b);
+
 /// Calls body(i) for every i in [0, n), possibly on several threads at once.
 template <class Body>
 void parallelFor(size_t n, size_t grain, const Body& body) {
