@@ -13,12 +13,12 @@ size_t peakResidentBytes();
 /// Faults in the pages of [begin, begin + bytes) that lie wholly inside it, on the threads
 /// parallel work may use (Parallel.h), without changing what the memory holds. For memory
 /// about to be filled by one thread: under a hypervisor a first touch of a page costs what
-/// the host's own fault costs, and two threads fault twice as fast as one. A no-op where
-/// the kernel cannot (Linux before 5.14, other systems).
+/// the host's own fault costs (1.3 s/GB here), and two threads fault it 1.9x as fast as
+/// one. A no-op where the kernel cannot (Linux before 5.14, other systems).
 void prefault(void* begin, size_t bytes);
 
-/// v.resize(n) (or v.resize(n, value)), with the new elements' pages faulted in on all threads first (prefault):
-/// for a large vector that one thread would otherwise first-touch while filling it.
+/// v.resize(n) (or v.resize(n, value)), with the new elements' pages faulted in on all
+/// threads first (prefault): for a large vector one thread would first-touch as it fills.
 template <class Vector, class... Value>
 void resizePrefaulted(Vector& v, size_t n, const Value&... value) {
   if (n > v.capacity()) v.reserve(n);
