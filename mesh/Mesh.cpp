@@ -26,6 +26,17 @@ bool sameSet(std::span<const Entity> set, const EntityList& verts) {
 
 Mesh::Mesh() = default;
 
+Mesh::Mesh(const Mesh& o) : stores_(o.stores_), points_(o.points_), params_(o.params_) {
+  // The stores' copies share o's blocks until each list takes its own.
+  for (Store& s : stores_)
+    for (UpList& list : s.up) list.adopt(upPool_);
+}
+
+Mesh& Mesh::operator=(const Mesh& o) {
+  if (this != &o) *this = Mesh(o);
+  return *this;
+}
+
 int32_t Mesh::allocate(Topo t) {
   Store& s = store(t);
   int32_t index;
@@ -105,7 +116,7 @@ void Mesh::linkUp(Entity e) {
   const int n = downCountOf(e.topo);
   for (int i = 0; i < n; ++i) {
     Entity d = down(e, i);
-    store(d.topo).up[d.index].push_back(packEntity(e));
+    store(d.topo).up[d.index].push_back(packEntity(e), upPool_);
   }
 }
 
@@ -322,7 +333,7 @@ void Mesh::destroy(Entity e) {
     const int nv = vertexCountOf(e.topo);
     std::fill_n(s.verts.begin() + size_t(e.index) * nv, nv, -1);
   }
-  s.up[e.index].release();
+  s.up[e.index].release(upPool_);
   s.freeList.push_back(e.index);
   --s.live;
 }

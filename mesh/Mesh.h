@@ -109,6 +109,14 @@ struct EntityList {
 class Mesh {
  public:
   Mesh();
+  /// A copy with its own upward lists (their blocks in its own pool).
+  Mesh(const Mesh& o);
+  /// Becomes a copy of o (see the copy constructor).
+  Mesh& operator=(const Mesh& o);
+  /// Takes o's entities and pool; o is left for destruction or assignment.
+  Mesh(Mesh&& o) noexcept = default;
+  /// Takes o's entities and pool, freeing this mesh's.
+  Mesh& operator=(Mesh&& o) noexcept = default;
 
   // ---- creation and deletion (creation requires classification) --------------------
   /// Creates a vertex at x classified on `on`, with parametric coordinates `param` on it
@@ -240,6 +248,7 @@ class Mesh {
   const Store& store(Topo t) const { return stores_[int(t)]; }
 
   std::array<Store, kTopoCount> stores_;
+  UpListPool upPool_;  // the upward lists' heap blocks, of all stores
   std::vector<Vec3> points_;
   std::vector<Vec2> params_;
 };

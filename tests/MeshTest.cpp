@@ -352,3 +352,79 @@ TEST(Quality, RegularAndDegenerateTets) {
   EXPECT_EQ(triangleNormal(Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)), Vec3(0, 0, 1));
   EXPECT_EQ(triangleNormal(Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(2, 0, 0)), Vec3::Zero());
 }
+
+TEST(UpListPool, ListsGrowThroughTheCapacitiesAndFreedBlocksComeBack) {
+  UpListPool pool;
+  // Enough handles for several slabs (the first is 2^18 handles): each list's contents
+  // must survive the others' growth.
+  std::vector<UpList> lists(30000);
+  for (uint32_t k = 0; k < 40; ++k)
+    for (size_t i = 0; i < lists.size(); ++i) lists[i].push_back(uint32_t(i * 100 + k), pool);
+  for (size_t i = 0; i < lists.size(); ++i) {
+    ASSERT_EQ(lists[i].size(), 40u);
+    for (uint32_t k = 0; k < 40; ++k) ASSERT_EQ(lists[i].data()[k], uint32_t(i * 100 + k)) << i;
+  }
+  EXPECT_GT(pool.bytes(), size_t(30000) * 40 * 4) << "a list of 40 holds a block of 62";
+  EXPECT_TRUE(lists[7].erase(7 * 100 + 3));
+  EXPECT_EQ(lists[7].size(), 39u);
+  EXPECT_EQ(lists[7].data()[3], 7u * 100 + 4) << "erase keeps the others' order";
+  EXPECT_FALSE(lists[7].erase(3));
+  // Released and grown again the same way, the lists take the freed blocks: no new slab.
+  const size_t held = pool.bytes();
+  for (UpList& list : lists) list.release(pool);
+  EXPECT_TRUE(lists[0].empty());
+  for (uint32_t k = 0; k < 40; ++k)
+    for (UpList& list : lists) list.push_back(k, pool);
+  EXPECT_EQ(pool.bytes(), held);
+  for (const UpList& list : lists) ASSERT_EQ(list.data()[39], 39u);
+  // Moved, a pool keeps its blocks where they are.
+  UpListPool moved(std::move(pool));
+  EXPECT_EQ(moved.bytes(), held);
+  EXPECT_EQ(pool.bytes(), 0u);
+  lists[0].push_back(40, moved);
+  EXPECT_EQ(lists[0].data()[40], 40u);
+}
+
+TEST(Mesh, ACopyHasItsOwnUpwardLists) {
+  // Eight tets around the z axis: the axis edge has eight faces and its ends twelve edges,
+  // lists on the heap, which copies must not share.
+  Mesh mesh;
+  std::vector<Vec3> points{{0, 0, 0}, {0, 0, 1}};
+  for (int i = 0; i < 8; ++i) points.push_back({std::cos(i * M_PI / 4), std::sin(i * M_PI / 4), 0.5});
+  auto v = makeVertices(mesh, points, kR0);
+  std::vector<std::array<int, 4>> fan;
+  for (int i = 0; i < 8; ++i) fan.push_back({0, 1, 2 + i, 2 + (i + 1) % 8});
+  for (auto& t : fan)
+    if (orient3d(points[size_t(t[0])], points[size_t(t[1])], points[size_t(t[2])], points[size_t(t[3])]) < 0)
+      std::swap(t[2], t[3]);
+  auto tets = buildClosedTets(mesh, v, fan);
+  const Entity axis = mesh.findEdge(v[0], v[1]);
+  ASSERT_EQ(mesh.up(axis).size(), 8u);
+  const Snapshot before = snapshot(mesh);
+  Mesh copy = mesh;
+  EXPECT_EQ(snapshot(copy), before);
+  Mesh assigned;
+  assigned.createVertex(Vec3(5, 5, 5), kR0);
+  assigned = mesh;
+  EXPECT_EQ(snapshot(assigned), before);
+  // Emptying the copies leaves the original as it was, and growing it leaves them empty.
+  for (Mesh* m : {&copy, &assigned}) {
+    for (Entity t : tets) m->destroy(t);
+    for (Entity f : m->entities(2)) m->destroy(f);
+    for (Entity e : m->entities(1)) m->destroy(e);
+    EXPECT_TRUE(m->up(v[0]).empty());
+  }
+  EXPECT_EQ(snapshot(mesh), before);
+  EXPECT_TRUE(verify(mesh).ok()) << verify(mesh).summary();
+  const size_t edgesAtV0 = mesh.up(v[0]).size();
+  EXPECT_EQ(edgesAtV0, 9u) << "the axis and the eight fan edges";
+  for (int i = 0; i < 6; ++i)
+    mesh.buildEntity(Topo::Edge, kR0, std::array{v[0], mesh.createVertex(Vec3(i, 0, -1), kR0)});
+  EXPECT_EQ(mesh.up(v[0]).size(), edgesAtV0 + 6);
+  EXPECT_TRUE(copy.up(v[0]).empty());
+  EXPECT_TRUE(assigned.up(v[0]).empty());
+  // A moved-from mesh's pool is empty, not shared.
+  Mesh moved = std::move(copy);
+  EXPECT_EQ(moved.count(Topo::Tet), 0);
+  EXPECT_EQ(moved.count(Topo::Vertex), 10);
+}
