@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <mutex>
 
 #include "common/Error.h"
 
@@ -13,7 +14,8 @@ namespace galm::attrib {
 // Expression share both and the pointers stay valid.
 struct Expression::Formula {
   mu::Parser parser;
-  double x = 0, y = 0, z = 0;
+  double x = 0, y = 0, z = 0;  // the parser's variables: an evaluation writes them
+  std::mutex evaluating;        // so evaluations of one formula take turns
 };
 
 Expression::Expression() = default;
@@ -71,6 +73,7 @@ Expression Expression::parse(const std::string& text, const SourceMark& mark) {
 
 double Expression::evaluate(const Vec3& p) const {
   if (!formula_) return value_;
+  const std::lock_guard lock(formula_->evaluating);
   formula_->x = p.x();
   formula_->y = p.y();
   formula_->z = p.z();

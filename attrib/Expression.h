@@ -13,7 +13,8 @@
 namespace galm::attrib {
 
 /// A constant or a formula in x, y, z. Cheap to copy (the compiled formula is shared).
-/// Evaluation is not thread-safe: copies share one evaluator.
+/// Evaluation is thread-safe: the copies of a formula share one evaluator, and their
+/// evaluations take turns (a constant's need none).
 class Expression {
  public:
   /// The constant 0 with no source (for default-constructed records).

@@ -27,13 +27,13 @@
 #include <exception>
 #include <optional>
 #include <string>
-#include <unordered_map>
 #include <utility>
 #include <vector>
 
 #include "common/Memory.h"
 #include "common/Parallel.h"
 #include "mesh/Mesh.h"
+#include "mesh/VertexKeyTable.h"
 
 namespace galm::mesh {
 
@@ -87,25 +87,11 @@ std::vector<uint32_t> firstSlots(const std::vector<std::array<int32_t, N>>& keys
   return first;
 }
 
-// A hash of a sorted vertex key (splitmix64's finaliser over the indices).
-struct KeyHash {
-  template <size_t N>
-  size_t operator()(const std::array<int32_t, N>& k) const {
-    uint64_t h = 0x9E3779B97F4A7C15ull;
-    for (const int32_t v : k) {
-      h ^= uint64_t(uint32_t(v)) + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
-      h = (h ^ (h >> 30)) * 0xBF58476D1CE4E5B9ull;
-      h = (h ^ (h >> 27)) * 0x94D049BB133111EBull;
-    }
-    return size_t(h ^ (h >> 31));
-  }
-};
-
 }  // namespace
 
 struct Mesh::SharedEntities {
-  std::unordered_map<std::array<int32_t, 3>, Entity, KeyHash> faces;
-  std::unordered_map<std::array<int32_t, 2>, Entity, KeyHash> edges;
+  VertexKeyTable<3, Entity> faces;  // the shared triangles
+  VertexKeyTable<2, Entity> edges;  // their edges (each twice or more: a table keeps the first)
 };
 
 struct Mesh::BatchFaces {
@@ -161,16 +147,22 @@ std::vector<Entity> Mesh::buildTets(std::span<const std::array<Entity, 4>> tets,
   prefaultGrowth(Topo::Edge, freshVertices + n);
   std::optional<SharedEntities> sharedEntities;
   if (!shared.empty()) {
-    sharedEntities.emplace();
-    sharedEntities->faces.reserve(shared.size());
-    sharedEntities->edges.reserve(shared.size() * 3 / 2 + 1);
-    for (const Entity f : shared) {
+    std::vector<std::array<int32_t, 3>> faceKeys(shared.size());
+    std::vector<std::array<int32_t, 2>> edgeKeys(3 * shared.size());
+    std::vector<Entity> edges(3 * shared.size());
+    parallelFor(shared.size(), kChunk, [&](size_t i) {
+      const Entity f = shared[i];
       GALM_CHECK(f.topo == Topo::Triangle && alive(f), "buildTets' shared faces must be live triangles");
       const auto fv = vertices(f);
-      sharedEntities->faces.emplace(sortedKey<3>({fv[0].index, fv[1].index, fv[2].index}), f);
-      for (const Entity e : downs(f))
-        sharedEntities->edges.emplace(sortedKey<2>({down(e, 0).index, down(e, 1).index}), e);
-    }
+      faceKeys[i] = sortedKey<3>({fv[0].index, fv[1].index, fv[2].index});
+      for (size_t j = 0; j < 3; ++j) {
+        const Entity e = down(f, int(j));
+        edges[3 * i + j] = e;
+        edgeKeys[3 * i + j] = sortedKey<2>({down(e, 0).index, down(e, 1).index});
+      }
+    });
+    const size_t vertexCount = size_t(capacity(Topo::Vertex));
+    sharedEntities.emplace(SharedEntities{{faceKeys, shared, vertexCount}, {edgeKeys, edges, vertexCount}});
   }
   std::vector<Entity> made;
   resizePrefaulted(made, tets.size());
@@ -263,8 +255,8 @@ Mesh::BatchLinks Mesh::buildTetBatch(std::span<const std::array<Entity, 4>> tets
       faceOfSlot[s] = findEntity(Topo::Triangle, f);
       return;
     }
-    const auto it = shared->faces.find(sortedKey<3>({f[0].index, f[1].index, f[2].index}));
-    if (it != shared->faces.end()) faceOfSlot[s] = it->second;
+    if (const Entity* found = shared->faces.find(sortedKey<3>({f[0].index, f[1].index, f[2].index})))
+      faceOfSlot[s] = *found;
   });
   searches.clear();
   // The new faces, in the order of their first slots.
@@ -300,8 +292,8 @@ Mesh::BatchLinks Mesh::buildTetBatch(std::span<const std::array<Entity, 4>> tets
       edgeOfSlot[searches[i].second] = findEdge(e[0], e[1]);
       return;
     }
-    const auto it = shared->edges.find(sortedKey<2>({e[0].index, e[1].index}));
-    if (it != shared->edges.end()) edgeOfSlot[searches[i].second] = it->second;
+    if (const Entity* found = shared->edges.find(sortedKey<2>({e[0].index, e[1].index})))
+      edgeOfSlot[searches[i].second] = *found;
   });
   searches = {};
 

@@ -2,7 +2,10 @@
 // and every validation error with its exact line and column.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
+#include <thread>
+#include <vector>
 
 #include "attrib/AttributeSet.h"
 #include "attrib/Expression.h"
@@ -51,6 +54,23 @@ TEST(Expression, ConstantsAndFormulas) {
               0.005 + std::pow(x, 0.2) * std::exp(std::pow(x, 0.2)) / (50 * std::exp(1.0)), 1e-12);
   EXPECT_NEAR(Expression::parse("x + 2*y + 3*z + e", m).evaluate(Vec3(1, 1, 1)), 6 + M_E, 1e-12);
   EXPECT_TRUE(std::isnan(Expression::parse("sqrt(x)", m).evaluate(Vec3(-1, 0, 0))));
+}
+
+// The layer stage evaluates the attribute formulas from several threads at once; copies of
+// one formula share its evaluator.
+TEST(Expression, CopiesOfAFormulaEvaluateRightOnSeveralThreadsAtOnce) {
+  const Expression f = Expression::parse("x + 2*y + 3*z", SourceMark{"f", 1, 1});
+  std::atomic<int> wrong{0};
+  std::vector<std::thread> threads;
+  for (int k = 0; k < 4; ++k)
+    threads.emplace_back([f, k, &wrong] {
+      for (int i = 0; i < 20000; ++i) {
+        const Vec3 p(k, i, -k);
+        if (f.evaluate(p) != double(k) + 2.0 * i - 3.0 * k) ++wrong;
+      }
+    });
+  for (std::thread& t : threads) t.join();
+  EXPECT_EQ(wrong.load(), 0);
 }
 
 TEST(Expression, ParseErrorIsLocated) {

@@ -11,15 +11,19 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <iostream>
 #include <memory>
 #include <set>
 #include <string>
+#include <thread>
 
 #include "attrib/AttributeSet.h"
 #include "common/Error.h"
+#include "common/Parallel.h"
 #include "driver/Pipeline.h"
 #include "layers/LayerGrowth.h"
 #include "layers/LayerReport.h"
@@ -150,6 +154,65 @@ TEST(LayerJunction, BoxOnAFloorGrowsItsLayersOntoTheFloor) {
   EXPECT_TRUE(report.peeledFaces.empty());
   EXPECT_EQ(expectBoundaryCurvesOnTheirFaces(m, run.layers), footVertices + 4);
   expectFirstHeights(run.result, m, box, 0.95, 0.98);
+}
+
+// The growth curves are made in parallel (each subset's stack, direction and junction
+// choice at once); a stack that cannot be given at some vertices must still name the
+// first of them, in the order of the vertices, whatever the thread count.
+TEST(LayerJunction, AStackThatCannotBeGivenNamesTheSameVertexOnAnyThreadCount) {
+  const double h = 1.0, a = 0.3;
+  const model::Model m = model::makeBoxOnFloor(a, 0.4, h);
+  const std::set<int> box = facesWhere(m, [&](const Vec3& c) {
+    return std::abs(c.x()) <= a + 1e-9 && std::abs(c.y()) <= a + 1e-9 && c.z() > -h + 1e-9 &&
+           c.z() < -h + 0.4 + 1e-9;
+  });
+  ASSERT_EQ(box.size(), 5u);
+  surface::SurfaceOptions so;
+  so.size = 0.04;  // some thousand subsets: several parallel chunks of them
+  const mesh::Mesh surface = surface::meshSurface(m, so);
+  // Layers on the box; none where x > 0.05 and z above -h + 0.3: no face's centroid is
+  // there (so every box face is layered), but many mesh vertices are, on three faces.
+  auto fails = [&](const Vec3& x) { return x.x() > 0.05 && x.z() > -h + 0.3; };
+  // The first vertex (by index: the curves' order) where it fails answers last, so that on
+  // several threads the others fail first.
+  Vec3 first(0, 0, 0);
+  auto onBox = [&](mesh::Entity v) {
+    for (mesh::Entity t : surface.computeAdjacent(v, 2))
+      if (box.count(surface.classification(t).tag)) return true;
+    return false;
+  };
+  for (mesh::Entity v : surface.entities(0))
+    if (fails(surface.point(v)) && onBox(v)) {
+      first = surface.point(v);
+      break;
+    }
+  ASSERT_TRUE(fails(first));
+  const attrib::LayerStack stack = attrib::resolveLayers(attrib::LayerParams{kFirst, {}, 1.2, 5.0});
+  const layers::LayerSpecSource specs = [&](FaceUse use, const Vec3& x) -> std::optional<attrib::LayerStack> {
+    if (!box.count(use.face)) return std::nullopt;
+    if (!fails(x)) return stack;
+    if (x == first) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    return attrib::LayerStack{};
+  };
+  std::vector<std::string> messages;
+  for (int threads : {1, 2, 4}) {
+    setThreadCount(threads);
+    mesh::Mesh copy = surface;
+    try {
+      layers::growLayers(copy, m, specs);
+      ADD_FAILURE() << "a stack of no layers on a layered face is an error";
+    } catch (const Error& e) {
+      messages.push_back(e.what());
+    }
+  }
+  setThreadCount(0);
+  ASSERT_EQ(messages.size(), 3u);
+  char at[96];
+  std::snprintf(at, sizeof at, "(%.6g, %.6g, %.6g)", first.x(), first.y(), first.z());
+  EXPECT_NE(messages[0].find(std::string("has layers but none are given at ") + at), std::string::npos)
+      << messages[0];
+  EXPECT_EQ(messages[1], messages[0]) << "2 threads";
+  EXPECT_EQ(messages[2], messages[0]) << "4 threads";
 }
 
 // A cylinder through the floor and the top of a box, at 90 degrees and at 60: layers on

@@ -10,6 +10,7 @@
 #include "common/Predicates.h"
 #include "mesh/Mesh.h"
 #include "mesh/Quality.h"
+#include "mesh/VertexKeyTable.h"
 #include "mesh/Verify.h"
 #include "MeshTestUtil.h"
 
@@ -427,4 +428,25 @@ TEST(Mesh, ACopyHasItsOwnUpwardLists) {
   Mesh moved = std::move(copy);
   EXPECT_EQ(moved.count(Topo::Tet), 0);
   EXPECT_EQ(moved.count(Topo::Vertex), 10);
+}
+
+TEST(VertexKeyTable, FindsEachKeyByItsVerticesAndNothingElse) {
+  // Keys around vertex 2 (several in its row), one with a repeated key, one vertex unused.
+  const std::vector<std::array<int32_t, 3>> keys{{2, 5, 7}, {0, 1, 2}, {2, 3, 5}, {2, 5, 6}, {2, 3, 5}, {4, 5, 7}};
+  const std::vector<int> values{10, 11, 12, 13, 14, 15};
+  const VertexKeyTable<3, int> table(keys, values, 8);
+  for (size_t i = 0; i < keys.size(); ++i) {
+    const int* found = table.find(keys[i]);
+    ASSERT_NE(found, nullptr) << i;
+    EXPECT_EQ(*found, i == 4 ? 12 : values[i]) << "a repeated key gives its first value";
+  }
+  for (const std::array<int32_t, 3>& absent : std::vector<std::array<int32_t, 3>>{
+           {2, 5, 8}, {2, 6, 7}, {3, 5, 7}, {1, 2, 3}, {7, 8, 9}, {9, 10, 11}, {-1, 2, 3}})
+    EXPECT_EQ(table.find(absent), nullptr) << absent[0] << " " << absent[1] << " " << absent[2];
+  const std::vector<std::array<int32_t, 2>> edges{{0, 3}, {3, 4}};
+  const std::vector<char> marks{'a', 'b'};
+  const VertexKeyTable<2, char> edgeTable(edges, marks, 5);
+  EXPECT_EQ(*edgeTable.find({3, 4}), 'b');
+  EXPECT_EQ(edgeTable.find({0, 4}), nullptr);
+  EXPECT_THROW((VertexKeyTable<2, char>(edges, marks, 4)), Error) << "vertex 4 is beyond the table's 4";
 }

@@ -4,7 +4,9 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <map>
+#include <optional>
 #include <queue>
 #include <set>
 #include <string>
@@ -272,81 +274,101 @@ void LayerGrower::startAttempt() {
 // a boundary growth curve on it where 5.6's checks accept one, else a curve without layers.
 void LayerGrower::makeGrowthCurves() {
   std::vector<GrowthCurve>& curves = result.curves;
-  // The growth directions (4.2), each from its subset's normals alone: in parallel, in
-  // the order of the loop below.
+  // Each subset's curve from the subset alone, in parallel: its growth direction (4.2), its
+  // region, its layer stack and, beside a face without layers, its boundary-curve choice
+  // (5.6). Then the curves are taken in the order of the subsets, by vertex. An error (a
+  // stack the laws cannot give at a vertex) is kept with its subset and thrown in that
+  // order, so that the same input reports the same vertex whatever the thread count.
+  struct SubsetCurve {
+    int vertex = -1, indexAtVertex = 0, countAtVertex = 0;
+    std::vector<Vec3> normals;
+    Vec3 direction = Vec3::Zero();
+    int region = -1;
+    attrib::LayerStack stack;
+    bool ended = false;
+    int junction = -1, junctionFace = -1;
+    std::vector<int> junctionFaces;
+    std::optional<GrowthCurve> curve;
+    std::exception_ptr error;
+  };
+  std::vector<SubsetCurve> made;
   std::vector<const FaceUseSubset*> ordered;
-  for (const auto& [vi, list] : subsetsOfVertex) ordered.insert(ordered.end(), list.begin(), list.end());
-  std::vector<std::vector<Vec3>> normalsOf(ordered.size());
-  std::vector<GrowthDirection> directionOf(ordered.size());
-  parallelFor(ordered.size(), 1024, [&](size_t i) {
-    for (MeshFaceUse u : ordered[i]->uses) normalsOf[i].push_back(normalOf(m, u));
-    directionOf[i] = growthDirection(normalsOf[i], options.direction);
-  });
-  size_t nextSubset = 0;
-  curveAt.assign(2 * size_t(m.capacity(Topo::Triangle)), {-1, -1, -1});
-  for (const auto& [vi, list] : subsetsOfVertex) {
-    const Entity v{Topo::Vertex, vi};
-    const Vec3& x = m.point(v);
+  for (const auto& [vi, list] : subsetsOfVertex)
     for (size_t j = 0; j < list.size(); ++j) {
-      const FaceUseSubset& subset = *list[j];
-      const int region = *model.regionOf(modelUseOf(m, subset.uses.front()));
+      ordered.push_back(list[j]);
+      SubsetCurve& k = made.emplace_back();
+      k.vertex = vi;
+      k.indexAtVertex = int(j);
+      k.countAtVertex = int(list.size());
+    }
+  parallelFor(ordered.size(), 256, [&](size_t i) {
+    SubsetCurve& out = made[i];
+    try {
+      const FaceUseSubset& subset = *ordered[i];
+      const Entity v{Topo::Vertex, out.vertex};
+      const Vec3& x = m.point(v);
+      for (MeshFaceUse u : subset.uses) out.normals.push_back(normalOf(m, u));
+      const GrowthDirection dir = growthDirection(out.normals, options.direction);
+      out.region = *model.regionOf(modelUseOf(m, subset.uses.front()));
       for (MeshFaceUse u : subset.uses)
-        GALM_CHECK(*model.regionOf(modelUseOf(m, u)) == region,
-                   "a face-use subset spans two regions");
-      const std::vector<Vec3>& normals = normalsOf[nextSubset];
-      const GrowthDirection& dir = directionOf[nextSubset++];
-      const attrib::LayerStack stack = subsetStack(m, subset, specs, x);
+        GALM_CHECK(*model.regionOf(modelUseOf(m, u)) == out.region, "a face-use subset spans two regions");
+      out.stack = subsetStack(m, subset, specs, x);
       Vec3 d = dir.direction;
-      if (!(d.norm() > 0)) d = normals.front();
+      if (!(d.norm() > 0)) d = out.normals.front();
       // No direction every face use sees (a needle-like corner): no layers here, the
       // neighbours transition down to it. A face without layers next to it: a boundary
       // growth curve on that face (5.6), or, where the checks reject it, the same.
-      bool ended = !dir.visible;
+      out.ended = !dir.visible;
       EntityId nodesOn{};  // a boundary curve's model edge or face
-      int junction = -1, junctionFace = -1;
-      std::vector<int> junctionFacesHere;
-      if (touchesUnlayered(m, model, v, region, layered)) {
-        JunctionChoice choice = chooseBoundaryCurve(m, model, subset, region, layered, d,
-                                                    stack, options.boundaryCurves);
-        junctionFacesHere = choice.faces;
+      if (touchesUnlayered(m, model, v, out.region, layered)) {
+        JunctionChoice choice = chooseBoundaryCurve(m, model, subset, out.region, layered, d, out.stack,
+                                                    options.boundaryCurves);
+        out.junctionFaces = choice.faces;
         for (int f : choice.faces)
           if (choice.check == JunctionCheck::Accepted && peeled.count(f))
             choice.check = JunctionCheck::Retriangulation;
         if ((choice.check == JunctionCheck::Accepted || choice.check == JunctionCheck::WideAngle) &&
-            peeledCurves.count({vi, region}))
+            peeledCurves.count({out.vertex, out.region}))
           choice.check = JunctionCheck::Retriangulation;
-        junction = int(choice.check);
-        junctionFace = choice.face;
-        ++result.counts.junctionCurves[size_t(junction)];
+        out.junction = int(choice.check);
+        out.junctionFace = choice.face;
         if (choice.check == JunctionCheck::Accepted && dir.visible) {
           d = choice.direction;
           nodesOn = choice.edge >= 0 ? EntityId{1, choice.edge} : EntityId{2, choice.face};
         } else if (choice.check != JunctionCheck::WideAngle) {
-          ended = true;  // (a WideAngle curve is the interior one, d as it is)
+          out.ended = true;  // (a WideAngle curve is the interior one, d as it is)
         }
       }
-      const int c = int(curves.size());
-      curves.push_back(makeInteriorGrowthCurve(v, x, m.classification(v), int(j), d,
-                                               ended ? attrib::LayerStack{} : stack,
-                                               EntityId{3, region}));
+      out.curve = makeInteriorGrowthCurve(v, x, m.classification(v), out.indexAtVertex, d,
+                                          out.ended ? attrib::LayerStack{} : out.stack, EntityId{3, out.region});
       if (nodesOn.valid())
-        for (size_t k = 1; k < curves.back().classification.size(); ++k)
-          curves.back().classification[k] = nodesOn;
-      result.requested.push_back(stack);
-      curveRegion.push_back(region);
-      result.junction.push_back(junction);
-      result.junctionFace.push_back(junctionFace);
-      junctionFaces.push_back(junctionFacesHere);
-      direction.push_back(d.normalized());
-      seenFrom.push_back(normals);
-      endedHere.push_back(ended ? 1 : 0);
-      result.curvesAtBase.push_back(int(list.size()));
-      result.isBlendCurve.push_back(0);
-      for (MeshFaceUse u : subset.uses) {
-        const int k = cornerOf(vi, u.face);
-        GALM_CHECK(k >= 0, "a face-use subset has a use whose triangle is not at its vertex");
-        curveAt[curveSlot(u)][size_t(k)] = c;
-      }
+        for (size_t k = 1; k < out.curve->classification.size(); ++k) out.curve->classification[k] = nodesOn;
+      out.direction = d.normalized();
+    } catch (...) {
+      out.error = std::current_exception();
+    }
+  });
+  curveAt.assign(2 * size_t(m.capacity(Topo::Triangle)), {-1, -1, -1});
+  for (size_t i = 0; i < made.size(); ++i) {
+    SubsetCurve& k = made[i];
+    if (k.error) std::rethrow_exception(k.error);
+    const int c = int(curves.size());
+    curves.push_back(std::move(*k.curve));
+    if (k.junction >= 0) ++result.counts.junctionCurves[size_t(k.junction)];
+    result.requested.push_back(k.stack);
+    curveRegion.push_back(k.region);
+    result.junction.push_back(k.junction);
+    result.junctionFace.push_back(k.junctionFace);
+    junctionFaces.push_back(std::move(k.junctionFaces));
+    direction.push_back(k.direction);
+    seenFrom.push_back(std::move(k.normals));
+    endedHere.push_back(k.ended ? 1 : 0);
+    result.curvesAtBase.push_back(k.countAtVertex);
+    result.isBlendCurve.push_back(0);
+    for (MeshFaceUse u : ordered[i]->uses) {
+      const int corner = cornerOf(k.vertex, u.face);
+      GALM_CHECK(corner >= 0, "a face-use subset has a use whose triangle is not at its vertex");
+      curveAt[curveSlot(u)][size_t(corner)] = c;
     }
   }
 }

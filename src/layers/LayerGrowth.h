@@ -50,7 +50,8 @@ namespace galm::layers {
 
 /// The layers asked for on a model face use, evaluated at a point of its face: nullopt if
 /// the use has no layers. Whether a use is layered at all is decided at its face's
-/// centroid, so the answer must not switch between some and none across one face.
+/// centroid, so the answer must not switch between some and none across one face. It is
+/// called from several threads at once (the growth curves are made in parallel).
 using LayerSpecSource = std::function<std::optional<attrib::LayerStack>(FaceUse, const Vec3&)>;
 
 /// The layer specifications of an attribute set (layersOf + stackAt). The set must outlive

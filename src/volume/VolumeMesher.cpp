@@ -21,28 +21,17 @@
 #include "volume/CanonicalFrame.h"
 #include "volume/TetGenRun.h"
 #include "common/Predicates.h"
+#include "mesh/VertexKeyTable.h"
 
 namespace galm::volume {
 
 namespace {
 
-// TetGen reports failure by throwing an int (tetgen.cxx, terminatetetgen()).
-struct TriKey {
-  std::array<int, 3> v;
-  bool operator==(const TriKey&) const = default;
-};
-struct TriKeyHash {
-  size_t operator()(const TriKey& k) const noexcept {
-    uint64_t h = uint64_t(k.v[0]) * 0x9E3779B97F4A7C15ull;
-    h ^= uint64_t(k.v[1]) + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
-    h ^= uint64_t(k.v[2]) + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
-    return size_t(h);
-  }
-};
-TriKey sortedKey(int a, int b, int c) {
-  std::array<int, 3> v{a, b, c};
+// A triangle's point indices, sorted: its key in a VertexKeyTable.
+std::array<int32_t, 3> sortedKey(int a, int b, int c) {
+  std::array<int32_t, 3> v{a, b, c};
   std::sort(v.begin(), v.end());
-  return TriKey{v};
+  return v;
 }
 
 // A cavity face as TetGen's point indices, in the mesh's orientation (right-hand normal).
@@ -283,10 +272,13 @@ constexpr int kUnset = -2, kOutside = -1;
 // with a point TetGen added is not looked up.
 std::vector<int> regionsOfTets(const mesh::Mesh& m, const std::vector<CavityFace>& faces,
                                const std::vector<BoundaryTri>& tris, const TetGenOutput& out, int inputPoints) {
-  std::unordered_map<TriKey, int, TriKeyHash> triOfKey;
-  triOfKey.reserve(tris.size() * 2);
-  for (int i = 0; i < int(tris.size()); ++i)
-    triOfKey.emplace(sortedKey(tris[i].v[0], tris[i].v[1], tris[i].v[2]), i);
+  std::vector<std::array<int32_t, 3>> keys(tris.size());
+  std::vector<int> index(tris.size());
+  for (size_t i = 0; i < tris.size(); ++i) {
+    keys[i] = sortedKey(tris[i].v[0], tris[i].v[1], tris[i].v[2]);
+    index[i] = int(i);
+  }
+  const mesh::VertexKeyTable<3, int> triOfKey(keys, index, size_t(inputPoints));
 
   const int nt = out.tetCount();
   const int* tv = out.tets.data();
@@ -300,10 +292,10 @@ std::vector<int> regionsOfTets(const mesh::Mesh& m, const std::vector<CavityFace
     for (int j = 0; j < 4; ++j) {
       int a = tv[4 * t + (j + 1) % 4], b = tv[4 * t + (j + 2) % 4], c = tv[4 * t + (j + 3) % 4];
       if (std::max({a, b, c}) >= inputPoints) continue;
-      auto it = triOfKey.find(sortedKey(a, b, c));
-      if (it == triOfKey.end()) continue;
+      const int* tri = triOfKey.find(sortedKey(a, b, c));
+      if (!tri) continue;
       onBoundary[size_t(4 * t + j)] = 1;
-      const BoundaryTri& bt = tris[it->second];
+      const BoundaryTri& bt = tris[size_t(*tri)];
       double side = orient3d(pointAt(bt.v[0]), pointAt(bt.v[1]), pointAt(bt.v[2]), pointAt(tv[4 * t + j]));
       GALM_CHECK(side != 0.0, "flat tet on a boundary triangle");
       int r = side > 0 ? faces[bt.face].above : faces[bt.face].below;
