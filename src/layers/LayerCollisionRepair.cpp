@@ -7,6 +7,7 @@
 #include <tuple>
 
 #include "common/Error.h"
+#include "common/Memory.h"
 #include "common/Parallel.h"
 #include "layers/BoundaryCurves.h"
 #include "layers/LayerCells.h"
@@ -82,7 +83,7 @@ ExposedFaces exposedFaces(const mesh::Mesh& m, const model::Model& model,
                           const std::set<FaceUse>& layered, double clearance) {
   ExposedFaces out;
   // The tops in parallel, each into its own slot.
-  out.checked.resize(triangles.size());
+  resizePrefaulted(out.checked, triangles.size());
   out.active.resize(triangles.size());
   out.faceOf.resize(triangles.size());
   parallelFor(triangles.size(), 2048, [&](size_t i) {
@@ -329,9 +330,14 @@ CollisionRepairStats repairCollisions(const mesh::Mesh& m, const model::Model& m
   std::vector<std::pair<int, int>> pairs = withTops(index.all(kMaxPairs));
   stats.firstPairs = int(pairs.size());
   std::set<int> flat;  // the flat tops, kept up to date as tops move, and the folded ones
-  for (int i = 0; i < layerTops; ++i) {
-    const ColumnTop top = columnTop(curves, triangles[i].curves);
-    if (!top.degenerate && flatTop(curves, triangles[i], index.triangle(i))) flat.insert(i);
+  {
+    std::vector<char> isFlat(size_t(layerTops), 0);
+    parallelFor(size_t(layerTops), 2048, [&](size_t i) {
+      const ColumnTop top = columnTop(curves, triangles[i].curves);
+      isFlat[i] = !top.degenerate && flatTop(curves, triangles[i], index.triangle(int(i)));
+    });
+    for (int i = 0; i < layerTops; ++i)
+      if (isFlat[size_t(i)]) flat.insert(flat.end(), i);
   }
   stats.flatTops = int(flat.size());
   for (int i : foldedTops(index, layerTops, curves, triangles, activeNow)) flat.insert(i);

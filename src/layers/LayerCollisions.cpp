@@ -175,10 +175,15 @@ void CollisionIndex::update(int i, const CheckedTriangle& t, bool active) {
 }
 
 std::vector<std::pair<int, int>> CollisionIndex::all(int maxPairs) const {
+  // All active (the first check of a repair): the triangles as they are, not a copy of
+  // them (on sphere200k the copy was 0.1 s of first-touch faults on one thread).
+  const std::vector<char>& active = impl_->active;
+  if (std::all_of(active.begin(), active.end(), [](char a) { return a != 0; }))
+    return findIntersectingTriangles(impl_->triangles, maxPairs);
   std::vector<CheckedTriangle> list;
   std::vector<int> index;
   for (size_t i = 0; i < impl_->triangles.size(); ++i)
-    if (impl_->active[i]) list.push_back(impl_->triangles[i]), index.push_back(int(i));
+    if (active[i]) list.push_back(impl_->triangles[i]), index.push_back(int(i));
   std::vector<std::pair<int, int>> pairs = findIntersectingTriangles(list, maxPairs);
   for (auto& [i, j] : pairs) i = index[i], j = index[j];
   std::sort(pairs.begin(), pairs.end());

@@ -1,6 +1,7 @@
 #include "layers/LayerConstructs.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <set>
@@ -9,11 +10,15 @@
 #include <vector>
 
 #include "common/Check.h"
+#include "common/Parallel.h"
 #include "layers/MeshManifolds.h"
 
 namespace galm::layers {
 
 namespace {
+
+// Items per parallel chunk of the blends' searches (a few mesh walks each).
+constexpr size_t kBlendSearchChunk = 4096;
 
 using mesh::Entity;
 
@@ -237,47 +242,59 @@ BlendResult buildBlends(const mesh::Mesh& mesh, const std::vector<UseColumn>& us
 
   Fans fans(curves, direction, meshSize, make, options);
 
-  // Edge blends: each pair of face uses across a mesh edge once, from the smaller use.
-  for (const UseColumn& u : uses) {
-    for (int i = 0; i < 3; ++i) {
-      const Entity a = u.vertices[i], b = u.vertices[(i + 1) % 3];
-      const MeshFaceUse w = nextUseOf(mesh, b, u.use);  // runs b -> a
-      const int wc = columnOf(w);
-      if (wc < 0 || !(u.use < w)) continue;
-      const UseColumn& wu = uses[size_t(wc)];
-      if (wu.region != u.region) continue;
-      const int ua = u.curves[i], ub = u.curves[(i + 1) % 3];
-      const int wa = curveAt(a.index, w), wb = curveAt(b.index, w);
-      if (ua == wa && ub == wb) continue;
-      // Into the gap: away from u's third vertex, in u's plane (only for folded edges).
-      const Vec3 e = (mesh.point(b) - mesh.point(a)).normalized();
-      Vec3 in = mesh.point(u.vertices[(i + 2) % 3]) - mesh.point(a);
-      in -= in.dot(e) * e;
-      const Vec3 outward = -in.normalized();
-      // The strip (u_a, w_a, w_b, u_b): fan f at a from u's curve to w's, fan h at b.
-      const std::vector<int> f = fans.between(a, ua, wa, outward);
-      const std::vector<int> h = fans.between(b, ub, wb, outward);
-      const size_t m = f.size() - 1, n = h.size() - 1;
-      size_t fi = 0, hj = 0;
-      while (fi < m || hj < n) {
-        // Advance along the fan that lags behind in proportion (ties: along f).
-        const bool alongF =
-            hj == n || (fi < m && double(fi + 1) * double(n) <= double(hj + 1) * double(m));
-        CurveTriangle t;
-        t.kind = ConstructKind::EdgeBlend;
-        t.region = u.region;
-        t.face = u.face;
-        if (alongF) {
-          t.curves = {f[fi], f[fi + 1], h[hj]};
-          ++fi;
-        } else {
-          t.curves = {f[fi], h[hj + 1], h[hj]};
-          ++hj;
-        }
-        result.triangles.push_back(t);
+  // Edge blends: each pair of face uses across a mesh edge once, from the smaller use. The
+  // edges that need one (their two uses' curves differ) are found first, in parallel: on
+  // most walls there are few or none, and the search reads the mesh only; the blends are
+  // then made in order, as their extra curves are numbered in that order.
+  std::vector<char> blendsEdge(3 * uses.size(), 0);
+  std::vector<MeshFaceUse> across(3 * uses.size());
+  parallelFor(3 * uses.size(), kBlendSearchChunk, [&](size_t slot) {
+    const UseColumn& u = uses[slot / 3];
+    const int i = int(slot % 3);
+    const Entity a = u.vertices[i], b = u.vertices[(i + 1) % 3];
+    const MeshFaceUse w = nextUseOf(mesh, b, u.use);  // runs b -> a
+    const int wc = columnOf(w);
+    if (wc < 0 || !(u.use < w) || uses[size_t(wc)].region != u.region) return;
+    if (u.curves[i] == curveAt(a.index, w) && u.curves[(i + 1) % 3] == curveAt(b.index, w)) return;
+    blendsEdge[slot] = 1;
+    across[slot] = w;
+  });
+  for (size_t slot = 0; slot < blendsEdge.size(); ++slot) {
+    if (!blendsEdge[slot]) continue;
+    const UseColumn& u = uses[slot / 3];
+    const int i = int(slot % 3);
+    const Entity a = u.vertices[i], b = u.vertices[(i + 1) % 3];
+    const MeshFaceUse w = across[slot];
+    const int ua = u.curves[i], ub = u.curves[(i + 1) % 3];
+    const int wa = curveAt(a.index, w), wb = curveAt(b.index, w);
+    // Into the gap: away from u's third vertex, in u's plane (only for folded edges).
+    const Vec3 e = (mesh.point(b) - mesh.point(a)).normalized();
+    Vec3 in = mesh.point(u.vertices[(i + 2) % 3]) - mesh.point(a);
+    in -= in.dot(e) * e;
+    const Vec3 outward = -in.normalized();
+    // The strip (u_a, w_a, w_b, u_b): fan f at a from u's curve to w's, fan h at b.
+    const std::vector<int> f = fans.between(a, ua, wa, outward);
+    const std::vector<int> h = fans.between(b, ub, wb, outward);
+    const size_t m = f.size() - 1, n = h.size() - 1;
+    size_t fi = 0, hj = 0;
+    while (fi < m || hj < n) {
+      // Advance along the fan that lags behind in proportion (ties: along f).
+      const bool alongF =
+          hj == n || (fi < m && double(fi + 1) * double(n) <= double(hj + 1) * double(m));
+      CurveTriangle t;
+      t.kind = ConstructKind::EdgeBlend;
+      t.region = u.region;
+      t.face = u.face;
+      if (alongF) {
+        t.curves = {f[fi], f[fi + 1], h[hj]};
+        ++fi;
+      } else {
+        t.curves = {f[fi], h[hj + 1], h[hj]};
+        ++hj;
       }
-      ++result.edgeBlends;
+      result.triangles.push_back(t);
     }
+    ++result.edgeBlends;
   }
 
   // Vertex blends: walk each manifold of layered uses around a vertex (nextUseOf crosses
@@ -288,18 +305,29 @@ BlendResult buildBlends(const mesh::Mesh& mesh, const std::vector<UseColumn>& us
   usesAt.reserve(3 * uses.size());
   for (const UseColumn& u : uses)
     for (Entity v : u.vertices) usesAt.emplace_back(v.index, u.use);
-  std::sort(usesAt.begin(), usesAt.end());
+  parallelSort(usesAt);  // the pairs are distinct: std::sort's order
+  // Each vertex's run of uses, and whether it has three curves or more (found in parallel;
+  // with two, the edge blends meet along one fan).
+  std::vector<size_t> runStart;
+  for (size_t k = 0; k < usesAt.size(); ++k)
+    if (k == 0 || usesAt[k].first != usesAt[k - 1].first) runStart.push_back(k);
+  runStart.push_back(usesAt.size());
+  std::vector<char> blendsVertex(runStart.size() - 1, 0);
+  parallelFor(blendsVertex.size(), kBlendSearchChunk, [&](size_t r) {
+    std::array<int, 3> seen{};
+    int count = 0;
+    for (size_t k = runStart[r]; k < runStart[r + 1] && count < 3; ++k) {
+      const int c = curveAt(usesAt[k].first, usesAt[k].second);
+      if (std::find(seen.begin(), seen.begin() + count, c) == seen.begin() + count) seen[size_t(count++)] = c;
+    }
+    blendsVertex[r] = count >= 3;
+  });
   std::vector<MeshFaceUse> list;
-  std::vector<int> distinct;
-  for (size_t first = 0; first < usesAt.size();) {
-    const int vi = usesAt[first].first;
+  for (size_t r = 0; r < blendsVertex.size(); ++r) {
+    if (!blendsVertex[r]) continue;
+    const int vi = usesAt[runStart[r]].first;
     list.clear();
-    for (; first < usesAt.size() && usesAt[first].first == vi; ++first) list.push_back(usesAt[first].second);
-    distinct.clear();
-    for (const MeshFaceUse& use : list) distinct.push_back(curveAt(vi, use));
-    std::sort(distinct.begin(), distinct.end());
-    if (std::unique(distinct.begin(), distinct.end()) - distinct.begin() < 3)
-      continue;  // two curves: the edge blends meet along one fan
+    for (size_t k = runStart[r]; k < runStart[r + 1]; ++k) list.push_back(usesAt[k].second);
     const Entity v{mesh::Topo::Vertex, vi};
     std::set<MeshFaceUse> seen;
     for (const MeshFaceUse& start : list) {

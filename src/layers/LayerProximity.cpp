@@ -115,9 +115,10 @@ int limitByProximity(const mesh::Mesh& m, std::vector<GrowthCurve>& curves,
       which.push_back(int(c));
     }
   const std::vector<double> gaps = distancesToWalls(m, rays);
-  int thinned = 0;
-  for (size_t i = 0; i < which.size(); ++i) {
-    GrowthCurve& curve = curves[which[i]];
+  // Each curve on its own (in parallel): its limit from its gap and its base's mesh size.
+  std::vector<char> thinnedHere(which.size(), 0);
+  parallelFor(which.size(), 1024, [&](size_t i) {
+    GrowthCurve& curve = curves[size_t(which[i])];
     // The local mesh size: the mean length of the surface edges at the base vertex.
     double sum = 0;
     int n = 0;
@@ -129,11 +130,11 @@ int limitByProximity(const mesh::Mesh& m, std::vector<GrowthCurve>& curves,
     const double limit = curve.layers.gapShare > 0 && std::isfinite(gaps[i])
                              ? curve.layers.gapShare * gaps[i]
                              : proximityLimit(gaps[i], n > 0 ? sum / n : 0.0, o);
-    if (curve.layers.total <= limit) continue;
+    if (curve.layers.total <= limit) return;
     thinGrowthCurve(curve, limit);
-    ++thinned;
-  }
-  return thinned;
+    thinnedHere[i] = 1;
+  });
+  return int(std::count(thinnedHere.begin(), thinnedHere.end(), 1));
 }
 
 double convergenceHeight(const Vec3& a, const Vec3& da, const Vec3& b, const Vec3& db) {
