@@ -239,14 +239,20 @@ Mesh::BatchLinks Mesh::buildTetBatch(std::span<const std::array<Entity, 4>> tets
   // reads a byte per vertex, not the vertices' 16-byte upward lists.
   std::vector<char> hasEdge(size_t(capacity(Topo::Vertex)));
   parallelFor(hasEdge.size(), kChunk, [&](size_t v) { hasEdge[v] = !store(Topo::Vertex).up[v].empty(); });
-  std::vector<std::pair<int32_t, uint32_t>> searches;  // (smallest vertex, first slot)
-  for (uint32_t s = 0; s < faceKeys.size(); ++s) {
-    const std::array<int32_t, 3>& k = faceKeys[s];
-    if (firstFace[s] == s && hasEdge[size_t(k[0])] && hasEdge[size_t(k[1])] && hasEdge[size_t(k[2])])
-      searches.emplace_back(k[0], s);
-  }
+  // (smallest vertex, first slot): the lists are made and sorted in parallel, in the order
+  // a serial pass gives (the pairs are distinct).
+  auto searchesOf = [](const auto& keys, const std::vector<uint32_t>& slots) {
+    std::vector<std::pair<int32_t, uint32_t>> out(slots.size());
+    parallelFor(slots.size(), kChunk, [&](size_t i) { out[i] = {keys[slots[i]][0], slots[i]}; });
+    parallelSort(out);
+    return out;
+  };
+  std::vector<std::pair<int32_t, uint32_t>> searches = searchesOf(
+      faceKeys, parallelSelect<uint32_t>(faceKeys.size(), kChunk, [&](size_t s) {
+        const std::array<int32_t, 3>& k = faceKeys[s];
+        return firstFace[s] == s && hasEdge[size_t(k[0])] && hasEdge[size_t(k[1])] && hasEdge[size_t(k[2])];
+      }));
   faceKeys = {};
-  std::sort(searches.begin(), searches.end());
   std::vector<Entity> faceOfSlot(4 * n);
   parallelFor(searches.size(), kSearchChunk, [&](size_t i) {
     const uint32_t s = searches[i].second;
@@ -258,11 +264,10 @@ Mesh::BatchLinks Mesh::buildTetBatch(std::span<const std::array<Entity, 4>> tets
     if (const Entity* found = shared->faces.find(sortedKey<3>({f[0].index, f[1].index, f[2].index})))
       faceOfSlot[s] = *found;
   });
-  searches.clear();
+  searches = {};
   // The new faces, in the order of their first slots.
-  std::vector<uint32_t> newFaces;
-  for (uint32_t s = 0; s < faceOfSlot.size(); ++s)
-    if (firstFace[s] == s && !faceOfSlot[s].valid()) newFaces.push_back(s);
+  const std::vector<uint32_t> newFaces = parallelSelect<uint32_t>(
+      faceOfSlot.size(), kChunk, [&](size_t s) { return firstFace[s] == s && !faceOfSlot[s].valid(); });
 
   // Edges: every new face's three, in the triangle's local edge order.
   auto edgeVertices = [&](uint32_t slot) {
@@ -278,13 +283,12 @@ Mesh::BatchLinks Mesh::buildTetBatch(std::span<const std::array<Entity, 4>> tets
   const std::vector<uint32_t> firstEdge = firstSlots(edgeKeys, headOf);
   // Each distinct edge looked up once, as the faces were: only between vertices with edges,
   // in the order of the smaller vertex.
-  for (uint32_t s = 0; s < edgeKeys.size(); ++s) {
-    const std::array<int32_t, 2>& k = edgeKeys[s];
-    if (firstEdge[s] == s && hasEdge[size_t(k[0])] && hasEdge[size_t(k[1])]) searches.emplace_back(k[0], s);
-  }
+  searches = searchesOf(edgeKeys, parallelSelect<uint32_t>(edgeKeys.size(), kChunk, [&](size_t s) {
+                         const std::array<int32_t, 2>& k = edgeKeys[s];
+                         return firstEdge[s] == s && hasEdge[size_t(k[0])] && hasEdge[size_t(k[1])];
+                       }));
   edgeKeys = {};
   hasEdge = {};
-  std::sort(searches.begin(), searches.end());
   std::vector<Entity> edgeOfSlot(3 * newFaces.size());
   parallelFor(searches.size(), kSearchChunk, [&](size_t i) {
     const std::array<Entity, 2> e = edgeVertices(searches[i].second);
@@ -300,9 +304,9 @@ Mesh::BatchLinks Mesh::buildTetBatch(std::span<const std::array<Entity, 4>> tets
   // Creation, in buildEntity's order: the new edges, the new faces, the tets. Their indices
   // are taken first, as allocate one at a time would give them; then the records are written
   // in parallel (each entity's own slots), and the upward lists filled in creation order.
-  std::vector<uint32_t> newEdges;  // first slots of the new edges, in creation order
-  for (uint32_t s = 0; s < edgeOfSlot.size(); ++s)
-    if (firstEdge[s] == s && !edgeOfSlot[s].valid()) newEdges.push_back(s);
+  // The first slots of the new edges, in creation order.
+  const std::vector<uint32_t> newEdges = parallelSelect<uint32_t>(
+      edgeOfSlot.size(), kChunk, [&](size_t s) { return firstEdge[s] == s && !edgeOfSlot[s].valid(); });
   std::vector<int32_t> edgeIndex = allocateMany(Topo::Edge, newEdges.size());
   std::vector<int32_t> faceIndex = allocateMany(Topo::Triangle, newFaces.size());
   const std::vector<int32_t> tetIndex = allocateMany(Topo::Tet, n);

@@ -51,6 +51,23 @@ TEST(Parallel, ChunksCoverEveryIndexOnceWhateverTheThreadCount) {
   setThreadCount(0);
 }
 
+TEST(Parallel, SelectGivesTheKeptIndicesInOrderWhateverTheThreadCount) {
+  std::mt19937 random(11);
+  std::vector<char> flag(250001);
+  for (char& f : flag) f = random() % 3 == 0;
+  std::vector<uint32_t> expected;
+  for (size_t i = 0; i < flag.size(); ++i)
+    if (flag[i]) expected.push_back(uint32_t(i));
+  for (int threads : {1, 2, 4}) {
+    setThreadCount(threads);
+    for (size_t grain : {size_t(1000), size_t(1) << 16, flag.size() + 5})
+      EXPECT_EQ(parallelSelect<uint32_t>(flag.size(), grain, [&](size_t i) { return flag[i] != 0; }), expected)
+          << threads << " threads, grain " << grain;
+  }
+  EXPECT_TRUE(parallelSelect<uint32_t>(0, 10, [](size_t) { return true; }).empty());
+  setThreadCount(0);
+}
+
 // Equal keys with different payloads: the order among them is the same for 1, 2 and 4
 // threads (std::sort alone is not stable, so this is what the fixed chunk bounds buy).
 TEST(Parallel, SortGivesTheSameOrderOfEqualKeysWhateverTheThreadCount) {

@@ -37,6 +37,27 @@ void parallelFor(size_t n, size_t grain, const Body& body) {
   });
 }
 
+/// The indices i in [0, n) with keep(i), in increasing order: chunks of `grain` count and
+/// then write their own part of the result, possibly on several threads at once.
+template <class Index, class Keep>
+std::vector<Index> parallelSelect(size_t n, size_t grain, const Keep& keep) {
+  grain = std::max<size_t>(grain, 1);
+  std::vector<size_t> start((n + grain - 1) / grain + 1, 0);
+  parallelChunks(n, grain, [&](size_t begin, size_t end) {
+    size_t count = 0;
+    for (size_t i = begin; i < end; ++i) count += keep(i) ? 1 : 0;
+    start[begin / grain + 1] = count;
+  });
+  for (size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+  std::vector<Index> out(start.back());
+  parallelChunks(n, grain, [&](size_t begin, size_t end) {
+    size_t at = start[begin / grain];
+    for (size_t i = begin; i < end; ++i)
+      if (keep(i)) out[at++] = Index(i);
+  });
+  return out;
+}
+
 /// Sorts v by `less`, chunks at once then merged pairwise. The chunk bounds depend only on
 /// v's size, so equal elements end in the same order whatever the thread count.
 template <class T, class Less = std::less<>>
