@@ -4,9 +4,13 @@
 #include <tetgen.h>
 
 #include <array>
+#include <filesystem>
+#include <regex>
 #include <string>
 #include <vector>
 
+#include "CliRun.h"
+#include "ScratchDir.h"
 #include "common/Error.h"
 #include "volume/TetGenRun.h"
 
@@ -86,4 +90,24 @@ TEST(TetGenRun, ACrossingBoundaryIsAMeshingErrorNotACrash) {
 }
 
 }  // namespace
+// galm mesh --dump-tetgen writes what TetGen gets: TetGen on the dump with the switches the
+// progress line gives makes as many tets as the fill's TetGen run (in model units rather
+// than in the canonical frame TetGen decides otherwise on round-off).
+TEST(TetGenRun, TheDumpedInputMakesTheFillsTets) {
+  const std::filesystem::path dir = galm::testing::scratch().path() / "tetgen_dump";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const testing::CliRun r = testing::runGalm("mesh " + std::string(GALM_SAMPLES_DIR) + "/bracket.step --size 3 -o " +
+                                             (dir / "b.msh").string() + " --dump-tetgen " + (dir / "cavity").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::smatch tets, switches;
+  ASSERT_TRUE(std::regex_search(r.output, tets, std::regex("tetgen: ([0-9]+) tets"))) << r.output;
+  ASSERT_TRUE(std::regex_search(r.output, switches, std::regex("switches ([A-Za-z0-9./]+)\\)"))) << r.output;
+  tetgenio in;
+  std::string base = (dir / "cavity").string();
+  ASSERT_TRUE(in.load_plc(base.data(), int(tetgenbehavior::POLY)));
+  const volume::TetGenOutput out = volume::runTetGen(switches[1].str(), in);
+  EXPECT_EQ(out.tetCount(), std::stoi(tets[1].str()));
+}
+
 }  // namespace galm

@@ -230,15 +230,27 @@ std::string tetgenSwitches(const VolumeOptions& opt) {
   return sw;
 }
 
-// --dump-tetgen: TetGen's input as BASE.node and BASE.poly.
+// --dump-tetgen: TetGen's input as BASE.node and BASE.poly. The points are written here with
+// 17 significant digits, so that TetGen reads back the very doubles it was given: its own
+// save_nodes prints 16, and on the bracket sample TetGen then made 10,799 tets, not the
+// fill's 10,895.
 void dumpTetGenInput(tetgenio& in, const std::string& baseName, const std::string& sw, const Logger& log) {
+  {
+    std::FILE* nodes = std::fopen((baseName + ".node").c_str(), "w");
+    if (!nodes) throwInput(baseName + ".node: cannot write TetGen's input");
+    std::fprintf(nodes, "%d  3  0  0\n", in.numberofpoints);
+    for (int i = 0; i < in.numberofpoints; ++i)
+      std::fprintf(nodes, "%d  %.17g  %.17g  %.17g\n", i + in.firstnumber, in.pointlist[3 * i], in.pointlist[3 * i + 1],
+                   in.pointlist[3 * i + 2]);
+    if (std::fclose(nodes) != 0) throwInput(baseName + ".node: cannot write TetGen's input");
+  }
+  GALM_CHECK(in.numberofpointattributes == 0 && !in.pointmarkerlist, "the fill's TetGen input has bare points");
   std::vector<char> base(baseName.begin(), baseName.end());
   base.push_back('\0');
   // TetGen's savers print "Saving ..." on stdout, which is galm's result stream: silenced.
   std::fflush(stdout);
   const int savedStdout = dup(1), devNull = open("/dev/null", O_WRONLY);
   if (devNull >= 0) dup2(devNull, 1);
-  in.save_nodes(base.data());
   in.save_poly(base.data());
   std::fflush(stdout);
   if (savedStdout >= 0) dup2(savedStdout, 1), close(savedStdout);
@@ -467,7 +479,6 @@ void fillCavity(mesh::Mesh& m, const std::vector<CavityFace>& cavityFaces,
   const CavityBoundary boundary = cavityBoundary(m, faces);
   tetgenio in;
   fillTetGenInput(m, boundary, in);
-  if (!opt.dumpInput.empty()) dumpTetGenInput(in, opt.dumpInput, tetgenSwitches(opt), log);
   // With scaleInvariant, TetGen fills the cavity's canonical copy (common/Normalise.h): its
   // absolute constants would otherwise make a part in metres and in millimetres fill
   // differently.
@@ -475,6 +486,10 @@ void fillCavity(mesh::Mesh& m, const std::vector<CavityFace>& cavityFaces,
   VolumeOptions scaled = opt;
   if (scaled.maxVolume > 0 && opt.scaleInvariant) scaled.maxVolume = canonicalReal(scaled.maxVolume * factor * factor * factor);
   const std::string sw = tetgenSwitches(scaled);
+  // The dump is what TetGen gets, the canonical copy with its switches, so that TetGen on it
+  // makes this fill's tets: in model units TetGen decides otherwise on round-off (on the
+  // sphere of the benchmark, 339,180 tets in 1.9 s against the fill's 337,723 in 3.1 s).
+  if (!opt.dumpInput.empty()) dumpTetGenInput(in, opt.dumpInput, sw, log);
   const TetGenOutput out = runTetGen(sw, in);
   if (out.tetCount() == 0) throwMeshing("volume: TetGen made no tetrahedra");
   {

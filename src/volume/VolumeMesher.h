@@ -33,7 +33,9 @@ struct VolumeOptions {
   SliverOptions slivers;            ///< local reconnection around bad tets after TetGen
   VertexImprovementOptions vertices;  ///< interior vertices moved and inserted at folded tets
   /// Non-empty: also write TetGen's input here, in TetGen's own files `<base>.node` and
-  /// `<base>.poly` (for benchmarks and bug reports: `tetgen -pYnzq1.5/10 <base>.poly`).
+  /// `<base>.poly`, as TetGen gets it (with scaleInvariant, the cavity's canonical copy:
+  /// scaled to a diagonal of 100), for benchmarks and bug reports: `tetgen` with the
+  /// switches the progress line gives, on `<base>.poly`, makes the fill's tets.
   std::string dumpInput;
 };
 
