@@ -56,6 +56,14 @@ std::string layersOn(const std::set<int>& faces, int count = 5) {
   return yaml;
 }
 
+// The five faces (sides and top) of the box of makeBoxOnFloor(a, 0.4, h).
+std::set<int> boxFaces(const model::Model& m, double a, double h) {
+  return facesWhere(m, [&](const Vec3& c) {
+    return std::abs(c.x()) <= a + 1e-9 && std::abs(c.y()) <= a + 1e-9 && c.z() > -h + 1e-9 &&
+           c.z() < -h + 0.4 + 1e-9;
+  });
+}
+
 struct JunctionRun {
   driver::PipelineResult result;
   layers::LayerResult layers;  // growLayers on the same surface mesh, for its curves
@@ -134,10 +142,7 @@ int junctionCount(const layers::LayerReport& report, layers::JunctionCheck check
 TEST(LayerJunction, BoxOnAFloorGrowsItsLayersOntoTheFloor) {
   const double h = 1.0, a = 0.3;
   const model::Model m = model::makeBoxOnFloor(a, 0.4, h);
-  const std::set<int> box = facesWhere(m, [&](const Vec3& c) {
-    return std::abs(c.x()) <= a + 1e-9 && std::abs(c.y()) <= a + 1e-9 && c.z() > -h + 1e-9 &&
-           c.z() < -h + 0.4 + 1e-9;
-  });
+  const std::set<int> box = boxFaces(m, a, h);
   ASSERT_EQ(box.size(), 5u);
   const JunctionRun run = meshWithLayers(m, box, 0.1);
   const layers::LayerReport& report = *run.result.layerReport;
@@ -162,10 +167,7 @@ TEST(LayerJunction, BoxOnAFloorGrowsItsLayersOntoTheFloor) {
 TEST(LayerJunction, AStackThatCannotBeGivenNamesTheSameVertexOnAnyThreadCount) {
   const double h = 1.0, a = 0.3;
   const model::Model m = model::makeBoxOnFloor(a, 0.4, h);
-  const std::set<int> box = facesWhere(m, [&](const Vec3& c) {
-    return std::abs(c.x()) <= a + 1e-9 && std::abs(c.y()) <= a + 1e-9 && c.z() > -h + 1e-9 &&
-           c.z() < -h + 0.4 + 1e-9;
-  });
+  const std::set<int> box = boxFaces(m, a, h);
   ASSERT_EQ(box.size(), 5u);
   surface::SurfaceOptions so;
   so.size = 0.04;  // some thousand subsets: several parallel chunks of them
