@@ -20,6 +20,9 @@ if(CCACHE_PROGRAM)
 endif()
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# No fused multiply-adds: the predicates' error bounds (common/Predicates.h) assume every
+# product is rounded, and the same mesh on every machine needs the same roundings.
+add_compile_options(-ffp-contract=off)
 
 find_package(OpenCASCADE CONFIG REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdint>
+#include <random>
 #include <vector>
 
 #include "common/Check.h"
@@ -26,6 +28,53 @@ TEST(Predicates, ExactOnNearlyCoplanarPoints) {
   EXPECT_EQ(orient3d(a, b, c, d), 0.0);
   Vec3 e(1e10 + 0.5, 1e10 + 0.5, 1e-30);
   EXPECT_GT(orient3d(a, b, c, e), 0.0);
+}
+
+// Nearly coplanar quads with integer coordinates up to 2^25 (a fifth of them exactly coplanar), whose determinant is exact in
+// 128-bit integers, scaled by powers of two (exact), from a part a millionth of a unit
+// across to one of ten million: the sign must be the exact one at every scale. (libtet's
+// orient3d, with the static filter its exactinit sets for a unit box, got 15% of these
+// wrong at 100 units.)
+TEST(Predicates, SignIsExactForNearlyCoplanarPointsAtEveryScale) {
+  std::mt19937_64 random(7);
+  std::uniform_int_distribution<int64_t> coordinate(-(int64_t(1) << 25), int64_t(1) << 25);
+  std::uniform_int_distribution<int64_t> nudge(-2, 2);
+  std::uniform_real_distribution<double> weight(-1.0, 1.0);
+  std::uniform_int_distribution<int> multiple(-1, 2);
+  int positive = 0, negative = 0, zero = 0;
+  for (int i = 0; i < 20000; ++i) {
+    int64_t p[4][3];
+    for (int k = 0; k < 3; ++k)
+      for (int j = 0; j < 3; ++j) p[j][k] = coordinate(random);
+    if (i % 5 == 0) {
+      // Exactly coplanar: d = a + m (b - a) + n (c - a) for small integers m, n.
+      const int m = multiple(random), n = multiple(random);
+      for (int k = 0; k < 3; ++k) p[3][k] = p[0][k] + m * (p[1][k] - p[0][k]) + n * (p[2][k] - p[0][k]);
+    } else {
+      const double s = weight(random), t = weight(random);
+      for (int k = 0; k < 3; ++k)
+        p[3][k] = p[0][k] + std::llround(s * double(p[1][k] - p[0][k]) + t * double(p[2][k] - p[0][k])) + nudge(random);
+    }
+    // galm's convention: det[b - a, c - a, d - a].
+    __int128 e[3][3];
+    for (int j = 0; j < 3; ++j)
+      for (int k = 0; k < 3; ++k) e[j][k] = __int128(p[j + 1][k] - p[0][k]);
+    const __int128 det = e[0][0] * (e[1][1] * e[2][2] - e[1][2] * e[2][1]) -
+                         e[0][1] * (e[1][0] * e[2][2] - e[1][2] * e[2][0]) +
+                         e[0][2] * (e[1][0] * e[2][1] - e[1][1] * e[2][0]);
+    const int sign = det > 0 ? 1 : det < 0 ? -1 : 0;
+    (sign > 0 ? positive : sign < 0 ? negative : zero) += 1;
+    for (const double scale : {0x1p-45, 0x1p-20, 1.0, 0x1p-18 * 100, 0x1p-2}) {
+      Vec3 x[4];
+      for (int j = 0; j < 4; ++j) x[j] = scale * Vec3(double(p[j][0]), double(p[j][1]), double(p[j][2]));
+      const double o = orient3d(x[0], x[1], x[2], x[3]);
+      ASSERT_EQ((o > 0) - (o < 0), sign) << "quad " << i << " at scale " << scale;
+    }
+  }
+  // The quads exercise all three answers.
+  EXPECT_GT(positive, 1000);
+  EXPECT_GT(negative, 1000);
+  EXPECT_GT(zero, 2000);
 }
 
 TEST(Errors, KindsMapToExitCodes) {

@@ -5,27 +5,23 @@
 // libtet exports Shewchuk's predicates with C++ linkage (declared in tetgen.h). We declare
 // the two we need here rather than include tetgen.h: TetGen's header belongs to src/volume.
 void exactinit(int verbose, int noexact, int nofilter, double maxx, double maxy, double maxz);
-double orient3d(double* pa, double* pb, double* pc, double* pd);
+double orient3dadapt(double* pa, double* pb, double* pc, double* pd, double permanent);
 
 namespace galm {
 
-namespace {
-void initPredicates() {
-  static std::once_flag once;
-  // The bounding box only feeds TetGen's static filter, which orient3d() does not use.
-  std::call_once(once, [] { ::exactinit(0, 0, 0, 1.0, 1.0, 1.0); });
-}
-}  // namespace
+namespace detail {
 
-double orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
-  initPredicates();
+double orient3dAdaptive(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, double permanent) {
+  // exactinit sets the splitter and the error bounds B and C that orient3dadapt reads; they
+  // do not depend on its box (which only sets the static filter galm does not use).
+  static std::once_flag once;
+  std::call_once(once, [] { ::exactinit(0, 0, 1, 1.0, 1.0, 1.0); });
   double pa[3] = {a.x(), a.y(), a.z()}, pb[3] = {b.x(), b.y(), b.z()},
          pc[3] = {c.x(), c.y(), c.z()}, pd[3] = {d.x(), d.y(), d.z()};
-  // Shewchuk's orient3d is positive when d lies below plane abc (abc counter-clockwise seen
-  // from above), which is det[a-d, b-d, c-d] > 0 = -det[b-a, c-a, d-a]. Negate for galm's
-  // convention that positive-volume tets give a positive value.
-  return -::orient3d(pa, pb, pc, pd);
+  return ::orient3dadapt(pa, pb, pc, pd, permanent);
 }
+
+}  // namespace detail
 
 double tetVolume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   return (b - a).cross(c - a).dot(d - a) / 6.0;
