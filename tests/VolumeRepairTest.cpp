@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <random>
 
 #include "common/Predicates.h"
 #include "mesh/Mesh.h"
@@ -86,6 +88,40 @@ TEST(SliverRemoval, DihedralQualityPenalisesFoldsMoreThanFlatAngles) {
                                                  cap.m.point(v[2]), cap.m.point(v[3]));
   EXPECT_GT(capQ, 0.0);
   EXPECT_LT(capQ, 0.05);
+}
+
+// With a bound `above`, the quality is the full one wherever it is above the bound (to the
+// bit), at most the bound (0) wherever it is not, and negative exactly for inverted tets:
+// on random tets, slivers and caps among them, against bounds just below, at and above
+// each tet's own quality.
+TEST(SliverRemoval, DihedralQualityWithABoundIsExactAboveItAndAtMostItBelow) {
+  std::mt19937_64 random(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int inverted = 0, stopped = 0;
+  for (int i = 0; i < 5000; ++i) {
+    const Vec3 a(u(random), u(random), u(random)), b(u(random), u(random), u(random)),
+        c(u(random), u(random), u(random));
+    // A fifth of the tets nearly flat: d just off plane abc.
+    const Vec3 n = (b - a).cross(c - a).normalized();
+    const Vec3 d = i % 5 == 0 ? (a + b + c) / 3.0 + 1e-3 * u(random) * n : Vec3(u(random), u(random), u(random));
+    for (const double weight : {volume::kObtuseWeight, 0.125}) {
+      const double full = volume::tetDihedralQuality(a, b, c, d, weight);
+      if (full < 0) ++inverted;
+      for (const double above : {std::nextafter(full, -1.0), full, std::nextafter(full, 2.0), 0.05, 0.3, 0.9}) {
+        const double q = volume::tetDihedralQuality(a, b, c, d, weight, above);
+        EXPECT_EQ(q < 0, full < 0) << "tet " << i;
+        if (full > above) {
+          EXPECT_EQ(q, full) << "tet " << i << " above " << above;
+        } else {
+          EXPECT_LE(q, above) << "tet " << i << " above " << above;
+          stopped += q != full;
+        }
+      }
+    }
+  }
+  // Both sides of the bound and inverted tets are exercised.
+  EXPECT_GT(inverted, 1000);
+  EXPECT_GT(stopped, 1000);
 }
 
 // Quad a-d-b-c on model face 0 split by its diagonal ab into a flat triangle (c almost on

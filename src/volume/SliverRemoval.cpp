@@ -17,7 +17,7 @@ using mesh::Entity;
 using mesh::Topo;
 
 double tetDihedralQuality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d,
-                          double obtuseWeight) {
+                          double obtuseWeight, double above) {
   if (orient3d(a, b, c, d) <= 0.0) return -1.0;
   // sin(angle at edge ij) = 6V |ij| / (|n_k| |n_l|), n_k: the normal of the face opposite k
   // by a cross product (twice its area); the angle is obtuse where the outward normals of
@@ -34,6 +34,9 @@ double tetDihedralQuality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec
     normSq[k] = normal[k].squaredNorm();
   }
   const double weightSq = obtuseWeight * obtuseWeight;
+  // An angle whose sine is at most `above` decides that the quality is too (the square
+  // compared first; the root confirms, so that the early answer is exact).
+  const double aboveSq = above > 0 ? above * above : -1.0;
   double worstSq = 1.0;
   for (int i = 0; i < 4; ++i)
     for (int j = i + 1; j < 4; ++j) {
@@ -45,6 +48,7 @@ double tetDihedralQuality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec
       double sineSq = sixV * sixV * (p[j] - p[i]).squaredNorm() / den;
       if (normal[k].dot(normal[l]) > 0) sineSq *= weightSq;
       worstSq = std::min(worstSq, sineSq);
+      if (worstSq <= aboveSq && std::sqrt(worstSq) <= above) return 0.0;
     }
   return std::sqrt(worstSq);
 }
@@ -68,9 +72,9 @@ class Improver {
     return tetDihedralQuality(m_.point(v[0]), m_.point(v[1]), m_.point(v[2]), m_.point(v[3]),
                               o_.obtuseWeight);
   }
-  double quality(const std::array<Entity, 4>& v) const {
+  double quality(const std::array<Entity, 4>& v, double above = -kInf) const {
     return tetDihedralQuality(m_.point(v[0]), m_.point(v[1]), m_.point(v[2]), m_.point(v[3]),
-                              o_.obtuseWeight);
+                              o_.obtuseWeight, above);
   }
 
   bool bad(Entity t) const {
@@ -164,7 +168,7 @@ class Improver {
     // Diagonals that are edges elsewhere would make a non-manifold mesh (looked up when
     // first needed: 1 exists, 0 not, -1 not known yet).
     std::array<signed char, kMaxRing * kMaxRing> diagonalExists;
-    diagonalExists.fill(-1);
+    std::fill_n(diagonalExists.begin(), n * n, -1);  // the table is n by n
     auto diagonal = [&](int i, int k) {
       if (k == i + 1 || (i == 0 && k == n - 1)) return false;
       signed char& known = diagonalExists[i * n + k];
@@ -178,14 +182,15 @@ class Improver {
         const Entity tri[3] = {q[0], q[1], q[2]};
         if (m_.findEntity(Topo::Triangle, tri).valid()) return -kInf;
       }
-      const double first = quality({q[i], q[j], q[k], b});
+      const double first = quality({q[i], q[j], q[k], b}, above);
       if (first <= above) return -kInf;
-      return std::min(first, quality({q[i], q[k], q[j], a}));
+      const double second = quality({q[i], q[k], q[j], a}, above);
+      return second <= above ? -kInf : std::min(first, second);
     };
     std::array<double, kMaxRing * kMaxRing> best;
     std::array<int, kMaxRing * kMaxRing> choice;
-    best.fill(kInf);
-    choice.fill(-1);
+    std::fill_n(best.begin(), n * n, kInf);
+    std::fill_n(choice.begin(), n * n, -1);
     for (int len = 2; len < n; ++len)
       for (int i = 0; i + len < n; ++i) {
         const int k = i + len;
@@ -237,9 +242,12 @@ class Improver {
     r.made.clear();
     r.before = std::min(cachedQuality(t0), cachedQuality(t1));
     r.after = kInf;
+    // improve() takes only a plan that beats the tets there now by this much.
+    const double needed = r.before * (1.0 + kMinGain);
     for (int i = 0; i < 3; ++i) {
       r.made.push_back({q, p, abc[i], abc[(i + 1) % 3]});
-      r.after = std::min(r.after, quality(r.made.back()));
+      r.after = std::min(r.after, quality(r.made.back(), needed));
+      if (r.after <= needed) return false;
     }
     return r.after > 0;
   }
@@ -323,7 +331,7 @@ class Improver {
     Reconnection best, cand;
     bool found = false;
     auto consider = [&](bool planned) {
-      if (!planned || !(cand.after > cand.before * (1.0 + 1e-9))) return;
+      if (!planned || !(cand.after > cand.before * (1.0 + kMinGain))) return;
       // All replaced tets are in one region (interior faces and edges only).
       for (Entity x : cand.old)
         if (m_.classification(x) != m_.classification(cand.old[0])) return;
@@ -342,6 +350,7 @@ class Improver {
 
  private:
   static constexpr int kMaxRing = 16;
+  static constexpr double kMinGain = 1e-9;  // a reconnection must raise the worst quality by this factor
   static constexpr int kMaxStamped = 32;  // stamped neighbours followed per vertex
   mesh::Mesh& m_;
   const SliverOptions& o_;

@@ -8,6 +8,7 @@
 /// and for folded (near 180 degree) angles.
 
 #include <functional>
+#include <limits>
 #include <vector>
 
 #include "common/Thresholds.h"
@@ -50,10 +51,13 @@ struct SliverStats {
 };
 
 /// Dihedral quality of tet (a, b, c, d) in (0, 1]: the smallest over its six dihedral
-/// angles of their sine, weighted by obtuseWeight for obtuse angles; <= 0 if the tet is
-/// not positively oriented (exact predicate).
+/// angles of their sine, weighted by obtuseWeight for obtuse angles; -1 if the tet is not
+/// positively oriented (exact predicate). Where the quality is at most `above` (> 0), it may
+/// stop early and return 0 (for searches that only take a better one): negative still
+/// means exactly that the tet is inverted.
 double tetDihedralQuality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d,
-                          double obtuseWeight = kObtuseWeight);
+                          double obtuseWeight = kObtuseWeight,
+                          double above = -std::numeric_limits<double>::infinity());
 
 /// Reconnects the interior of model regions (never a model face or edge: the boundary
 /// triangulation is kept) around tets whose smallest dihedral angle is below the first

@@ -20,8 +20,8 @@ namespace galm::volume {
 using mesh::Entity;
 using mesh::Topo;
 
-double foldQuality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
-  return tetDihedralQuality(a, b, c, d, kFoldWeight);
+double foldQuality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, double above) {
+  return tetDihedralQuality(a, b, c, d, kFoldWeight, above);
 }
 
 namespace {
@@ -286,8 +286,10 @@ class Improver {
     for (size_t s = 0; s < n; ++s) {
       const auto& tri = c.boundary[c.order.empty() ? s : size_t(c.order[s])];
       const Vec3 &a = m_.point(tri[0]), &b = m_.point(tri[1]), &d = m_.point(tri[2]);
-      if (orient3d(a, b, d, x) <= 0) return behindValue(c, x, above);
-      worst = std::min(worst, foldQuality(a, b, d, x));
+      // Negative exactly where x is behind the triangle (orient3d <= 0).
+      const double q = foldQuality(a, b, d, x, above);
+      if (q < 0) return behindValue(c, x, above);
+      worst = std::min(worst, q);
       if (worst <= above) return worst;
     }
     return worst;

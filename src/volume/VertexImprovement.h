@@ -17,6 +17,7 @@
 /// The quality is tetDihedralQuality with obtuse angles weighted for folds.
 
 #include <functional>
+#include <limits>
 #include <vector>
 
 #include "common/Thresholds.h"
@@ -65,7 +66,9 @@ struct VertexImprovementStats {
 /// Quality that vertex improvement maximises: tetDihedralQuality with obtuse angles
 /// weighted so that a fold of 175 degrees counts as bad as a flat angle of 0.6 degrees
 /// (flat angles next to thin kept triangles are unavoidable and must not block a fix).
-double foldQuality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
+/// With `above`: as tetDihedralQuality's.
+double foldQuality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d,
+                   double above = -std::numeric_limits<double>::infinity());
 
 /// The obtuse weight of foldQuality (see tetDihedralQuality).
 inline constexpr double kFoldWeight = 0.125;
