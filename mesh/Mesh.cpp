@@ -91,11 +91,12 @@ void Mesh::reserve(Topo t, size_t extra, size_t room) {
   const size_t need = s.alive.size() + (extra > s.freeList.size() ? extra - s.freeList.size() : 0);
   if (need <= s.alive.capacity()) return;
   const size_t want = need + room;
-  s.down.reserve(want * size_t(downCountOf(t)));
-  if (t != Topo::Vertex) s.verts.reserve(want * size_t(vertexCountOf(t)));
-  s.on.reserve(want);
-  s.up.reserve(want);
-  s.alive.reserve(want);
+  // What the stores hold is copied into pages faulted in on all threads first.
+  reservePrefaulted(s.down, want * size_t(downCountOf(t)));
+  if (t != Topo::Vertex) reservePrefaulted(s.verts, want * size_t(vertexCountOf(t)));
+  reservePrefaulted(s.on, want);
+  reservePrefaulted(s.up, want);
+  reservePrefaulted(s.alive, want);
 }
 
 void Mesh::prefaultGrowth(Topo t, size_t extra) {

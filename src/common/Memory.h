@@ -3,6 +3,7 @@
 /// The process's memory, as the stage lines and the benchmarks report it.
 
 #include <cstddef>
+#include <iterator>
 
 namespace galm {
 
@@ -24,6 +25,18 @@ void resizePrefaulted(Vector& v, size_t n, const Value&... value) {
   if (n > v.capacity()) v.reserve(n);
   if (n > v.size()) prefault(v.data() + v.size(), (n - v.size()) * sizeof(*v.data()));
   v.resize(n, value...);
+}
+
+/// v.reserve(n), with the pages its elements are copied into faulted in on all threads
+/// first: a vector that grows copies what it holds into fresh pages, on one thread.
+template <class Vector>
+void reservePrefaulted(Vector& v, size_t n) {
+  if (n <= v.capacity()) return;
+  Vector grown;
+  grown.reserve(n);
+  prefault(grown.data(), v.size() * sizeof(*v.data()));
+  grown.insert(grown.end(), std::make_move_iterator(v.begin()), std::make_move_iterator(v.end()));
+  v.swap(grown);
 }
 
 }  // namespace galm

@@ -82,32 +82,39 @@ ExposedFaces exposedFaces(const mesh::Mesh& m, const model::Model& model,
                           const std::vector<CurveTriangle>& triangles,
                           const std::set<FaceUse>& layered, double clearance) {
   ExposedFaces out;
-  // The tops in parallel, each into its own slot.
-  resizePrefaulted(out.checked, triangles.size());
-  out.active.resize(triangles.size());
-  out.faceOf.resize(triangles.size());
-  parallelFor(triangles.size(), 2048, [&](size_t i) {
-    bool active = false;
-    out.checked[i] = topOf(model, curves, triangles[i], clearance, active);
-    out.active[i] = active ? 1 : 0;
-    out.faceOf[i] = triangles[i].face;
-  });
-  out.layerTops = int(triangles.size());
+  // The model's triangles that bound a region without layers on some side, found first, so
+  // that the list is sized once (appending them to the tops copied the tops' whole array).
+  std::vector<char> openFace(size_t(model.count(2)), 0);
+  for (size_t f = 0; f < openFace.size(); ++f)
+    for (int side : {-1, +1})
+      if (model.regionOf(FaceUse{int(f), side}) && !layered.count({int(f), side})) openFace[f] = 1;
+  std::vector<Entity> open;
   for (Entity t : m.entities(2)) {
     const EntityId on = m.classification(t);
-    if (on.dim != 2) continue;
-    bool open = false;  // some use bounds a region without layers
-    for (int side : {-1, +1})
-      open = open || (model.regionOf(FaceUse{on.tag, side}) && !layered.count({on.tag, side}));
-    if (!open) continue;
-    CheckedTriangle c;
-    const auto vs = m.vertices(t);
-    for (int i = 0; i < 3; ++i) c.points[i] = m.point(vs[i]), c.nodes[i] = c.bases[i] = vs[i].index;
-    c.onFace = on.tag;
-    out.checked.push_back(c);
-    out.active.push_back(1);
-    out.faceOf.push_back(on.tag);
+    if (on.dim == 2 && on.tag < int(openFace.size()) && openFace[size_t(on.tag)]) open.push_back(t);
   }
+  // The tops, then those triangles, in parallel, each into its own slot.
+  const size_t tops = triangles.size();
+  resizePrefaulted(out.checked, tops + open.size());
+  out.active.resize(tops + open.size());
+  out.faceOf.resize(tops + open.size());
+  parallelFor(tops + open.size(), 2048, [&](size_t i) {
+    if (i < tops) {
+      bool active = false;
+      out.checked[i] = topOf(model, curves, triangles[i], clearance, active);
+      out.active[i] = active ? 1 : 0;
+      out.faceOf[i] = triangles[i].face;
+      return;
+    }
+    const Entity t = open[i - tops];
+    CheckedTriangle& c = out.checked[i];
+    const auto vs = m.vertices(t);
+    for (int k = 0; k < 3; ++k) c.points[k] = m.point(vs[k]), c.nodes[k] = c.bases[k] = vs[k].index;
+    c.onFace = m.classification(t).tag;
+    out.active[i] = 1;
+    out.faceOf[i] = c.onFace;
+  });
+  out.layerTops = int(tops);
   return out;
 }
 

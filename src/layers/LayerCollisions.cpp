@@ -12,6 +12,7 @@
 #include <CGAL/intersections.h>
 
 #include "common/Check.h"
+#include "common/Memory.h"
 #include "common/Parallel.h"
 
 namespace galm::layers {
@@ -147,12 +148,14 @@ CollisionIndex::CollisionIndex(std::vector<CheckedTriangle> triangles,
     : impl_(std::make_unique<Impl>()) {
   GALM_CHECK(bound.size() == triangles.size() && active.size() == triangles.size(),
              "collision index: one bound and one flag per triangle");
+  // The arrays' pages faulted in on all threads first (see prefault in Memory.h).
   std::vector<RValue> values;
-  values.reserve(triangles.size());
-  for (size_t i = 0; i < triangles.size(); ++i) values.emplace_back(toRBox(bound[i]), int(i));
+  resizePrefaulted(values, triangles.size());
+  parallelFor(triangles.size(), 8192, [&](size_t i) { values[i] = {toRBox(bound[i]), int(i)}; });
   impl_->tree = bgi::rtree<RValue, bgi::rstar<16>>(values.begin(), values.end());  // packed
   impl_->triangles = std::move(triangles);
-  impl_->bound = bound;
+  resizePrefaulted(impl_->bound, bound.size());
+  parallelFor(bound.size(), 8192, [&](size_t i) { impl_->bound[i] = bound[i]; });
   impl_->active = std::move(active);
 }
 
@@ -215,8 +218,12 @@ std::vector<std::pair<int, int>> CollisionIndex::around(const std::vector<int>& 
 
 std::vector<std::pair<int, int>> findIntersectingTriangles(
     const std::vector<CheckedTriangle>& triangles, int maxPairs) {
+  // The boxes' pages faulted in on all threads first (on one, their first touch was a
+  // tenth of a second on sphere200k). Made in order on one thread: each box takes the next
+  // number of CGAL's global counter, which breaks its ties.
   std::vector<Box> boxes;
   boxes.reserve(triangles.size());
+  prefault(boxes.data(), triangles.size() * sizeof(Box));
   for (size_t i = 0; i < triangles.size(); ++i) {
     const auto& p = triangles[i].points;
     double lo[3], hi[3];
@@ -235,8 +242,9 @@ std::vector<std::pair<int, int>> findIntersectingTriangles(
   const size_t slabs = std::clamp<size_t>(boxes.size() / kBoxesPerSlab, 1, kMaxSlabs);
   std::vector<double> cut(slabs + 1);
   {
-    std::vector<double> lowX(boxes.size());
-    for (size_t i = 0; i < boxes.size(); ++i) lowX[i] = boxes[i].min_coord(0);
+    std::vector<double> lowX;
+    resizePrefaulted(lowX, boxes.size());
+    parallelFor(boxes.size(), 8192, [&](size_t i) { lowX[i] = boxes[i].min_coord(0); });
     cut.front() = -std::numeric_limits<double>::infinity();
     cut.back() = std::numeric_limits<double>::infinity();
     for (size_t k = 1; k < slabs; ++k) {
@@ -258,9 +266,15 @@ std::vector<std::pair<int, int>> findIntersectingTriangles(
     // Closed boxes: triangles that only touch are still tested (exactly) rather than missed.
     CGAL::box_self_intersection_d(seen.begin(), seen.end(), report);
   });
+  // The slabs' candidates joined in slab order, each slab copied in parallel.
+  std::vector<size_t> startOfSlab(slabs + 1, 0);
+  for (size_t k = 0; k < slabs; ++k) startOfSlab[k + 1] = startOfSlab[k] + candidatesOfSlab[k].size();
   std::vector<std::pair<int, int>> candidates;
-  for (const auto& c : candidatesOfSlab) candidates.insert(candidates.end(), c.begin(), c.end());
-  candidatesOfSlab = {};
+  resizePrefaulted(candidates, startOfSlab.back());
+  parallelFor(slabs, 1, [&](size_t k) {
+    std::copy(candidatesOfSlab[k].begin(), candidatesOfSlab[k].end(), candidates.begin() + ptrdiff_t(startOfSlab[k]));
+    candidatesOfSlab[k] = {};
+  });
   // The exact tests in parallel; of the colliding pairs, the maxPairs smallest.
   std::vector<char> hit(candidates.size(), 0);
   parallelFor(candidates.size(), 4096, [&](size_t k) {

@@ -28,19 +28,27 @@ K::Point_3 toCgal(const Vec3& p) { return K::Point_3(p.x(), p.y(), p.z()); }
 }  // namespace
 
 std::vector<double> distancesToWalls(const mesh::Mesh& m, const std::vector<WallRay>& rays) {
-  Triangles triangles;
-  std::vector<std::array<mesh::Entity, 3>> corners;
-  std::vector<std::pair<Vec3, Vec3>> planes;  // by triangle: a corner and the unit normal
-  for (mesh::Entity t : m.entities(2)) {
-    if (m.classification(t).dim != 2) continue;
-    auto v = m.vertices(t);
-    const Triangle tri(toCgal(m.point(v[0])), toCgal(m.point(v[1])), toCgal(m.point(v[2])));
-    if (tri.is_degenerate()) continue;
-    triangles.push_back(tri);
-    corners.push_back({v[0], v[1], v[2]});
+  // The walls: the model faces' triangles that are not degenerate, in index order, found
+  // and copied in parallel.
+  const std::vector<mesh::Entity> all = m.entities(2);
+  auto cgalTriangle = [&m](mesh::Entity t) {
+    const auto v = m.vertices(t);
+    return Triangle(toCgal(m.point(v[0])), toCgal(m.point(v[1])), toCgal(m.point(v[2])));
+  };
+  const std::vector<size_t> walls = parallelSelect<size_t>(all.size(), 4096, [&](size_t i) {
+    return m.classification(all[i]).dim == 2 && !cgalTriangle(all[i]).is_degenerate();
+  });
+  Triangles triangles(walls.size());
+  std::vector<std::array<mesh::Entity, 3>> corners(walls.size());
+  std::vector<std::pair<Vec3, Vec3>> planes(walls.size());  // by triangle: a corner and the unit normal
+  parallelFor(walls.size(), 4096, [&](size_t k) {
+    const mesh::Entity t = all[walls[k]];
+    const auto v = m.vertices(t);
+    triangles[k] = cgalTriangle(t);
+    corners[k] = {v[0], v[1], v[2]};
     const Vec3 &a = m.point(v[0]), &b = m.point(v[1]), &c = m.point(v[2]);
-    planes.push_back({a, (b - a).cross(c - a).normalized()});
-  }
+    planes[k] = {a, (b - a).cross(c - a).normalized()};
+  });
   std::vector<double> out(rays.size(), std::numeric_limits<double>::infinity());
   if (triangles.empty()) return out;
   Tree tree(triangles.begin(), triangles.end());
