@@ -320,6 +320,12 @@ int main(int argc, char** argv) {
       continue;
     }
     std::map<std::string, Stage> st = stagesOf(g.output);
+    {
+      // The volume stage without writing the TetGen input that the baseline reads (a run
+      // without --dump-tetgen does not write it).
+      std::smatch m;
+      if (std::regex_search(g.output, m, std::regex(R"(\.poly in ([0-9.]+) s \(switches)"))) st["volume"].seconds -= std::stod(m[1]);
+    }
     const double tets = countBefore(st["total"].summary, "tets");
     const double layerTets = countBefore(st["layers"].summary, "layer tets");
     const double fillTets = countBefore(st["volume"].summary, "tets");

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -235,6 +236,7 @@ std::string tetgenSwitches(const VolumeOptions& opt) {
 // save_nodes prints 16, and on the bracket sample TetGen then made 10,799 tets, not the
 // fill's 10,895.
 void dumpTetGenInput(tetgenio& in, const std::string& baseName, const std::string& sw, const Logger& log) {
+  const auto start = std::chrono::steady_clock::now();
   {
     std::FILE* nodes = std::fopen((baseName + ".node").c_str(), "w");
     if (!nodes) throwInput(baseName + ".node: cannot write TetGen's input");
@@ -256,7 +258,11 @@ void dumpTetGenInput(tetgenio& in, const std::string& baseName, const std::strin
   if (savedStdout >= 0) dup2(savedStdout, 1), close(savedStdout);
   if (devNull >= 0) close(devNull);
   if (!std::filesystem::exists(baseName + ".poly")) throwInput(baseName + ".poly: cannot write TetGen's input");
-  log.info("volume: TetGen's input written to " + baseName + ".node and .poly (switches " + sw + ")");
+  // Its time is in the volume stage's; the benchmark takes it out again (a user without
+  // --dump-tetgen does not pay it).
+  char took[32];
+  std::snprintf(took, sizeof took, "%.2f", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  log.info("volume: TetGen's input written to " + baseName + ".node and .poly in " + took + " s (switches " + sw + ")");
 }
 
 // TetGen keeps the input points first and unmoved (switch Y); anything else is a bug.
