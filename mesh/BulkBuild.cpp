@@ -58,12 +58,6 @@ std::array<int32_t, N> sortedKey(std::array<int32_t, N> k) {
 // the few that share that vertex (its faces or edges in the batch, a dozen or two), not
 // sorted with the whole batch. headOf: per vertex index, the chain's newest entry; all -1
 // on entry, and left so.
-//
-// Keys with different smallest vertices never match, so the vertices are cut into ranges,
-// one per thread, and each range's slots are grouped on their own, in slot order: each
-// slot's answer is the one a single pass gives, whatever the cut. Each range reads every
-// key's smallest vertex (a sequential scan) and works only on its own slots and its own
-// part of headOf.
 template <size_t N>
 std::vector<uint32_t> firstSlots(const std::vector<std::array<int32_t, N>>& keys, std::vector<int32_t>& headOf) {
   struct Distinct {
@@ -71,30 +65,25 @@ std::vector<uint32_t> firstSlots(const std::vector<std::array<int32_t, N>>& keys
     uint32_t slot;                    // its first slot
     int32_t next;                     // the bucket's previous distinct key, or -1
   };
+  std::vector<Distinct> distinct;
+  distinct.reserve(keys.size() / 2 + 1);
   std::vector<uint32_t> first(keys.size());
-  const size_t ranges = keys.size() < kChunk ? 1 : size_t(threadCount()), vertexCount = headOf.size();
-  parallelFor(ranges, 1, [&](size_t range) {
-    const int64_t lo = int64_t(vertexCount * range / ranges), hi = int64_t(vertexCount * (range + 1) / ranges);
-    std::vector<Distinct> distinct;
-    distinct.reserve(keys.size() / (2 * ranges) + 1);
-    for (uint32_t s = 0; s < keys.size(); ++s) {
-      const std::array<int32_t, N>& k = keys[s];
-      if (k[0] < lo || k[0] >= hi) continue;
-      int32_t& head = headOf[size_t(k[0])];
-      int32_t d = head;
-      while (d >= 0 && !std::equal(k.begin() + 1, k.end(), distinct[size_t(d)].rest.begin())) d = distinct[size_t(d)].next;
-      if (d >= 0) {
-        first[s] = distinct[size_t(d)].slot;
-        continue;
-      }
-      Distinct entry{{}, s, head};
-      std::copy(k.begin() + 1, k.end(), entry.rest.begin());
-      distinct.push_back(entry);
-      head = int32_t(distinct.size() - 1);
-      first[s] = s;
+  for (uint32_t s = 0; s < keys.size(); ++s) {
+    const std::array<int32_t, N>& k = keys[s];
+    int32_t& head = headOf[size_t(k[0])];
+    int32_t d = head;
+    while (d >= 0 && !std::equal(k.begin() + 1, k.end(), distinct[size_t(d)].rest.begin())) d = distinct[size_t(d)].next;
+    if (d >= 0) {
+      first[s] = distinct[size_t(d)].slot;
+      continue;
     }
-    for (const Distinct& d : distinct) headOf[size_t(keys[d.slot][0])] = -1;
-  });
+    Distinct entry{{}, s, head};
+    std::copy(k.begin() + 1, k.end(), entry.rest.begin());
+    distinct.push_back(entry);
+    head = int32_t(distinct.size() - 1);
+    first[s] = s;
+  }
+  for (const Distinct& d : distinct) headOf[size_t(keys[d.slot][0])] = -1;
   return first;
 }
 
