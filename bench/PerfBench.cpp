@@ -7,8 +7,11 @@
 // size of the process, from wait4) is its own.
 //
 //   galm-bench-perf [--galm PATH] [--cases sphere50k,sphere200k,sphere800k,engine_block]
-//                   [--external DIR] [--threads N] [--work DIR] [--plain]
+//                   [--external DIR] [--threads N] [--repeat N] [--work DIR] [--plain]
 //
+// --repeat N runs each case's job and baselines N times in turn and prints each column's
+// median: on this machine TetGen alone on the engine block's cavity took 3.8-5.0 s in
+// runs minutes apart, so a single run's ratio moves by a seventh.
 // Cases: a sphere of diameter 2 in the box [-3, 3]^3 at about 50k, 200k and 800k wall
 // triangles (wall size from the triangle count, box faces size 1), with 5 layers from 0.02
 // to a total of 0.2; the engine block (from --external, default ../shared/cases/external
@@ -121,6 +124,14 @@ double countBefore(const std::string& text, const std::string& word) {
   std::smatch m;
   if (std::regex_search(text, m, std::regex(R"(([0-9]+) )" + word))) return std::stod(m[1]);
   return 0;
+}
+
+// The median of v (the mean of the middle two for an even count); 0 for none.
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 std::string fmt(const char* f, double v) {
@@ -250,6 +261,7 @@ int main(int argc, char** argv) {
   fs::path work = fs::temp_directory_path() / "galm-bench-perf";
   std::string threads = "1";
   bool plain = false;
+  int repeat = 1;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -266,11 +278,15 @@ int main(int argc, char** argv) {
       else if (a == "--threads") threads = value();
       else if (a == "--work") work = value();
       else if (a == "--plain") plain = true;
+      else if (a == "--repeat") {
+        repeat = std::stoi(value());
+        if (repeat < 1) throw std::runtime_error("--repeat needs a count of at least 1");
+      }
       else throw std::runtime_error("unknown option " + a);
     } catch (const std::exception& e) {
       std::fprintf(stderr,
                    "galm-bench-perf: %s\nusage: galm-bench-perf [--galm PATH] [--cases sphere50k,sphere200k,"
-                   "sphere800k,engine_block] [--external DIR] [--threads N] [--work DIR] [--plain]\n",
+                   "sphere800k,engine_block] [--external DIR] [--threads N] [--repeat N] [--work DIR] [--plain]\n",
                    e.what());
       return 2;
     }
@@ -312,51 +328,69 @@ int main(int argc, char** argv) {
     args.insert(args.end(), c->options.begin(), c->options.end());
     if (!plain)
       args.insert(args.end(), {"--threads", threads, "--dump-surface", surface.string(), "--dump-tetgen", cavity.string()});
-    std::fprintf(stderr, "[%s] galm\n", name.c_str());
-    const Run g = runChild(args, work / (name + ".galm.log"));
-    if (g.status != 0) {
-      std::printf("%-12s galm failed (exit %d): see %s\n", name.c_str(), g.status, (work / (name + ".galm.log")).c_str());
-      status = 1;
-      continue;
-    }
-    std::map<std::string, Stage> st = stagesOf(g.output);
-    {
-      // The volume stage without writing the TetGen input that the baseline reads (a run
-      // without --dump-tetgen does not write it).
-      std::smatch m;
-      if (std::regex_search(g.output, m, std::regex(R"(\.poly in ([0-9.]+) s \(switches)"))) st["volume"].seconds -= std::stod(m[1]);
-    }
-    const double tets = countBefore(st["total"].summary, "tets");
-    const double layerTets = countBefore(st["layers"].summary, "layer tets");
-    const double fillTets = countBefore(st["volume"].summary, "tets");
-    const double wallTriangles = countBefore(g.output, "triangles, [0-9]+ prisms");
-
-    double tetgenSeconds = 0, gmshSeconds = 0, tetgenBytes = 0, gmshBytes = 0;  // bytes per tet / element
-    std::string notes;
-    if (!plain) {
+    // --repeat N: the job and its baselines N times, in turn (galm, TetGen, Gmsh, galm, ...),
+    // so that each column's median comes from the same minutes; counts from the first run.
+    std::map<std::string, std::vector<double>> stageRuns;
+    std::vector<double> peakRuns, tetgenRuns, tetgenByteRuns, gmshRuns, gmshByteRuns;
+    std::map<std::string, Stage> st;
+    std::string notes, output;
+    bool failed = false;
+    for (int round = 0; round < repeat && !failed; ++round) {
+      std::fprintf(stderr, "[%s] galm (%d of %d)\n", name.c_str(), round + 1, repeat);
+      const Run g = runChild(args, work / (name + ".galm.log"));
+      if (g.status != 0) {
+        std::printf("%-12s galm failed (exit %d): see %s\n", name.c_str(), g.status, (work / (name + ".galm.log")).c_str());
+        status = 1;
+        failed = true;
+        break;
+      }
+      std::map<std::string, Stage> runStages = stagesOf(g.output);
+      {
+        // The volume stage without writing the TetGen input that the baseline reads (a run
+        // without --dump-tetgen does not write it).
+        std::smatch m;
+        if (std::regex_search(g.output, m, std::regex(R"(\.poly in ([0-9.]+) s \(switches)")))
+          runStages["volume"].seconds -= std::stod(m[1]);
+      }
+      for (const auto& [stage, value] : runStages) stageRuns[stage].push_back(value.seconds);
+      peakRuns.push_back(g.peakMB);
+      if (round == 0) st = runStages, output = g.output;
+      if (plain) continue;
       std::smatch m;
       std::string switches;
       if (std::regex_search(g.output, m, std::regex(R"(\(switches ([A-Za-z0-9./]+)\))"))) switches = m[1];
       std::fprintf(stderr, "[%s] tetgen alone (%s)\n", name.c_str(), switches.c_str());
       const Run t = runChild({self.string(), "--tetgen-alone", cavity.string(), switches}, work / (name + ".tetgen.log"));
       if (t.status == 0 && std::regex_search(t.output, m, std::regex(R"(([0-9]+) tets \(([0-9.]+) s\))"))) {
-        tetgenSeconds = std::stod(m[2]);
-        tetgenBytes = t.peakMB * 1.048576e6 / std::max(1.0, std::stod(m[1]));
+        tetgenRuns.push_back(std::stod(m[2]));
+        tetgenByteRuns.push_back(t.peakMB * 1.048576e6 / std::max(1.0, std::stod(m[1])));
+      } else if (round == 0) {
+        notes += " tetgen alone failed (" + (work / (name + ".tetgen.log")).string() + ");";
       }
-      else notes += " tetgen alone failed (" + (work / (name + ".tetgen.log")).string() + ");";
       if (!c->wallFaces.empty()) {
         std::fprintf(stderr, "[%s] gmsh extrusion\n", name.c_str());
         const Run x = runChild({self.string(), "--gmsh-extrusion", surface.string(), join(c->wallFaces), join(c->heights)},
                                work / (name + ".gmsh.log"));
         if (x.status == 0 && std::regex_search(x.output, m, std::regex(R"(([0-9]+) layer elements \(([0-9.]+) s\))"))) {
-          gmshSeconds = std::stod(m[2]);
-          gmshBytes = x.peakMB * 1.048576e6 / std::max(1.0, std::stod(m[1]));
+          gmshRuns.push_back(std::stod(m[2]));
+          gmshByteRuns.push_back(x.peakMB * 1.048576e6 / std::max(1.0, std::stod(m[1])));
+        } else if (round == 0) {
+          notes += " gmsh extrusion failed (" + (work / (name + ".gmsh.log")).string() + ");";
         }
-        else notes += " gmsh extrusion failed (" + (work / (name + ".gmsh.log")).string() + ");";
-      } else {
+      } else if (round == 0) {
         notes += " no gmsh: " + c->noGmsh + ";";
       }
     }
+    if (failed) continue;
+    for (auto& [stage, value] : st) value.seconds = median(stageRuns[stage]);
+    const double peakMB = median(peakRuns);
+    const double tets = countBefore(st["total"].summary, "tets");
+    const double layerTets = countBefore(st["layers"].summary, "layer tets");
+    const double fillTets = countBefore(st["volume"].summary, "tets");
+    const double wallTriangles = countBefore(output, "triangles, [0-9]+ prisms");
+    // bytes per tet / element; 0 where the baseline did not run
+    const double tetgenSeconds = median(tetgenRuns), gmshSeconds = median(gmshRuns);
+    const double tetgenBytes = median(tetgenByteRuns), gmshBytes = median(gmshByteRuns);
     auto stageCell = [&](const char* s, double n) {
       const double sec = st[s].seconds;
       return sec > 0 ? fmt("%.2f", sec) + " (" + (n > 0 ? fmt("%.0fk", n / sec / 1e3) : "-") + ")" : "-";
@@ -367,7 +401,7 @@ int main(int argc, char** argv) {
                 wallTriangles, tets, layerTets, cell(st["surface"].seconds).c_str(),
                 stageCell("layers", layerTets).c_str(), stageCell("volume", fillTets).c_str(),
                 stageCell("check", tets).c_str(), stageCell("write", tets).c_str(), cell(st["total"].seconds).c_str(),
-                g.peakMB, tets > 0 ? g.peakMB * 1.048576e6 / tets : 0.0, cell(tetgenSeconds).c_str(),
+                peakMB, tets > 0 ? peakMB * 1.048576e6 / tets : 0.0, cell(tetgenSeconds).c_str(),
                 tetgenSeconds > 0 ? fmt("%.2f", st["volume"].seconds / tetgenSeconds).c_str() : "-",
                 tetgenBytes > 0 ? fmt("%.0f", tetgenBytes).c_str() : "-", cell(tetgenInside).c_str(),
                 tetgenInside > 0 ? fmt("%.2f", st["volume"].seconds / tetgenInside).c_str() : "-",
